@@ -1,0 +1,241 @@
+//! Demonstrations from CSV (SPEC §1): a header row, an optional `t`/`time` column, `#` comments,
+//! `,` `;` or tab as delimiter (detected from the header line). Every malformed file is refused
+//! with the file, line and column of the first problem.
+
+use nalgebra::DMatrix;
+
+use super::error::{IoError, Location, Problem, Result};
+use crate::math::Demonstration;
+
+/// One parsed CSV file: its DoF names (file order) and the demonstration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CsvDemo {
+    pub dofs: Vec<String>,
+    pub demo: Demonstration,
+}
+
+/// Reads one CSV demonstration; `file` names it in errors, `name` becomes the demonstration name.
+pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
+    let err = |loc: Location, p: Problem| IoError::content(file, loc, p);
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(err(Location::default(), Problem::Empty));
+    }
+    // The header is the first line that is neither blank nor a comment.
+    let Some((header_no, header_line)) = bytes
+        .split(|&b| b == b'\n')
+        .enumerate()
+        .find(|(_, l)| {
+            let t = l.trim_ascii();
+            !t.is_empty() && !t.starts_with(b"#")
+        })
+    else {
+        return Err(err(Location::default(), Problem::Empty));
+    };
+    let delimiter = detect_delimiter(header_line);
+
+    let mut reader = ::csv::ReaderBuilder::new()
+        .delimiter(delimiter)
+        .has_headers(false)
+        .flexible(true)
+        .comment(Some(b'#'))
+        .trim(::csv::Trim::All)
+        .from_reader(bytes);
+
+    let mut records = reader.byte_records();
+    let header = loop {
+        match records.next() {
+            Some(Ok(r)) if r.iter().all(|f| f.is_empty()) && r.len() <= 1 => continue,
+            Some(Ok(r)) => break r,
+            Some(Err(e)) => return Err(csv_error(file, &e)),
+            None => return Err(err(Location::default(), Problem::Empty)),
+        }
+    };
+    let header_line_no = header.position().map_or(header_no + 1, |p| p.line() as usize);
+    let names: Vec<String> = header
+        .iter()
+        .map(|f| String::from_utf8(f.to_vec()).map_err(|_| err(Location::line(header_line_no), Problem::NotUtf8)))
+        .collect::<Result<_>>()?;
+    if names.iter().all(|n| n.parse::<f64>().is_ok()) {
+        return Err(err(
+            Location::line(header_line_no),
+            Problem::MissingHeader { first: names.join(",") },
+        ));
+    }
+    for (i, n) in names.iter().enumerate() {
+        if n.is_empty() {
+            return Err(err(Location::at(header_line_no, i + 1), Problem::EmptyColumnName { column: i + 1 }));
+        }
+        if let Some(j) = names[..i].iter().position(|m| m == n) {
+            return Err(err(
+                Location::at(header_line_no, i + 1),
+                Problem::DuplicateColumn {
+                    name: n.clone(),
+                    first: j + 1,
+                    second: i + 1,
+                },
+            ));
+        }
+    }
+    let is_time = |n: &str| n.eq_ignore_ascii_case("t") || n.eq_ignore_ascii_case("time");
+    let time_cols: Vec<usize> = (0..names.len()).filter(|&i| is_time(&names[i])).collect();
+    if time_cols.len() > 1 {
+        return Err(err(
+            Location::at(header_line_no, time_cols[1] + 1),
+            Problem::TwoTimeColumns {
+                first: names[time_cols[0]].clone(),
+                second: names[time_cols[1]].clone(),
+            },
+        ));
+    }
+    let time_col = time_cols.first().copied();
+    let dof_cols: Vec<usize> = (0..names.len()).filter(|&i| Some(i) != time_col).collect();
+    if dof_cols.is_empty() {
+        return Err(err(Location::line(header_line_no), Problem::NoDofColumn));
+    }
+
+    let mut t: Vec<f64> = Vec::new();
+    let mut values: Vec<f64> = Vec::new(); // row-major while reading
+    for rec in records {
+        let rec = rec.map_err(|e| csv_error(file, &e))?;
+        let line = rec.position().map_or(0, |p| p.line() as usize);
+        if rec.len() == 1 && rec.get(0).is_some_and(|f| f.is_empty()) {
+            continue; // a blank line
+        }
+        if rec.len() != names.len() {
+            return Err(err(
+                Location::at(line, rec.len().min(names.len()) + 1),
+                Problem::Ragged {
+                    expected: names.len(),
+                    got: rec.len(),
+                },
+            ));
+        }
+        let cell = |i: usize| -> Result<f64> {
+            let raw = rec.get(i).unwrap_or_default();
+            let text = String::from_utf8_lossy(raw);
+            let problem_cell = || (text.to_string(), names[i].clone());
+            let v: f64 = std::str::from_utf8(raw)
+                .ok()
+                .and_then(|s| parse_number(s))
+                .ok_or_else(|| {
+                    let (cell, column_name) = problem_cell();
+                    err(Location::at(line, i + 1), Problem::NotANumber { cell, column_name })
+                })?;
+            if !v.is_finite() {
+                let (cell, column_name) = problem_cell();
+                return Err(err(Location::at(line, i + 1), Problem::NotFinite { cell, column_name }));
+            }
+            Ok(v)
+        };
+        let tk = match time_col {
+            Some(c) => cell(c)?,
+            None => t.len() as f64,
+        };
+        if let Some(&prev) = t.last() {
+            if tk <= prev {
+                return Err(err(
+                    Location::at(line, time_col.map_or(1, |c| c + 1)),
+                    Problem::TimeNotIncreasing { previous: prev, value: tk },
+                ));
+            }
+        }
+        t.push(tk);
+        for &c in &dof_cols {
+            values.push(cell(c)?);
+        }
+    }
+    if t.len() < 2 {
+        return Err(err(Location::default(), Problem::TooFewRows { rows: t.len() }));
+    }
+    let q = DMatrix::from_row_slice(t.len(), dof_cols.len(), &values);
+    let demo = Demonstration::new(name, t, q).map_err(|e| err(Location::default(), Problem::Invalid(e)))?;
+    Ok(CsvDemo {
+        dofs: dof_cols.iter().map(|&c| names[c].clone()).collect(),
+        demo,
+    })
+}
+
+/// A decimal number as people write them in CSV: what Rust's f64 parser accepts, except the
+/// words it also takes (`inf`, `NaN`, `infinity`), which are reported as non-finite instead.
+fn parse_number(s: &str) -> Option<f64> {
+    if s.is_empty() {
+        return None;
+    }
+    s.parse::<f64>().ok()
+}
+
+/// The delimiter of SPEC §1: the most frequent of `,` `;` and tab on the header line (`,` if none).
+fn detect_delimiter(header: &[u8]) -> u8 {
+    let count = |d: u8| header.iter().filter(|&&b| b == d).count();
+    let mut best = (b',', count(b','));
+    for d in [b';', b'\t'] {
+        let c = count(d);
+        if c > best.1 {
+            best = (d, c);
+        }
+    }
+    best.0
+}
+
+fn csv_error(file: &str, e: &::csv::Error) -> IoError {
+    let location = e.position().map_or(Location::default(), |p| Location::line(p.line() as usize));
+    let problem = match e.kind() {
+        ::csv::ErrorKind::Utf8 { .. } => Problem::NotUtf8,
+        _ => Problem::Syntax(e.to_string()),
+    };
+    IoError::content(file, location, problem)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ok(text: &str) -> CsvDemo {
+        parse_csv("x.csv", "x", text.as_bytes()).unwrap()
+    }
+    fn fail(text: &str) -> String {
+        parse_csv("x.csv", "x", text.as_bytes()).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn reads_time_and_dofs() {
+        let d = ok("# recorded today\nt,a,b\n0,1,2\n0.5,3,4\n\n1.0,5,6\n");
+        assert_eq!(d.dofs, vec!["a", "b"]);
+        assert_eq!(d.demo.t(), &[0.0, 0.5, 1.0]);
+        assert_eq!(d.demo.q()[(2, 1)], 6.0);
+    }
+
+    #[test]
+    fn detects_delimiters_and_missing_time() {
+        let d = ok("a;Time;b\n1;0;2\n3;1;4\n");
+        assert_eq!(d.dofs, vec!["a", "b"]);
+        assert_eq!(d.demo.q()[(1, 0)], 3.0);
+        let d = ok("x\ty\n1\t2\n3\t4\n5\t6\n");
+        assert_eq!(d.demo.t(), &[0.0, 1.0, 2.0]);
+    }
+
+    #[test]
+    fn every_malformed_case_names_line_and_column() {
+        assert_eq!(fail(""), "x.csv: the file is empty");
+        assert!(fail("1,2\n3,4\n").contains("no header row"));
+        assert_eq!(fail("t,a\n0,1\n"), "x.csv: 1 data row(s); a demonstration needs at least 2");
+        assert_eq!(fail("t,a\n0,1\n1,2,3\n"), "x.csv: line 3, column 3: this row has 3 value(s) but the header has 2 columns");
+        assert_eq!(fail("t,a\n0,1\n1,abc\n"), "x.csv: line 3, column 2: 'abc' in column 'a' is not a number");
+        assert!(fail("t,a\n0,1\n1,NaN\n").starts_with("x.csv: line 3, column 2: 'NaN' in column 'a' is not a finite number"));
+        assert!(fail("t,a\n0,1\n1,inf\n").contains("line 3, column 2"));
+        assert_eq!(fail("t,a\n0,1\n0,2\n"), "x.csv: line 3, column 1: time is not strictly increasing: 0 comes after 0");
+        assert!(fail("t,a,a\n0,1,1\n1,2,2\n").contains("line 1, column 3: the column name 'a' appears twice"));
+        assert!(fail("t,time\n0,1\n1,2\n").contains("two time columns"));
+        assert!(fail("t\n0\n1\n").contains("no DoF column"));
+        assert!(fail("t,a\n0,\n1,2\n").contains("line 2, column 2: '' in column 'a' is not a number"));
+        assert!(fail("t,a\n0,1\n1,\u{00ff}\n").contains("line 3"));
+        assert!(fail("# only a comment\n").contains("empty"));
+    }
+
+    #[test]
+    fn invalid_utf8_is_reported() {
+        let e = parse_csv("x.csv", "x", b"t,a\n0,1\n1,\xff\n").unwrap_err().to_string();
+        assert!(e.contains("line 3"), "{e}");
+    }
+}

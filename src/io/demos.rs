@@ -1,0 +1,296 @@
+//! Datasets of demonstrations from CSV and JSON files (SPEC §1): DoFs matched by name across
+//! files (order of the first file), `--columns` selection, the `primos.demonstrations` format.
+
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use super::csv::parse_csv;
+use super::error::{IoError, Location, Problem, Result};
+use super::schema::{Node, document, text};
+use crate::math::{Dataset, Demonstration};
+
+/// Format name of demonstration files.
+pub const DEMOS_FORMAT: &str = "primos.demonstrations";
+/// Newest version of [`DEMOS_FORMAT`] this build reads and writes.
+pub const DEMOS_VERSION: u32 = 1;
+
+/// A file's name and contents: what the browser hands us, and what the CLI reads from disk.
+#[derive(Debug, Clone)]
+pub struct Source {
+    /// Shown in messages (a path or a file name).
+    pub file: String,
+    pub bytes: Vec<u8>,
+}
+
+/// Demonstrations of one file with their DoF names.
+struct FileDemos {
+    file: String,
+    dofs: Vec<String>,
+    demos: Vec<Demonstration>,
+}
+
+fn stem(file: &str) -> String {
+    let base = file.rsplit(['/', '\\']).next().unwrap_or(file);
+    match base.rsplit_once('.') {
+        Some((s, _)) if !s.is_empty() => s.to_string(),
+        _ => base.to_string(),
+    }
+}
+
+fn is_json(file: &str) -> bool {
+    file.to_ascii_lowercase().ends_with(".json")
+}
+
+/// Reads a `primos.demonstrations` JSON document.
+pub fn parse_demos_json(file: &str, bytes: &[u8]) -> Result<(Vec<String>, Vec<Demonstration>)> {
+    let text = text(file, bytes)?;
+    let json = document(file, text, DEMOS_FORMAT, DEMOS_VERSION)?;
+    let root = Node::new(file, &json);
+    let dofs_node = root.field("dofs")?;
+    let dofs = dofs_node.strings("dofs")?;
+    if dofs.is_empty() {
+        return Err(dofs_node.error(Problem::NoDofColumn));
+    }
+    for (i, n) in dofs.iter().enumerate() {
+        if let Some(j) = dofs[..i].iter().position(|m| m == n) {
+            return Err(dofs_node.error(Problem::DuplicateColumn {
+                name: n.clone(),
+                first: j + 1,
+                second: i + 1,
+            }));
+        }
+    }
+    let d = dofs.len();
+    let list = root.field("demonstrations")?;
+    let mut demos = Vec::new();
+    for (idx, node) in list.array("demonstrations")?.into_iter().enumerate() {
+        let name = match node.optional("name") {
+            Some(n) => n.string("name")?.to_string(),
+            None => format!("{}_{idx}", stem(file)),
+        };
+        let q_node = node.field("q")?;
+        let rows = q_node.array("q")?;
+        if rows.len() < 2 {
+            return Err(q_node.error(Problem::TooFewRows { rows: rows.len() }));
+        }
+        let mut values = Vec::with_capacity(rows.len() * d);
+        for row in &rows {
+            let items = row.array("q row")?;
+            if items.len() != d {
+                return Err(row.error(Problem::WrongLength {
+                    field: "q row".into(),
+                    expected: d,
+                    got: items.len(),
+                }));
+            }
+            for it in items {
+                values.push(it.number("q value")?);
+            }
+        }
+        let t = match node.optional("t") {
+            Some(t_node) => {
+                let t = t_node.numbers("t")?;
+                if t.len() != rows.len() {
+                    return Err(t_node.error(Problem::WrongLength {
+                        field: "t".into(),
+                        expected: rows.len(),
+                        got: t.len(),
+                    }));
+                }
+                let items = t_node.array("t")?;
+                for k in 1..t.len() {
+                    if t[k] <= t[k - 1] {
+                        return Err(items[k].error(Problem::TimeNotIncreasing {
+                            previous: t[k - 1],
+                            value: t[k],
+                        }));
+                    }
+                }
+                t
+            }
+            None => (0..rows.len()).map(|k| k as f64).collect(),
+        };
+        let q = DMatrix::from_row_slice(rows.len(), d, &values);
+        let demo = Demonstration::new(name, t, q).map_err(|e| node.error(Problem::Invalid(e)))?;
+        demos.push(demo);
+    }
+    if demos.is_empty() {
+        return Err(list.error(Problem::WrongLength {
+            field: "demonstrations".into(),
+            expected: 1,
+            got: 0,
+        }));
+    }
+    Ok((dofs, demos))
+}
+
+fn parse_source(src: &Source) -> Result<FileDemos> {
+    if is_json(&src.file) {
+        let (dofs, demos) = parse_demos_json(&src.file, &src.bytes)?;
+        Ok(FileDemos {
+            file: src.file.clone(),
+            dofs,
+            demos,
+        })
+    } else {
+        let c = parse_csv(&src.file, &stem(&src.file), &src.bytes)?;
+        Ok(FileDemos {
+            file: src.file.clone(),
+            dofs: c.dofs,
+            demos: vec![c.demo],
+        })
+    }
+}
+
+/// Builds one dataset from several files: DoFs matched by name in the first file's order, then
+/// restricted to `columns` (in the order given) when present.
+pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> Result<Dataset> {
+    let files = sources.iter().map(parse_source).collect::<Result<Vec<_>>>()?;
+    let Some(first) = files.first() else {
+        return Err(IoError::content("(no files)", Location::default(), Problem::EmptyFolder));
+    };
+    let dofs = first.dofs.clone();
+    let mut demos = Vec::new();
+    for f in &files {
+        let mut order = Vec::with_capacity(dofs.len());
+        let missing: Vec<&str> = dofs.iter().filter(|n| !f.dofs.contains(n)).map(String::as_str).collect();
+        let extra: Vec<&str> = f.dofs.iter().filter(|n| !dofs.contains(n)).map(String::as_str).collect();
+        if !missing.is_empty() || !extra.is_empty() {
+            let mut details = Vec::new();
+            if !missing.is_empty() {
+                details.push(format!("missing {}", missing.join(", ")));
+            }
+            if !extra.is_empty() {
+                details.push(format!("extra {}", extra.join(", ")));
+            }
+            return Err(IoError::content(
+                &f.file,
+                Location::default(),
+                Problem::DofMismatch {
+                    first_file: first.file.clone(),
+                    details: details.join("; "),
+                },
+            ));
+        }
+        for n in &dofs {
+            order.push(f.dofs.iter().position(|m| m == n).unwrap_or_default());
+        }
+        let identity = order.iter().enumerate().all(|(i, &j)| i == j);
+        for d in &f.demos {
+            demos.push(if identity { d.clone() } else { d.select(&order) });
+        }
+    }
+    let (dofs, demos) = match columns {
+        None => (dofs, demos),
+        Some(cols) => {
+            let mut idx = Vec::with_capacity(cols.len());
+            for c in cols {
+                let Some(i) = dofs.iter().position(|n| n == c) else {
+                    return Err(IoError::content(
+                        &first.file,
+                        Location::default(),
+                        Problem::UnknownColumn {
+                            name: c.clone(),
+                            available: dofs.join(", "),
+                        },
+                    ));
+                };
+                idx.push(i);
+            }
+            let demos = demos.iter().map(|d| d.select(&idx)).collect();
+            (cols.to_vec(), demos)
+        }
+    };
+    Dataset::new(dofs, demos).map_err(|e| IoError::content(&first.file, Location::default(), Problem::Invalid(e)))
+}
+
+#[derive(Serialize)]
+struct DemosDoc<'a> {
+    format: &'static str,
+    version: u32,
+    dofs: &'a [String],
+    demonstrations: Vec<DemoDoc<'a>>,
+}
+
+#[derive(Serialize)]
+struct DemoDoc<'a> {
+    name: &'a str,
+    t: &'a [f64],
+    q: Vec<Vec<f64>>,
+}
+
+/// Writes a dataset as a `primos.demonstrations` JSON document.
+pub fn demos_to_json(dataset: &Dataset) -> String {
+    let doc = DemosDoc {
+        format: DEMOS_FORMAT,
+        version: DEMOS_VERSION,
+        dofs: dataset.dofs(),
+        demonstrations: dataset
+            .demos()
+            .iter()
+            .map(|d| DemoDoc {
+                name: d.name(),
+                t: d.t(),
+                q: super::rows(d.q()),
+            })
+            .collect(),
+    };
+    serde_json::to_string(&doc).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn src(file: &str, text: &str) -> Source {
+        Source {
+            file: file.into(),
+            bytes: text.as_bytes().to_vec(),
+        }
+    }
+
+    #[test]
+    fn matches_dofs_by_name_and_selects_columns() {
+        let ds = dataset_from_sources(&[src("a.csv", "t,x,y\n0,1,2\n1,3,4\n"), src("b.csv", "y,t,x\n20,0,10\n40,1,30\n")], None).unwrap();
+        assert_eq!(ds.dofs(), &["x", "y"]);
+        assert_eq!(ds.demos()[1].q()[(1, 0)], 30.0);
+        assert_eq!(ds.demos()[1].name(), "b");
+        let cols = vec!["y".to_string()];
+        let ds = dataset_from_sources(&[src("a.csv", "t,x,y\n0,1,2\n1,3,4\n")], Some(&cols)).unwrap();
+        assert_eq!(ds.dofs(), &["y"]);
+        assert_eq!(ds.demos()[0].q()[(1, 0)], 4.0);
+        let bad = vec!["z".to_string()];
+        let e = dataset_from_sources(&[src("a.csv", "t,x\n0,1\n1,2\n")], Some(&bad)).unwrap_err().to_string();
+        assert!(e.contains("'z'") && e.contains("DoFs: x"), "{e}");
+    }
+
+    #[test]
+    fn differing_dofs_are_an_error_naming_both_files() {
+        let e = dataset_from_sources(&[src("a.csv", "t,x\n0,1\n1,2\n"), src("b.csv", "t,z\n0,1\n1,2\n")], None).unwrap_err().to_string();
+        assert_eq!(e, "b.csv: the DoF names differ from those of a.csv: missing x; extra z");
+    }
+
+    #[test]
+    fn json_round_trip_is_bit_exact() {
+        let ds = dataset_from_sources(&[src("a.csv", "t,x,y\n0,0.1,0.2\n0.3333333333333333,1e-300,-0.0\n")], None).unwrap();
+        let text = demos_to_json(&ds);
+        let back = dataset_from_sources(&[src("d.json", &text)], None).unwrap();
+        assert_eq!(back, ds);
+        for (a, b) in ds.demos()[0].q().iter().zip(back.demos()[0].q().iter()) {
+            assert_eq!(a.to_bits(), b.to_bits());
+        }
+    }
+
+    #[test]
+    fn json_errors_point_at_values() {
+        let e = |t: &str| parse_demos_json("d.json", t.as_bytes()).unwrap_err().to_string();
+        assert!(e(r#"{"format":"other","version":1}"#).contains("'other' but 'primos.demonstrations'"));
+        assert!(e(r#"{"format":"primos.demonstrations","version":2}"#).contains("newer"));
+        let ragged = "{\"format\":\"primos.demonstrations\",\"version\":1,\"dofs\":[\"a\",\"b\"],\n\"demonstrations\":[{\"t\":[0,1],\"q\":[[1,2],\n  [3]]}]}";
+        assert_eq!(e(ragged), "d.json: line 3, column 3: \"q row\" has 1 value(s) but 2 are expected");
+        let time = r#"{"format":"primos.demonstrations","version":1,"dofs":["a"],"demonstrations":[{"t":[0,0],"q":[[1],[2]]}]}"#;
+        assert!(e(time).contains("line 1, column 86: time is not strictly increasing"), "{}", e(time));
+        assert!(e("{\"format\": 3}").contains("\"format\" must be a string"));
+        assert!(e("[1,2").contains("line 1, column 5"));
+    }
+}

@@ -1,0 +1,141 @@
+//! Errors of reading and writing files: each names the file and, where it applies, the line and
+//! column, and says in plain words what is wrong.
+
+use std::fmt;
+
+use thiserror::Error;
+
+use crate::math::MathError;
+
+/// Where in a file a problem is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Location {
+    pub line: Option<usize>,
+    pub column: Option<usize>,
+}
+
+impl Location {
+    pub fn at(line: usize, column: usize) -> Self {
+        Self {
+            line: Some(line),
+            column: Some(column),
+        }
+    }
+    pub fn line(line: usize) -> Self {
+        Self {
+            line: Some(line),
+            column: None,
+        }
+    }
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.line, self.column) {
+            (Some(l), Some(c)) => write!(f, ": line {l}, column {c}"),
+            (Some(l), None) => write!(f, ": line {l}"),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// What is wrong with a file's contents.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum Problem {
+    #[error("the file is empty")]
+    Empty,
+    #[error("there is no header row (the first line looks like numbers: {first})")]
+    MissingHeader { first: String },
+    #[error("column {column} of the header has no name")]
+    EmptyColumnName { column: usize },
+    #[error("the column name '{name}' appears twice (columns {first} and {second})")]
+    DuplicateColumn {
+        name: String,
+        first: usize,
+        second: usize,
+    },
+    #[error("there are two time columns ('{first}' and '{second}')")]
+    TwoTimeColumns { first: String, second: String },
+    #[error("there is no DoF column, only the time column")]
+    NoDofColumn,
+    #[error("{rows} data row(s); a demonstration needs at least 2")]
+    TooFewRows { rows: usize },
+    #[error("this row has {got} value(s) but the header has {expected} columns")]
+    Ragged { expected: usize, got: usize },
+    #[error("'{cell}' in column '{column_name}' is not a number")]
+    NotANumber { cell: String, column_name: String },
+    #[error("'{cell}' in column '{column_name}' is not a finite number (NaN and infinity are not allowed)")]
+    NotFinite { cell: String, column_name: String },
+    #[error("time is not strictly increasing: {value} comes after {previous}")]
+    TimeNotIncreasing { previous: f64, value: f64 },
+    #[error("the DoF names differ from those of {first_file}: {details}")]
+    DofMismatch { first_file: String, details: String },
+    #[error("--columns names '{name}', which is not a DoF here (DoFs: {available})")]
+    UnknownColumn { name: String, available: String },
+    #[error("this is not UTF-8 text")]
+    NotUtf8,
+    #[error("invalid JSON: {0}")]
+    Syntax(String),
+    #[error("\"format\" is '{found}' but '{expected}' is expected")]
+    WrongFormat { found: String, expected: &'static str },
+    #[error("version {found} of '{format}' is newer than this primos reads (up to {supported})")]
+    NewerVersion {
+        format: &'static str,
+        found: f64,
+        supported: u32,
+    },
+    #[error("\"version\" must be a whole number ≥ 1, found {found}")]
+    BadVersion { found: String },
+    #[error("missing member \"{0}\"")]
+    MissingField(&'static str),
+    #[error("\"{field}\" must be {expected}, found {found}")]
+    WrongType {
+        field: String,
+        expected: &'static str,
+        found: &'static str,
+    },
+    #[error("\"{field}\" has {got} value(s) but {expected} are expected")]
+    WrongLength { field: String, expected: usize, got: usize },
+    #[error("the folder has no .csv or .json demonstrations")]
+    EmptyFolder,
+    #[error("{0}")]
+    Invalid(MathError),
+}
+
+/// Every error of the io layer.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum IoError {
+    #[error("{file}: cannot read it: {source}")]
+    Read {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}: cannot write it: {source}")]
+    Write {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}{location}: {problem}")]
+    Content {
+        file: String,
+        location: Location,
+        problem: Problem,
+    },
+}
+
+impl IoError {
+    /// A content problem at a location of a file.
+    pub fn content(file: &str, location: Location, problem: Problem) -> Self {
+        Self::Content {
+            file: file.to_string(),
+            location,
+            problem,
+        }
+    }
+}
+
+pub type Result<T, E = IoError> = std::result::Result<T, E>;

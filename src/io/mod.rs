@@ -1,0 +1,23 @@
+//! Files in and out (SPEC §1 and §9): CSV and JSON demonstrations, model and trajectory JSON.
+//! Parsing works on bytes (the browser has no filesystem); `files` adds paths and folders.
+
+pub mod csv;
+pub mod demos;
+pub mod error;
+pub mod files;
+pub mod json;
+pub mod model;
+mod schema;
+pub mod trajectories;
+
+pub use demos::{Source, dataset_from_sources, demos_to_json, parse_demos_json};
+pub use error::{IoError, Location, Problem};
+pub use model::{model_to_json, parse_model};
+pub use trajectories::{NamedTrajectory, Trajectories, parse_trajectories, trajectories_to_json};
+
+use nalgebra::DMatrix;
+
+/// A matrix as a list of rows (the JSON layout of SPEC §9).
+pub(crate) fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows()).map(|r| m.row(r).iter().copied().collect()).collect()
+}

@@ -1,0 +1,146 @@
+//! The model file (`primos.model`, version 1, SPEC §9): everything needed to generate, sample and
+//! condition movements without the demonstrations. Floats round-trip bit-exactly.
+
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+use super::error::{Problem, Result};
+use super::schema::{Node, document, text};
+use crate::math::params::FitParams;
+use crate::math::pro_primos::{ModelParts, ProPrimos};
+
+pub const MODEL_FORMAT: &str = "primos.model";
+pub const MODEL_VERSION: u32 = 1;
+
+#[derive(Serialize)]
+struct BasisDoc {
+    n: usize,
+    width: f64,
+}
+
+#[derive(Serialize)]
+struct ModelDoc<'a> {
+    format: &'static str,
+    version: u32,
+    dofs: &'a [String],
+    basis: BasisDoc,
+    ridge: f64,
+    noise_var: f64,
+    duration: f64,
+    demos: usize,
+    explained_variance: f64,
+    total_variance: f64,
+    eigenvalues: &'a [f64],
+    mean_weights: &'a [f64],
+    components: Vec<&'a [f64]>,
+    mu_alpha: &'a [f64],
+    sigma_alpha: Vec<Vec<f64>>,
+}
+
+/// Serializes a model (pretty-printed, DoF-major weight vectors).
+pub fn model_to_json(model: &ProPrimos) -> String {
+    let omega = model.components();
+    let n = omega.nrows();
+    let doc = ModelDoc {
+        format: MODEL_FORMAT,
+        version: MODEL_VERSION,
+        dofs: model.dofs(),
+        basis: BasisDoc {
+            n: model.params().basis(),
+            width: model.params().width(),
+        },
+        ridge: model.params().ridge(),
+        noise_var: model.noise_var(),
+        duration: model.duration(),
+        demos: model.demo_count(),
+        explained_variance: model.explained_variance(),
+        total_variance: model.total_variance(),
+        eigenvalues: model.eigenvalues(),
+        mean_weights: model.mean_weights().as_slice(),
+        components: (0..omega.ncols()).map(|c| &omega.as_slice()[c * n..(c + 1) * n]).collect(),
+        mu_alpha: model.alpha_distribution().mean.as_slice(),
+        sigma_alpha: super::rows(&model.alpha_distribution().cov),
+    };
+    serde_json::to_string_pretty(&doc).unwrap_or_default()
+}
+
+/// Reads a model file, checking format, version and every shape.
+pub fn parse_model(file: &str, bytes: &[u8]) -> Result<ProPrimos> {
+    let text = text(file, bytes)?;
+    let json = document(file, text, MODEL_FORMAT, MODEL_VERSION)?;
+    let root = Node::new(file, &json);
+    let dofs = root.field("dofs")?.strings("dofs")?;
+    let basis = root.field("basis")?;
+    let n = basis.field("n")?.count("basis.n")?;
+    let width = basis.field("width")?.number("basis.width")?;
+    let ridge_node = root.field("ridge")?;
+    let ridge = ridge_node.number("ridge")?;
+    let params = FitParams::new(n, Some(width), ridge).map_err(|e| basis.error(Problem::Invalid(e)))?;
+    let dim = n * dofs.len();
+    let comps_node = root.field("components")?;
+    let comps = comps_node.array("components")?;
+    let nc = comps.len();
+    let mut components = DMatrix::zeros(dim, nc);
+    for (c, node) in comps.iter().enumerate() {
+        let v = node.numbers_of_len("components[i]", dim)?;
+        components.set_column(c, &DVector::from_vec(v));
+    }
+    let sigma_node = root.field("sigma_alpha")?;
+    let sigma_rows = sigma_node.array("sigma_alpha")?;
+    if sigma_rows.len() != nc {
+        return Err(sigma_node.error(Problem::WrongLength {
+            field: "sigma_alpha".into(),
+            expected: nc,
+            got: sigma_rows.len(),
+        }));
+    }
+    let mut sigma = DMatrix::zeros(nc, nc);
+    for (r, node) in sigma_rows.iter().enumerate() {
+        let row = node.numbers_of_len("sigma_alpha[i]", nc)?;
+        for (c, v) in row.into_iter().enumerate() {
+            sigma[(r, c)] = v;
+        }
+    }
+    let parts = ModelParts {
+        params,
+        mean_weights: DVector::from_vec(root.field("mean_weights")?.numbers_of_len("mean_weights", dim)?),
+        eigenvalues: root.field("eigenvalues")?.numbers_of_len("eigenvalues", nc)?,
+        total_variance: root.field("total_variance")?.number("total_variance")?,
+        mu_alpha: DVector::from_vec(root.field("mu_alpha")?.numbers_of_len("mu_alpha", nc)?),
+        sigma_alpha: sigma,
+        noise_var: root.optional("noise_var").map_or(Ok(0.0), |n| n.number("noise_var"))?,
+        duration: root.field("duration")?.number("duration")?,
+        demos: root.optional("demos").map_or(Ok(0), |n| n.count("demos"))?,
+        components,
+        dofs,
+    };
+    ProPrimos::from_parts(parts).map_err(|e| root.error(Problem::Invalid(e)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::synthetic::wave_dataset;
+
+    #[test]
+    fn round_trip_is_bit_exact() {
+        let ds = wave_dataset(7, 3, 33).unwrap();
+        let m = ProPrimos::fit(&ds, &FitParams::new(9, None, 1e-6).unwrap(), 4).unwrap();
+        let text = model_to_json(&m);
+        let back = parse_model("m.json", text.as_bytes()).unwrap();
+        assert_eq!(back, m);
+        let bits = |p: &ProPrimos| -> Vec<u64> { p.components().iter().chain(p.alpha_distribution().cov.iter()).map(|v| v.to_bits()).collect() };
+        assert_eq!(bits(&back), bits(&m));
+    }
+
+    #[test]
+    fn shape_errors_point_at_members() {
+        let ds = wave_dataset(4, 1, 20).unwrap();
+        let m = ProPrimos::fit(&ds, &FitParams::new(3, None, 1e-6).unwrap(), 2).unwrap();
+        let text = model_to_json(&m).replace("\"mu_alpha\": [", "\"mu_alpha\": [1.0, ");
+        let e = parse_model("m.json", text.as_bytes()).unwrap_err().to_string();
+        assert!(e.contains("\"mu_alpha\" has 3 value(s) but 2 are expected") && e.contains("line"), "{e}");
+        let e = parse_model("m.json", br#"{"format":"primos.model","version":7}"#).unwrap_err().to_string();
+        assert!(e.contains("newer"), "{e}");
+    }
+}

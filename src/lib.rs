@@ -1,0 +1,9 @@
+//! primos — principal movements: compact, editable, probabilistic movement primitives.
+//!
+//! Layers, one way: [`math`] (no UI, no filesystem) → [`io`] (CSV/JSON) → the command line.
+
+pub mod io;
+pub mod math;
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;

@@ -1,0 +1,233 @@
+//! CPCA, the paper's configuration-space baseline (SPEC §6): PCA over every pooled frame, then a
+//! movement primitive on the k latent coordinates: q̂ = Φ w V_kᵀ + x̄, k·n parameters per movement.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::basis::{RbfBasis, phases};
+use super::dataset::{Dataset, Demonstration};
+use super::error::{MathError, Result};
+use super::linalg::apply_sign_rule;
+use super::nrmse::SquaredError;
+use super::parallel;
+use super::params::FitParams;
+use super::ridge::fit_design;
+
+/// The pooled-frame PCA: x̄ and every eigenvector of the population covariance, sorted by
+/// decreasing eigenvalue, sign rule applied.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cpca {
+    mean: DVector<f64>,
+    directions: DMatrix<f64>,
+    eigenvalues: Vec<f64>,
+}
+
+/// One point of a CPCA grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CpcaPoint {
+    pub latent: usize,
+    pub basis: usize,
+    pub nrmse: f64,
+}
+
+impl CpcaPoint {
+    /// Parameters per movement, k·n.
+    pub fn params(&self) -> usize {
+        self.latent * self.basis
+    }
+}
+
+impl Cpca {
+    /// Pools every frame of every demonstration into X (N×d) and decomposes its covariance.
+    pub fn fit(dataset: &Dataset) -> Self {
+        let d = dataset.dof_count();
+        let n = dataset.total_frames() as f64;
+        let mut mean = DVector::zeros(d);
+        for demo in dataset.demos() {
+            for c in 0..d {
+                mean[c] += demo.q().column(c).sum();
+            }
+        }
+        mean /= n;
+        let mut cov = DMatrix::zeros(d, d);
+        for demo in dataset.demos() {
+            let mut x = demo.q().clone();
+            for c in 0..d {
+                x.column_mut(c).add_scalar_mut(-mean[c]);
+            }
+            cov += x.tr_mul(&x);
+        }
+        cov /= n;
+        super::linalg::symmetrize(&mut cov);
+        let eig = cov.symmetric_eigen();
+        let mut order: Vec<usize> = (0..d).collect();
+        order.sort_by(|&i, &j| eig.eigenvalues[j].total_cmp(&eig.eigenvalues[i]));
+        let mut directions = DMatrix::zeros(d, d);
+        for (c, &i) in order.iter().enumerate() {
+            let mut v: Vec<f64> = eig.eigenvectors.column(i).iter().copied().collect();
+            apply_sign_rule(&mut v);
+            directions.set_column(c, &DVector::from_vec(v));
+        }
+        let eigenvalues = order.iter().map(|&i| eig.eigenvalues[i]).collect();
+        Self {
+            mean,
+            directions,
+            eigenvalues,
+        }
+    }
+
+    /// x̄.
+    pub fn mean(&self) -> &DVector<f64> {
+        &self.mean
+    }
+    /// Eigenvectors as columns, sorted.
+    pub fn directions(&self) -> &DMatrix<f64> {
+        &self.directions
+    }
+    /// Eigenvalues, decreasing.
+    pub fn eigenvalues(&self) -> &[f64] {
+        &self.eigenvalues
+    }
+
+    /// Reconstruction of one demonstration with k latent dimensions and an n-basis MP
+    /// (width h(n) by the default rule, ridge λ).
+    pub fn reconstruct(&self, demo: &Demonstration, latent: usize, basis: usize, ridge: f64) -> Result<DMatrix<f64>> {
+        let d = self.mean.len();
+        if latent == 0 || latent > d {
+            return Err(MathError::BadLatent { k: latent, dofs: d });
+        }
+        let params = FitParams::new(basis, None, ridge)?;
+        let phi = RbfBasis::new(&params).matrix(&phases(demo.t()));
+        let vk = self.directions.columns(0, latent).into_owned();
+        let latent_traj = self.centred(demo) * &vk;
+        let fit = fit_design(&phi, ridge, &latent_traj, demo.name())?;
+        let w = DMatrix::from_column_slice(basis, latent, fit.weights.as_slice());
+        let mut rec = &phi * w * vk.transpose();
+        for c in 0..d {
+            rec.column_mut(c).add_scalar_mut(self.mean[c]);
+        }
+        Ok(rec)
+    }
+
+    fn centred(&self, demo: &Demonstration) -> DMatrix<f64> {
+        let mut x = demo.q().clone();
+        for c in 0..x.ncols() {
+            x.column_mut(c).add_scalar_mut(-self.mean[c]);
+        }
+        x
+    }
+
+    /// Squared errors of one demonstration for every k = 1..=k_max at one basis size n: the
+    /// latent fit is linear per coordinate, so q̂_k = q̂_{k−1} + (Φw_k)v_kᵀ is built one rank at
+    /// a time.
+    fn errors_by_latent(&self, demo: &Demonstration, k_max: usize, basis: usize, ridge: f64) -> Result<Vec<SquaredError>> {
+        let d = self.mean.len();
+        let params = FitParams::new(basis, None, ridge)?;
+        let phi = RbfBasis::new(&params).matrix(&phases(demo.t()));
+        let vk = self.directions.columns(0, k_max).into_owned();
+        let latent_traj = self.centred(demo) * &vk;
+        let fit = fit_design(&phi, ridge, &latent_traj, demo.name())?;
+        let w = DMatrix::from_column_slice(basis, k_max, fit.weights.as_slice());
+        let fitted = &phi * w; // T×k_max latent reconstructions
+        // residual r = q − x̄ − Σ_{c<k} (Φw_c)v_cᵀ, updated one rank at a time
+        let mut residual = self.centred(demo);
+        let mut out = Vec::with_capacity(k_max);
+        for c in 0..k_max {
+            let l = fitted.column(c);
+            let v = self.directions.column(c);
+            for j in 0..d {
+                let vj = v[j];
+                residual.column_mut(j).axpy(-vj, &l, 1.0);
+            }
+            out.push(SquaredError {
+                sum: residual.iter().map(|x| x * x).sum(),
+                count: residual.len(),
+            });
+        }
+        Ok(out)
+    }
+
+    /// NRMSE over the dataset for every (k, n) pair; pairs with k > d are left out.
+    pub fn grid(&self, dataset: &Dataset, latents: &[usize], bases: &[usize], ridge: f64) -> Result<Vec<CpcaPoint>> {
+        let d = self.mean.len();
+        let latents: Vec<usize> = latents.iter().copied().filter(|&k| k <= d).collect();
+        if let Some(&k) = latents.iter().find(|&&k| k == 0) {
+            return Err(MathError::BadLatent { k, dofs: d });
+        }
+        let Some(&k_max) = latents.iter().max() else {
+            return Ok(Vec::new());
+        };
+        let std = dataset.value_std();
+        let per_basis = parallel::map(bases, |&n| -> Result<Vec<CpcaPoint>> {
+            let mut total = vec![SquaredError::default(); k_max];
+            for demo in dataset.demos() {
+                for (t, e) in total.iter_mut().zip(self.errors_by_latent(demo, k_max, n, ridge)?) {
+                    *t = t.merged(e);
+                }
+            }
+            latents
+                .iter()
+                .map(|&k| {
+                    Ok(CpcaPoint {
+                        latent: k,
+                        basis: n,
+                        nrmse: total[k - 1].nrmse(std, dataset)?,
+                    })
+                })
+                .collect()
+        });
+        let mut points = Vec::new();
+        for p in per_basis {
+            points.extend(p?);
+        }
+        Ok(points)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::nrmse::nrmse;
+    use crate::math::synthetic::wave_dataset;
+
+    #[test]
+    fn grid_matches_direct_reconstruction() {
+        let ds = wave_dataset(4, 3, 40).unwrap();
+        let cpca = Cpca::fit(&ds);
+        let grid = cpca.grid(&ds, &[1, 2, 3, 4], &[4, 7], 1e-6).unwrap();
+        assert_eq!(grid.len(), 6); // k = 4 > d = 3 left out
+        for p in &grid {
+            let recs: Vec<_> = ds
+                .demos()
+                .iter()
+                .map(|d| cpca.reconstruct(d, p.latent, p.basis, 1e-6).unwrap())
+                .collect();
+            let direct = nrmse(&ds, &recs).unwrap();
+            assert!((p.nrmse - direct).abs() < 1e-10, "{p:?} vs {direct}");
+            assert_eq!(p.params(), p.latent * p.basis);
+        }
+    }
+
+    #[test]
+    fn pooled_pca_by_hand() {
+        // two DoFs perfectly correlated: x₂ = 2x₁ → one eigenvalue, direction (1, 2)/√5
+        let t = vec![0.0, 1.0, 2.0];
+        let q = DMatrix::from_row_slice(3, 2, &[0.0, 0.0, 1.0, 2.0, 2.0, 4.0]);
+        let ds = Dataset::new(vec!["a".into(), "b".into()], vec![Demonstration::new("x", t, q).unwrap()]).unwrap();
+        let cpca = Cpca::fit(&ds);
+        assert!((cpca.mean()[0] - 1.0).abs() < 1e-15 && (cpca.mean()[1] - 2.0).abs() < 1e-15);
+        // population variance of x₁ is 2/3, of the projection onto (1,2)/√5: 5·2/3
+        assert!((cpca.eigenvalues()[0] - 10.0 / 3.0).abs() < 1e-12);
+        assert!(cpca.eigenvalues()[1].abs() < 1e-12);
+        let v = cpca.directions().column(0);
+        assert!((v[0] - 1.0 / 5f64.sqrt()).abs() < 1e-12 && (v[1] - 2.0 / 5f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn full_latent_and_rich_basis_reconstruct_well() {
+        let ds = wave_dataset(3, 2, 60).unwrap();
+        let cpca = Cpca::fit(&ds);
+        let g = cpca.grid(&ds, &[2], &[25], 1e-9).unwrap();
+        assert!(g[0].nrmse < 0.05, "{g:?}");
+        assert!(cpca.reconstruct(&ds.demos()[0], 3, 5, 0.0).is_err());
+    }
+}

@@ -1,0 +1,196 @@
+//! Demonstrations and datasets as plain data (SPEC §1): a strictly increasing time column and a
+//! T×d matrix of values for named DoFs. Parsers build these; the math only reads them.
+
+use nalgebra::DMatrix;
+
+use super::error::{MathError, Result};
+
+/// One recorded movement: time stamps t₁ < … < t_T and values q (T×d, a column per DoF).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Demonstration {
+    name: String,
+    t: Vec<f64>,
+    q: DMatrix<f64>,
+}
+
+impl Demonstration {
+    /// Checks the invariants of SPEC §1: ≥ 2 frames, one time stamp per row, strictly
+    /// increasing finite time, finite values.
+    pub fn new(name: impl Into<String>, t: Vec<f64>, q: DMatrix<f64>) -> Result<Self> {
+        let name = name.into();
+        if t.len() != q.nrows() {
+            return Err(MathError::LengthMismatch {
+                name,
+                times: t.len(),
+                rows: q.nrows(),
+            });
+        }
+        if t.len() < 2 {
+            return Err(MathError::TooFewFrames {
+                name,
+                frames: t.len(),
+            });
+        }
+        for k in 0..t.len() {
+            if !t[k].is_finite() || (k > 0 && t[k] <= t[k - 1]) {
+                return Err(MathError::TimeNotIncreasing { name, frame: k });
+            }
+        }
+        if let Some(idx) = q.iter().position(|v| !v.is_finite()) {
+            let (frame, dof) = (idx % q.nrows(), idx / q.nrows());
+            return Err(MathError::NotFinite {
+                name,
+                frame,
+                dof: format!("#{dof}"),
+            });
+        }
+        Ok(Self { name, t, q })
+    }
+
+    /// The demonstration's name (file name or JSON name).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Time stamps in seconds.
+    pub fn t(&self) -> &[f64] {
+        &self.t
+    }
+    /// Values, T×d.
+    pub fn q(&self) -> &DMatrix<f64> {
+        &self.q
+    }
+    /// Number of frames T.
+    pub fn frames(&self) -> usize {
+        self.t.len()
+    }
+    /// t_T − t₁.
+    pub fn duration(&self) -> f64 {
+        self.t[self.t.len() - 1] - self.t[0]
+    }
+
+    /// The same demonstration restricted to (and reordered by) the given DoF columns.
+    pub fn select(&self, columns: &[usize]) -> Self {
+        let q = DMatrix::from_fn(self.q.nrows(), columns.len(), |r, c| self.q[(r, columns[c])]);
+        Self {
+            name: self.name.clone(),
+            t: self.t.clone(),
+            q,
+        }
+    }
+}
+
+/// Demonstrations that share the same DoF names, in the same column order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dataset {
+    dofs: Vec<String>,
+    demos: Vec<Demonstration>,
+}
+
+impl Dataset {
+    /// Checks that there is at least one demonstration and one DoF and that every
+    /// demonstration has one column per DoF.
+    pub fn new(dofs: Vec<String>, demos: Vec<Demonstration>) -> Result<Self> {
+        if dofs.is_empty() {
+            return Err(MathError::NoDofs);
+        }
+        if demos.is_empty() {
+            return Err(MathError::NoDemonstrations);
+        }
+        for d in &demos {
+            if d.q.ncols() != dofs.len() {
+                return Err(MathError::DofCountMismatch {
+                    name: d.name.clone(),
+                    expected: dofs.len(),
+                    got: d.q.ncols(),
+                });
+            }
+        }
+        Ok(Self { dofs, demos })
+    }
+
+    /// DoF names.
+    pub fn dofs(&self) -> &[String] {
+        &self.dofs
+    }
+    /// The demonstrations.
+    pub fn demos(&self) -> &[Demonstration] {
+        &self.demos
+    }
+    /// Number of demonstrations m.
+    pub fn len(&self) -> usize {
+        self.demos.len()
+    }
+    /// Never true for a constructed dataset.
+    pub fn is_empty(&self) -> bool {
+        self.demos.is_empty()
+    }
+    /// Number of DoFs d.
+    pub fn dof_count(&self) -> usize {
+        self.dofs.len()
+    }
+    /// Total number of frames over all demonstrations.
+    pub fn total_frames(&self) -> usize {
+        self.demos.iter().map(|d| d.frames()).sum()
+    }
+    /// Mean duration t_T − t₁ over the demonstrations.
+    pub fn mean_duration(&self) -> f64 {
+        self.demos.iter().map(|d| d.duration()).sum::<f64>() / self.demos.len() as f64
+    }
+
+    /// Population standard deviation of every value entry of every demonstration (the NRMSE
+    /// denominator of SPEC §7), computed in two passes for accuracy.
+    pub fn value_std(&self) -> f64 {
+        let count: usize = self.demos.iter().map(|d| d.q.len()).sum();
+        let mean = self.demos.iter().map(|d| d.q.iter().sum::<f64>()).sum::<f64>() / count as f64;
+        let var = self
+            .demos
+            .iter()
+            .map(|d| d.q.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>())
+            .sum::<f64>()
+            / count as f64;
+        var.sqrt()
+    }
+
+    /// First value of the dataset (used to report a constant dataset).
+    pub(crate) fn first_value(&self) -> f64 {
+        self.demos[0].q[(0, 0)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rejects_bad_demonstrations() {
+        let q = DMatrix::from_row_slice(2, 1, &[1.0, 2.0]);
+        assert!(matches!(
+            Demonstration::new("a", vec![0.0], q.clone()),
+            Err(MathError::LengthMismatch { .. })
+        ));
+        assert!(matches!(
+            Demonstration::new("a", vec![1.0, 1.0], q.clone()),
+            Err(MathError::TimeNotIncreasing { frame: 1, .. })
+        ));
+        let one = DMatrix::from_row_slice(1, 1, &[1.0]);
+        assert!(matches!(
+            Demonstration::new("a", vec![0.0], one),
+            Err(MathError::TooFewFrames { .. })
+        ));
+        let nan = DMatrix::from_row_slice(2, 1, &[1.0, f64::NAN]);
+        assert!(matches!(
+            Demonstration::new("a", vec![0.0, 1.0], nan),
+            Err(MathError::NotFinite { frame: 1, .. })
+        ));
+    }
+
+    #[test]
+    fn std_by_hand() {
+        let a = Demonstration::new("a", vec![0.0, 1.0], DMatrix::from_row_slice(2, 1, &[1.0, 3.0])).unwrap();
+        let b = Demonstration::new("b", vec![0.0, 1.0], DMatrix::from_row_slice(2, 1, &[5.0, 7.0])).unwrap();
+        let ds = Dataset::new(vec!["x".into()], vec![a, b]).unwrap();
+        // values 1,3,5,7: mean 4, population variance (9+1+1+9)/4 = 5
+        assert!((ds.value_std() - 5f64.sqrt()).abs() < 1e-15);
+        assert_eq!(ds.total_frames(), 4);
+    }
+}

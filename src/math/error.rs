@@ -1,0 +1,87 @@
+//! Errors of the math core: every variant carries the facts a user needs to fix the input.
+//! The CLI and the editor decide how to show them; the core never prints.
+
+use thiserror::Error;
+
+/// Everything the math core can refuse.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum MathError {
+    #[error("the number of basis functions must be at least 1 (got {0})")]
+    NoBasis(usize),
+    #[error("the basis width must be a positive finite number (got {0})")]
+    BadWidth(f64),
+    #[error("the ridge factor must be a finite number ≥ 0 (got {0})")]
+    BadRidge(f64),
+    #[error("the observation noise σ_τ² must be a finite number ≥ 0 (got {0})")]
+    BadNoise(f64),
+    #[error("the dataset has no demonstrations")]
+    NoDemonstrations,
+    #[error("the dataset has no degrees of freedom")]
+    NoDofs,
+    #[error("demonstration '{name}' has {frames} frame(s); at least 2 are needed")]
+    TooFewFrames { name: String, frames: usize },
+    #[error("demonstration '{name}' has {got} DoF columns but the dataset has {expected}")]
+    DofCountMismatch {
+        name: String,
+        expected: usize,
+        got: usize,
+    },
+    #[error("demonstration '{name}': {times} time stamps but {rows} rows of values")]
+    LengthMismatch {
+        name: String,
+        times: usize,
+        rows: usize,
+    },
+    #[error("demonstration '{name}': time is not strictly increasing at frame {frame}")]
+    TimeNotIncreasing { name: String, frame: usize },
+    #[error("demonstration '{name}': value at frame {frame}, DoF '{dof}' is not a finite number")]
+    NotFinite {
+        name: String,
+        frame: usize,
+        dof: String,
+    },
+    #[error(
+        "the ridge regression of demonstration '{name}' is singular ({frames} frames, {basis} basis functions, ridge {ridge}); use a ridge factor > 0 or fewer basis functions"
+    )]
+    SingularFit {
+        name: String,
+        frames: usize,
+        basis: usize,
+        ridge: f64,
+    },
+    #[error("{what}: the linear system is singular or not positive definite")]
+    Singular { what: &'static str },
+    #[error("asked for {asked} components but the weight space has only {max} dimensions (basis × DoFs)")]
+    TooManyComponents { asked: usize, max: usize },
+    #[error("the number of components must be at least 1")]
+    NoComponents,
+    #[error("expected {expected} values for {what}, got {got}")]
+    WrongLength {
+        what: &'static str,
+        expected: usize,
+        got: usize,
+    },
+    #[error("every value of the dataset is the same ({0}): NRMSE is undefined")]
+    ZeroSpread(f64),
+    #[error("leave-one-out needs at least 2 demonstrations (got {0})")]
+    LooNeedsTwo(usize),
+    #[error("the latent dimension k must be between 1 and the number of DoFs {dofs} (got {k})")]
+    BadLatent { k: usize, dofs: usize },
+    #[error("a time grid needs at least 2 steps (got {0})")]
+    TooFewSteps(usize),
+    #[error("the duration must be a positive finite number (got {0})")]
+    BadDuration(f64),
+    #[error("via-point phase must lie in [0, 1] (got {0})")]
+    BadPhase(f64),
+    #[error("via-point variance must be a finite number ≥ 0 (got {0})")]
+    BadVariance(f64),
+    #[error("DoF index {index} is out of range (the model has {dofs} DoFs)")]
+    BadDof { index: usize, dofs: usize },
+    #[error("activations must lie in [0, 1] and not both be 0 (got {a1}, {a2})")]
+    BadActivation { a1: f64, a2: f64 },
+    #[error("a covariance or value is not a finite number")]
+    NonFiniteResult,
+}
+
+pub type Result<T, E = MathError> = std::result::Result<T, E>;

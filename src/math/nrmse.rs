@@ -1,0 +1,178 @@
+//! Reconstruction error (SPEC §7): NRMSE = √(mean of (q̂ − q)² over every entry) / std(q), the
+//! measure of the paper's comparison, for ProMP and PriMos reconstructions.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::basis::phases;
+use super::dataset::{Dataset, Demonstration};
+use super::error::{MathError, Result};
+use super::parallel;
+use super::primos::{PrincipalMovements, alpha};
+use super::promp::ProMp;
+use super::ridge::DemoFit;
+
+/// A running sum of squared errors and the number of entries it covers.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SquaredError {
+    pub sum: f64,
+    pub count: usize,
+}
+
+impl SquaredError {
+    /// Adds every entry of q̂ − q.
+    pub fn add(&mut self, reconstruction: &DMatrix<f64>, original: &DMatrix<f64>) {
+        debug_assert_eq!(reconstruction.shape(), original.shape());
+        self.sum += reconstruction
+            .iter()
+            .zip(original.iter())
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>();
+        self.count += original.len();
+    }
+
+    /// Sum of two accumulators.
+    pub fn merged(self, other: Self) -> Self {
+        Self {
+            sum: self.sum + other.sum,
+            count: self.count + other.count,
+        }
+    }
+
+    /// Root mean squared error.
+    pub fn rmse(&self) -> f64 {
+        if self.count == 0 {
+            0.0
+        } else {
+            (self.sum / self.count as f64).sqrt()
+        }
+    }
+
+    /// RMSE / `std`; an error when the data do not vary (std = 0).
+    pub fn nrmse(&self, std: f64, dataset: &Dataset) -> Result<f64> {
+        if !(std > 0.0) {
+            return Err(MathError::ZeroSpread(dataset.first_value()));
+        }
+        Ok(self.rmse() / std)
+    }
+}
+
+/// NRMSE of the given reconstructions against a dataset (SPEC §7), by hand: every
+/// reconstruction must have the demonstration's shape.
+pub fn nrmse(dataset: &Dataset, reconstructions: &[DMatrix<f64>]) -> Result<f64> {
+    let mut err = SquaredError::default();
+    for (demo, rec) in dataset.demos().iter().zip(reconstructions) {
+        if rec.shape() != demo.q().shape() {
+            return Err(MathError::WrongLength {
+                what: "reconstruction entries",
+                expected: demo.q().len(),
+                got: rec.len(),
+            });
+        }
+        err.add(rec, demo.q());
+    }
+    err.nrmse(dataset.value_std(), dataset)
+}
+
+/// Ψω of one demonstration's own time stamps: Φ (T×n) times the n×d weight matrix.
+pub fn reconstruct(promp: &ProMp, demo: &Demonstration, weights: &DVector<f64>) -> DMatrix<f64> {
+    let phi = promp.basis().matrix(&phases(demo.t()));
+    reconstruct_with(&phi, weights, demo.q().ncols())
+}
+
+pub(crate) fn reconstruct_with(phi: &DMatrix<f64>, weights: &DVector<f64>, dofs: usize) -> DMatrix<f64> {
+    let w = DMatrix::from_column_slice(phi.ncols(), dofs, weights.as_slice());
+    phi * w
+}
+
+/// NRMSE of the ProMP's own reconstruction Ψω_i of every demonstration.
+pub fn promp_nrmse(dataset: &Dataset, promp: &ProMp) -> Result<f64> {
+    let pairs: Vec<(&Demonstration, &DemoFit)> = dataset.demos().iter().zip(promp.fits()).collect();
+    let err = parallel::map(&pairs, |(demo, fit)| {
+        let mut e = SquaredError::default();
+        e.add(&reconstruct(promp, demo, &fit.weights), demo.q());
+        e
+    })
+    .into_iter()
+    .fold(SquaredError::default(), SquaredError::merged);
+    err.nrmse(dataset.value_std(), dataset)
+}
+
+/// PriMos reconstruction error Ψ(ω̄ + Ωα_i) of one demonstration for several n_c at once
+/// (Φ is computed once; the Ω of each n_c is given).
+pub(crate) fn primos_errors(
+    promp: &ProMp,
+    demo: &Demonstration,
+    fit: &DemoFit,
+    mean: &DVector<f64>,
+    omegas: &[DMatrix<f64>],
+) -> Result<Vec<SquaredError>> {
+    let phi = promp.basis().matrix(&phases(demo.t()));
+    let ridge = promp.params().ridge();
+    omegas
+        .iter()
+        .map(|omega| {
+            let a = alpha(omega, mean, fit, ridge)?;
+            let w = super::primos::weights_of(mean, omega, &a);
+            let mut e = SquaredError::default();
+            e.add(&reconstruct_with(&phi, &w, promp.dofs()), demo.q());
+            Ok(e)
+        })
+        .collect()
+}
+
+/// NRMSE of the PriMos reconstruction (Eq. 7 then Ψ(ω̄ + Ωα)) for each n_c in `components`.
+pub fn primos_nrmse(dataset: &Dataset, promp: &ProMp, pm: &PrincipalMovements, components: &[usize]) -> Result<Vec<f64>> {
+    let omegas = components.iter().map(|&k| pm.components(k)).collect::<Result<Vec<_>>>()?;
+    let pairs: Vec<(&Demonstration, &DemoFit)> = dataset.demos().iter().zip(promp.fits()).collect();
+    let per_demo = parallel::map(&pairs, |(demo, fit)| primos_errors(promp, demo, fit, pm.mean_weights(), &omegas))
+        .into_iter()
+        .collect::<Result<Vec<_>>>()?;
+    let std = dataset.value_std();
+    (0..components.len())
+        .map(|c| {
+            per_demo
+                .iter()
+                .fold(SquaredError::default(), |acc, e| acc.merged(e[c]))
+                .nrmse(std, dataset)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::params::FitParams;
+
+    #[test]
+    fn three_frame_case_by_hand() {
+        // one DoF, values 1, 2, 6 (mean 3, population var (4 + 1 + 9)/3 = 14/3);
+        // reconstruction 1, 3, 5: squared errors 0, 1, 1 → RMSE √(2/3).
+        let demo = Demonstration::new("a", vec![0.0, 1.0, 2.0], DMatrix::from_row_slice(3, 1, &[1.0, 2.0, 6.0])).unwrap();
+        let ds = Dataset::new(vec!["x".into()], vec![demo]).unwrap();
+        let rec = DMatrix::from_row_slice(3, 1, &[1.0, 3.0, 5.0]);
+        let expected = (2.0f64 / 3.0).sqrt() / (14.0f64 / 3.0).sqrt();
+        assert!((nrmse(&ds, &[rec]).unwrap() - expected).abs() < 1e-15);
+    }
+
+    #[test]
+    fn constant_data_is_a_clear_error() {
+        let demo = Demonstration::new("c", vec![0.0, 1.0], DMatrix::from_element(2, 2, 4.0)).unwrap();
+        let ds = Dataset::new(vec!["a".into(), "b".into()], vec![demo]).unwrap();
+        let promp = ProMp::fit(&ds, &FitParams::default()).unwrap();
+        assert!(matches!(promp_nrmse(&ds, &promp), Err(MathError::ZeroSpread(v)) if v == 4.0));
+    }
+
+    #[test]
+    fn nrmse_falls_with_components() {
+        let ds = crate::math::synthetic::wave_dataset(10, 3, 50).unwrap();
+        let params = FitParams::new(8, None, 1e-6).unwrap();
+        let promp = ProMp::fit(&ds, &params).unwrap();
+        let pm = PrincipalMovements::fit(&promp);
+        let e = primos_nrmse(&ds, &promp, &pm, &[1, 2, 3, 5, 9]).unwrap();
+        for w in e.windows(2) {
+            assert!(w[1] <= w[0] + 1e-12, "{e:?}");
+        }
+        let full = promp_nrmse(&ds, &promp).unwrap();
+        assert!((e[4] - full).abs() < 1e-6, "{} vs {full}", e[4]);
+    }
+}

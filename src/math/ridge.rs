@@ -1,0 +1,103 @@
+//! Ridge regression of one demonstration onto the basis (Eq. 2), one n×n Cholesky shared by
+//! every DoF: ω_d = (ΦᵀΦ + λI)⁻¹ Φᵀ τ_d. No Kronecker matrix is ever formed.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::basis::{RbfBasis, phases};
+use super::dataset::Demonstration;
+use super::error::{MathError, Result};
+
+/// The sufficient statistics and weights of one demonstration's fit.
+///
+/// `gram` = ΦᵀΦ and `projection` = Φᵀq are all that Eq. 7 needs later, so the α of a
+/// demonstration for any set of components costs O(n²·d·n_c), independent of T.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DemoFit {
+    /// ΦᵀΦ, n×n.
+    pub gram: DMatrix<f64>,
+    /// Φᵀq, n×d.
+    pub projection: DMatrix<f64>,
+    /// ω stacked DoF-major, length n·d (Eq. 2).
+    pub weights: DVector<f64>,
+}
+
+/// Eq. 2 for every DoF of one demonstration.
+pub fn fit_demo(basis: &RbfBasis, ridge: f64, demo: &Demonstration) -> Result<DemoFit> {
+    let phi = basis.matrix(&phases(demo.t()));
+    fit_design(&phi, ridge, demo.q(), demo.name())
+}
+
+/// Eq. 2 given the design matrix Φ (T×n) and the values q (T×d).
+pub fn fit_design(phi: &DMatrix<f64>, ridge: f64, q: &DMatrix<f64>, name: &str) -> Result<DemoFit> {
+    let n = phi.ncols();
+    let gram = phi.tr_mul(phi);
+    let projection = phi.tr_mul(q);
+    let weights = solve_regularized(&gram, ridge, &projection).ok_or_else(|| MathError::SingularFit {
+        name: name.to_string(),
+        frames: phi.nrows(),
+        basis: n,
+        ridge,
+    })?;
+    Ok(DemoFit {
+        gram,
+        projection,
+        weights: DVector::from_vec(weights.as_slice().to_vec()),
+    })
+}
+
+/// (G + λI)⁻¹ B by Cholesky; `None` when the system is singular or the result is not finite.
+pub fn solve_regularized(gram: &DMatrix<f64>, ridge: f64, rhs: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let mut a = gram.clone();
+    for i in 0..a.nrows() {
+        a[(i, i)] += ridge;
+    }
+    let scale = a.diagonal().max();
+    let chol = a.cholesky()?;
+    // A Cholesky that "succeeds" on a numerically singular matrix gives a tiny pivot: refuse it.
+    let l = chol.l_dirty();
+    let min_pivot = (0..l.nrows()).map(|i| l[(i, i)]).fold(f64::INFINITY, f64::min);
+    if !(min_pivot * min_pivot > scale * 1e-14) {
+        return None;
+    }
+    let x = chol.solve(rhs);
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::params::FitParams;
+
+    #[test]
+    fn matches_direct_normal_equations_per_dof() {
+        let params = FitParams::new(4, None, 1e-3).unwrap();
+        let basis = RbfBasis::new(&params);
+        let t: Vec<f64> = (0..15).map(|k| k as f64 * 0.1).collect();
+        let q = DMatrix::from_fn(15, 2, |r, c| ((r as f64) * 0.3 + c as f64).sin());
+        let demo = Demonstration::new("d", t.clone(), q.clone()).unwrap();
+        let fit = fit_demo(&basis, 1e-3, &demo).unwrap();
+        // reference: build Φ row by row, invert with LU, DoF by DoF
+        let phi = DMatrix::from_fn(15, 4, |r, c| basis.eval(r as f64 / 14.0)[c]);
+        let a = phi.transpose() * &phi + DMatrix::identity(4, 4) * 1e-3;
+        let inv = a.try_inverse().unwrap();
+        for d in 0..2 {
+            let w = &inv * phi.transpose() * q.column(d);
+            for i in 0..4 {
+                assert!((fit.weights[d * 4 + i] - w[i]).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn singular_without_ridge_is_an_error() {
+        let params = FitParams::new(20, None, 0.0).unwrap();
+        let basis = RbfBasis::new(&params);
+        let demo = Demonstration::new("two", vec![0.0, 1.0], DMatrix::from_row_slice(2, 1, &[0.0, 1.0])).unwrap();
+        assert!(matches!(
+            fit_demo(&basis, 0.0, &demo),
+            Err(MathError::SingularFit { frames: 2, basis: 20, .. })
+        ));
+        // with a ridge factor the same data fits
+        assert!(fit_demo(&basis, 1e-6, &demo).is_ok());
+    }
+}
