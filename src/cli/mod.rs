@@ -1,4 +1,133 @@
-//! The command line.
-pub fn main() -> std::process::ExitCode {
-    std::process::ExitCode::SUCCESS
+//! The `primos` command line (SPEC §8): `eval`, `fit`, `sample`, `experiment`.
+//! Every error is printed once, in plain words, on stderr, with exit code 2.
+
+mod args;
+mod commands;
+mod experiment;
+mod plot;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use thiserror::Error;
+
+use crate::io::IoError;
+use crate::math::MathError;
+
+/// Everything a command can fail with.
+#[derive(Debug, Error)]
+pub enum CliError {
+    #[error(transparent)]
+    Io(#[from] IoError),
+    #[error(transparent)]
+    Math(#[from] MathError),
+    #[error("{0}")]
+    Usage(String),
+    #[error("cannot draw the plot {file}: {reason}")]
+    Plot { file: String, reason: String },
+}
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "primos",
+    version,
+    about = "Principal movements: compact, probabilistic movement primitives from demonstrations",
+    long_about = "Principal movements (Tosatto, Stadtmüller, Peters): fit a ProMP to demonstrations, reduce its \
+                  weights to a few principal movements by PCA, and generate, sample and condition movements with a \
+                  handful of numbers α.\n\nDemonstrations are CSV files (a header row; a column `t` or `time` in \
+                  seconds, every other column a degree of freedom) or primos JSON files. A folder means every \
+                  .csv and .json file in it, sorted by name (contexts.csv is skipped).",
+    after_help = "Examples:\n  primos eval ../shared/datasets/mocap_walk --loo\n  primos fit demos/ --components 5 -o model.json\n  primos sample model.json --count 10 --seed 1 -o samples.json\n  primos experiment demos/ --out results/"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Reconstruction error (NRMSE) of ProMP, PriMos and CPCA on a dataset, printed as JSON.
+    Eval(commands::EvalArgs),
+    /// Fit a Pro-PriMos model and write it as JSON.
+    Fit(commands::FitArgs),
+    /// Generate trajectories from a model: the mean, a given α, or random samples; optionally
+    /// through via-points.
+    Sample(commands::SampleArgs),
+    /// The paper's comparison: parameters against NRMSE for PriMos and a full CPCA grid, plus the
+    /// leave-one-out curve, written as JSON and SVG/PNG plots.
+    Experiment(experiment::ExperimentArgs),
+}
+
+/// Options shared by every command that reads demonstrations.
+#[derive(Args, Debug, Clone)]
+pub struct DataArgs {
+    /// Demonstration files (.csv, .json) or folders of them.
+    #[arg(required = true, value_name = "DATA")]
+    data: Vec<PathBuf>,
+    /// Number of basis functions n.
+    #[arg(long, value_name = "N", default_value_t = crate::math::params::DEFAULT_BASIS)]
+    basis: usize,
+    /// Width h of every basis function (a variance on the phase axis 0…1).
+    /// Default: 1/(n·√(2n)).
+    #[arg(long, value_name = "H")]
+    width: Option<f64>,
+    /// Ridge factor λ of the regression (Eq. 2) and of the α projection (Eq. 7).
+    #[arg(long, value_name = "L", default_value_t = crate::math::params::DEFAULT_RIDGE)]
+    ridge: f64,
+    /// Keep only these DoF columns, in this order (comma-separated names).
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    columns: Option<Vec<String>>,
+}
+
+impl DataArgs {
+    fn params(&self) -> Result<crate::math::FitParams, CliError> {
+        Ok(crate::math::FitParams::new(
+            self.basis, self.width, self.ridge,
+        )?)
+    }
+
+    fn load(&self) -> Result<crate::math::Dataset, CliError> {
+        Ok(crate::io::files::load_dataset(
+            &self.data,
+            self.columns.as_deref(),
+        )?)
+    }
+}
+
+/// Runs the command line; returns the process exit code.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    let result = match cli.command {
+        None => {
+            // The editor arrives with its own issue; until then the bare command explains itself.
+            use clap::CommandFactory;
+            let _ = Cli::command().print_help();
+            println!(
+                "\n\nThe interactive editor is not part of this build yet; use the commands above."
+            );
+            Ok(())
+        }
+        Some(Command::Eval(a)) => commands::eval(&a),
+        Some(Command::Fit(a)) => commands::fit(&a),
+        Some(Command::Sample(a)) => commands::sample(&a),
+        Some(Command::Experiment(a)) => experiment::run(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("primos: error: {e}");
+            ExitCode::from(2)
+        }
+    }
 }

@@ -22,14 +22,10 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
         return Err(err(Location::default(), Problem::Empty));
     }
     // The header is the first line that is neither blank nor a comment.
-    let Some((header_no, header_line)) = bytes
-        .split(|&b| b == b'\n')
-        .enumerate()
-        .find(|(_, l)| {
-            let t = l.trim_ascii();
-            !t.is_empty() && !t.starts_with(b"#")
-        })
-    else {
+    let Some((header_no, header_line)) = bytes.split(|&b| b == b'\n').enumerate().find(|(_, l)| {
+        let t = l.trim_ascii();
+        !t.is_empty() && !t.starts_with(b"#")
+    }) else {
         return Err(err(Location::default(), Problem::Empty));
     };
     let delimiter = detect_delimiter(header_line);
@@ -51,20 +47,30 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
             None => return Err(err(Location::default(), Problem::Empty)),
         }
     };
-    let header_line_no = header.position().map_or(header_no + 1, |p| p.line() as usize);
+    let header_line_no = header
+        .position()
+        .map_or(header_no + 1, |p| p.line() as usize);
     let names: Vec<String> = header
         .iter()
-        .map(|f| String::from_utf8(f.to_vec()).map_err(|_| err(Location::line(header_line_no), Problem::NotUtf8)))
+        .map(|f| {
+            String::from_utf8(f.to_vec())
+                .map_err(|_| err(Location::line(header_line_no), Problem::NotUtf8))
+        })
         .collect::<Result<_>>()?;
     if names.iter().all(|n| n.parse::<f64>().is_ok()) {
         return Err(err(
             Location::line(header_line_no),
-            Problem::MissingHeader { first: names.join(",") },
+            Problem::MissingHeader {
+                first: names.join(","),
+            },
         ));
     }
     for (i, n) in names.iter().enumerate() {
         if n.is_empty() {
-            return Err(err(Location::at(header_line_no, i + 1), Problem::EmptyColumnName { column: i + 1 }));
+            return Err(err(
+                Location::at(header_line_no, i + 1),
+                Problem::EmptyColumnName { column: i + 1 },
+            ));
         }
         if let Some(j) = names[..i].iter().position(|m| m == n) {
             return Err(err(
@@ -120,11 +126,17 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
                 .and_then(|s| parse_number(s))
                 .ok_or_else(|| {
                     let (cell, column_name) = problem_cell();
-                    err(Location::at(line, i + 1), Problem::NotANumber { cell, column_name })
+                    err(
+                        Location::at(line, i + 1),
+                        Problem::NotANumber { cell, column_name },
+                    )
                 })?;
             if !v.is_finite() {
                 let (cell, column_name) = problem_cell();
-                return Err(err(Location::at(line, i + 1), Problem::NotFinite { cell, column_name }));
+                return Err(err(
+                    Location::at(line, i + 1),
+                    Problem::NotFinite { cell, column_name },
+                ));
             }
             Ok(v)
         };
@@ -136,7 +148,10 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
             if tk <= prev {
                 return Err(err(
                     Location::at(line, time_col.map_or(1, |c| c + 1)),
-                    Problem::TimeNotIncreasing { previous: prev, value: tk },
+                    Problem::TimeNotIncreasing {
+                        previous: prev,
+                        value: tk,
+                    },
                 ));
             }
         }
@@ -146,10 +161,14 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
         }
     }
     if t.len() < 2 {
-        return Err(err(Location::default(), Problem::TooFewRows { rows: t.len() }));
+        return Err(err(
+            Location::default(),
+            Problem::TooFewRows { rows: t.len() },
+        ));
     }
     let q = DMatrix::from_row_slice(t.len(), dof_cols.len(), &values);
-    let demo = Demonstration::new(name, t, q).map_err(|e| err(Location::default(), Problem::Invalid(e)))?;
+    let demo = Demonstration::new(name, t, q)
+        .map_err(|e| err(Location::default(), Problem::Invalid(e)))?;
     Ok(CsvDemo {
         dofs: dof_cols.iter().map(|&c| names[c].clone()).collect(),
         demo,
@@ -179,7 +198,9 @@ fn detect_delimiter(header: &[u8]) -> u8 {
 }
 
 fn csv_error(file: &str, e: &::csv::Error) -> IoError {
-    let location = e.position().map_or(Location::default(), |p| Location::line(p.line() as usize));
+    let location = e
+        .position()
+        .map_or(Location::default(), |p| Location::line(p.line() as usize));
     let problem = match e.kind() {
         ::csv::ErrorKind::Utf8 { .. } => Problem::NotUtf8,
         _ => Problem::Syntax(e.to_string()),
@@ -195,7 +216,9 @@ mod tests {
         parse_csv("x.csv", "x", text.as_bytes()).unwrap()
     }
     fn fail(text: &str) -> String {
-        parse_csv("x.csv", "x", text.as_bytes()).unwrap_err().to_string()
+        parse_csv("x.csv", "x", text.as_bytes())
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
@@ -219,23 +242,45 @@ mod tests {
     fn every_malformed_case_names_line_and_column() {
         assert_eq!(fail(""), "x.csv: the file is empty");
         assert!(fail("1,2\n3,4\n").contains("no header row"));
-        assert_eq!(fail("t,a\n0,1\n"), "x.csv: 1 data row(s); a demonstration needs at least 2");
-        assert_eq!(fail("t,a\n0,1\n1,2,3\n"), "x.csv: line 3, column 3: this row has 3 value(s) but the header has 2 columns");
-        assert_eq!(fail("t,a\n0,1\n1,abc\n"), "x.csv: line 3, column 2: 'abc' in column 'a' is not a number");
-        assert!(fail("t,a\n0,1\n1,NaN\n").starts_with("x.csv: line 3, column 2: 'NaN' in column 'a' is not a finite number"));
+        assert_eq!(
+            fail("t,a\n0,1\n"),
+            "x.csv: 1 data row(s); a demonstration needs at least 2"
+        );
+        assert_eq!(
+            fail("t,a\n0,1\n1,2,3\n"),
+            "x.csv: line 3, column 3: this row has 3 value(s) but the header has 2 columns"
+        );
+        assert_eq!(
+            fail("t,a\n0,1\n1,abc\n"),
+            "x.csv: line 3, column 2: 'abc' in column 'a' is not a number"
+        );
+        assert!(
+            fail("t,a\n0,1\n1,NaN\n")
+                .starts_with("x.csv: line 3, column 2: 'NaN' in column 'a' is not a finite number")
+        );
         assert!(fail("t,a\n0,1\n1,inf\n").contains("line 3, column 2"));
-        assert_eq!(fail("t,a\n0,1\n0,2\n"), "x.csv: line 3, column 1: time is not strictly increasing: 0 comes after 0");
-        assert!(fail("t,a,a\n0,1,1\n1,2,2\n").contains("line 1, column 3: the column name 'a' appears twice"));
+        assert_eq!(
+            fail("t,a\n0,1\n0,2\n"),
+            "x.csv: line 3, column 1: time is not strictly increasing: 0 comes after 0"
+        );
+        assert!(
+            fail("t,a,a\n0,1,1\n1,2,2\n")
+                .contains("line 1, column 3: the column name 'a' appears twice")
+        );
         assert!(fail("t,time\n0,1\n1,2\n").contains("two time columns"));
         assert!(fail("t\n0\n1\n").contains("no DoF column"));
-        assert!(fail("t,a\n0,\n1,2\n").contains("line 2, column 2: '' in column 'a' is not a number"));
+        assert!(
+            fail("t,a\n0,\n1,2\n").contains("line 2, column 2: '' in column 'a' is not a number")
+        );
         assert!(fail("t,a\n0,1\n1,\u{00ff}\n").contains("line 3"));
         assert!(fail("# only a comment\n").contains("empty"));
     }
 
     #[test]
     fn invalid_utf8_is_reported() {
-        let e = parse_csv("x.csv", "x", b"t,a\n0,1\n1,\xff\n").unwrap_err().to_string();
+        let e = parse_csv("x.csv", "x", b"t,a\n0,1\n1,\xff\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 3"), "{e}");
     }
 }

@@ -145,16 +145,32 @@ fn parse_source(src: &Source) -> Result<FileDemos> {
 /// Builds one dataset from several files: DoFs matched by name in the first file's order, then
 /// restricted to `columns` (in the order given) when present.
 pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> Result<Dataset> {
-    let files = sources.iter().map(parse_source).collect::<Result<Vec<_>>>()?;
+    let files = sources
+        .iter()
+        .map(parse_source)
+        .collect::<Result<Vec<_>>>()?;
     let Some(first) = files.first() else {
-        return Err(IoError::content("(no files)", Location::default(), Problem::EmptyFolder));
+        return Err(IoError::content(
+            "(no files)",
+            Location::default(),
+            Problem::EmptyFolder,
+        ));
     };
     let dofs = first.dofs.clone();
     let mut demos = Vec::new();
     for f in &files {
         let mut order = Vec::with_capacity(dofs.len());
-        let missing: Vec<&str> = dofs.iter().filter(|n| !f.dofs.contains(n)).map(String::as_str).collect();
-        let extra: Vec<&str> = f.dofs.iter().filter(|n| !dofs.contains(n)).map(String::as_str).collect();
+        let missing: Vec<&str> = dofs
+            .iter()
+            .filter(|n| !f.dofs.contains(n))
+            .map(String::as_str)
+            .collect();
+        let extra: Vec<&str> = f
+            .dofs
+            .iter()
+            .filter(|n| !dofs.contains(n))
+            .map(String::as_str)
+            .collect();
         if !missing.is_empty() || !extra.is_empty() {
             let mut details = Vec::new();
             if !missing.is_empty() {
@@ -177,7 +193,11 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
         }
         let identity = order.iter().enumerate().all(|(i, &j)| i == j);
         for d in &f.demos {
-            demos.push(if identity { d.clone() } else { d.select(&order) });
+            demos.push(if identity {
+                d.clone()
+            } else {
+                d.select(&order)
+            });
         }
     }
     let (dofs, demos) = match columns {
@@ -201,7 +221,8 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
             (cols.to_vec(), demos)
         }
     };
-    Dataset::new(dofs, demos).map_err(|e| IoError::content(&first.file, Location::default(), Problem::Invalid(e)))
+    Dataset::new(dofs, demos)
+        .map_err(|e| IoError::content(&first.file, Location::default(), Problem::Invalid(e)))
 }
 
 #[derive(Serialize)]
@@ -251,28 +272,56 @@ mod tests {
 
     #[test]
     fn matches_dofs_by_name_and_selects_columns() {
-        let ds = dataset_from_sources(&[src("a.csv", "t,x,y\n0,1,2\n1,3,4\n"), src("b.csv", "y,t,x\n20,0,10\n40,1,30\n")], None).unwrap();
+        let ds = dataset_from_sources(
+            &[
+                src("a.csv", "t,x,y\n0,1,2\n1,3,4\n"),
+                src("b.csv", "y,t,x\n20,0,10\n40,1,30\n"),
+            ],
+            None,
+        )
+        .unwrap();
         assert_eq!(ds.dofs(), &["x", "y"]);
         assert_eq!(ds.demos()[1].q()[(1, 0)], 30.0);
         assert_eq!(ds.demos()[1].name(), "b");
         let cols = vec!["y".to_string()];
-        let ds = dataset_from_sources(&[src("a.csv", "t,x,y\n0,1,2\n1,3,4\n")], Some(&cols)).unwrap();
+        let ds =
+            dataset_from_sources(&[src("a.csv", "t,x,y\n0,1,2\n1,3,4\n")], Some(&cols)).unwrap();
         assert_eq!(ds.dofs(), &["y"]);
         assert_eq!(ds.demos()[0].q()[(1, 0)], 4.0);
         let bad = vec!["z".to_string()];
-        let e = dataset_from_sources(&[src("a.csv", "t,x\n0,1\n1,2\n")], Some(&bad)).unwrap_err().to_string();
+        let e = dataset_from_sources(&[src("a.csv", "t,x\n0,1\n1,2\n")], Some(&bad))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("'z'") && e.contains("DoFs: x"), "{e}");
     }
 
     #[test]
     fn differing_dofs_are_an_error_naming_both_files() {
-        let e = dataset_from_sources(&[src("a.csv", "t,x\n0,1\n1,2\n"), src("b.csv", "t,z\n0,1\n1,2\n")], None).unwrap_err().to_string();
-        assert_eq!(e, "b.csv: the DoF names differ from those of a.csv: missing x; extra z");
+        let e = dataset_from_sources(
+            &[
+                src("a.csv", "t,x\n0,1\n1,2\n"),
+                src("b.csv", "t,z\n0,1\n1,2\n"),
+            ],
+            None,
+        )
+        .unwrap_err()
+        .to_string();
+        assert_eq!(
+            e,
+            "b.csv: the DoF names differ from those of a.csv: missing x; extra z"
+        );
     }
 
     #[test]
     fn json_round_trip_is_bit_exact() {
-        let ds = dataset_from_sources(&[src("a.csv", "t,x,y\n0,0.1,0.2\n0.3333333333333333,1e-300,-0.0\n")], None).unwrap();
+        let ds = dataset_from_sources(
+            &[src(
+                "a.csv",
+                "t,x,y\n0,0.1,0.2\n0.3333333333333333,1e-300,-0.0\n",
+            )],
+            None,
+        )
+        .unwrap();
         let text = demos_to_json(&ds);
         let back = dataset_from_sources(&[src("d.json", &text)], None).unwrap();
         assert_eq!(back, ds);
@@ -283,13 +332,26 @@ mod tests {
 
     #[test]
     fn json_errors_point_at_values() {
-        let e = |t: &str| parse_demos_json("d.json", t.as_bytes()).unwrap_err().to_string();
-        assert!(e(r#"{"format":"other","version":1}"#).contains("'other' but 'primos.demonstrations'"));
+        let e = |t: &str| {
+            parse_demos_json("d.json", t.as_bytes())
+                .unwrap_err()
+                .to_string()
+        };
+        assert!(
+            e(r#"{"format":"other","version":1}"#).contains("'other' but 'primos.demonstrations'")
+        );
         assert!(e(r#"{"format":"primos.demonstrations","version":2}"#).contains("newer"));
         let ragged = "{\"format\":\"primos.demonstrations\",\"version\":1,\"dofs\":[\"a\",\"b\"],\n\"demonstrations\":[{\"t\":[0,1],\"q\":[[1,2],\n  [3]]}]}";
-        assert_eq!(e(ragged), "d.json: line 3, column 3: \"q row\" has 1 value(s) but 2 are expected");
+        assert_eq!(
+            e(ragged),
+            "d.json: line 3, column 3: \"q row\" has 1 value(s) but 2 are expected"
+        );
         let time = r#"{"format":"primos.demonstrations","version":1,"dofs":["a"],"demonstrations":[{"t":[0,0],"q":[[1],[2]]}]}"#;
-        assert!(e(time).contains("line 1, column 86: time is not strictly increasing"), "{}", e(time));
+        assert!(
+            e(time).contains("line 1, column 86: time is not strictly increasing"),
+            "{}",
+            e(time)
+        );
         assert!(e("{\"format\": 3}").contains("\"format\" must be a string"));
         assert!(e("[1,2").contains("line 1, column 5"));
     }

@@ -65,7 +65,9 @@ pub enum Problem {
     Ragged { expected: usize, got: usize },
     #[error("'{cell}' in column '{column_name}' is not a number")]
     NotANumber { cell: String, column_name: String },
-    #[error("'{cell}' in column '{column_name}' is not a finite number (NaN and infinity are not allowed)")]
+    #[error(
+        "'{cell}' in column '{column_name}' is not a finite number (NaN and infinity are not allowed)"
+    )]
     NotFinite { cell: String, column_name: String },
     #[error("time is not strictly increasing: {value} comes after {previous}")]
     TimeNotIncreasing { previous: f64, value: f64 },
@@ -78,7 +80,10 @@ pub enum Problem {
     #[error("invalid JSON: {0}")]
     Syntax(String),
     #[error("\"format\" is '{found}' but '{expected}' is expected")]
-    WrongFormat { found: String, expected: &'static str },
+    WrongFormat {
+        found: String,
+        expected: &'static str,
+    },
     #[error("version {found} of '{format}' is newer than this primos reads (up to {supported})")]
     NewerVersion {
         format: &'static str,
@@ -96,7 +101,11 @@ pub enum Problem {
         found: &'static str,
     },
     #[error("\"{field}\" has {got} value(s) but {expected} are expected")]
-    WrongLength { field: String, expected: usize, got: usize },
+    WrongLength {
+        field: String,
+        expected: usize,
+        got: usize,
+    },
     #[error("the folder has no .csv or .json demonstrations")]
     EmptyFolder,
     #[error("{0}")]

@@ -10,7 +10,10 @@ use crate::math::Dataset;
 /// Reads a file into a [`Source`].
 pub fn read_source(path: &Path) -> Result<Source> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| IoError::Read { file: file.clone(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| IoError::Read {
+        file: file.clone(),
+        source,
+    })?;
     Ok(Source { file, bytes })
 }
 
@@ -26,13 +29,23 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
             let mut files: Vec<PathBuf> = entries
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|f| {
-                    let name = f.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_ascii_lowercase();
-                    f.is_file() && (name.ends_with(".csv") || name.ends_with(".json")) && name != "contexts.csv"
+                    let name = f
+                        .file_name()
+                        .and_then(|n| n.to_str())
+                        .unwrap_or_default()
+                        .to_ascii_lowercase();
+                    f.is_file()
+                        && (name.ends_with(".csv") || name.ends_with(".json"))
+                        && name != "contexts.csv"
                 })
                 .collect();
             files.sort_by(|a, b| a.file_name().cmp(&b.file_name()));
             if files.is_empty() {
-                return Err(IoError::content(&p.display().to_string(), Location::default(), Problem::EmptyFolder));
+                return Err(IoError::content(
+                    &p.display().to_string(),
+                    Location::default(),
+                    Problem::EmptyFolder,
+                ));
             }
             out.extend(files);
         } else {
@@ -44,7 +57,10 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
 
 /// Loads a dataset from files and folders, restricted to `columns` when given.
 pub fn load_dataset(paths: &[PathBuf], columns: Option<&[String]>) -> Result<Dataset> {
-    let sources = expand_paths(paths)?.iter().map(|p| read_source(p)).collect::<Result<Vec<_>>>()?;
+    let sources = expand_paths(paths)?
+        .iter()
+        .map(|p| read_source(p))
+        .collect::<Result<Vec<_>>>()?;
     dataset_from_sources(&sources, columns)
 }
 

@@ -36,7 +36,11 @@ pub struct SyntaxError {
 
 impl fmt::Display for SyntaxError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "line {}, column {}: {}", self.line, self.column, self.problem)
+        write!(
+            f,
+            "line {}, column {}: {}",
+            self.line, self.column, self.problem
+        )
     }
 }
 
@@ -120,12 +124,22 @@ impl Parser<'_> {
         }
     }
 
-    fn expect_literal(&mut self, lit: &str, value: Value, line: usize, column: usize) -> Result<Json, SyntaxError> {
+    fn expect_literal(
+        &mut self,
+        lit: &str,
+        value: Value,
+        line: usize,
+        column: usize,
+    ) -> Result<Json, SyntaxError> {
         if self.bytes[self.pos..].starts_with(lit.as_bytes()) {
             for _ in 0..lit.len() {
                 self.bump();
             }
-            Ok(Json { value, line, column })
+            Ok(Json {
+                value,
+                line,
+                column,
+            })
         } else {
             Err(self.error("expected a JSON value"))
         }
@@ -272,7 +286,9 @@ impl Parser<'_> {
             let Some(b) = self.bump() else {
                 return Err(self.error("unexpected end of the file in a \\u escape"));
             };
-            let d = (b as char).to_digit(16).ok_or_else(|| self.error("bad hex digit in a \\u escape"))?;
+            let d = (b as char)
+                .to_digit(16)
+                .ok_or_else(|| self.error("bad hex digit in a \\u escape"))?;
             v = v * 16 + d;
         }
         Ok(v)
@@ -317,12 +333,16 @@ impl Parser<'_> {
                             } else {
                                 char::from_u32(hi)
                             };
-                            out.push(c.ok_or_else(|| self.error("invalid character in a \\u escape"))?);
+                            out.push(
+                                c.ok_or_else(|| self.error("invalid character in a \\u escape"))?,
+                            );
                         }
                         _ => return Err(self.error("unknown escape in a string")),
                     }
                 }
-                Some(_) => return Err(self.error("control character in a string (write it as an escape)")),
+                Some(_) => {
+                    return Err(self.error("control character in a string (write it as an escape)"));
+                }
                 None => return Err(self.error("unexpected end of the file inside a string")),
             }
         }
@@ -338,7 +358,9 @@ mod tests {
         let j = parse("{\"a\": [1, 2.5e-3, -0.0],\n \"b\": \"x\\u00e9\\n\", \"c\": null}").unwrap();
         let a = j.get("a").unwrap();
         assert_eq!((a.line, a.column), (1, 7));
-        let Value::Array(items) = &a.value else { panic!() };
+        let Value::Array(items) = &a.value else {
+            panic!()
+        };
         assert_eq!(items[1].value, Value::Number(2.5e-3));
         assert!(matches!(items[2].value, Value::Number(z) if z == 0.0 && z.is_sign_negative()));
         let b = j.get("b").unwrap();
@@ -362,9 +384,19 @@ mod tests {
 
     #[test]
     fn float_text_round_trips_through_serde_json() {
-        for x in [0.1, 1.0 / 3.0, 1e-300, 123456789.123456789, f64::MAX, f64::MIN_POSITIVE, 5e-324] {
+        for x in [
+            0.1,
+            1.0 / 3.0,
+            1e-300,
+            123456789.123456789,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ] {
             let text = serde_json::to_string(&x).unwrap();
-            let Value::Number(y) = parse(&text).unwrap().value else { panic!() };
+            let Value::Number(y) = parse(&text).unwrap().value else {
+                panic!()
+            };
             assert_eq!(x.to_bits(), y.to_bits(), "{text}");
         }
     }

@@ -19,5 +19,7 @@ use nalgebra::DMatrix;
 
 /// A matrix as a list of rows (the JSON layout of SPEC §9).
 pub(crate) fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows()).map(|r| m.row(r).iter().copied().collect()).collect()
+    (0..m.nrows())
+        .map(|r| m.row(r).iter().copied().collect())
+        .collect()
 }

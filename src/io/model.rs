@@ -57,7 +57,9 @@ pub fn model_to_json(model: &ProPrimos) -> String {
         total_variance: model.total_variance(),
         eigenvalues: model.eigenvalues(),
         mean_weights: model.mean_weights().as_slice(),
-        components: (0..omega.ncols()).map(|c| &omega.as_slice()[c * n..(c + 1) * n]).collect(),
+        components: (0..omega.ncols())
+            .map(|c| &omega.as_slice()[c * n..(c + 1) * n])
+            .collect(),
         mu_alpha: model.alpha_distribution().mean.as_slice(),
         sigma_alpha: super::rows(&model.alpha_distribution().cov),
     };
@@ -75,7 +77,8 @@ pub fn parse_model(file: &str, bytes: &[u8]) -> Result<ProPrimos> {
     let width = basis.field("width")?.number("basis.width")?;
     let ridge_node = root.field("ridge")?;
     let ridge = ridge_node.number("ridge")?;
-    let params = FitParams::new(n, Some(width), ridge).map_err(|e| basis.error(Problem::Invalid(e)))?;
+    let params =
+        FitParams::new(n, Some(width), ridge).map_err(|e| basis.error(Problem::Invalid(e)))?;
     let dim = n * dofs.len();
     let comps_node = root.field("components")?;
     let comps = comps_node.array("components")?;
@@ -103,12 +106,19 @@ pub fn parse_model(file: &str, bytes: &[u8]) -> Result<ProPrimos> {
     }
     let parts = ModelParts {
         params,
-        mean_weights: DVector::from_vec(root.field("mean_weights")?.numbers_of_len("mean_weights", dim)?),
-        eigenvalues: root.field("eigenvalues")?.numbers_of_len("eigenvalues", nc)?,
+        mean_weights: DVector::from_vec(
+            root.field("mean_weights")?
+                .numbers_of_len("mean_weights", dim)?,
+        ),
+        eigenvalues: root
+            .field("eigenvalues")?
+            .numbers_of_len("eigenvalues", nc)?,
         total_variance: root.field("total_variance")?.number("total_variance")?,
         mu_alpha: DVector::from_vec(root.field("mu_alpha")?.numbers_of_len("mu_alpha", nc)?),
         sigma_alpha: sigma,
-        noise_var: root.optional("noise_var").map_or(Ok(0.0), |n| n.number("noise_var"))?,
+        noise_var: root
+            .optional("noise_var")
+            .map_or(Ok(0.0), |n| n.number("noise_var"))?,
         duration: root.field("duration")?.number("duration")?,
         demos: root.optional("demos").map_or(Ok(0), |n| n.count("demos"))?,
         components,
@@ -129,7 +139,13 @@ mod tests {
         let text = model_to_json(&m);
         let back = parse_model("m.json", text.as_bytes()).unwrap();
         assert_eq!(back, m);
-        let bits = |p: &ProPrimos| -> Vec<u64> { p.components().iter().chain(p.alpha_distribution().cov.iter()).map(|v| v.to_bits()).collect() };
+        let bits = |p: &ProPrimos| -> Vec<u64> {
+            p.components()
+                .iter()
+                .chain(p.alpha_distribution().cov.iter())
+                .map(|v| v.to_bits())
+                .collect()
+        };
         assert_eq!(bits(&back), bits(&m));
     }
 
@@ -138,9 +154,16 @@ mod tests {
         let ds = wave_dataset(4, 1, 20).unwrap();
         let m = ProPrimos::fit(&ds, &FitParams::new(3, None, 1e-6).unwrap(), 2).unwrap();
         let text = model_to_json(&m).replace("\"mu_alpha\": [", "\"mu_alpha\": [1.0, ");
-        let e = parse_model("m.json", text.as_bytes()).unwrap_err().to_string();
-        assert!(e.contains("\"mu_alpha\" has 3 value(s) but 2 are expected") && e.contains("line"), "{e}");
-        let e = parse_model("m.json", br#"{"format":"primos.model","version":7}"#).unwrap_err().to_string();
+        let e = parse_model("m.json", text.as_bytes())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("\"mu_alpha\" has 3 value(s) but 2 are expected") && e.contains("line"),
+            "{e}"
+        );
+        let e = parse_model("m.json", br#"{"format":"primos.model","version":7}"#)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("newer"), "{e}");
     }
 }

@@ -36,8 +36,14 @@ impl<'a> Node<'a> {
         if !matches!(self.json.value, Value::Object(_)) {
             return Err(self.wrong("the document", "an object"));
         }
-        let json = self.json.get(key).ok_or_else(|| self.error(Problem::MissingField(key)))?;
-        Ok(Node { file: self.file, json })
+        let json = self
+            .json
+            .get(key)
+            .ok_or_else(|| self.error(Problem::MissingField(key)))?;
+        Ok(Node {
+            file: self.file,
+            json,
+        })
     }
 
     /// An optional member (absent or null gives `None`).
@@ -45,7 +51,10 @@ impl<'a> Node<'a> {
         self.json
             .get(key)
             .filter(|j| !matches!(j.value, Value::Null))
-            .map(|json| Node { file: self.file, json })
+            .map(|json| Node {
+                file: self.file,
+                json,
+            })
     }
 
     pub fn number(&self, field: &str) -> Result<f64> {
@@ -58,7 +67,9 @@ impl<'a> Node<'a> {
     /// A whole number ≥ 0.
     pub fn count(&self, field: &str) -> Result<usize> {
         match self.json.value {
-            Value::Number(v) if v >= 0.0 && v.fract() == 0.0 && v <= u32::MAX as f64 => Ok(v as usize),
+            Value::Number(v) if v >= 0.0 && v.fract() == 0.0 && v <= u32::MAX as f64 => {
+                Ok(v as usize)
+            }
             _ => Err(self.wrong(field, "a whole number ≥ 0")),
         }
     }
@@ -72,7 +83,13 @@ impl<'a> Node<'a> {
 
     pub fn array(&self, field: &str) -> Result<Vec<Node<'a>>> {
         match &self.json.value {
-            Value::Array(items) => Ok(items.iter().map(|json| Node { file: self.file, json }).collect()),
+            Value::Array(items) => Ok(items
+                .iter()
+                .map(|json| Node {
+                    file: self.file,
+                    json,
+                })
+                .collect()),
             _ => Err(self.wrong(field, "an array")),
         }
     }
@@ -95,14 +112,26 @@ impl<'a> Node<'a> {
     }
 
     pub fn strings(&self, field: &str) -> Result<Vec<String>> {
-        self.array(field)?.iter().map(|n| n.string(field).map(str::to_string)).collect()
+        self.array(field)?
+            .iter()
+            .map(|n| n.string(field).map(str::to_string))
+            .collect()
     }
 }
 
 /// Parses the text and checks `"format"` and `"version"` (1 ≤ version ≤ `supported`).
-pub fn document<'a>(file: &str, text: &'a str, format: &'static str, supported: u32) -> Result<Json> {
+pub fn document<'a>(
+    file: &str,
+    text: &'a str,
+    format: &'static str,
+    supported: u32,
+) -> Result<Json> {
     let json = super::json::parse(text).map_err(|e| {
-        IoError::content(file, Location::at(e.line, e.column), Problem::Syntax(e.problem))
+        IoError::content(
+            file,
+            Location::at(e.line, e.column),
+            Problem::Syntax(e.problem),
+        )
     })?;
     let root = Node::new(file, &json);
     let found = root.field("format")?.string("format")?;
@@ -116,11 +145,15 @@ pub fn document<'a>(file: &str, text: &'a str, format: &'static str, supported: 
     let v = match version.json.value {
         Value::Number(v) if v >= 1.0 && v.fract() == 0.0 => v,
         Value::Number(v) => {
-            return Err(version.error(Problem::BadVersion { found: v.to_string() }));
+            return Err(version.error(Problem::BadVersion {
+                found: v.to_string(),
+            }));
         }
-        _ => return Err(version.error(Problem::BadVersion {
-            found: version.json.kind().to_string(),
-        })),
+        _ => {
+            return Err(version.error(Problem::BadVersion {
+                found: version.json.kind().to_string(),
+            }));
+        }
     };
     if v > supported as f64 {
         return Err(version.error(Problem::NewerVersion {

@@ -72,7 +72,11 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
     let mut trajectories = Vec::new();
     for node in root.field("trajectories")?.array("trajectories")? {
         let name = node.field("name")?.string("name")?.to_string();
-        let alpha = node.optional("alpha").map(|a| a.numbers("alpha")).transpose()?.map(DVector::from_vec);
+        let alpha = node
+            .optional("alpha")
+            .map(|a| a.numbers("alpha"))
+            .transpose()?
+            .map(DVector::from_vec);
         let q_node = node.field("q")?;
         let rows = q_node.array("q")?;
         if rows.len() != t.len() {
@@ -92,7 +96,11 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
             q: DMatrix::from_row_slice(t.len(), dofs.len(), &values),
         });
     }
-    Ok(Trajectories { dofs, t, trajectories })
+    Ok(Trajectories {
+        dofs,
+        t,
+        trajectories,
+    })
 }
 
 #[cfg(test)]

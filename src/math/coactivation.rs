@@ -9,7 +9,13 @@ use super::linalg::symmetrize;
 
 /// The d-dimensional distribution of one time step, N(Ψ_zμ_ω, Ψ_zFFᵀΨ_zᵀ + σ_τ²I), for weights
 /// with mean `mean` and covariance factor `factor` (Σ_ω = FFᵀ) on basis values `phi` = Φ(z).
-pub fn step_distribution(phi: &[f64], dofs: usize, mean: &DVector<f64>, factor: &DMatrix<f64>, noise_var: f64) -> Result<Gaussian> {
+pub fn step_distribution(
+    phi: &[f64],
+    dofs: usize,
+    mean: &DVector<f64>,
+    factor: &DMatrix<f64>,
+    noise_var: f64,
+) -> Result<Gaussian> {
     let n = phi.len();
     let expected = n * dofs;
     if mean.len() != expected || factor.nrows() != expected {
@@ -63,7 +69,9 @@ pub fn coactivate(g1: &Gaussian, a1: f64, g2: &Gaussian, a2: f64) -> Result<Gaus
         precision += inv * a;
     }
     symmetrize(&mut precision);
-    let chol = precision.cholesky().ok_or(MathError::Singular { what: "co-activation" })?;
+    let chol = precision.cholesky().ok_or(MathError::Singular {
+        what: "co-activation",
+    })?;
     let mut cov = chol.inverse();
     symmetrize(&mut cov);
     let mean = &cov * info;
@@ -76,7 +84,11 @@ mod tests {
 
     fn g(mean: &[f64], cov: &[f64]) -> Gaussian {
         let n = mean.len();
-        Gaussian::new(DVector::from_column_slice(mean), DMatrix::from_row_slice(n, n, cov)).unwrap()
+        Gaussian::new(
+            DVector::from_column_slice(mean),
+            DMatrix::from_row_slice(n, n, cov),
+        )
+        .unwrap()
     }
 
     #[test]

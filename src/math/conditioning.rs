@@ -29,7 +29,11 @@ impl ViaPoint {
         if values.iter().any(|(_, v)| !v.is_finite()) {
             return Err(MathError::NonFiniteResult);
         }
-        Ok(Self { phase, values, variance })
+        Ok(Self {
+            phase,
+            values,
+            variance,
+        })
     }
 }
 
@@ -78,10 +82,20 @@ mod tests {
         let obs = observe(&basis, 2, &[via]).unwrap();
         assert_eq!(obs.psi.shape(), (1, 6));
         let phi = basis.eval(0.25);
-        assert_eq!(obs.psi.row(0).iter().copied().collect::<Vec<_>>()[3..], phi[..]);
+        assert_eq!(
+            obs.psi.row(0).iter().copied().collect::<Vec<_>>()[3..],
+            phi[..]
+        );
         assert_eq!(obs.psi[(0, 0)], 0.0);
         assert_eq!(obs.noise[(0, 0)], 0.5);
-        assert!(observe(&basis, 1, &[ViaPoint::new(0.1, vec![(1, 0.0)], 0.0).unwrap()]).is_err());
+        assert!(
+            observe(
+                &basis,
+                1,
+                &[ViaPoint::new(0.1, vec![(1, 0.0)], 0.0).unwrap()]
+            )
+            .is_err()
+        );
         assert!(ViaPoint::new(1.5, vec![], 0.0).is_err());
         assert!(ViaPoint::new(0.5, vec![], -1.0).is_err());
     }

@@ -90,7 +90,13 @@ impl Cpca {
 
     /// Reconstruction of one demonstration with k latent dimensions and an n-basis MP
     /// (width h(n) by the default rule, ridge λ).
-    pub fn reconstruct(&self, demo: &Demonstration, latent: usize, basis: usize, ridge: f64) -> Result<DMatrix<f64>> {
+    pub fn reconstruct(
+        &self,
+        demo: &Demonstration,
+        latent: usize,
+        basis: usize,
+        ridge: f64,
+    ) -> Result<DMatrix<f64>> {
         let d = self.mean.len();
         if latent == 0 || latent > d {
             return Err(MathError::BadLatent { k: latent, dofs: d });
@@ -119,7 +125,13 @@ impl Cpca {
     /// Squared errors of one demonstration for every k = 1..=k_max at one basis size n: the
     /// latent fit is linear per coordinate, so q̂_k = q̂_{k−1} + (Φw_k)v_kᵀ is built one rank at
     /// a time.
-    fn errors_by_latent(&self, demo: &Demonstration, k_max: usize, basis: usize, ridge: f64) -> Result<Vec<SquaredError>> {
+    fn errors_by_latent(
+        &self,
+        demo: &Demonstration,
+        k_max: usize,
+        basis: usize,
+        ridge: f64,
+    ) -> Result<Vec<SquaredError>> {
         let d = self.mean.len();
         let params = FitParams::new(basis, None, ridge)?;
         let phi = RbfBasis::new(&params).matrix(&phases(demo.t()));
@@ -147,7 +159,13 @@ impl Cpca {
     }
 
     /// NRMSE over the dataset for every (k, n) pair; pairs with k > d are left out.
-    pub fn grid(&self, dataset: &Dataset, latents: &[usize], bases: &[usize], ridge: f64) -> Result<Vec<CpcaPoint>> {
+    pub fn grid(
+        &self,
+        dataset: &Dataset,
+        latents: &[usize],
+        bases: &[usize],
+        ridge: f64,
+    ) -> Result<Vec<CpcaPoint>> {
         let d = self.mean.len();
         let latents: Vec<usize> = latents.iter().copied().filter(|&k| k <= d).collect();
         if let Some(&k) = latents.iter().find(|&&k| k == 0) {
@@ -160,7 +178,10 @@ impl Cpca {
         let per_basis = parallel::map(bases, |&n| -> Result<Vec<CpcaPoint>> {
             let mut total = vec![SquaredError::default(); k_max];
             for demo in dataset.demos() {
-                for (t, e) in total.iter_mut().zip(self.errors_by_latent(demo, k_max, n, ridge)?) {
+                for (t, e) in total
+                    .iter_mut()
+                    .zip(self.errors_by_latent(demo, k_max, n, ridge)?)
+                {
                     *t = t.merged(e);
                 }
             }
@@ -212,14 +233,20 @@ mod tests {
         // two DoFs perfectly correlated: x₂ = 2x₁ → one eigenvalue, direction (1, 2)/√5
         let t = vec![0.0, 1.0, 2.0];
         let q = DMatrix::from_row_slice(3, 2, &[0.0, 0.0, 1.0, 2.0, 2.0, 4.0]);
-        let ds = Dataset::new(vec!["a".into(), "b".into()], vec![Demonstration::new("x", t, q).unwrap()]).unwrap();
+        let ds = Dataset::new(
+            vec!["a".into(), "b".into()],
+            vec![Demonstration::new("x", t, q).unwrap()],
+        )
+        .unwrap();
         let cpca = Cpca::fit(&ds);
         assert!((cpca.mean()[0] - 1.0).abs() < 1e-15 && (cpca.mean()[1] - 2.0).abs() < 1e-15);
         // population variance of x₁ is 2/3, of the projection onto (1,2)/√5: 5·2/3
         assert!((cpca.eigenvalues()[0] - 10.0 / 3.0).abs() < 1e-12);
         assert!(cpca.eigenvalues()[1].abs() < 1e-12);
         let v = cpca.directions().column(0);
-        assert!((v[0] - 1.0 / 5f64.sqrt()).abs() < 1e-12 && (v[1] - 2.0 / 5f64.sqrt()).abs() < 1e-12);
+        assert!(
+            (v[0] - 1.0 / 5f64.sqrt()).abs() < 1e-12 && (v[1] - 2.0 / 5f64.sqrt()).abs() < 1e-12
+        );
     }
 
     #[test]

@@ -70,7 +70,9 @@ impl Demonstration {
 
     /// The same demonstration restricted to (and reordered by) the given DoF columns.
     pub fn select(&self, columns: &[usize]) -> Self {
-        let q = DMatrix::from_fn(self.q.nrows(), columns.len(), |r, c| self.q[(r, columns[c])]);
+        let q = DMatrix::from_fn(self.q.nrows(), columns.len(), |r, c| {
+            self.q[(r, columns[c])]
+        });
         Self {
             name: self.name.clone(),
             t: self.t.clone(),
@@ -141,7 +143,12 @@ impl Dataset {
     /// denominator of SPEC §7), computed in two passes for accuracy.
     pub fn value_std(&self) -> f64 {
         let count: usize = self.demos.iter().map(|d| d.q.len()).sum();
-        let mean = self.demos.iter().map(|d| d.q.iter().sum::<f64>()).sum::<f64>() / count as f64;
+        let mean = self
+            .demos
+            .iter()
+            .map(|d| d.q.iter().sum::<f64>())
+            .sum::<f64>()
+            / count as f64;
         let var = self
             .demos
             .iter()
@@ -186,8 +193,18 @@ mod tests {
 
     #[test]
     fn std_by_hand() {
-        let a = Demonstration::new("a", vec![0.0, 1.0], DMatrix::from_row_slice(2, 1, &[1.0, 3.0])).unwrap();
-        let b = Demonstration::new("b", vec![0.0, 1.0], DMatrix::from_row_slice(2, 1, &[5.0, 7.0])).unwrap();
+        let a = Demonstration::new(
+            "a",
+            vec![0.0, 1.0],
+            DMatrix::from_row_slice(2, 1, &[1.0, 3.0]),
+        )
+        .unwrap();
+        let b = Demonstration::new(
+            "b",
+            vec![0.0, 1.0],
+            DMatrix::from_row_slice(2, 1, &[5.0, 7.0]),
+        )
+        .unwrap();
         let ds = Dataset::new(vec!["x".into()], vec![a, b]).unwrap();
         // values 1,3,5,7: mean 4, population variance (9+1+1+9)/4 = 5
         assert!((ds.value_std() - 5f64.sqrt()).abs() < 1e-15);

@@ -52,7 +52,9 @@ pub enum MathError {
     },
     #[error("{what}: the linear system is singular or not positive definite")]
     Singular { what: &'static str },
-    #[error("asked for {asked} components but the weight space has only {max} dimensions (basis × DoFs)")]
+    #[error(
+        "asked for {asked} components but the weight space has only {max} dimensions (basis × DoFs)"
+    )]
     TooManyComponents { asked: usize, max: usize },
     #[error("the number of components must be at least 1")]
     NoComponents,

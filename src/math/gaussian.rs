@@ -141,7 +141,12 @@ mod tests {
         let g = example();
         let a = DMatrix::from_row_slice(1, 3, &[0.0, 1.0, 0.0]);
         let post = g
-            .condition(&a, &DVector::zeros(1), &DVector::from_vec(vec![0.0]), &DMatrix::zeros(1, 1))
+            .condition(
+                &a,
+                &DVector::zeros(1),
+                &DVector::from_vec(vec![0.0]),
+                &DMatrix::zeros(1, 1),
+            )
             .unwrap();
         // x₂ observed = 0: μ' = μ + Σ_{:,2}/Σ_22 (0 − μ₂)
         let s = g.cov.column(1) / g.cov[(1, 1)];

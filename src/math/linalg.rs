@@ -104,12 +104,26 @@ pub fn matmul_into(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     if out.shape() != (rows, cols) {
         *out = DMatrix::zeros(rows, cols);
     }
-    matmul_slices(a.as_slice(), rows, inner, b.as_slice(), cols, out.as_mut_slice());
+    matmul_slices(
+        a.as_slice(),
+        rows,
+        inner,
+        b.as_slice(),
+        cols,
+        out.as_mut_slice(),
+    );
 }
 
 /// The kernel of [`matmul_into`] on column-major slices: `a` is rows×inner, `b` inner×cols,
 /// `out` rows×cols.
-pub fn matmul_slices(a: &[f64], rows: usize, inner: usize, b: &[f64], cols: usize, out: &mut [f64]) {
+pub fn matmul_slices(
+    a: &[f64],
+    rows: usize,
+    inner: usize,
+    b: &[f64],
+    cols: usize,
+    out: &mut [f64],
+) {
     debug_assert!(a.len() >= rows * inner && b.len() >= inner * cols && out.len() >= rows * cols);
     for j in 0..cols {
         let oc = &mut out[j * rows..(j + 1) * rows];
@@ -165,7 +179,8 @@ mod tests {
         let a = DMatrix::from_row_slice(3, 3, &[4.0, 1.0, 0.5, 1.0, 3.0, 0.2, 0.5, 0.2, 1.0]);
         let (vals, vecs) = jacobi_eigen(&a);
         assert!(vals[0] >= vals[1] && vals[1] >= vals[2]);
-        let back = &vecs * DMatrix::from_diagonal(&DVector::from_vec(vals.clone())) * vecs.transpose();
+        let back =
+            &vecs * DMatrix::from_diagonal(&DVector::from_vec(vals.clone())) * vecs.transpose();
         assert!((back - &a).abs().max() < 1e-12);
         let ortho = vecs.transpose() * &vecs;
         assert!((ortho - DMatrix::identity(3, 3)).abs().max() < 1e-12);
@@ -180,7 +195,9 @@ mod tests {
 
     #[test]
     fn jacobi_handles_diagonal_and_zero() {
-        let (vals, _) = jacobi_eigen(&DMatrix::from_diagonal(&DVector::from_vec(vec![1.0, 3.0, 2.0])));
+        let (vals, _) = jacobi_eigen(&DMatrix::from_diagonal(&DVector::from_vec(vec![
+            1.0, 3.0, 2.0,
+        ])));
         assert_eq!(vals, vec![3.0, 2.0, 1.0]);
         let (vals, vecs) = jacobi_eigen(&DMatrix::zeros(2, 2));
         assert_eq!(vals, vec![0.0, 0.0]);

@@ -31,7 +31,13 @@ pub fn loo_nrmse(dataset: &Dataset, promp: &ProMp, components: &[usize]) -> Resu
         .map(|(i, (d, f))| (i, d, f))
         .collect();
     let per_demo = parallel::map(&items, |&(i, demo, fit)| {
-        let others: Vec<&DemoFit> = promp.fits().iter().enumerate().filter(|(j, _)| *j != i).map(|(_, f)| f).collect();
+        let others: Vec<&DemoFit> = promp
+            .fits()
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != i)
+            .map(|(_, f)| f)
+            .collect();
         let mut mean = DVector::zeros(dim);
         for f in &others {
             mean += &f.weights;
@@ -42,7 +48,10 @@ pub fn loo_nrmse(dataset: &Dataset, promp: &ProMp, components: &[usize]) -> Resu
             centred.set_column(c, &(&f.weights - &mean));
         }
         let pm = PrincipalMovements::from_weights(mean, &centred);
-        let omegas = components.iter().map(|&k| pm.components(k)).collect::<Result<Vec<_>>>()?;
+        let omegas = components
+            .iter()
+            .map(|&k| pm.components(k))
+            .collect::<Result<Vec<_>>>()?;
         primos_errors(promp, demo, fit, pm.mean_weights(), &omegas)
     })
     .into_iter()
@@ -76,7 +85,13 @@ mod tests {
         for (c, &k) in [1usize, 2].iter().enumerate() {
             let mut err = SquaredError::default();
             for i in 0..5 {
-                let rest: Vec<_> = ds.demos().iter().enumerate().filter(|(j, _)| *j != i).map(|(_, d)| d.clone()).collect();
+                let rest: Vec<_> = ds
+                    .demos()
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, _)| *j != i)
+                    .map(|(_, d)| d.clone())
+                    .collect();
                 let sub = Dataset::new(ds.dofs().to_vec(), rest).unwrap();
                 let p = ProMp::fit(&sub, &params).unwrap();
                 let pm = PrincipalMovements::fit(&p);
@@ -97,6 +112,9 @@ mod tests {
     fn needs_two_demonstrations() {
         let ds = wave_dataset(1, 2, 10).unwrap();
         let promp = ProMp::fit(&ds, &FitParams::default()).unwrap();
-        assert!(matches!(loo_nrmse(&ds, &promp, &[1]), Err(MathError::LooNeedsTwo(1))));
+        assert!(matches!(
+            loo_nrmse(&ds, &promp, &[1]),
+            Err(MathError::LooNeedsTwo(1))
+        ));
     }
 }

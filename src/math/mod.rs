@@ -7,6 +7,7 @@ pub mod conditioning;
 pub mod cpca;
 pub mod dataset;
 pub mod error;
+pub mod evaluation;
 pub mod gaussian;
 pub mod linalg;
 pub mod loo;

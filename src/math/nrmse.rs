@@ -79,7 +79,11 @@ pub fn reconstruct(promp: &ProMp, demo: &Demonstration, weights: &DVector<f64>) 
     reconstruct_with(&phi, weights, demo.q().ncols())
 }
 
-pub(crate) fn reconstruct_with(phi: &DMatrix<f64>, weights: &DVector<f64>, dofs: usize) -> DMatrix<f64> {
+pub(crate) fn reconstruct_with(
+    phi: &DMatrix<f64>,
+    weights: &DVector<f64>,
+    dofs: usize,
+) -> DMatrix<f64> {
     let w = DMatrix::from_column_slice(phi.ncols(), dofs, weights.as_slice());
     phi * w
 }
@@ -121,12 +125,22 @@ pub(crate) fn primos_errors(
 }
 
 /// NRMSE of the PriMos reconstruction (Eq. 7 then Ψ(ω̄ + Ωα)) for each n_c in `components`.
-pub fn primos_nrmse(dataset: &Dataset, promp: &ProMp, pm: &PrincipalMovements, components: &[usize]) -> Result<Vec<f64>> {
-    let omegas = components.iter().map(|&k| pm.components(k)).collect::<Result<Vec<_>>>()?;
-    let pairs: Vec<(&Demonstration, &DemoFit)> = dataset.demos().iter().zip(promp.fits()).collect();
-    let per_demo = parallel::map(&pairs, |(demo, fit)| primos_errors(promp, demo, fit, pm.mean_weights(), &omegas))
-        .into_iter()
+pub fn primos_nrmse(
+    dataset: &Dataset,
+    promp: &ProMp,
+    pm: &PrincipalMovements,
+    components: &[usize],
+) -> Result<Vec<f64>> {
+    let omegas = components
+        .iter()
+        .map(|&k| pm.components(k))
         .collect::<Result<Vec<_>>>()?;
+    let pairs: Vec<(&Demonstration, &DemoFit)> = dataset.demos().iter().zip(promp.fits()).collect();
+    let per_demo = parallel::map(&pairs, |(demo, fit)| {
+        primos_errors(promp, demo, fit, pm.mean_weights(), &omegas)
+    })
+    .into_iter()
+    .collect::<Result<Vec<_>>>()?;
     let std = dataset.value_std();
     (0..components.len())
         .map(|c| {
@@ -147,7 +161,12 @@ mod tests {
     fn three_frame_case_by_hand() {
         // one DoF, values 1, 2, 6 (mean 3, population var (4 + 1 + 9)/3 = 14/3);
         // reconstruction 1, 3, 5: squared errors 0, 1, 1 → RMSE √(2/3).
-        let demo = Demonstration::new("a", vec![0.0, 1.0, 2.0], DMatrix::from_row_slice(3, 1, &[1.0, 2.0, 6.0])).unwrap();
+        let demo = Demonstration::new(
+            "a",
+            vec![0.0, 1.0, 2.0],
+            DMatrix::from_row_slice(3, 1, &[1.0, 2.0, 6.0]),
+        )
+        .unwrap();
         let ds = Dataset::new(vec!["x".into()], vec![demo]).unwrap();
         let rec = DMatrix::from_row_slice(3, 1, &[1.0, 3.0, 5.0]);
         let expected = (2.0f64 / 3.0).sqrt() / (14.0f64 / 3.0).sqrt();
@@ -156,7 +175,8 @@ mod tests {
 
     #[test]
     fn constant_data_is_a_clear_error() {
-        let demo = Demonstration::new("c", vec![0.0, 1.0], DMatrix::from_element(2, 2, 4.0)).unwrap();
+        let demo =
+            Demonstration::new("c", vec![0.0, 1.0], DMatrix::from_element(2, 2, 4.0)).unwrap();
         let ds = Dataset::new(vec!["a".into(), "b".into()], vec![demo]).unwrap();
         let promp = ProMp::fit(&ds, &FitParams::default()).unwrap();
         assert!(matches!(promp_nrmse(&ds, &promp), Err(MathError::ZeroSpread(v)) if v == 4.0));

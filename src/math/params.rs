@@ -79,10 +79,22 @@ mod tests {
 
     #[test]
     fn rejects_bad_values() {
-        assert!(matches!(FitParams::new(0, None, 0.0), Err(MathError::NoBasis(0))));
-        assert!(matches!(FitParams::new(3, Some(-1.0), 0.0), Err(MathError::BadWidth(_))));
-        assert!(matches!(FitParams::new(3, Some(f64::NAN), 0.0), Err(MathError::BadWidth(_))));
-        assert!(matches!(FitParams::new(3, None, -1e-3), Err(MathError::BadRidge(_))));
+        assert!(matches!(
+            FitParams::new(0, None, 0.0),
+            Err(MathError::NoBasis(0))
+        ));
+        assert!(matches!(
+            FitParams::new(3, Some(-1.0), 0.0),
+            Err(MathError::BadWidth(_))
+        ));
+        assert!(matches!(
+            FitParams::new(3, Some(f64::NAN), 0.0),
+            Err(MathError::BadWidth(_))
+        ));
+        assert!(matches!(
+            FitParams::new(3, None, -1e-3),
+            Err(MathError::BadRidge(_))
+        ));
         assert!(FitParams::new(3, None, 0.0).is_ok());
     }
 }

@@ -111,11 +111,17 @@ impl PrincipalMovements {
             return Err(MathError::NoComponents);
         }
         if nc > dim {
-            return Err(MathError::TooManyComponents { asked: nc, max: dim });
+            return Err(MathError::TooManyComponents {
+                asked: nc,
+                max: dim,
+            });
         }
         let mut omega = DMatrix::zeros(dim, nc);
         for c in 0..nc.min(self.rank()) {
-            omega.set_column(c, &(self.directions.column(c) * self.eigenvalues[c].abs().sqrt()));
+            omega.set_column(
+                c,
+                &(self.directions.column(c) * self.eigenvalues[c].abs().sqrt()),
+            );
         }
         Ok(omega)
     }
@@ -146,7 +152,12 @@ fn sorted_pairs(sym: DMatrix<f64>) -> Vec<(f64, DVector<f64>)> {
 ///
 /// With Ψ = I_d ⊗ Φ, ΩᵀΨᵀΨΩ = Σ_d Ω_dᵀ(ΦᵀΦ)Ω_d and ΩᵀΨᵀτ = Σ_d Ω_dᵀΦᵀτ_d, where Ω_d are
 /// the n rows of Ω for DoF d. Zero columns of Ω (beyond the rank) get α = 0.
-pub fn alpha(omega: &DMatrix<f64>, mean: &DVector<f64>, fit: &DemoFit, ridge: f64) -> Result<DVector<f64>> {
+pub fn alpha(
+    omega: &DMatrix<f64>,
+    mean: &DVector<f64>,
+    fit: &DemoFit,
+    ridge: f64,
+) -> Result<DVector<f64>> {
     let n = fit.gram.nrows();
     let dofs = fit.projection.ncols();
     let k_all = omega.ncols();
@@ -199,8 +210,8 @@ mod tests {
     use super::*;
     use crate::math::basis::{RbfBasis, phases};
     use crate::math::dataset::Dataset;
-    use crate::math::synthetic::wave_dataset;
     use crate::math::params::FitParams;
+    use crate::math::synthetic::wave_dataset;
 
     fn kron_psi(phi: &DMatrix<f64>, d: usize) -> DMatrix<f64> {
         let (t, n) = phi.shape();
@@ -225,7 +236,8 @@ mod tests {
             let psi = kron_psi(&phi, 3);
             // τ stacked DoF-major, like ω
             let tau = DVector::from_column_slice(demo.q().as_slice());
-            let lhs = omega.transpose() * psi.transpose() * &psi * &omega + DMatrix::identity(3, 3) * params.ridge();
+            let lhs = omega.transpose() * psi.transpose() * &psi * &omega
+                + DMatrix::identity(3, 3) * params.ridge();
             let rhs = omega.transpose() * psi.transpose() * (&tau - &psi * pm.mean_weights());
             let reference = lhs.try_inverse().unwrap() * rhs;
             assert!((a - reference).abs().max() < 1e-8);
@@ -246,7 +258,11 @@ mod tests {
             let mut v: Vec<f64> = vecs.column(c).iter().copied().collect();
             apply_sign_rule(&mut v);
             let diff = pm.directions().column(c) - DVector::from_vec(v);
-            assert!(diff.abs().max() < 1e-6, "component {c}: {}", diff.abs().max());
+            assert!(
+                diff.abs().max() < 1e-6,
+                "component {c}: {}",
+                diff.abs().max()
+            );
         }
         assert!((pm.total_variance() - cov.trace()).abs() < 1e-12 * cov.trace());
     }
@@ -266,7 +282,11 @@ mod tests {
     #[test]
     fn identical_demonstrations_give_zero_rank_and_no_nan() {
         let one = wave_dataset(1, 2, 10).unwrap().demos()[0].clone();
-        let ds = Dataset::new(vec!["a".into(), "b".into()], vec![one.clone(), one.clone(), one]).unwrap();
+        let ds = Dataset::new(
+            vec!["a".into(), "b".into()],
+            vec![one.clone(), one.clone(), one],
+        )
+        .unwrap();
         let params = FitParams::new(4, None, 1e-6).unwrap();
         let promp = ProMp::fit(&ds, &params).unwrap();
         let pm = PrincipalMovements::fit(&promp);
@@ -282,7 +302,10 @@ mod tests {
         let ds = wave_dataset(3, 1, 10).unwrap();
         let params = FitParams::new(2, None, 1e-6).unwrap();
         let pm = PrincipalMovements::fit(&ProMp::fit(&ds, &params).unwrap());
-        assert!(matches!(pm.components(3), Err(MathError::TooManyComponents { asked: 3, max: 2 })));
+        assert!(matches!(
+            pm.components(3),
+            Err(MathError::TooManyComponents { asked: 3, max: 2 })
+        ));
         assert!(pm.components(2).is_ok());
     }
 }

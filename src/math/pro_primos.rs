@@ -57,7 +57,12 @@ impl ProPrimos {
 
     /// The model from an existing ProMP fit and PCA: α_i by Eq. 7 for every demonstration,
     /// μ_α = (1/m)Σα_i, Σ_α = (1/m)Σ(α_i − μ_α)(α_i − μ_α)ᵀ.
-    pub fn from_fits(dataset: &Dataset, promp: &ProMp, pm: &PrincipalMovements, nc: usize) -> Result<Self> {
+    pub fn from_fits(
+        dataset: &Dataset,
+        promp: &ProMp,
+        pm: &PrincipalMovements,
+        nc: usize,
+    ) -> Result<Self> {
         let omega = pm.components(nc)?;
         let ridge = promp.params().ridge();
         let alphas = promp
@@ -66,7 +71,9 @@ impl ProPrimos {
             .map(|f| alpha(&omega, pm.mean_weights(), f, ridge))
             .collect::<Result<Vec<_>>>()?;
         let alpha = alpha_gaussian(&alphas, nc)?;
-        let eigenvalues = (0..nc).map(|c| pm.eigenvalues().get(c).copied().unwrap_or(0.0)).collect();
+        let eigenvalues = (0..nc)
+            .map(|c| pm.eigenvalues().get(c).copied().unwrap_or(0.0))
+            .collect();
         Ok(Self {
             params: *promp.params(),
             basis: promp.basis().clone(),
@@ -97,11 +104,19 @@ impl ProPrimos {
             ("each component (basis × DoFs)", dim, p.components.nrows()),
             ("eigenvalues (one per component)", nc, p.eigenvalues.len()),
             ("mu_alpha (one per component)", nc, p.mu_alpha.len()),
-            ("sigma_alpha (components × components)", nc * nc, p.sigma_alpha.len()),
+            (
+                "sigma_alpha (components × components)",
+                nc * nc,
+                p.sigma_alpha.len(),
+            ),
         ];
         for (what, expected, got) in checks {
             if expected != got {
-                return Err(MathError::WrongLength { what, expected, got });
+                return Err(MathError::WrongLength {
+                    what,
+                    expected,
+                    got,
+                });
             }
         }
         if !(p.noise_var.is_finite() && p.noise_var >= 0.0) {
@@ -110,7 +125,11 @@ impl ProPrimos {
         if !(p.duration.is_finite() && p.duration > 0.0) {
             return Err(MathError::BadDuration(p.duration));
         }
-        if p.mean_weights.iter().chain(p.components.iter()).any(|v| !v.is_finite()) {
+        if p.mean_weights
+            .iter()
+            .chain(p.components.iter())
+            .any(|v| !v.is_finite())
+        {
             return Err(MathError::NonFiniteResult);
         }
         let alpha = Gaussian::new(p.mu_alpha, p.sigma_alpha)?;
@@ -239,7 +258,11 @@ impl ProPrimos {
     }
 
     /// Trajectory mean and ±1σ per step and DoF (Eq. 11) on a synthesizer's grid.
-    pub fn band(&self, alpha: &Gaussian, synth: &Synthesizer) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+    pub fn band(
+        &self,
+        alpha: &Gaussian,
+        synth: &Synthesizer,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
         let mean = self.weights(&alpha.mean)?;
         synth.band(&mean, &self.weight_factor(alpha), self.noise_var)
     }
@@ -277,7 +300,12 @@ pub fn alpha_gaussian(alphas: &[DVector<f64>], nc: usize) -> Result<Gaussian> {
 }
 
 /// Conditions a ProMP weight distribution N(μ_ω, Σ_ω) on via-points (SPEC §5, in ω space).
-pub fn condition_weights(basis: &RbfBasis, dofs: usize, weights: &Gaussian, vias: &[ViaPoint]) -> Result<Gaussian> {
+pub fn condition_weights(
+    basis: &RbfBasis,
+    dofs: usize,
+    weights: &Gaussian,
+    vias: &[ViaPoint],
+) -> Result<Gaussian> {
     let obs = observe(basis, dofs, vias)?;
     let offset = DVector::zeros(obs.y.len());
     weights.condition(&obs.psi, &offset, &obs.y, &obs.noise)
@@ -364,7 +392,9 @@ mod tests {
         // Conditioning α then mapping to ω equals conditioning the mapped ProMP in ω space.
         let (_, m) = model(3);
         let via = ViaPoint::new(0.7, vec![(0, 0.5), (2, -0.2)], 1e-4).unwrap();
-        let a = m.condition(m.alpha_distribution(), std::slice::from_ref(&via)).unwrap();
+        let a = m
+            .condition(m.alpha_distribution(), std::slice::from_ref(&via))
+            .unwrap();
         let via_w = m.to_promp(&a).unwrap();
         let prior_w = m.to_promp(m.alpha_distribution()).unwrap();
         let w = condition_weights(m.basis(), 3, &prior_w, &[via]).unwrap();
@@ -383,7 +413,9 @@ mod tests {
         for (demo, fit) in ds.demos().iter().zip(promp.fits()) {
             let a = alpha(&omega, pm.mean_weights(), fit, 0.0).unwrap();
             let synth = Synthesizer::new(promp.basis(), &phases(demo.t()), 2);
-            let via_alpha = synth.trajectory(&weights_of(pm.mean_weights(), &omega, &a)).unwrap();
+            let via_alpha = synth
+                .trajectory(&weights_of(pm.mean_weights(), &omega, &a))
+                .unwrap();
             let direct = synth.trajectory(&fit.weights).unwrap();
             assert!((via_alpha - direct).abs().max() < 1e-6);
         }
@@ -396,7 +428,10 @@ mod tests {
         assert_eq!(back, m);
         let mut bad = m.to_parts();
         bad.mu_alpha = DVector::zeros(3);
-        assert!(matches!(ProPrimos::from_parts(bad), Err(MathError::WrongLength { .. })));
+        assert!(matches!(
+            ProPrimos::from_parts(bad),
+            Err(MathError::WrongLength { .. })
+        ));
         assert!(m.weights(&DVector::zeros(5)).is_err());
     }
 }

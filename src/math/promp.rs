@@ -6,8 +6,8 @@ use nalgebra::{DMatrix, DVector};
 use super::basis::RbfBasis;
 use super::dataset::Dataset;
 use super::error::Result;
-use super::params::FitParams;
 use super::parallel;
+use super::params::FitParams;
 use super::ridge::{DemoFit, fit_demo};
 
 /// Weights of every demonstration of a dataset, fitted with one basis.
@@ -97,7 +97,12 @@ mod tests {
         let params = FitParams::new(2, None, 1e-6).unwrap();
         let t = vec![0.0, 0.5, 1.0];
         let mk = |name: &str, s: f64| {
-            Demonstration::new(name, t.clone(), DMatrix::from_row_slice(3, 1, &[0.0, s, 2.0 * s])).unwrap()
+            Demonstration::new(
+                name,
+                t.clone(),
+                DMatrix::from_row_slice(3, 1, &[0.0, s, 2.0 * s]),
+            )
+            .unwrap()
         };
         let ds = Dataset::new(vec!["x".into()], vec![mk("a", 1.0), mk("b", 3.0)]).unwrap();
         let promp = ProMp::fit(&ds, &params).unwrap();

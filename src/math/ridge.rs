@@ -32,12 +32,13 @@ pub fn fit_design(phi: &DMatrix<f64>, ridge: f64, q: &DMatrix<f64>, name: &str) 
     let n = phi.ncols();
     let gram = phi.tr_mul(phi);
     let projection = phi.tr_mul(q);
-    let weights = solve_regularized(&gram, ridge, &projection).ok_or_else(|| MathError::SingularFit {
-        name: name.to_string(),
-        frames: phi.nrows(),
-        basis: n,
-        ridge,
-    })?;
+    let weights =
+        solve_regularized(&gram, ridge, &projection).ok_or_else(|| MathError::SingularFit {
+            name: name.to_string(),
+            frames: phi.nrows(),
+            basis: n,
+            ridge,
+        })?;
     Ok(DemoFit {
         gram,
         projection,
@@ -46,7 +47,11 @@ pub fn fit_design(phi: &DMatrix<f64>, ridge: f64, q: &DMatrix<f64>, name: &str) 
 }
 
 /// (G + λI)⁻¹ B by Cholesky; `None` when the system is singular or the result is not finite.
-pub fn solve_regularized(gram: &DMatrix<f64>, ridge: f64, rhs: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+pub fn solve_regularized(
+    gram: &DMatrix<f64>,
+    ridge: f64,
+    rhs: &DMatrix<f64>,
+) -> Option<DMatrix<f64>> {
     let mut a = gram.clone();
     for i in 0..a.nrows() {
         a[(i, i)] += ridge;
@@ -55,7 +60,9 @@ pub fn solve_regularized(gram: &DMatrix<f64>, ridge: f64, rhs: &DMatrix<f64>) ->
     let chol = a.cholesky()?;
     // A Cholesky that "succeeds" on a numerically singular matrix gives a tiny pivot: refuse it.
     let l = chol.l_dirty();
-    let min_pivot = (0..l.nrows()).map(|i| l[(i, i)]).fold(f64::INFINITY, f64::min);
+    let min_pivot = (0..l.nrows())
+        .map(|i| l[(i, i)])
+        .fold(f64::INFINITY, f64::min);
     if !(min_pivot * min_pivot > scale * 1e-14) {
         return None;
     }
@@ -92,10 +99,19 @@ mod tests {
     fn singular_without_ridge_is_an_error() {
         let params = FitParams::new(20, None, 0.0).unwrap();
         let basis = RbfBasis::new(&params);
-        let demo = Demonstration::new("two", vec![0.0, 1.0], DMatrix::from_row_slice(2, 1, &[0.0, 1.0])).unwrap();
+        let demo = Demonstration::new(
+            "two",
+            vec![0.0, 1.0],
+            DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+        )
+        .unwrap();
         assert!(matches!(
             fit_demo(&basis, 0.0, &demo),
-            Err(MathError::SingularFit { frames: 2, basis: 20, .. })
+            Err(MathError::SingularFit {
+                frames: 2,
+                basis: 20,
+                ..
+            })
         ));
         // with a ridge factor the same data fits
         assert!(fit_demo(&basis, 1e-6, &demo).is_ok());

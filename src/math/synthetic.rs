@@ -21,7 +21,10 @@ pub fn wave_dataset(m: usize, d: usize, frames: usize) -> Result<Dataset> {
             let q = DMatrix::from_fn(frames, d, |r, c| {
                 let z = r as f64 / (frames.max(2) - 1) as f64;
                 let cf = c as f64;
-                a * (3.0 * z + cf).sin() + b * z * z * (cf + 1.0) + 0.1 * cf + c0 * (7.0 * z * (cf + 1.0)).cos()
+                a * (3.0 * z + cf).sin()
+                    + b * z * z * (cf + 1.0)
+                    + 0.1 * cf
+                    + c0 * (7.0 * z * (cf + 1.0)).cos()
             });
             Demonstration::new(format!("d{i}"), t, q)
         })

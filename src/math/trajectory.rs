@@ -78,7 +78,11 @@ impl Synthesizer {
     fn check(&self, what: &'static str, len: usize) -> Result<()> {
         let expected = self.phi.ncols() * self.dofs;
         if len != expected {
-            return Err(MathError::WrongLength { what, expected, got: len });
+            return Err(MathError::WrongLength {
+                what,
+                expected,
+                got: len,
+            });
         }
         Ok(())
     }
@@ -97,13 +101,25 @@ impl Synthesizer {
             *out = DMatrix::zeros(self.steps(), self.dofs);
         }
         let (t, n) = self.phi.shape();
-        matmul_slices(self.phi.as_slice(), t, n, weights, self.dofs, out.as_mut_slice());
+        matmul_slices(
+            self.phi.as_slice(),
+            t,
+            n,
+            weights,
+            self.dofs,
+            out.as_mut_slice(),
+        );
         Ok(())
     }
 
     /// Mean and standard deviation per step and DoF of N(Ψμ, ΨFFᵀΨᵀ + σ_τ²I), given a factor F
     /// ((n·d)×r) of the weight covariance: var_{t,d} = Σ_c ((ΦF_c)_{t,d})² + σ_τ².
-    pub fn band(&self, mean: &DVector<f64>, factor: &DMatrix<f64>, noise_var: f64) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+    pub fn band(
+        &self,
+        mean: &DVector<f64>,
+        factor: &DMatrix<f64>,
+        noise_var: f64,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
         self.check("mean weights", mean.len())?;
         self.check("covariance factor rows", factor.nrows())?;
         let mu = self.trajectory(mean)?;

@@ -1,0 +1,86 @@
+//! Parsers for the command line's small languages: `--via "z=0.5,DOF=VALUE,…[,var=V]"`.
+
+use crate::math::conditioning::{DEFAULT_VIA_VARIANCE, ViaPoint};
+
+use super::CliError;
+
+/// Parses one `--via` specification against the model's DoF names.
+pub fn parse_via(spec: &str, dofs: &[String]) -> Result<ViaPoint, CliError> {
+    let usage = |what: String| {
+        CliError::Usage(format!(
+            "--via \"{spec}\": {what} (expected \"z=PHASE,DOF=VALUE,…[,var=V]\")"
+        ))
+    };
+    let mut phase = None;
+    let mut variance = DEFAULT_VIA_VARIANCE;
+    let mut values = Vec::new();
+    for part in spec.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let Some((key, value)) = part.split_once('=') else {
+            return Err(usage(format!("'{part}' is not KEY=VALUE")));
+        };
+        let (key, value) = (key.trim(), value.trim());
+        let number: f64 = value
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite())
+            .ok_or_else(|| usage(format!("'{value}' is not a finite number")))?;
+        match key {
+            "z" => phase = Some(number),
+            "var" => variance = number,
+            name => {
+                let Some(i) = dofs.iter().position(|d| d == name) else {
+                    return Err(usage(format!(
+                        "'{name}' is not a DoF of the model (DoFs: {})",
+                        dofs.join(", ")
+                    )));
+                };
+                if values.iter().any(|(j, _)| *j == i) {
+                    return Err(usage(format!("'{name}' is given twice")));
+                }
+                values.push((i, number));
+            }
+        }
+    }
+    let Some(phase) = phase else {
+        return Err(usage("the phase z is missing".into()));
+    };
+    if values.is_empty() {
+        return Err(usage("no DoF value is given".into()));
+    }
+    Ok(ViaPoint::new(phase, values, variance)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_and_rejects() {
+        let dofs = vec!["a".to_string(), "b".to_string()];
+        let v = parse_via("z=0.5, b=1.5, var=0.01", &dofs).unwrap();
+        assert_eq!(
+            (v.phase, v.values.clone(), v.variance),
+            (0.5, vec![(1, 1.5)], 0.01)
+        );
+        assert_eq!(
+            parse_via("z=1,a=0", &dofs).unwrap().variance,
+            DEFAULT_VIA_VARIANCE
+        );
+        assert!(
+            parse_via("a=1", &dofs)
+                .unwrap_err()
+                .to_string()
+                .contains("phase z is missing")
+        );
+        assert!(parse_via("z=0.5", &dofs).is_err());
+        assert!(
+            parse_via("z=0.5,c=1", &dofs)
+                .unwrap_err()
+                .to_string()
+                .contains("not a DoF")
+        );
+        assert!(parse_via("z=2,a=1", &dofs).is_err());
+        assert!(parse_via("z=0.5,a=x", &dofs).is_err());
+        assert!(parse_via("z=0.5,a", &dofs).is_err());
+    }
+}

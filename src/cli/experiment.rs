@@ -1,0 +1,178 @@
+//! `primos experiment`: the paper's comparison (Fig. 3) on a dataset — PriMos against a full
+//! CPCA (k, n) grid, the leave-one-out curve and the ProMP — as JSON and SVG/PNG plots.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+
+use super::plot::{self, Curve};
+use super::{CliError, DataArgs};
+use crate::io::files::write_text;
+use crate::math::evaluation::{CpcaRow, EvalRequest, Evaluation, cpca_rows, evaluate};
+
+/// Default CPCA basis sizes of the grid.
+pub const DEFAULT_CPCA_BASES: [usize; 12] = [2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 25, 30];
+
+#[derive(Args, Debug)]
+pub struct ExperimentArgs {
+    #[command(flatten)]
+    data: DataArgs,
+    /// Folder for experiment.json, fig3.svg/.png and components.svg/.png (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Largest number of principal movements on the curve. Default: min(n·d, 30).
+    #[arg(long, value_name = "K")]
+    max_components: Option<usize>,
+    /// CPCA latent dimensions k of the grid. Default: every k from 1 to d.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    cpca_latent: Option<Vec<usize>>,
+    /// CPCA basis sizes n of the grid. Default: 2,3,4,5,6,8,10,12,15,20,25,30.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    cpca_basis: Option<Vec<usize>>,
+    /// Skip the leave-one-out curve.
+    #[arg(long)]
+    no_loo: bool,
+}
+
+/// One point of a Pareto front: the fewest parameters reaching an NRMSE.
+#[derive(Debug, Clone, Serialize)]
+struct FrontPoint {
+    params: usize,
+    nrmse: f64,
+}
+
+#[derive(Serialize)]
+struct ExperimentDoc<'a> {
+    evaluation: &'a Evaluation,
+    /// CPCA points that no other grid point beats with as few parameters.
+    cpca_front: Vec<FrontPoint>,
+}
+
+/// Grid points sorted by parameters, kept where the NRMSE improves on every cheaper point.
+fn front(points: impl IntoIterator<Item = (usize, f64)>) -> Vec<FrontPoint> {
+    let mut pts: Vec<(usize, f64)> = points.into_iter().collect();
+    pts.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut best = f64::INFINITY;
+    let mut out = Vec::new();
+    for (params, nrmse) in pts {
+        if nrmse < best {
+            best = nrmse;
+            out.push(FrontPoint { params, nrmse });
+        }
+    }
+    out
+}
+
+pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
+    let params = a.data.params()?;
+    let dataset = a.data.load()?;
+    let d = dataset.dof_count();
+    let dim = params.basis() * d;
+    let k_max = a.max_components.unwrap_or(dim.min(30)).min(dim).max(1);
+    let latents = a.cpca_latent.clone().unwrap_or_else(|| (1..=d).collect());
+    let bases = a
+        .cpca_basis
+        .clone()
+        .unwrap_or_else(|| DEFAULT_CPCA_BASES.to_vec());
+
+    let bar = ProgressBar::new(1 + bases.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed}] {bar:30} {pos}/{len} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message("PriMos and leave-one-out");
+    let mut report = evaluate(
+        &dataset,
+        &params,
+        &EvalRequest {
+            components: Some((1..=k_max).collect()),
+            loo: !a.no_loo && dataset.len() >= 2,
+            cpca: None,
+        },
+    )?;
+    bar.inc(1);
+    let mut cpca: Vec<CpcaRow> = Vec::new();
+    for &n in &bases {
+        bar.set_message(format!("CPCA with {n} basis functions"));
+        cpca.extend(cpca_rows(&dataset, &latents, &[n], params.ridge())?);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    cpca.sort_by_key(|r| (r.latent, r.basis));
+    report.cpca = cpca;
+
+    std::fs::create_dir_all(&a.out).map_err(|source| crate::io::IoError::Write {
+        file: a.out.display().to_string(),
+        source,
+    })?;
+    let cpca_front = front(report.cpca.iter().map(|r| (r.params, r.nrmse)));
+    let doc = ExperimentDoc {
+        evaluation: &report,
+        cpca_front: cpca_front.clone(),
+    };
+    write_text(
+        &a.out.join("experiment.json"),
+        &serde_json::to_string_pretty(&doc).unwrap_or_default(),
+    )?;
+
+    let primos: Vec<(usize, f64)> = report.primos.iter().map(|r| (r.params, r.nrmse)).collect();
+    let loo: Vec<(usize, f64)> = report
+        .primos
+        .iter()
+        .filter_map(|r| r.loo_nrmse.map(|l| (r.params, l)))
+        .collect();
+    let to_pairs = |f: Vec<FrontPoint>| {
+        f.into_iter()
+            .map(|p| (p.params, p.nrmse))
+            .collect::<Vec<_>>()
+    };
+    let mut fig3 = vec![
+        Curve::new("PriMos", to_pairs(front(primos.clone())), plot::BLUE),
+        Curve::new("CPCA (best k, n)", to_pairs(cpca_front), plot::ORANGE),
+    ];
+    if !loo.is_empty() {
+        fig3.push(Curve::new(
+            "PriMos, leave-one-out",
+            to_pairs(front(loo.clone())),
+            plot::GREEN,
+        ));
+    }
+    let promp = (report.promp.params, report.promp.nrmse);
+    let title = format!(
+        "{} demonstrations, {} DoFs, {} basis functions",
+        report.demos, report.dofs, report.basis
+    );
+    for ext in ["svg", "png"] {
+        let file = a.out.join(format!("fig3.{ext}"));
+        plot::params_vs_nrmse(&file, &title, &fig3, promp)?;
+        let file = a.out.join(format!("components.{ext}"));
+        let mut curves = vec![Curve::new("PriMos", primos.clone(), plot::BLUE)];
+        if !loo.is_empty() {
+            curves.push(Curve::new(
+                "PriMos, leave-one-out",
+                loo.clone(),
+                plot::GREEN,
+            ));
+        }
+        plot::nrmse_vs_components(&file, &title, &curves, promp.1)?;
+    }
+    eprintln!(
+        "primos: wrote experiment.json, fig3.svg/.png and components.svg/.png to {}",
+        a.out.display()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn front_keeps_only_improvements() {
+        let f = front([(10, 0.5), (4, 0.6), (6, 0.7), (8, 0.4), (12, 0.45)]);
+        let got: Vec<(usize, f64)> = f.iter().map(|p| (p.params, p.nrmse)).collect();
+        assert_eq!(got, vec![(4, 0.6), (8, 0.4)]);
+    }
+}

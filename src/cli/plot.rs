@@ -1,0 +1,263 @@
+//! The experiment's figures, drawn once for SVG and once for PNG with the same code (plotters).
+//! Fig. 3 of the paper: NRMSE on a reversed log axis, the parameters needed to reach it upwards.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::CliError;
+
+pub const BLUE: RGBColor = RGBColor(31, 119, 180);
+pub const ORANGE: RGBColor = RGBColor(255, 127, 14);
+pub const GREEN: RGBColor = RGBColor(44, 160, 44);
+const GREY: RGBColor = RGBColor(120, 120, 120);
+const SIZE: (u32, u32) = (900, 600);
+
+/// A named series of (parameters or components, NRMSE) points.
+pub struct Curve {
+    pub name: String,
+    pub points: Vec<(usize, f64)>,
+    pub color: RGBColor,
+}
+
+impl Curve {
+    pub fn new(name: &str, points: Vec<(usize, f64)>, color: RGBColor) -> Self {
+        Self {
+            name: name.to_string(),
+            points,
+            color,
+        }
+    }
+}
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The font egui ships, so plots need no system fonts.
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            epaint_default_fonts::UBUNTU_LIGHT,
+        );
+    });
+}
+
+fn plot_error(file: &Path, e: impl std::fmt::Display) -> CliError {
+    CliError::Plot {
+        file: file.display().to_string(),
+        reason: e.to_string(),
+    }
+}
+
+/// Draws with an SVG or a PNG backend depending on the extension.
+fn with_backend(
+    file: &Path,
+    draw: impl Fn(DrawingArea<SVGBackend, Shift>) -> Result<(), String>,
+    draw_png: impl Fn(DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
+) -> Result<(), CliError> {
+    register_font();
+    let is_svg = file
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if is_svg {
+        let root = SVGBackend::new(file, SIZE).into_drawing_area();
+        draw(root).map_err(|e| plot_error(file, e))
+    } else {
+        let root = BitMapBackend::new(file, SIZE).into_drawing_area();
+        draw_png(root).map_err(|e| plot_error(file, e))
+    }
+}
+
+fn nrmse_range(curves: &[Curve], extra: f64) -> (f64, f64) {
+    let mut lo = extra;
+    let mut hi = extra;
+    for c in curves {
+        for &(_, e) in &c.points {
+            lo = lo.min(e);
+            hi = hi.max(e);
+        }
+    }
+    let lo = lo.max(1e-12);
+    let hi = hi.max(lo * 10.0);
+    (lo / 1.5, hi * 1.5)
+}
+
+fn fig3<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    curves: &[Curve],
+    promp: (usize, f64),
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let (lo, hi) = nrmse_range(curves, promp.1);
+    let max_params = curves
+        .iter()
+        .flat_map(|c| c.points.iter().map(|p| p.0))
+        .chain([promp.0])
+        .max()
+        .unwrap_or(1) as f64;
+    // x = −log10(NRMSE): better reconstructions to the right, as in the paper
+    let x_range = (-hi.log10())..(-lo.log10());
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!("Parameters needed for an NRMSE — {title}"),
+            ("sans-serif", 20),
+        )
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x_range, (0.8f64..max_params * 1.5).log_scale())
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("NRMSE (reversed, log scale)")
+        .y_desc("parameters per movement (log scale)")
+        .x_label_formatter(&|x| format!("{:.3}", 10f64.powf(-x)))
+        .y_label_formatter(&|y| format!("{y:.0}"))
+        .draw()
+        .map_err(err)?;
+    for c in curves {
+        if c.points.is_empty() {
+            continue;
+        }
+        // step function: below NRMSE e_i, p_{i+1} parameters are needed
+        let mut path = Vec::new();
+        let mut prev: Option<(usize, f64)> = None;
+        for &(p, e) in &c.points {
+            match prev {
+                None => path.push((-hi.log10(), p as f64)),
+                Some((_, pe)) => path.push((-pe.log10(), p as f64)),
+            }
+            path.push((-e.log10(), p as f64));
+            prev = Some((p, e));
+        }
+        let color = c.color;
+        chart
+            .draw_series(LineSeries::new(path, color.stroke_width(2)))
+            .map_err(err)?
+            .label(c.name.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+        chart
+            .draw_series(
+                c.points
+                    .iter()
+                    .map(|&(p, e)| Circle::new((-e.log10(), p as f64), 3, color.filled())),
+            )
+            .map_err(err)?;
+    }
+    chart
+        .draw_series(std::iter::once(TriangleMarker::new(
+            (-promp.1.log10(), promp.0 as f64),
+            7,
+            GREY.filled(),
+        )))
+        .map_err(err)?
+        .label(format!("ProMP ({} parameters)", promp.0))
+        .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, GREY.filled()));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+fn components_plot<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    curves: &[Curve],
+    promp: f64,
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let (lo, hi) = nrmse_range(curves, promp);
+    let k_max = curves
+        .iter()
+        .flat_map(|c| c.points.iter().map(|p| p.0))
+        .max()
+        .unwrap_or(1) as f64;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!("Reconstruction error against principal movements — {title}"),
+            ("sans-serif", 20),
+        )
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.5f64..k_max + 0.5, (lo..hi).log_scale())
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("number of principal movements n_c")
+        .y_desc("NRMSE (log scale)")
+        .y_label_formatter(&|y| format!("{y:.3}"))
+        .draw()
+        .map_err(err)?;
+    for c in curves {
+        let color = c.color;
+        let pts: Vec<(f64, f64)> = c.points.iter().map(|&(k, e)| (k as f64, e)).collect();
+        chart
+            .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+            .map_err(err)?
+            .label(c.name.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+        chart
+            .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
+            .map_err(err)?;
+    }
+    chart
+        .draw_series(LineSeries::new(
+            vec![(0.5, promp), (k_max + 0.5, promp)],
+            GREY.stroke_width(1),
+        ))
+        .map_err(err)?
+        .label("ProMP (all weights)")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREY.stroke_width(1)));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+/// Fig. 3: parameters needed against NRMSE, one step curve per method, the ProMP as a marker.
+pub fn params_vs_nrmse(
+    file: &Path,
+    title: &str,
+    curves: &[Curve],
+    promp: (usize, f64),
+) -> Result<(), CliError> {
+    with_backend(
+        file,
+        |r| fig3(r, title, curves, promp),
+        |r| fig3(r, title, curves, promp),
+    )
+}
+
+/// NRMSE against the number of principal movements (training and leave-one-out).
+pub fn nrmse_vs_components(
+    file: &Path,
+    title: &str,
+    curves: &[Curve],
+    promp: f64,
+) -> Result<(), CliError> {
+    with_backend(
+        file,
+        |r| components_plot(r, title, curves, promp),
+        |r| components_plot(r, title, curves, promp),
+    )
+}

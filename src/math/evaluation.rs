@@ -1,0 +1,199 @@
+//! The comparison of the paper (SPEC §8 `eval`): ProMP, PriMos for several n_c (with explained
+//! variance and optional leave-one-out) and a CPCA (k, n) grid, all as NRMSE against parameters.
+
+use serde::Serialize;
+
+use super::cpca::Cpca;
+use super::dataset::Dataset;
+use super::error::{MathError, Result};
+use super::loo::loo_nrmse;
+use super::nrmse::{primos_nrmse, promp_nrmse};
+use super::params::FitParams;
+use super::primos::PrincipalMovements;
+use super::promp::ProMp;
+
+/// Default component counts of `eval` (capped at n·d).
+pub const DEFAULT_COMPONENTS: [usize; 6] = [1, 2, 3, 5, 8, 10];
+
+/// ProMP row of the report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PrompRow {
+    pub params: usize,
+    pub nrmse: f64,
+}
+
+/// One PriMos row.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PrimosRow {
+    pub components: usize,
+    pub params: usize,
+    pub nrmse: f64,
+    pub loo_nrmse: Option<f64>,
+    pub explained_variance: f64,
+}
+
+/// One CPCA row.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CpcaRow {
+    pub latent: usize,
+    pub basis: usize,
+    pub params: usize,
+    pub nrmse: f64,
+}
+
+/// The whole report, in the field order of SPEC §8.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Evaluation {
+    pub demos: usize,
+    pub dofs: usize,
+    pub frames: usize,
+    pub basis: usize,
+    pub width: f64,
+    pub ridge: f64,
+    pub promp: PrompRow,
+    pub primos: Vec<PrimosRow>,
+    pub cpca: Vec<CpcaRow>,
+}
+
+/// What to evaluate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvalRequest {
+    /// n_c values; `None` = [`DEFAULT_COMPONENTS`] capped at n·d.
+    pub components: Option<Vec<usize>>,
+    pub loo: bool,
+    /// (latent k list, basis n list); every pair with k ≤ d.
+    pub cpca: Option<(Vec<usize>, Vec<usize>)>,
+}
+
+/// The component list actually used: the explicit one, or the defaults capped at n·d.
+pub fn component_list(request: Option<&[usize]>, weight_dim: usize) -> Result<Vec<usize>> {
+    match request {
+        Some(list) => {
+            if list.contains(&0) {
+                return Err(MathError::NoComponents);
+            }
+            if let Some(&k) = list.iter().find(|&&k| k > weight_dim) {
+                return Err(MathError::TooManyComponents {
+                    asked: k,
+                    max: weight_dim,
+                });
+            }
+            Ok(list.to_vec())
+        }
+        None => Ok(DEFAULT_COMPONENTS
+            .iter()
+            .copied()
+            .filter(|&k| k <= weight_dim)
+            .collect()),
+    }
+}
+
+/// Runs the comparison.
+pub fn evaluate(
+    dataset: &Dataset,
+    params: &FitParams,
+    request: &EvalRequest,
+) -> Result<Evaluation> {
+    let promp = ProMp::fit(dataset, params)?;
+    let pm = PrincipalMovements::fit(&promp);
+    let components = component_list(request.components.as_deref(), promp.weight_dim())?;
+    let nrmse = primos_nrmse(dataset, &promp, &pm, &components)?;
+    let loo = if request.loo {
+        Some(loo_nrmse(dataset, &promp, &components)?)
+    } else {
+        None
+    };
+    let primos = components
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| PrimosRow {
+            components: k,
+            params: k,
+            nrmse: nrmse[i],
+            loo_nrmse: loo.as_ref().map(|l| l[i]),
+            explained_variance: pm.explained_variance(k),
+        })
+        .collect();
+    let cpca = match &request.cpca {
+        None => Vec::new(),
+        Some((latents, bases)) => cpca_rows(dataset, latents, bases, params.ridge())?,
+    };
+    Ok(Evaluation {
+        demos: dataset.len(),
+        dofs: dataset.dof_count(),
+        frames: dataset.total_frames(),
+        basis: params.basis(),
+        width: params.width(),
+        ridge: params.ridge(),
+        promp: PrompRow {
+            params: promp.weight_dim(),
+            nrmse: promp_nrmse(dataset, &promp)?,
+        },
+        primos,
+        cpca,
+    })
+}
+
+/// CPCA rows for every (k, n) pair with k ≤ d, ordered by k then n as listed.
+pub fn cpca_rows(
+    dataset: &Dataset,
+    latents: &[usize],
+    bases: &[usize],
+    ridge: f64,
+) -> Result<Vec<CpcaRow>> {
+    let cpca = Cpca::fit(dataset);
+    let points = cpca.grid(dataset, latents, bases, ridge)?;
+    let mut rows = Vec::with_capacity(points.len());
+    for &k in latents.iter().filter(|&&k| k <= dataset.dof_count()) {
+        for &n in bases {
+            if let Some(p) = points.iter().find(|p| p.latent == k && p.basis == n) {
+                rows.push(CpcaRow {
+                    latent: k,
+                    basis: n,
+                    params: p.params(),
+                    nrmse: p.nrmse,
+                });
+            }
+        }
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::synthetic::wave_dataset;
+
+    #[test]
+    fn report_has_every_requested_row() {
+        let ds = wave_dataset(6, 2, 40).unwrap();
+        let params = FitParams::new(5, None, 1e-6).unwrap();
+        let req = EvalRequest {
+            components: None,
+            loo: true,
+            cpca: Some((vec![1, 2, 3], vec![4, 6])),
+        };
+        let ev = evaluate(&ds, &params, &req).unwrap();
+        assert_eq!(
+            ev.primos.iter().map(|r| r.components).collect::<Vec<_>>(),
+            vec![1, 2, 3, 5, 8, 10]
+        );
+        assert!(
+            ev.primos
+                .iter()
+                .all(|r| r.loo_nrmse.is_some_and(|l| l >= r.nrmse - 1e-12))
+        );
+        assert_eq!(ev.cpca.len(), 4); // k = 3 > d = 2 left out
+        assert_eq!((ev.cpca[1].latent, ev.cpca[1].basis), (1, 6));
+        assert_eq!(ev.promp.params, 10);
+        let json = serde_json::to_string(&ev).unwrap();
+        assert!(json.starts_with("{\"demos\":6,\"dofs\":2,\"frames\":240,\"basis\":5,"));
+    }
+
+    #[test]
+    fn defaults_are_capped() {
+        assert_eq!(component_list(None, 4).unwrap(), vec![1, 2, 3]);
+        assert!(component_list(Some(&[11]), 10).is_err());
+        assert!(component_list(Some(&[0]), 10).is_err());
+    }
+}

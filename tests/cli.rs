@@ -1,0 +1,233 @@
+//! The command line of SPEC §8, run as a user would: exit codes, JSON outputs, error messages.
+
+mod common;
+
+use common::{primos, stderr, stdout, write_demos};
+use primos::io::{parse_model, parse_trajectories};
+
+fn json(text: &str) -> serde_json::Value {
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("not JSON ({e}): {text}"))
+}
+
+#[test]
+fn eval_prints_the_spec_report() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 6);
+    let d = dir.path().to_str().unwrap();
+    let out = primos(&[
+        "eval",
+        d,
+        "--basis",
+        "8",
+        "--loo",
+        "--cpca-latent",
+        "1,2,3",
+        "--cpca-basis",
+        "4,6",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&stdout(&out));
+    assert_eq!(v["demos"], 6);
+    assert_eq!(v["dofs"], 2);
+    assert_eq!(v["frames"], (0..6).map(|i| 30 + 5 * i).sum::<usize>());
+    assert_eq!(v["basis"], 8);
+    assert_eq!(v["promp"]["params"], 16);
+    let comps: Vec<u64> = v["primos"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["components"].as_u64().unwrap())
+        .collect();
+    assert_eq!(comps, vec![1, 2, 3, 5, 8, 10]);
+    assert!(v["primos"][0]["loo_nrmse"].is_f64());
+    // k = 3 > d = 2 is left out of the grid
+    assert_eq!(v["cpca"].as_array().unwrap().len(), 4);
+    assert_eq!(v["cpca"][3]["params"], 12);
+    // without --loo the field is null
+    let out = primos(&["eval", d, "--components", "2"]);
+    let v = json(&stdout(&out));
+    assert!(v["primos"][0]["loo_nrmse"].is_null());
+    assert_eq!(v["cpca"], serde_json::json!([]));
+}
+
+#[test]
+fn fit_then_sample_mean_alpha_samples_and_via() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 8);
+    let d = dir.path().to_str().unwrap();
+    let model = dir.path().join("model.json");
+    let m = model.to_str().unwrap();
+    let out = primos(&["fit", d, "--components", "3", "--basis", "10", "-o", m]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let parsed = parse_model("model.json", &std::fs::read(&model).unwrap()).unwrap();
+    assert_eq!(parsed.component_count(), 3);
+
+    let traj = dir.path().join("t.json");
+    let t = traj.to_str().unwrap();
+    let read = || parse_trajectories("t.json", &std::fs::read(&traj).unwrap()).unwrap();
+
+    assert!(
+        primos(&["sample", m, "--steps", "11", "--duration", "2", "-o", t])
+            .status
+            .success()
+    );
+    let mean = read();
+    assert_eq!(mean.t.len(), 11);
+    assert_eq!(mean.t[10], 2.0);
+    assert_eq!(mean.trajectories.len(), 1);
+    assert_eq!(mean.trajectories[0].name, "mean");
+
+    assert!(
+        primos(&["sample", m, "--alpha", "-1,0.5,0", "-o", t])
+            .status
+            .success()
+    );
+    let a = read();
+    assert_eq!(
+        a.trajectories[0].alpha.as_ref().unwrap().as_slice(),
+        &[-1.0, 0.5, 0.0]
+    );
+    assert_eq!(a.t.len(), 100);
+
+    assert!(
+        primos(&["sample", m, "--count", "4", "--seed", "9", "-o", t])
+            .status
+            .success()
+    );
+    let s1 = read();
+    assert!(
+        primos(&["sample", m, "--count", "4", "--seed", "9", "-o", t])
+            .status
+            .success()
+    );
+    let s2 = read();
+    assert_eq!(s1, s2);
+    assert_eq!(s1.trajectories.len(), 4);
+    assert_ne!(s1.trajectories[0].q, s1.trajectories[1].q);
+
+    let out = primos(&[
+        "sample",
+        m,
+        "--via",
+        "z=0.5,elbow=0.25,var=1e-8",
+        "--steps",
+        "101",
+        "-o",
+        t,
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = read();
+    let elbow = v.trajectories[0].q[(50, 1)];
+    assert!(
+        (elbow - 0.25).abs() < 1e-3,
+        "elbow at the via-point: {elbow}"
+    );
+}
+
+#[test]
+fn bad_input_exits_2_with_file_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "t,a\n0,1\n1,oops\n").unwrap();
+    let out = primos(&["eval", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = stderr(&out);
+    assert!(
+        e.contains("bad.csv: line 3, column 2: 'oops' in column 'a' is not a number"),
+        "{e}"
+    );
+
+    let out = primos(&["eval", dir.path().join("missing.csv").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("missing.csv: cannot read it"));
+
+    let model = dir.path().join("m.json");
+    std::fs::write(&model, r#"{"format":"primos.model","version":99}"#).unwrap();
+    let out = primos(&["sample", model.to_str().unwrap(), "-o", "/dev/null"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("newer than this primos reads"),
+        "{}",
+        stderr(&out)
+    );
+
+    // usage errors are exit 2 as well
+    assert_eq!(primos(&["eval"]).status.code(), Some(2));
+    assert_eq!(
+        primos(&["eval", "x", "--basis", "zero"]).status.code(),
+        Some(2)
+    );
+}
+
+#[test]
+fn via_and_alpha_errors_are_plain_words() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 5);
+    let model = dir.path().join("model.json");
+    let m = model.to_str().unwrap();
+    assert!(
+        primos(&[
+            "fit",
+            dir.path().to_str().unwrap(),
+            "--components",
+            "2",
+            "-o",
+            m
+        ])
+        .status
+        .success()
+    );
+    let out = primos(&["sample", m, "--via", "z=0.5,knee=1", "-o", "/dev/null"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("'knee' is not a DoF of the model (DoFs: shoulder, elbow)"),
+        "{}",
+        stderr(&out)
+    );
+    let out = primos(&["sample", m, "--alpha", "1,2,3", "-o", "/dev/null"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("expected 2 values"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn help_explains_every_command() {
+    let out = primos(&["--help"]);
+    assert!(out.status.success());
+    let h = stdout(&out);
+    for cmd in ["eval", "fit", "sample", "experiment"] {
+        assert!(h.contains(cmd), "{h}");
+    }
+    let out = primos(&["sample", "--help"]);
+    let h = stdout(&out);
+    assert!(h.contains("--via") && h.contains("--seed") && h.contains("--duration"));
+}
+
+#[test]
+fn experiment_writes_json_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 6);
+    let out_dir = dir.path().join("out");
+    let out = primos(&[
+        "experiment",
+        dir.path().to_str().unwrap(),
+        "--basis",
+        "8",
+        "--cpca-basis",
+        "3,5",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&std::fs::read_to_string(out_dir.join("experiment.json")).unwrap());
+    assert_eq!(v["evaluation"]["cpca"].as_array().unwrap().len(), 4);
+    assert!(!v["cpca_front"].as_array().unwrap().is_empty());
+    let svg = std::fs::read_to_string(out_dir.join("fig3.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("PriMos") && svg.contains("CPCA"));
+    let png = std::fs::read(out_dir.join("fig3.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    assert!(out_dir.join("components.png").is_file());
+}

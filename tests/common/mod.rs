@@ -1,0 +1,55 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The folder of real datasets (`../shared/datasets` next to the checkout, or
+/// `PRIMOS_DATASETS`), if present.
+pub fn datasets() -> Option<PathBuf> {
+    let dir = std::env::var_os("PRIMOS_DATASETS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/datasets"));
+    if dir.join("mocap_walk").is_dir() {
+        Some(dir)
+    } else {
+        eprintln!(
+            "skipped: no real datasets at {} (set PRIMOS_DATASETS to run this test)",
+            dir.display()
+        );
+        None
+    }
+}
+
+/// Runs the `primos` binary.
+pub fn primos(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_primos"))
+        .args(args)
+        .output()
+        .expect("the primos binary runs")
+}
+
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Writes a CSV demonstration family of `m` smooth movements (different lengths and rates).
+pub fn write_demos(dir: &Path, m: usize) {
+    for i in 0..m {
+        let frames = 30 + 5 * i;
+        let dt = 0.01 * (1.0 + 0.1 * i as f64);
+        let mut text = String::from("t,shoulder,elbow\n");
+        for k in 0..frames {
+            let z = k as f64 / (frames - 1) as f64;
+            let a = 1.0 + 0.2 * i as f64;
+            let s = a * (3.0 * z).sin() + 0.1 * (i as f64).cos() * z;
+            let e = (0.5 + 0.05 * i as f64) * (2.0 * z + 1.0).cos() - 0.3 * z * z * a;
+            text.push_str(&format!("{},{s},{e}\n", k as f64 * dt));
+        }
+        std::fs::write(dir.join(format!("demo_{i:03}.csv")), text).unwrap();
+    }
+}
