@@ -123,7 +123,7 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
             let problem_cell = || (text.to_string(), names[i].clone());
             let v: f64 = std::str::from_utf8(raw)
                 .ok()
-                .and_then(|s| parse_number(s))
+                .and_then(parse_number)
                 .ok_or_else(|| {
                     let (cell, column_name) = problem_cell();
                     err(
@@ -144,16 +144,16 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
             Some(c) => cell(c)?,
             None => t.len() as f64,
         };
-        if let Some(&prev) = t.last() {
-            if tk <= prev {
-                return Err(err(
-                    Location::at(line, time_col.map_or(1, |c| c + 1)),
-                    Problem::TimeNotIncreasing {
-                        previous: prev,
-                        value: tk,
-                    },
-                ));
-            }
+        if let Some(&prev) = t.last()
+            && tk <= prev
+        {
+            return Err(err(
+                Location::at(line, time_col.map_or(1, |c| c + 1)),
+                Problem::TimeNotIncreasing {
+                    previous: prev,
+                    value: tk,
+                },
+            ));
         }
         t.push(tk);
         for &c in &dof_cols {

@@ -120,12 +120,7 @@ impl<'a> Node<'a> {
 }
 
 /// Parses the text and checks `"format"` and `"version"` (1 ≤ version ≤ `supported`).
-pub fn document<'a>(
-    file: &str,
-    text: &'a str,
-    format: &'static str,
-    supported: u32,
-) -> Result<Json> {
+pub fn document(file: &str, text: &str, format: &'static str, supported: u32) -> Result<Json> {
     let json = super::json::parse(text).map_err(|e| {
         IoError::content(
             file,

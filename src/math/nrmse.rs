@@ -49,7 +49,7 @@ impl SquaredError {
 
     /// RMSE / `std`; an error when the data do not vary (std = 0).
     pub fn nrmse(&self, std: f64, dataset: &Dataset) -> Result<f64> {
-        if !(std > 0.0) {
+        if std.is_nan() || std <= 0.0 {
             return Err(MathError::ZeroSpread(dataset.first_value()));
         }
         Ok(self.rmse() / std)

@@ -63,7 +63,7 @@ pub fn solve_regularized(
     let min_pivot = (0..l.nrows())
         .map(|i| l[(i, i)])
         .fold(f64::INFINITY, f64::min);
-    if !(min_pivot * min_pivot > scale * 1e-14) {
+    if min_pivot.is_nan() || min_pivot * min_pivot <= scale * 1e-14 {
         return None;
     }
     let x = chol.solve(rhs);
