@@ -1,1 +1,73 @@
-fn main() {}
+//! Benchmarks of the hot paths named in the core issue (data the size of `mocap_walk`).
+//! Run: `cargo bench --bench core`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::{DMatrix, DVector};
+use primos::math::rng::Rng;
+use primos::math::synthetic::wave_dataset;
+use primos::math::trajectory::TimeGrid;
+use primos::math::{FitParams, PrincipalMovements, ProMp, ProPrimos};
+use std::hint::black_box;
+
+fn fit_and_pca(c: &mut Criterion) {
+    // 18 demonstrations × 600 frames × 62 DoFs, n = 20 — the size of mocap_walk
+    let ds = wave_dataset(18, 62, 600).unwrap();
+    let params = FitParams::default();
+    c.bench_function("fit+pca mocap-size (18x600x62, n=20)", |b| {
+        b.iter(|| {
+            let promp = ProMp::fit(black_box(&ds), &params).unwrap();
+            black_box(PrincipalMovements::fit(&promp))
+        })
+    });
+    c.bench_function("fit+pca+alpha model mocap-size (n_c=10)", |b| {
+        b.iter(|| black_box(ProPrimos::fit(black_box(&ds), &params, 10).unwrap()))
+    });
+}
+
+fn slider_and_sampling(c: &mut Criterion) {
+    let ds = wave_dataset(18, 62, 600).unwrap();
+    let model = ProPrimos::fit(&ds, &FitParams::default(), 10).unwrap();
+    let grid = TimeGrid::uniform(5.0, 1000).unwrap();
+    let synth = model.synthesizer(grid.phases());
+    let alpha = DVector::from_fn(10, |i, _| (i as f64 * 0.3).sin());
+    let mut out = DMatrix::zeros(1000, 62);
+    c.bench_function("slider: alpha -> trajectory (n_c=10, d=62, T=1000)", |b| {
+        b.iter(|| {
+            let w = model.weights(black_box(&alpha)).unwrap();
+            synth.trajectory_into(w.as_slice(), &mut out).unwrap();
+            black_box(&out);
+        })
+    });
+    c.bench_function("100 samples x 1000 steps x 62 DoF", |b| {
+        b.iter(|| {
+            let mut rng = Rng::new(7);
+            for a in model.sample(model.alpha_distribution(), &mut rng, 100) {
+                let w = model.weights(&a).unwrap();
+                synth.trajectory_into(w.as_slice(), &mut out).unwrap();
+                black_box(&out);
+            }
+        })
+    });
+}
+
+fn many_demonstrations(c: &mut Criterion) {
+    let ds = wave_dataset(10_000, 8, 100).unwrap();
+    let params = FitParams::default();
+    let mut group = c.benchmark_group("large");
+    group.sample_size(10);
+    group.bench_function("fit 10000 demos x 8 DoF x 100 frames", |b| {
+        b.iter(|| black_box(ProMp::fit(black_box(&ds), &params).unwrap()))
+    });
+    group.bench_function("fit+pca+alpha 10000 demos x 8 DoF (n_c=5)", |b| {
+        b.iter(|| black_box(ProPrimos::fit(black_box(&ds), &params, 5).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    fit_and_pca,
+    slider_and_sampling,
+    many_demonstrations
+);
+criterion_main!(benches);

@@ -116,6 +116,9 @@ pub fn matmul_into(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
 
 /// The kernel of [`matmul_into`] on column-major slices: `a` is rows×inner, `b` inner×cols,
 /// `out` rows×cols.
+///
+/// Each output entry is `((0 + a₀b₀) + a₁b₁) + …` in increasing inner index. Rows are taken in
+/// blocks held in registers, so every output is written once and `a` streams from cache.
 pub fn matmul_slices(
     a: &[f64],
     rows: usize,
@@ -124,16 +127,75 @@ pub fn matmul_slices(
     cols: usize,
     out: &mut [f64],
 ) {
-    debug_assert!(a.len() >= rows * inner && b.len() >= inner * cols && out.len() >= rows * cols);
-    for j in 0..cols {
-        let oc = &mut out[j * rows..(j + 1) * rows];
-        oc.fill(0.0);
-        for k in 0..inner {
-            let bkj = b[j * inner + k];
-            let ac = &a[k * rows..(k + 1) * rows];
-            for (o, &x) in oc.iter_mut().zip(ac) {
-                *o += x * bkj;
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU supports AVX, checked just above.
+        unsafe { matmul_avx(a, rows, inner, b, cols, out) };
+        return;
+    }
+    matmul_kernel(a, rows, inner, b, cols, out);
+}
+
+/// The same kernel compiled with AVX (wider registers, no FMA): every entry is still computed
+/// as separate multiplies and adds in the same order, so the bits do not change.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn matmul_avx(a: &[f64], rows: usize, inner: usize, b: &[f64], cols: usize, out: &mut [f64]) {
+    matmul_kernel(a, rows, inner, b, cols, out);
+}
+
+#[inline(always)]
+fn matmul_kernel(a: &[f64], rows: usize, inner: usize, b: &[f64], cols: usize, out: &mut [f64]) {
+    const BLOCK: usize = 8;
+    assert!(a.len() >= rows * inner && b.len() >= inner * cols && out.len() >= rows * cols);
+    let full = rows - rows % BLOCK;
+    let zero = [0.0f64; BLOCK];
+    let mut j = 0;
+    // two output columns at a time: each block of `a` loaded once serves both
+    while j + 1 < cols {
+        let (b0, b1) = (
+            &b[j * inner..(j + 1) * inner],
+            &b[(j + 1) * inner..(j + 2) * inner],
+        );
+        let (head, tail) = out[j * rows..(j + 2) * rows].split_at_mut(rows);
+        let mut r = 0;
+        while r < full {
+            let mut acc0 = [0.0f64; BLOCK];
+            let mut acc1 = [0.0f64; BLOCK];
+            for k in 0..inner {
+                let ak: &[f64; BLOCK] = a[k * rows + r..k * rows + r + BLOCK]
+                    .try_into()
+                    .unwrap_or(&zero);
+                let (x0, x1) = (b0[k], b1[k]);
+                for l in 0..BLOCK {
+                    acc0[l] += ak[l] * x0;
+                    acc1[l] += ak[l] * x1;
+                }
             }
+            head[r..r + BLOCK].copy_from_slice(&acc0);
+            tail[r..r + BLOCK].copy_from_slice(&acc1);
+            r += BLOCK;
+        }
+        for rr in full..rows {
+            let (mut s0, mut s1) = (0.0, 0.0);
+            for k in 0..inner {
+                s0 += a[k * rows + rr] * b0[k];
+                s1 += a[k * rows + rr] * b1[k];
+            }
+            head[rr] = s0;
+            tail[rr] = s1;
+        }
+        j += 2;
+    }
+    if j < cols {
+        let bj = &b[j * inner..(j + 1) * inner];
+        let oc = &mut out[j * rows..(j + 1) * rows];
+        for (rr, o) in oc.iter_mut().enumerate() {
+            let mut acc = 0.0;
+            for (k, &bkj) in bj.iter().enumerate() {
+                acc += a[k * rows + rr] * bkj;
+            }
+            *o = acc;
         }
     }
 }
@@ -216,9 +278,23 @@ mod tests {
 
     #[test]
     fn matmul_matches_nalgebra() {
+        for (rows, inner, cols) in [(7, 5, 3), (19, 4, 5), (16, 3, 2), (1, 1, 1)] {
+            let a = DMatrix::from_fn(rows, inner, |i, j| (i as f64 + 1.0) * 0.3 - j as f64 * 0.7);
+            let b = DMatrix::from_fn(inner, cols, |i, j| (i * j) as f64 * 0.1 + 1.0);
+            let got = matmul(&a, &b);
+            assert!((&got - &a * &b).abs().max() < 1e-12);
+            // the documented order: ((0 + a₀b₀) + a₁b₁) + …, bit for bit
+            for r in 0..rows {
+                for c in 0..cols {
+                    let mut s = 0.0;
+                    for k in 0..inner {
+                        s += a[(r, k)] * b[(k, c)];
+                    }
+                    assert_eq!(got[(r, c)].to_bits(), s.to_bits());
+                }
+            }
+        }
         let a = DMatrix::from_fn(7, 5, |i, j| (i as f64 + 1.0) * 0.3 - j as f64 * 0.7);
-        let b = DMatrix::from_fn(5, 3, |i, j| (i * j) as f64 * 0.1 + 1.0);
-        assert!((matmul(&a, &b) - &a * &b).abs().max() < 1e-12);
         let x = DVector::from_fn(5, |i, _| i as f64 - 2.0);
         assert!((matvec(&a, &x) - &a * &x).abs().max() < 1e-12);
     }
