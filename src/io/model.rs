@@ -77,9 +77,20 @@ pub fn parse_model(file: &str, bytes: &[u8]) -> Result<ProPrimos> {
     let width = basis.field("width")?.number("basis.width")?;
     let ridge_node = root.field("ridge")?;
     let ridge = ridge_node.number("ridge")?;
+    // Sizes come from the file: check them against the data actually present before
+    // allocating anything of that size.
+    let mean_node = root.field("mean_weights")?;
+    let mean_weights = mean_node.numbers("mean_weights")?;
+    let dim = mean_weights.len();
+    if n.checked_mul(dofs.len()) != Some(dim) {
+        return Err(mean_node.error(Problem::WrongLength {
+            field: "mean_weights (basis n × DoFs)".into(),
+            expected: n.saturating_mul(dofs.len()),
+            got: dim,
+        }));
+    }
     let params =
         FitParams::new(n, Some(width), ridge).map_err(|e| basis.error(Problem::Invalid(e)))?;
-    let dim = n * dofs.len();
     let comps_node = root.field("components")?;
     let comps = comps_node.array("components")?;
     let nc = comps.len();
@@ -106,10 +117,7 @@ pub fn parse_model(file: &str, bytes: &[u8]) -> Result<ProPrimos> {
     }
     let parts = ModelParts {
         params,
-        mean_weights: DVector::from_vec(
-            root.field("mean_weights")?
-                .numbers_of_len("mean_weights", dim)?,
-        ),
+        mean_weights: DVector::from_vec(mean_weights),
         eigenvalues: root
             .field("eigenvalues")?
             .numbers_of_len("eigenvalues", nc)?,
