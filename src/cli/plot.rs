@@ -70,6 +70,21 @@ fn with_backend(
     }
 }
 
+type Chart<'a, DB, X, Y> = ChartContext<'a, DB, Cartesian2d<X, Y>>;
+
+fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
+    chart: &mut Chart<'a, DB, X, Y>,
+    position: SeriesLabelPosition,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .draw()
+}
+
 fn nrmse_range(curves: &[Curve], extra: f64) -> (f64, f64) {
     let mut lo = extra;
     let mut hi = extra;
@@ -159,14 +174,7 @@ fn fig3<DB: DrawingBackend>(
         .map_err(err)?
         .label(format!("ProMP ({} parameters)", promp.0))
         .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, GREY.filled()));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperLeft).map_err(err)?;
     root.present().map_err(err)
 }
 
@@ -223,14 +231,7 @@ fn components_plot<DB: DrawingBackend>(
         .map_err(err)?
         .label("ProMP (all weights)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREY.stroke_width(1)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(err)?;
     root.present().map_err(err)
 }
 

@@ -204,7 +204,18 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
         None => (dofs, demos),
         Some(cols) => {
             let mut idx = Vec::with_capacity(cols.len());
-            for c in cols {
+            for (ci, c) in cols.iter().enumerate() {
+                if let Some(j) = cols[..ci].iter().position(|n| n == c) {
+                    return Err(IoError::content(
+                        "--columns",
+                        Location::default(),
+                        Problem::DuplicateColumn {
+                            name: c.clone(),
+                            first: j + 1,
+                            second: ci + 1,
+                        },
+                    ));
+                }
                 let Some(i) = dofs.iter().position(|n| n == c) else {
                     return Err(IoError::content(
                         &first.file,
@@ -293,6 +304,11 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("'z'") && e.contains("DoFs: x"), "{e}");
+        let twice = vec!["x".to_string(), "x".to_string()];
+        let e = dataset_from_sources(&[src("a.csv", "t,x\n0,1\n1,2\n")], Some(&twice))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("appears twice"), "{e}");
     }
 
     #[test]

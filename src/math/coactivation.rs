@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, DVector};
 use super::error::{MathError, Result};
 use super::gaussian::Gaussian;
 use super::linalg::symmetrize;
+use super::pro_primos::ProPrimos;
 
 /// The d-dimensional distribution of one time step, N(Ψ_zμ_ω, Ψ_zFFᵀΨ_zᵀ + σ_τ²I), for weights
 /// with mean `mean` and covariance factor `factor` (Σ_ω = FFᵀ) on basis values `phi` = Φ(z).
@@ -78,6 +79,45 @@ pub fn coactivate(g1: &Gaussian, a1: f64, g2: &Gaussian, a2: f64) -> Result<Gaus
     Gaussian::new(mean, cov)
 }
 
+/// Co-activates two Pro-PriMos over a set of phases: at phase z_k the step distributions of
+/// both (with their α distributions) are combined with activations `activations[k]` = (a₁, a₂).
+/// Both models need the same DoFs and σ_τ² > 0 (or full-rank step covariances).
+pub fn coactivate_models(
+    first: (&ProPrimos, &Gaussian),
+    second: (&ProPrimos, &Gaussian),
+    phases: &[f64],
+    activations: &[(f64, f64)],
+) -> Result<Vec<Gaussian>> {
+    let (m1, al1) = first;
+    let (m2, al2) = second;
+    if m1.dofs() != m2.dofs() {
+        return Err(MathError::WrongLength {
+            what: "DoFs of the second primitive",
+            expected: m1.dofs().len(),
+            got: m2.dofs().len(),
+        });
+    }
+    if activations.len() != phases.len() {
+        return Err(MathError::WrongLength {
+            what: "activation pairs (one per phase)",
+            expected: phases.len(),
+            got: activations.len(),
+        });
+    }
+    let d = m1.dofs().len();
+    let (w1, f1) = (m1.weights(&al1.mean)?, m1.weight_factor(al1));
+    let (w2, f2) = (m2.weights(&al2.mean)?, m2.weight_factor(al2));
+    phases
+        .iter()
+        .zip(activations)
+        .map(|(&z, &(a1, a2))| {
+            let s1 = step_distribution(&m1.basis().eval(z), d, &w1, &f1, m1.noise_var())?;
+            let s2 = step_distribution(&m2.basis().eval(z), d, &w2, &f2, m2.noise_var())?;
+            coactivate(&s1, a1, &s2, a2)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -108,6 +148,50 @@ mod tests {
         assert!((c.cov - &a.cov).abs().max() < 1e-12);
         assert!(coactivate(&a, 0.0, &b, 0.0).is_err());
         assert!(coactivate(&a, 1.5, &b, 0.0).is_err());
+    }
+
+    #[test]
+    fn blending_two_models_moves_from_one_to_the_other() {
+        use crate::math::params::FitParams;
+        use crate::math::synthetic::wave_dataset;
+        let params = FitParams::new(6, None, 1e-6).unwrap();
+        let m1 = ProPrimos::fit(&wave_dataset(6, 2, 30).unwrap(), &params, 2)
+            .unwrap()
+            .with_noise(1e-4)
+            .unwrap();
+        let shifted = wave_dataset(9, 2, 30).unwrap(); // another family
+        let m2 = ProPrimos::fit(&shifted, &params, 2)
+            .unwrap()
+            .with_noise(1e-4)
+            .unwrap();
+        let phases = [0.0, 0.5, 1.0];
+        let acts = [(1.0, 0.0), (0.5, 0.5), (0.0, 1.0)];
+        let out = coactivate_models(
+            (&m1, m1.alpha_distribution()),
+            (&m2, m2.alpha_distribution()),
+            &phases,
+            &acts,
+        )
+        .unwrap();
+        let synth1 = m1.synthesizer(&phases);
+        let (mu1, sd1) = m1.band(m1.alpha_distribution(), &synth1).unwrap();
+        let (mu2, _) = m2
+            .band(m2.alpha_distribution(), &m2.synthesizer(&phases))
+            .unwrap();
+        for d in 0..2 {
+            assert!((out[0].mean[d] - mu1[(0, d)]).abs() < 1e-9);
+            assert!((out[0].cov[(d, d)].sqrt() - sd1[(0, d)]).abs() < 1e-9);
+            assert!((out[2].mean[d] - mu2[(2, d)]).abs() < 1e-9);
+        }
+        assert!(
+            coactivate_models(
+                (&m1, m1.alpha_distribution()),
+                (&m2, m2.alpha_distribution()),
+                &phases,
+                &acts[..2]
+            )
+            .is_err()
+        );
     }
 
     #[test]

@@ -5,7 +5,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::dataset::{Dataset, Demonstration};
 use super::error::{MathError, Result};
-use super::nrmse::{SquaredError, primos_errors};
+use super::nrmse::{pooled_nrmse, primos_errors};
 use super::parallel;
 use super::primos::PrincipalMovements;
 use super::promp::ProMp;
@@ -56,21 +56,14 @@ pub fn loo_nrmse(dataset: &Dataset, promp: &ProMp, components: &[usize]) -> Resu
     })
     .into_iter()
     .collect::<Result<Vec<_>>>()?;
-    let std = dataset.value_std();
-    (0..components.len())
-        .map(|c| {
-            per_demo
-                .iter()
-                .fold(SquaredError::default(), |acc, e| acc.merged(e[c]))
-                .nrmse(std, dataset)
-        })
-        .collect()
+    pooled_nrmse(&per_demo, components.len(), dataset)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::math::basis::phases;
+    use crate::math::nrmse::SquaredError;
     use crate::math::params::FitParams;
     use crate::math::primos::{alpha, weights_of};
     use crate::math::synthetic::wave_dataset;

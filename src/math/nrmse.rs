@@ -141,8 +141,18 @@ pub fn primos_nrmse(
     })
     .into_iter()
     .collect::<Result<Vec<_>>>()?;
+    pooled_nrmse(&per_demo, components.len(), dataset)
+}
+
+/// NRMSE of column c of per-demonstration errors (one row per demonstration), pooled over all
+/// demonstrations, against the std of the whole dataset.
+pub(crate) fn pooled_nrmse(
+    per_demo: &[Vec<SquaredError>],
+    columns: usize,
+    dataset: &Dataset,
+) -> Result<Vec<f64>> {
     let std = dataset.value_std();
-    (0..components.len())
+    (0..columns)
         .map(|c| {
             per_demo
                 .iter()

@@ -422,6 +422,23 @@ mod tests {
     }
 
     #[test]
+    fn samples_match_alpha_moments() {
+        let (_, m) = model(3);
+        let dist = m.alpha_distribution();
+        let n = 50_000;
+        let xs = m.sample(dist, &mut Rng::new(5), n);
+        let mean = xs.iter().fold(DVector::zeros(3), |acc, x| acc + x) / n as f64;
+        let mut cov = DMatrix::zeros(3, 3);
+        for x in &xs {
+            cov += (x - &mean) * (x - &mean).transpose();
+        }
+        cov /= n as f64;
+        let scale = dist.cov.abs().max();
+        assert!((mean - &dist.mean).abs().max() < 0.03 * scale.sqrt());
+        assert!((cov - &dist.cov).abs().max() < 0.03 * scale);
+    }
+
+    #[test]
     fn parts_round_trip_and_shape_checks() {
         let (_, m) = model(2);
         let back = ProPrimos::from_parts(m.to_parts()).unwrap();
