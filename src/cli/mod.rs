@@ -5,6 +5,7 @@ mod args;
 mod commands;
 mod experiment;
 mod plot;
+mod robot;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -22,6 +23,8 @@ pub enum CliError {
     Io(#[from] IoError),
     #[error(transparent)]
     Math(#[from] MathError),
+    #[error(transparent)]
+    Robot(#[from] crate::robot::RobotError),
     #[error("{0}")]
     Usage(String),
     #[error("cannot draw the plot {file}: {reason}")]
@@ -57,6 +60,8 @@ enum Command {
     /// The paper's comparison: parameters against NRMSE for PriMos and a full CPCA grid, plus the
     /// leave-one-out curve, written as JSON and SVG/PNG plots.
     Experiment(experiment::ExperimentArgs),
+    /// Forward kinematics of a URDF: the world position of every link, as JSON.
+    Fk(robot::FkArgs),
 }
 
 /// Options shared by every command that reads demonstrations.
@@ -122,6 +127,7 @@ pub fn main() -> ExitCode {
         Some(Command::Fit(a)) => commands::fit(&a),
         Some(Command::Sample(a)) => commands::sample(&a),
         Some(Command::Experiment(a)) => experiment::run(&a),
+        Some(Command::Fk(a)) => robot::fk(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

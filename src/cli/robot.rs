@@ -1,0 +1,74 @@
+//! `primos fk` and `primos render` (SPEC §8): a URDF with its meshes, posed by `--joints`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliError;
+use crate::robot::fk::parse_joint_list;
+use crate::robot::{Robot, load_urdf_file};
+
+#[derive(Args, Debug)]
+pub struct RobotArgs {
+    /// The robot description (URDF).
+    #[arg(value_name = "URDF")]
+    urdf: PathBuf,
+    /// A folder holding ROS packages: `package://PKG/…` is looked up as DIR/PKG/…, before
+    /// ROS_PACKAGE_PATH. Repeat for several folders.
+    #[arg(long = "package-path", value_name = "DIR")]
+    package_paths: Vec<PathBuf>,
+    /// Joint values "NAME=VALUE,…" (radians or metres); joints not named are at 0.
+    #[arg(
+        long,
+        value_name = "LIST",
+        default_value = "",
+        allow_hyphen_values = true
+    )]
+    joints: String,
+}
+
+impl RobotArgs {
+    /// Loads the robot (mesh problems are printed as warnings) and the joint values.
+    pub fn load(&self) -> Result<(Robot, Vec<f64>), CliError> {
+        let (robot, warnings) = load_urdf_file(&self.urdf, &self.package_paths)?;
+        for w in &warnings {
+            eprintln!("primos: warning: {w}");
+        }
+        let named = parse_joint_list(&self.joints)?;
+        let q = robot.joint_values(&named)?;
+        Ok((robot, q))
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct FkArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+}
+
+/// Prints `{"links": {"LINK": [x, y, z], …}}` in the URDF's link order.
+pub fn fk(a: &FkArgs) -> Result<(), CliError> {
+    let (robot, q) = a.robot.load()?;
+    let poses = robot.forward(&q);
+    let entries: Vec<String> = robot
+        .links
+        .iter()
+        .zip(&poses)
+        .map(|(l, p)| {
+            let t = p.translation.vector;
+            format!(
+                "    {}: [{}, {}, {}]",
+                serde_json::to_string(&l.name).unwrap_or_default(),
+                json_number(t.x),
+                json_number(t.y),
+                json_number(t.z)
+            )
+        })
+        .collect();
+    println!("{{\n  \"links\": {{\n{}\n  }}\n}}", entries.join(",\n"));
+    Ok(())
+}
+
+fn json_number(x: f64) -> String {
+    serde_json::to_string(&x).unwrap_or_else(|_| "null".into())
+}

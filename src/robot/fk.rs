@@ -1,0 +1,135 @@
+//! Forward kinematics on nalgebra isometries: the world pose of every link for a set of joint
+//! values, and the end-effector path of a trajectory.
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
+
+use super::error::{Result, RobotError};
+use super::model::{JointKind, Robot};
+
+impl Robot {
+    /// Joint values (one per joint, by index) from `name=value` pairs; joints not named are 0
+    /// and mimic joints follow their targets.
+    pub fn joint_values(&self, named: &[(String, f64)]) -> Result<Vec<f64>> {
+        let mut q = vec![0.0; self.joints.len()];
+        for (name, value) in named {
+            let Some(j) = self
+                .joint(name)
+                .filter(|&j| self.joints[j].kind.is_movable())
+            else {
+                return Err(RobotError::UnknownJoint {
+                    name: name.clone(),
+                    available: self
+                        .active_joints()
+                        .iter()
+                        .map(|&j| self.joints[j].name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                });
+            };
+            q[j] = *value;
+        }
+        self.apply_mimics(&mut q);
+        Ok(q)
+    }
+
+    /// Sets every mimic joint from its target: q = multiplier · q_target + offset (targets first,
+    /// so chains of mimics resolve).
+    pub fn apply_mimics(&self, q: &mut [f64]) {
+        for _ in 0..self.joints.len() {
+            let mut changed = false;
+            for (j, joint) in self.joints.iter().enumerate() {
+                if let Some(m) = joint.mimic {
+                    let v = m.multiplier * q[m.joint] + m.offset;
+                    if q[j] != v {
+                        q[j] = v;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+    }
+
+    /// `world_from_link` of every link (the root link is the world frame), written into `out`.
+    pub fn forward_into(&self, q: &[f64], out: &mut Vec<Isometry3<f64>>) {
+        out.clear();
+        out.resize(self.links.len(), Isometry3::identity());
+        for &ji in &self.order {
+            let j = &self.joints[ji];
+            let v = q.get(ji).copied().unwrap_or(0.0);
+            let joint_from_child = match j.kind {
+                JointKind::Revolute | JointKind::Continuous => Isometry3::from_parts(
+                    Translation3::identity(),
+                    UnitQuaternion::from_axis_angle(&j.axis, v),
+                ),
+                JointKind::Prismatic => Isometry3::from_parts(
+                    Translation3::from(j.axis.into_inner() * v),
+                    UnitQuaternion::identity(),
+                ),
+                JointKind::Fixed => Isometry3::identity(),
+            };
+            out[j.child] = out[j.parent] * j.parent_from_joint * joint_from_child;
+        }
+    }
+
+    /// `world_from_link` of every link.
+    pub fn forward(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
+        let mut out = Vec::new();
+        self.forward_into(q, &mut out);
+        out
+    }
+
+    /// World position of `link` along a sequence of joint configurations.
+    pub fn link_path(&self, link: usize, configurations: &[Vec<f64>]) -> Vec<Point3<f64>> {
+        let mut poses = Vec::new();
+        configurations
+            .iter()
+            .map(|q| {
+                self.forward_into(q, &mut poses);
+                Point3::from(poses[link].translation.vector)
+            })
+            .collect()
+    }
+
+    /// The end effector: the deepest link of the tree along the first child at every step
+    /// (for an arm, its last link).
+    pub fn end_effector(&self) -> usize {
+        // pick the link with the longest chain of joints to the root; ties: the first
+        let mut depth = vec![0usize; self.links.len()];
+        for &ji in &self.order {
+            let j = &self.joints[ji];
+            depth[j.child] = depth[j.parent] + 1;
+        }
+        let mut best = self.root;
+        for (i, &d) in depth.iter().enumerate() {
+            if d > depth[best] {
+                best = i;
+            }
+        }
+        best
+    }
+}
+
+/// Parses `"name=value,name=value"` (SPEC §8 `--joints`).
+pub fn parse_joint_list(text: &str) -> Result<Vec<(String, f64)>> {
+    text.split(',')
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .map(|part| {
+            let (name, value) = part
+                .split_once('=')
+                .ok_or_else(|| RobotError::BadJointList(format!("'{part}' is not name=value")))?;
+            let v: f64 = value
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite())
+                .ok_or_else(|| {
+                    RobotError::BadJointList(format!("'{}' is not a finite number", value.trim()))
+                })?;
+            Ok((name.trim().to_string(), v))
+        })
+        .collect()
+}

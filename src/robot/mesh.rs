@@ -1,0 +1,316 @@
+//! Mesh files of a robot description (STL, COLLADA, OBJ through `mesh-loader`) and where to find
+//! them: ROS `package://` URIs, `file://` URIs and paths relative to the URDF (SPEC §10), or a set
+//! of files in memory (the browser picks files, it has no filesystem).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use super::error::Warning;
+
+/// A triangle mesh ready for drawing: positions, unit normals, optional per-vertex colours.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TriMesh {
+    pub positions: Vec<[f32; 3]>,
+    pub normals: Vec<[f32; 3]>,
+    /// Per-vertex RGBA from the file's own materials, when it has any.
+    pub colors: Option<Vec<[f32; 4]>>,
+    /// 32-bit indices: big meshes keep every vertex addressable.
+    pub indices: Vec<u32>,
+}
+
+impl TriMesh {
+    /// Axis-aligned bounds (min, max); `None` for an empty mesh.
+    pub fn bounds(&self) -> Option<([f32; 3], [f32; 3])> {
+        let first = *self.positions.first()?;
+        let mut lo = first;
+        let mut hi = first;
+        for p in &self.positions {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        Some((lo, hi))
+    }
+}
+
+/// Where mesh files come from.
+pub trait MeshSource {
+    /// The bytes of the file a URDF `filename` refers to, and the name to show (and to take the
+    /// extension from); a [`Warning`] that says where it looked when it is not found.
+    fn read(&self, uri: &str) -> Result<(String, Vec<u8>), Warning>;
+}
+
+/// No mesh files at all (robots made of primitive shapes).
+pub struct NoMeshes;
+
+impl MeshSource for NoMeshes {
+    fn read(&self, uri: &str) -> Result<(String, Vec<u8>), Warning> {
+        Err(Warning(format!(
+            "mesh '{uri}' was not loaded: no mesh files are available"
+        )))
+    }
+}
+
+/// Mesh files on disk, resolved the ROS way.
+#[derive(Debug, Clone, Default)]
+pub struct FileMeshes {
+    /// Folder of the URDF file (relative paths and `file://` without a leading slash).
+    pub base_dir: PathBuf,
+    /// `--package-path` folders, searched first; each holds packages as sub-folders.
+    pub package_paths: Vec<PathBuf>,
+    /// Whether to search `ROS_PACKAGE_PATH` after the package paths.
+    pub use_ros_package_path: bool,
+}
+
+impl FileMeshes {
+    /// Every place a URI may live, in the order they are tried.
+    pub fn candidates(&self, uri: &str) -> Vec<PathBuf> {
+        if let Some(rest) = uri.strip_prefix("package://") {
+            let (pkg, path) = rest.split_once('/').unwrap_or((rest, ""));
+            let mut roots = self.package_paths.clone();
+            if self.use_ros_package_path {
+                if let Some(env) = std::env::var_os("ROS_PACKAGE_PATH") {
+                    roots.extend(std::env::split_paths(&env));
+                }
+            }
+            roots.iter().map(|r| r.join(pkg).join(path)).collect()
+        } else if let Some(rest) = uri.strip_prefix("file://") {
+            let p = Path::new(rest);
+            vec![if p.is_absolute() {
+                p.to_path_buf()
+            } else {
+                self.base_dir.join(p)
+            }]
+        } else {
+            let p = Path::new(uri);
+            vec![if p.is_absolute() {
+                p.to_path_buf()
+            } else {
+                self.base_dir.join(p)
+            }]
+        }
+    }
+}
+
+impl MeshSource for FileMeshes {
+    fn read(&self, uri: &str) -> Result<(String, Vec<u8>), Warning> {
+        let candidates = self.candidates(uri);
+        for c in &candidates {
+            if c.is_file() {
+                return std::fs::read(c)
+                    .map(|b| (c.display().to_string(), b))
+                    .map_err(|e| {
+                        Warning(format!("mesh '{uri}': cannot read {}: {e}", c.display()))
+                    });
+            }
+        }
+        let looked = if candidates.is_empty() {
+            "no package path was given (use --package-path)".to_string()
+        } else {
+            format!(
+                "looked in {}",
+                candidates
+                    .iter()
+                    .map(|c| c.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
+        Err(Warning(format!("mesh '{uri}' was not found: {looked}")))
+    }
+}
+
+/// Files held in memory, found by file name (what a user picked together with the URDF).
+#[derive(Debug, Clone, Default)]
+pub struct MemoryMeshes {
+    pub files: HashMap<String, Vec<u8>>,
+}
+
+impl MeshSource for MemoryMeshes {
+    fn read(&self, uri: &str) -> Result<(String, Vec<u8>), Warning> {
+        let name = uri.rsplit(['/', '\\']).next().unwrap_or(uri);
+        self.files
+            .get(name)
+            .map(|b| (name.to_string(), b.clone()))
+            .ok_or_else(|| {
+                Warning(format!(
+                    "mesh '{uri}' was not among the files given (looked for '{name}')"
+                ))
+            })
+    }
+}
+
+/// Reads and scales one mesh; any failure is a warning naming the file.
+pub fn load_mesh(source: &dyn MeshSource, uri: &str, scale: [f64; 3]) -> Result<TriMesh, Warning> {
+    let (name, bytes) = source.read(uri)?;
+    parse_mesh(&name, &bytes, scale)
+}
+
+/// Parses STL, COLLADA or OBJ bytes (the type from the name's extension or the contents).
+pub fn parse_mesh(name: &str, bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, Warning> {
+    let loader = mesh_loader::Loader::default();
+    let scene = std::panic::catch_unwind(|| loader.load_from_slice(bytes, name))
+        .map_err(|_| {
+            Warning(format!(
+                "mesh '{name}' could not be read: the file is corrupt"
+            ))
+        })?
+        .map_err(|e| Warning(format!("mesh '{name}' could not be read: {e}")))?;
+    let s = [scale[0] as f32, scale[1] as f32, scale[2] as f32];
+    let mut out = TriMesh {
+        positions: Vec::new(),
+        normals: Vec::new(),
+        colors: None,
+        indices: Vec::new(),
+    };
+    let any_color = scene.materials.iter().any(|m| m.color.diffuse.is_some());
+    let mut colors = Vec::new();
+    for (mi, mesh) in scene.meshes.iter().enumerate() {
+        let base = out.positions.len() as u32;
+        let nv = mesh.vertices.len();
+        let color = scene
+            .materials
+            .get(mi)
+            .and_then(|m| m.color.diffuse)
+            .unwrap_or([0.75, 0.75, 0.78, 1.0]);
+        for v in &mesh.vertices {
+            out.positions.push([v[0] * s[0], v[1] * s[1], v[2] * s[2]]);
+        }
+        if any_color {
+            colors.extend(std::iter::repeat_n(color, nv));
+        }
+        let valid = |f: &[u32; 3]| f.iter().all(|&i| (i as usize) < nv);
+        out.indices.extend(
+            mesh.faces
+                .iter()
+                .filter(|f| valid(f))
+                .flat_map(|f| f.map(|i| i + base)),
+        );
+        if mesh.normals.len() == nv {
+            // normals transform with the inverse scale
+            for n in &mesh.normals {
+                out.normals
+                    .push(normalize([n[0] / s[0], n[1] / s[1], n[2] / s[2]]));
+            }
+        } else {
+            let start = out.normals.len();
+            out.normals.resize(start + nv, [0.0; 3]);
+            let faces: Vec<[u32; 3]> = mesh.faces.iter().filter(|f| valid(f)).copied().collect();
+            accumulate_normals(
+                &out.positions[base as usize..],
+                &faces,
+                &mut out.normals[start..],
+            );
+        }
+    }
+    if out.indices.is_empty() {
+        return Err(Warning(format!("mesh '{name}' has no triangles")));
+    }
+    if any_color {
+        out.colors = Some(colors);
+    }
+    Ok(out)
+}
+
+fn normalize(v: [f32; 3]) -> [f32; 3] {
+    let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if l > 0.0 && l.is_finite() {
+        [v[0] / l, v[1] / l, v[2] / l]
+    } else {
+        [0.0, 0.0, 1.0]
+    }
+}
+
+/// Area-weighted vertex normals from the faces.
+fn accumulate_normals(positions: &[[f32; 3]], faces: &[[u32; 3]], normals: &mut [[f32; 3]]) {
+    for f in faces {
+        let [a, b, c] = f.map(|i| positions[i as usize]);
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let n = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        for &i in f {
+            let t = &mut normals[i as usize];
+            for k in 0..3 {
+                t[k] += n[k];
+            }
+        }
+    }
+    for n in normals.iter_mut() {
+        *n = normalize(*n);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ASCII_STL: &str = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+
+    #[test]
+    fn reads_stl_and_scales() {
+        let m = parse_mesh("t.stl", ASCII_STL.as_bytes(), [2.0, 3.0, 1.0]).unwrap();
+        assert_eq!(m.indices.len(), 3);
+        let (lo, hi) = m.bounds().unwrap();
+        assert_eq!(lo, [0.0, 0.0, 0.0]);
+        assert_eq!(hi, [2.0, 3.0, 0.0]);
+        assert!((m.normals[0][2] - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn reads_obj() {
+        let obj = "v 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 2 3\n";
+        let m = parse_mesh("t.obj", obj.as_bytes(), [1.0; 3]).unwrap();
+        assert_eq!(m.indices.len(), 3);
+        // normal of the xz triangle (0,0,0),(1,0,0),(0,0,1) is −y
+        assert!((m.normals[0][1] + 1.0).abs() < 1e-6, "{:?}", m.normals[0]);
+    }
+
+    #[test]
+    fn corrupt_and_missing_files_are_warnings() {
+        let e = parse_mesh("x.stl", b"solid broken\nfacet normal", [1.0; 3]).unwrap_err();
+        assert!(e.0.contains("x.stl"), "{e}");
+        let src = FileMeshes {
+            base_dir: PathBuf::from("/nonexistent"),
+            package_paths: vec![PathBuf::from("/a"), PathBuf::from("/b")],
+            use_ros_package_path: false,
+        };
+        let e = load_mesh(&src, "package://pkg/meshes/m.stl", [1.0; 3]).unwrap_err();
+        assert!(
+            e.0.contains("/a/pkg/meshes/m.stl") && e.0.contains("/b/pkg/meshes/m.stl"),
+            "{e}"
+        );
+        let mem = MemoryMeshes::default();
+        assert!(
+            load_mesh(&mem, "package://p/m.dae", [1.0; 3])
+                .unwrap_err()
+                .0
+                .contains("'m.dae'")
+        );
+    }
+
+    #[test]
+    fn resolves_package_file_and_relative_uris() {
+        let src = FileMeshes {
+            base_dir: PathBuf::from("/robots/urdf"),
+            package_paths: vec![PathBuf::from("/ws")],
+            use_ros_package_path: false,
+        };
+        assert_eq!(
+            src.candidates("package://pkg/a/b.stl"),
+            vec![PathBuf::from("/ws/pkg/a/b.stl")]
+        );
+        assert_eq!(
+            src.candidates("file:///abs/m.dae"),
+            vec![PathBuf::from("/abs/m.dae")]
+        );
+        assert_eq!(
+            src.candidates("../meshes/m.obj"),
+            vec![PathBuf::from("/robots/urdf/../meshes/m.obj")]
+        );
+    }
+}

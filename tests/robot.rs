@@ -1,0 +1,275 @@
+//! Robots from URDF: forward kinematics against independent numbers, and bad robot files.
+
+mod common;
+
+use nalgebra::{Matrix4, Vector3};
+use primos::math::rng::Rng;
+use primos::robot::panda::builtin_panda;
+use primos::robot::{FileMeshes, NoMeshes, Robot, RobotError, Shape};
+
+fn pos(robot: &Robot, q: &[f64], link: &str) -> Vector3<f64> {
+    robot.forward(q)[robot.link(link).unwrap()]
+        .translation
+        .vector
+}
+
+fn close(a: Vector3<f64>, b: [f64; 3]) -> bool {
+    (a - Vector3::from(b)).norm() < 1e-9
+}
+
+#[test]
+fn builtin_panda_matches_published_facts() {
+    let (robot, warnings) = builtin_panda().unwrap();
+    assert!(warnings.is_empty());
+    let q = vec![0.0; robot.joints.len()];
+    assert!(close(pos(&robot, &q, "panda_link8"), [0.088, 0.0, 0.926]));
+    assert!(close(
+        pos(&robot, &q, "panda_hand_tcp"),
+        [0.088, 0.0, 0.8226]
+    ));
+    let names: Vec<&str> = robot
+        .active_joints()
+        .iter()
+        .map(|&j| robot.joints[j].name.as_str())
+        .collect();
+    assert_eq!(
+        names[..7],
+        [
+            "panda_joint1",
+            "panda_joint2",
+            "panda_joint3",
+            "panda_joint4",
+            "panda_joint5",
+            "panda_joint6",
+            "panda_joint7"
+        ]
+    );
+    assert_eq!(
+        robot.joints[robot.joint("panda_joint4").unwrap()].limits,
+        Some((-3.0718, -0.0698))
+    );
+}
+
+#[test]
+fn real_panda_with_meshes_agrees_with_builtin() {
+    let Some(datasets) = common::datasets() else {
+        return;
+    };
+    let robots = datasets.parent().unwrap().join("robots");
+    let urdf = robots.join("example-robot-data/robots/panda_description/urdf/panda.urdf");
+    let (real, warnings) = primos::robot::load_urdf_file(&urdf, &[robots.clone()]).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let meshes = real
+        .links
+        .iter()
+        .flat_map(|l| &l.visuals)
+        .filter(|v| matches!(&v.shape, Shape::Mesh { mesh: Some(_), .. }))
+        .count();
+    assert!(meshes >= 10, "{meshes} meshes loaded");
+    let (ours, _) = builtin_panda().unwrap();
+    let mut rng = Rng::new(4);
+    for _ in 0..20 {
+        let named: Vec<(String, f64)> = (1..=7)
+            .map(|i| (format!("panda_joint{i}"), rng.uniform() * 4.0 - 2.0))
+            .collect();
+        let qa = real.joint_values(&named).unwrap();
+        let qb = ours.joint_values(&named).unwrap();
+        for link in [
+            "panda_link1",
+            "panda_link4",
+            "panda_link7",
+            "panda_link8",
+            "panda_hand_tcp",
+        ] {
+            assert!(
+                (pos(&real, &qa, link) - pos(&ours, &qb, link)).norm() < 1e-12,
+                "{link}"
+            );
+        }
+    }
+    // without package paths the meshes are missing, but the robot still loads and says where it looked
+    let (_, warnings) = primos::robot::load_urdf_file(&urdf, &[]).unwrap();
+    assert!(
+        !warnings.is_empty() && warnings[0].0.contains("was not found"),
+        "{warnings:?}"
+    );
+}
+
+const PLANAR: &str = r#"<robot name="planar">
+  <link name="base"/><link name="upper"/><link name="lower"/><link name="tip"/>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="elbow" type="continuous"><origin xyz="0.7 0 0"/><parent link="upper"/><child link="lower"/><axis xyz="0 0 1"/></joint>
+  <joint name="end" type="fixed"><origin xyz="0.4 0 0"/><parent link="lower"/><child link="tip"/></joint>
+</robot>"#;
+
+#[test]
+fn two_link_planar_arm_in_closed_form() {
+    let (robot, _) = Robot::from_urdf("planar.urdf", PLANAR, &NoMeshes).unwrap();
+    for (a, b) in [(0.0, 0.0), (0.3, -1.1), (2.0, 0.5), (-1.0, 3.0)] {
+        let q = robot
+            .joint_values(&[("shoulder".into(), a), ("elbow".into(), b)])
+            .unwrap();
+        let x = 0.7 * f64::cos(a) + 0.4 * f64::cos(a + b);
+        let y = 0.7 * f64::sin(a) + 0.4 * f64::sin(a + b);
+        assert!(close(pos(&robot, &q, "tip"), [x, y, 0.0]));
+    }
+    assert_eq!(
+        robot.link_path(robot.end_effector(), &[vec![0.0; 3]])[0].x,
+        1.1
+    );
+}
+
+#[test]
+fn prismatic_and_mimic_joints() {
+    let urdf = r#"<robot name="slide">
+      <link name="base"/><link name="carriage"/><link name="twin"/>
+      <joint name="slide" type="prismatic"><origin xyz="0 0 1" rpy="0 0 1.5707963267948966"/><parent link="base"/><child link="carriage"/>
+        <axis xyz="1 0 0"/><limit lower="0" upper="2" effort="1" velocity="1"/></joint>
+      <joint name="follow" type="prismatic"><parent link="base"/><child link="twin"/><axis xyz="0 0 1"/>
+        <limit lower="-5" upper="5" effort="1" velocity="1"/><mimic joint="slide" multiplier="-2" offset="0.5"/></joint>
+    </robot>"#;
+    let (robot, _) = Robot::from_urdf("slide.urdf", urdf, &NoMeshes).unwrap();
+    let q = robot.joint_values(&[("slide".into(), 0.3)]).unwrap();
+    // the x axis of the rotated joint frame points along world y
+    assert!(close(pos(&robot, &q, "carriage"), [0.0, 0.3, 1.0]));
+    assert!(close(pos(&robot, &q, "twin"), [0.0, 0.0, -2.0 * 0.3 + 0.5]));
+}
+
+/// A straightforward reference: 4×4 matrices, R = Rz(yaw)·Ry(pitch)·Rx(roll), Rodrigues for the axis.
+fn reference_fk(robot: &Robot, q: &[f64]) -> Vec<Matrix4<f64>> {
+    let rot = |axis: Vector3<f64>, a: f64| {
+        let k = axis.normalize();
+        let kx = nalgebra::Matrix3::new(0.0, -k.z, k.y, k.z, 0.0, -k.x, -k.y, k.x, 0.0);
+        nalgebra::Matrix3::identity() + kx * a.sin() + kx * kx * (1.0 - a.cos())
+    };
+    let homog = |r: nalgebra::Matrix3<f64>, t: Vector3<f64>| {
+        let mut m = Matrix4::identity();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+        m.fixed_view_mut::<3, 1>(0, 3).copy_from(&t);
+        m
+    };
+    let mut out = vec![Matrix4::identity(); robot.links.len()];
+    for &ji in &robot.order {
+        let j = &robot.joints[ji];
+        let origin = j.parent_from_joint.to_homogeneous();
+        let motion = match j.kind {
+            primos::robot::JointKind::Revolute | primos::robot::JointKind::Continuous => {
+                homog(rot(j.axis.into_inner(), q[ji]), Vector3::zeros())
+            }
+            primos::robot::JointKind::Prismatic => {
+                homog(nalgebra::Matrix3::identity(), j.axis.into_inner() * q[ji])
+            }
+            primos::robot::JointKind::Fixed => Matrix4::identity(),
+        };
+        out[j.child] = out[j.parent] * origin * motion;
+    }
+    out
+}
+
+#[test]
+fn random_configurations_match_matrix_reference() {
+    let (robot, _) = builtin_panda().unwrap();
+    let mut rng = Rng::new(12);
+    for _ in 0..50 {
+        let mut q: Vec<f64> = (0..robot.joints.len())
+            .map(|_| rng.uniform() * 6.0 - 3.0)
+            .collect();
+        robot.apply_mimics(&mut q);
+        let got = robot.forward(&q);
+        let want = reference_fk(&robot, &q);
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g.to_homogeneous() - w).abs().max() < 1e-12);
+        }
+    }
+    // the origin rotation itself, checked against explicit Rz·Ry·Rx
+    let iso = primos::robot::model::pose([0.0; 3], [0.3, -0.2, 1.1]);
+    let (r, p, y) = (0.3f64, -0.2f64, 1.1f64);
+    let rx = nalgebra::Matrix3::new(1.0, 0.0, 0.0, 0.0, r.cos(), -r.sin(), 0.0, r.sin(), r.cos());
+    let ry = nalgebra::Matrix3::new(p.cos(), 0.0, p.sin(), 0.0, 1.0, 0.0, -p.sin(), 0.0, p.cos());
+    let rz = nalgebra::Matrix3::new(y.cos(), -y.sin(), 0.0, y.sin(), y.cos(), 0.0, 0.0, 0.0, 1.0);
+    assert!(
+        (iso.rotation.to_rotation_matrix().into_inner() - rz * ry * rx)
+            .abs()
+            .max()
+            < 1e-15
+    );
+}
+
+fn load(text: &str) -> Result<Robot, RobotError> {
+    Robot::from_urdf("bad.urdf", text, &NoMeshes).map(|(r, _)| r)
+}
+
+#[test]
+fn bad_robot_files_are_clear_errors() {
+    let msg = |t: &str| load(t).unwrap_err().to_string();
+    assert!(msg("<robot name='x'><link name='a'>").contains("bad.urdf: not a valid URDF"));
+    assert!(msg("<robot name='x'><link name='a'/><joint name='j' type='fixed'><parent link='a'/><child link='zz'/></joint></robot>")
+        .contains("joint 'j' names the child link 'zz', which does not exist"));
+    assert!(
+        msg("<robot name='x'><link name='a'/><link name='b'/></robot>")
+            .contains("2 root links (a, b)")
+    );
+    let cycle = "<robot name='x'><link name='a'/><link name='b'/>
+        <joint name='j1' type='fixed'><parent link='a'/><child link='b'/></joint>
+        <joint name='j2' type='fixed'><parent link='b'/><child link='a'/></joint></robot>";
+    assert!(msg(cycle).contains("cycle"));
+    let unknown = "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='weird'><parent link='a'/><child link='b'/></joint></robot>";
+    assert!(
+        msg(unknown).contains("not a valid URDF"),
+        "{}",
+        msg(unknown)
+    );
+    let mimic = "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/><limit lower='0' upper='1' effort='1' velocity='1'/><mimic joint='nope'/></joint></robot>";
+    assert!(msg(mimic).contains("mimics 'nope'"));
+    let err = primos::robot::load_urdf_file(std::path::Path::new("/nonexistent/robot.urdf"), &[])
+        .unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("/nonexistent/robot.urdf: cannot read it")
+    );
+    let (robot, _) = builtin_panda().unwrap();
+    assert!(
+        robot
+            .joint_values(&[("elbow".into(), 1.0)])
+            .unwrap_err()
+            .to_string()
+            .contains("'elbow' is not a joint")
+    );
+}
+
+#[test]
+fn missing_and_corrupt_meshes_leave_the_robot_loadable() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("pkg/meshes")).unwrap();
+    std::fs::write(
+        dir.path().join("pkg/meshes/broken.stl"),
+        b"solid x\nfacet normal 0 0",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("pkg/meshes/good.stl"),
+        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n",
+    )
+    .unwrap();
+    let urdf = r#"<robot name="m"><link name="a">
+        <visual><geometry><mesh filename="package://pkg/meshes/good.stl" scale="2 2 2"/></geometry></visual>
+        <visual><geometry><mesh filename="package://pkg/meshes/broken.stl"/></geometry></visual>
+        <visual><geometry><mesh filename="package://elsewhere/m.dae"/></geometry></visual>
+      </link></robot>"#;
+    let meshes = FileMeshes {
+        base_dir: dir.path().to_path_buf(),
+        package_paths: vec![dir.path().to_path_buf()],
+        use_ros_package_path: false,
+    };
+    let (robot, warnings) = Robot::from_urdf("m.urdf", urdf, &meshes).unwrap();
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    assert!(warnings[0].0.contains("broken.stl"));
+    assert!(
+        warnings[1].0.contains("package://elsewhere/m.dae") && warnings[1].0.contains("looked in")
+    );
+    let Shape::Mesh { mesh: Some(m), .. } = &robot.links[0].visuals[0].shape else {
+        panic!()
+    };
+    assert_eq!(m.bounds().unwrap().1, [2.0, 2.0, 0.0]);
+}
