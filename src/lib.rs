@@ -4,6 +4,7 @@
 
 pub mod io;
 pub mod math;
+pub mod render;
 pub mod robot;
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -25,6 +25,8 @@ pub enum CliError {
     Math(#[from] MathError),
     #[error(transparent)]
     Robot(#[from] crate::robot::RobotError),
+    #[error(transparent)]
+    Render(#[from] crate::render::offscreen::RenderError),
     #[error("{0}")]
     Usage(String),
     #[error("cannot draw the plot {file}: {reason}")]
@@ -62,6 +64,8 @@ enum Command {
     Experiment(experiment::ExperimentArgs),
     /// Forward kinematics of a URDF: the world position of every link, as JSON.
     Fk(robot::FkArgs),
+    /// Draw a URDF robot headless (software rendering works) and write a PNG image.
+    Render(robot::RenderArgs),
 }
 
 /// Options shared by every command that reads demonstrations.
@@ -128,6 +132,7 @@ pub fn main() -> ExitCode {
         Some(Command::Sample(a)) => commands::sample(&a),
         Some(Command::Experiment(a)) => experiment::run(&a),
         Some(Command::Fk(a)) => robot::fk(&a),
+        Some(Command::Render(a)) => robot::render(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -72,3 +72,42 @@ pub fn fk(a: &FkArgs) -> Result<(), CliError> {
 fn json_number(x: f64) -> String {
     serde_json::to_string(&x).unwrap_or_else(|_| "null".into())
 }
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Image size in pixels, WIDTHxHEIGHT.
+    #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Where to write the PNG image.
+    #[arg(short, long, value_name = "OUT.png")]
+    output: PathBuf,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT"))?;
+    let p = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&v| v > 0)
+            .ok_or_else(|| format!("'{v}' is not a positive whole number"))
+    };
+    Ok((p(w)?, p(h)?))
+}
+
+/// Draws the posed robot headless and writes a PNG.
+pub fn render(a: &RenderArgs) -> Result<(), CliError> {
+    let (robot, q) = a.robot.load()?;
+    let (w, h) = a.size;
+    let image = crate::render::offscreen::render_robot(&robot, &q, w, h)?;
+    let png = image.to_png()?;
+    std::fs::write(&a.output, png).map_err(|e| crate::render::offscreen::RenderError::Write {
+        file: a.output.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    Ok(())
+}

@@ -1,0 +1,11 @@
+//! Drawing robots with wgpu (WGSL in `shaders/`): primitives and meshes, an orbit camera, and one
+//! renderer used offscreen (CLI, tests) and inside the editor.
+
+pub mod camera;
+pub mod geometry;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod offscreen;
+pub mod renderer;
+
+pub use camera::OrbitCamera;
+pub use renderer::{Frame, Polyline, RobotRenderer};
