@@ -57,7 +57,8 @@ fn real_panda_with_meshes_agrees_with_builtin() {
     };
     let robots = datasets.parent().unwrap().join("robots");
     let urdf = robots.join("example-robot-data/robots/panda_description/urdf/panda.urdf");
-    let (real, warnings) = primos::robot::load_urdf_file(&urdf, &[robots.clone()]).unwrap();
+    let (real, warnings) =
+        primos::robot::load_urdf_file(&urdf, std::slice::from_ref(&robots)).unwrap();
     assert!(warnings.is_empty(), "{warnings:?}");
     let meshes = real
         .links

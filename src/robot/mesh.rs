@@ -69,10 +69,10 @@ impl FileMeshes {
         if let Some(rest) = uri.strip_prefix("package://") {
             let (pkg, path) = rest.split_once('/').unwrap_or((rest, ""));
             let mut roots = self.package_paths.clone();
-            if self.use_ros_package_path {
-                if let Some(env) = std::env::var_os("ROS_PACKAGE_PATH") {
-                    roots.extend(std::env::split_paths(&env));
-                }
+            if self.use_ros_package_path
+                && let Some(env) = std::env::var_os("ROS_PACKAGE_PATH")
+            {
+                roots.extend(std::env::split_paths(&env));
             }
             roots.iter().map(|r| r.join(pkg).join(path)).collect()
         } else if let Some(rest) = uri.strip_prefix("file://") {
