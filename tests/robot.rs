@@ -274,3 +274,43 @@ fn missing_and_corrupt_meshes_leave_the_robot_loadable() {
     };
     assert_eq!(m.bounds().unwrap().1, [2.0, 2.0, 0.0]);
 }
+
+#[test]
+fn dof_names_map_to_joints() {
+    use primos::robot::mapping::{map_dofs, pose_from_frame};
+    let (robot, _) = builtin_panda().unwrap();
+    let names = |m: &[Option<usize>]| {
+        m.iter()
+            .map(|j| j.map(|j| robot.joints[j].name.clone()))
+            .collect::<Vec<_>>()
+    };
+    // panda_reach_target: d0…d6 by order of the movable joints
+    let dofs: Vec<String> = (0..7).map(|i| format!("d{i}")).collect();
+    let m = map_dofs(&dofs, &robot);
+    assert_eq!(names(&m)[6].as_deref(), Some("panda_joint7"));
+    assert_eq!(names(&m)[0].as_deref(), Some("panda_joint1"));
+    // exact and case-insensitive names win; unmatched DoFs stay unmapped then
+    let dofs = vec![
+        "PANDA_JOINT2".to_string(),
+        "panda_joint1".to_string(),
+        "time_of_day".to_string(),
+    ];
+    let m = map_dofs(&dofs, &robot);
+    assert_eq!(
+        names(&m),
+        vec![
+            Some("panda_joint2".into()),
+            Some("panda_joint1".into()),
+            None
+        ]
+    );
+    // display poses are clamped to the limits, mimics follow
+    let dofs = vec![
+        "panda_joint4".to_string(),
+        "panda_finger_joint1".to_string(),
+    ];
+    let m = map_dofs(&dofs, &robot);
+    let q = pose_from_frame(&robot, &m, &[1.0, 0.5]);
+    assert_eq!(q[robot.joint("panda_joint4").unwrap()], -0.0698);
+    assert_eq!(q[robot.joint("panda_finger_joint2").unwrap()], 0.04);
+}

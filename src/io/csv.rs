@@ -35,13 +35,12 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
         .has_headers(false)
         .flexible(true)
         .comment(Some(b'#'))
-        .trim(::csv::Trim::All)
         .from_reader(bytes);
 
     let mut records = reader.byte_records();
     let header = loop {
         match records.next() {
-            Some(Ok(r)) if r.iter().all(|f| f.is_empty()) && r.len() <= 1 => continue,
+            Some(Ok(r)) if r.iter().all(|f| f.trim_ascii().is_empty()) && r.len() <= 1 => continue,
             Some(Ok(r)) => break r,
             Some(Err(e)) => return Err(csv_error(file, &e)),
             None => return Err(err(Location::default(), Problem::Empty)),
@@ -52,6 +51,7 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
         .map_or(header_no + 1, |p| p.line() as usize);
     let names: Vec<String> = header
         .iter()
+        .map(|f| f.trim_ascii())
         .map(|f| {
             String::from_utf8(f.to_vec())
                 .map_err(|_| err(Location::line(header_line_no), Problem::NotUtf8))
@@ -102,10 +102,15 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
 
     let mut t: Vec<f64> = Vec::new();
     let mut values: Vec<f64> = Vec::new(); // row-major while reading
-    for rec in records {
-        let rec = rec.map_err(|e| csv_error(file, &e))?;
+    // one record buffer for every row: no allocation per line
+    drop(records);
+    let mut rec = ::csv::ByteRecord::new();
+    while reader
+        .read_byte_record(&mut rec)
+        .map_err(|e| csv_error(file, &e))?
+    {
         let line = rec.position().map_or(0, |p| p.line() as usize);
-        if rec.len() == 1 && rec.get(0).is_some_and(|f| f.is_empty()) {
+        if rec.len() == 1 && rec.get(0).is_some_and(|f| f.trim_ascii().is_empty()) {
             continue; // a blank line
         }
         if rec.len() != names.len() {
@@ -118,9 +123,8 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
             ));
         }
         let cell = |i: usize| -> Result<f64> {
-            let raw = rec.get(i).unwrap_or_default();
-            let text = String::from_utf8_lossy(raw);
-            let problem_cell = || (text.to_string(), names[i].clone());
+            let raw = rec.get(i).unwrap_or_default().trim_ascii();
+            let problem_cell = || (String::from_utf8_lossy(raw).into_owned(), names[i].clone());
             let v: f64 = std::str::from_utf8(raw)
                 .ok()
                 .and_then(parse_number)

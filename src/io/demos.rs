@@ -145,9 +145,9 @@ fn parse_source(src: &Source) -> Result<FileDemos> {
 /// Builds one dataset from several files: DoFs matched by name in the first file's order, then
 /// restricted to `columns` (in the order given) when present.
 pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> Result<Dataset> {
-    let files = sources
-        .iter()
-        .map(parse_source)
+    // files parse independently: in parallel where threads exist
+    let files = crate::math::parallel::map(sources, parse_source)
+        .into_iter()
         .collect::<Result<Vec<_>>>()?;
     let Some(first) = files.first() else {
         return Err(IoError::content(

@@ -12,7 +12,7 @@ pub mod gaussian;
 pub mod linalg;
 pub mod loo;
 pub mod nrmse;
-mod parallel;
+pub(crate) mod parallel;
 pub mod params;
 pub mod primos;
 pub mod pro_primos;
