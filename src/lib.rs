@@ -2,6 +2,7 @@
 //!
 //! Layers, one way: [`math`] (no UI, no filesystem) → [`io`] (CSV/JSON) → the command line.
 
+pub mod app;
 pub mod io;
 pub mod math;
 pub mod render;

@@ -118,15 +118,8 @@ pub fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        None => {
-            // The editor arrives with its own issue; until then the bare command explains itself.
-            use clap::CommandFactory;
-            let _ = Cli::command().print_help();
-            println!(
-                "\n\nThe interactive editor is not part of this build yet; use the commands above."
-            );
-            Ok(())
-        }
+        None => crate::app::run_native()
+            .map_err(|e| CliError::Usage(format!("the editor could not start: {e}"))),
         Some(Command::Eval(a)) => commands::eval(&a),
         Some(Command::Fit(a)) => commands::fit(&a),
         Some(Command::Sample(a)) => commands::sample(&a),

@@ -34,8 +34,14 @@ impl OrbitCamera {
         cam
     }
 
-    /// Keeps the angles and moves target and distance so the box fills the view.
+    /// Keeps the angles and moves target and distance so the box fills a square view.
     pub fn frame(&mut self, lo: [f64; 3], hi: [f64; 3]) {
+        self.frame_for_aspect(lo, hi, 1.0);
+    }
+
+    /// Like [`Self::frame`] for a viewport of the given aspect ratio (width / height): a tall
+    /// view uses its narrower horizontal field of view.
+    pub fn frame_for_aspect(&mut self, lo: [f64; 3], hi: [f64; 3], aspect: f32) {
         if !(lo.iter().chain(&hi).all(|v| v.is_finite())) {
             return;
         }
@@ -49,7 +55,9 @@ impl OrbitCamera {
             / 2.0;
         let radius = radius.max(0.05) as f32;
         self.target = center.map(|c| c as f32);
-        self.distance = radius / (self.fov_y / 2.0).sin() * 1.1;
+        let half_y = self.fov_y / 2.0;
+        let half_x = (aspect.max(1e-3) * half_y.tan()).atan();
+        self.distance = radius / half_y.min(half_x).sin() * 1.05;
     }
 
     /// Turns the camera by mouse deltas (radians); the pitch stays short of the poles.

@@ -1,0 +1,347 @@
+//! The editor's model, apart from any widget: the demonstrations, the fit, the α of the sliders,
+//! the trajectories they give, playback and the robot pose. The UI only calls these methods, so
+//! everything here is testable headless.
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::io::{NamedTrajectory, Trajectories, trajectories_to_json};
+use crate::math::conditioning::ViaPoint;
+use crate::math::rng::Rng;
+use crate::math::synthetic::{POURING_DEMOS, pouring_dataset};
+use crate::math::trajectory::{Synthesizer, TimeGrid};
+use crate::math::{Dataset, FitParams, Gaussian, MathError, ProMp, ProPrimos};
+use crate::robot::Robot;
+use crate::robot::mapping::{map_dofs, pose_from_frame};
+
+/// Fit settings (persisted between runs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FitSettings {
+    pub basis: usize,
+    /// `None`: the default rule h(n).
+    pub width: Option<f64>,
+    pub ridge: f64,
+    pub components: usize,
+}
+
+impl Default for FitSettings {
+    fn default() -> Self {
+        Self {
+            basis: 20,
+            width: None,
+            ridge: 1e-6,
+            components: 5,
+        }
+    }
+}
+
+/// Steps of the editor's time grid.
+pub const STEPS: usize = 200;
+
+/// Everything the editor shows, derived from the data, the settings, the sliders and the vias.
+pub struct Editor {
+    pub dataset: Dataset,
+    pub dataset_name: String,
+    pub visible: Vec<bool>,
+    pub settings: FitSettings,
+    pub model: ProPrimos,
+    /// Explained variance of each component (fraction of the total).
+    pub explained: Vec<f64>,
+    /// Slider values: α = μ + L·s with LLᵀ = Σ of the active distribution (standardized).
+    pub sliders: Vec<f64>,
+    pub vias: Vec<ViaPoint>,
+    /// N(μ_α, Σ_α), conditioned on the via-points when there are any.
+    pub distribution: Gaussian,
+    factor: DMatrix<f64>,
+    pub duration: f64,
+    synth: Synthesizer,
+    grid: TimeGrid,
+    /// Current trajectory (T×d) for the sliders' α.
+    pub current: DMatrix<f64>,
+    /// Mean and standard deviation of the active Pro-PriMos distribution.
+    pub band: (DMatrix<f64>, DMatrix<f64>),
+    /// The full ProMP's ±σ, for comparison.
+    pub promp_band: (DMatrix<f64>, DMatrix<f64>),
+    pub samples: Vec<DMatrix<f64>>,
+    /// Playback phase in [0, 1].
+    pub phase: f64,
+    pub robot: Robot,
+    pub mapping: Vec<Option<usize>>,
+}
+
+impl Editor {
+    /// The editor on the built-in pouring set and a robot.
+    pub fn builtin(robot: Robot, settings: FitSettings) -> Result<Self, MathError> {
+        let dataset = pouring_dataset(POURING_DEMOS)?;
+        Self::new(dataset, "built-in pouring set".into(), robot, settings)
+    }
+
+    /// Fits a dataset.
+    pub fn new(
+        dataset: Dataset,
+        dataset_name: String,
+        robot: Robot,
+        settings: FitSettings,
+    ) -> Result<Self, MathError> {
+        let (model, explained, promp_factor, promp_mean) = fit(&dataset, &settings)?;
+        let duration = dataset.mean_duration();
+        let grid = TimeGrid::uniform(duration, STEPS)?;
+        let synth = model.synthesizer(grid.phases());
+        let promp_band = synth.band(&promp_mean, &promp_factor, 0.0)?;
+        let mapping = map_dofs(dataset.dofs(), &robot);
+        let nc = model.component_count();
+        let mut editor = Self {
+            visible: vec![true; dataset.len()],
+            dataset,
+            dataset_name,
+            settings,
+            distribution: model.alpha_distribution().clone(),
+            factor: DMatrix::zeros(nc, nc),
+            model,
+            explained,
+            sliders: vec![0.0; nc],
+            vias: Vec::new(),
+            duration,
+            current: DMatrix::zeros(0, 0),
+            band: (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0)),
+            promp_band,
+            samples: Vec::new(),
+            phase: 0.0,
+            synth,
+            grid,
+            robot,
+            mapping,
+        };
+        editor.update_distribution()?;
+        Ok(editor)
+    }
+
+    /// Refits with new settings or data, keeping the sliders of the components that remain.
+    pub fn refit(
+        &mut self,
+        dataset: Option<(Dataset, String)>,
+        settings: FitSettings,
+    ) -> Result<(), MathError> {
+        let data_changed = dataset.is_some();
+        let (ds, name) =
+            dataset.unwrap_or_else(|| (self.dataset.clone(), self.dataset_name.clone()));
+        let old_sliders = self.sliders.clone();
+        let old_vias = std::mem::take(&mut self.vias);
+        let mut next = Self::new(ds, name, self.robot.clone(), settings)?;
+        for (s, o) in next.sliders.iter_mut().zip(&old_sliders) {
+            *s = *o;
+        }
+        if !data_changed {
+            next.vias = old_vias
+                .into_iter()
+                .filter(|v| v.values.iter().all(|(d, _)| *d < next.dofs()))
+                .collect();
+            next.phase = self.phase;
+        }
+        next.update_distribution()?;
+        *self = next;
+        Ok(())
+    }
+
+    /// Number of DoFs.
+    pub fn dofs(&self) -> usize {
+        self.dataset.dof_count()
+    }
+
+    /// The time stamps of the editor's grid.
+    pub fn times(&self) -> &[f64] {
+        self.grid.t()
+    }
+
+    /// Recomputes the distribution (via-points), its band and the current trajectory.
+    pub fn update_distribution(&mut self) -> Result<(), MathError> {
+        self.distribution = if self.vias.is_empty() {
+            self.model.alpha_distribution().clone()
+        } else {
+            self.model
+                .condition(self.model.alpha_distribution(), &self.vias)?
+        };
+        self.factor = self.distribution.sampling_factor();
+        self.band = self.model.band(&self.distribution, &self.synth)?;
+        self.update_trajectory()
+    }
+
+    /// α of the current sliders: μ + L·s.
+    pub fn alpha(&self) -> DVector<f64> {
+        let s = DVector::from_column_slice(&self.sliders);
+        &self.distribution.mean + &self.factor * s
+    }
+
+    /// Only Ψ(ω̄ + Ωα): what a slider move costs.
+    pub fn update_trajectory(&mut self) -> Result<(), MathError> {
+        let w = self.model.weights(&self.alpha())?;
+        self.synth.trajectory_into(w.as_slice(), &mut self.current)
+    }
+
+    /// Moves one slider (standardized units).
+    pub fn set_slider(&mut self, component: usize, value: f64) -> Result<(), MathError> {
+        if let Some(s) = self.sliders.get_mut(component) {
+            *s = value;
+        }
+        self.update_trajectory()
+    }
+
+    /// All sliders to 0: the mean of the active distribution.
+    pub fn reset_sliders(&mut self) -> Result<(), MathError> {
+        self.sliders.iter_mut().for_each(|s| *s = 0.0);
+        self.update_trajectory()
+    }
+
+    /// Draws the sliders from N(0, I), i.e. α from the active distribution.
+    pub fn sample_sliders(&mut self, rng: &mut Rng) -> Result<(), MathError> {
+        self.sliders
+            .iter_mut()
+            .for_each(|s| *s = rng.normal().clamp(-3.0, 3.0));
+        self.update_trajectory()
+    }
+
+    /// `count` samples of the active distribution (seeded).
+    pub fn draw_samples(&mut self, count: usize, seed: u64) -> Result<(), MathError> {
+        let mut rng = Rng::new(seed);
+        self.samples = self
+            .model
+            .sample(&self.distribution, &mut rng, count)
+            .iter()
+            .map(|a| self.synth.trajectory(&self.model.weights(a)?))
+            .collect::<Result<_, _>>()?;
+        Ok(())
+    }
+
+    /// Adds a via-point and conditions on it.
+    pub fn add_via(&mut self, via: ViaPoint) -> Result<(), MathError> {
+        self.vias.push(via);
+        if let Err(e) = self.update_distribution() {
+            self.vias.pop();
+            self.update_distribution()?;
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    /// Changes a via-point (dragging it) and conditions again.
+    pub fn move_via(&mut self, index: usize, phase: f64, value: f64) -> Result<(), MathError> {
+        let Some(v) = self.vias.get_mut(index) else {
+            return Ok(());
+        };
+        let old = v.clone();
+        v.phase = phase.clamp(0.0, 1.0);
+        if let Some(first) = v.values.first_mut() {
+            first.1 = value;
+        }
+        if let Err(e) = self.update_distribution() {
+            self.vias[index] = old;
+            self.update_distribution()?;
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    /// Removes a via-point.
+    pub fn remove_via(&mut self, index: usize) -> Result<(), MathError> {
+        if index < self.vias.len() {
+            self.vias.remove(index);
+        }
+        self.update_distribution()
+    }
+
+    /// Current trajectory values at a phase (linear interpolation on the grid).
+    pub fn frame_at(&self, phase: f64) -> Vec<f64> {
+        let t = self.current.nrows();
+        if t == 0 {
+            return vec![0.0; self.dofs()];
+        }
+        let x = phase.clamp(0.0, 1.0) * (t - 1) as f64;
+        let k = (x.floor() as usize).min(t - 1);
+        let k1 = (k + 1).min(t - 1);
+        let f = x - k as f64;
+        (0..self.dofs())
+            .map(|d| self.current[(k, d)] * (1.0 - f) + self.current[(k1, d)] * f)
+            .collect()
+    }
+
+    /// Joint values of the robot at the playback phase.
+    pub fn robot_pose(&self) -> Vec<f64> {
+        pose_from_frame(&self.robot, &self.mapping, &self.frame_at(self.phase))
+    }
+
+    /// Path of the robot's end effector along a trajectory (world positions).
+    pub fn end_effector_path(&self, trajectory: &DMatrix<f64>) -> Vec<[f32; 3]> {
+        let ee = self.robot.end_effector();
+        let mut poses = Vec::new();
+        (0..trajectory.nrows())
+            .step_by(2)
+            .map(|k| {
+                let frame: Vec<f64> = trajectory.row(k).iter().copied().collect();
+                let q = pose_from_frame(&self.robot, &self.mapping, &frame);
+                self.robot.forward_into(&q, &mut poses);
+                let p = poses[ee].translation.vector;
+                [p.x as f32, p.y as f32, p.z as f32]
+            })
+            .collect()
+    }
+
+    /// Replaces the robot (keeps the data; the mapping is rebuilt).
+    pub fn set_robot(&mut self, robot: Robot) {
+        self.mapping = map_dofs(self.dataset.dofs(), &robot);
+        self.robot = robot;
+    }
+
+    /// The trajectories file of SPEC §9: mean, current α, samples (with `steps` and `duration`).
+    pub fn export_trajectories(&self, steps: usize, duration: f64) -> Result<String, MathError> {
+        let grid = TimeGrid::uniform(duration, steps)?;
+        let synth = self.model.synthesizer(grid.phases());
+        let mut list = Vec::new();
+        let mut push = |name: String, alpha: DVector<f64>| -> Result<(), MathError> {
+            let q = synth.trajectory(&self.model.weights(&alpha)?)?;
+            list.push(NamedTrajectory {
+                name,
+                alpha: Some(alpha),
+                q,
+            });
+            Ok(())
+        };
+        let mean_name = if self.vias.is_empty() {
+            "mean"
+        } else {
+            "conditioned_mean"
+        };
+        push(mean_name.into(), self.distribution.mean.clone())?;
+        push("current".into(), self.alpha())?;
+        let mut rng = Rng::new(0);
+        for (i, a) in self
+            .model
+            .sample(&self.distribution, &mut rng, self.samples.len())
+            .into_iter()
+            .enumerate()
+        {
+            push(format!("sample_{i}"), a)?;
+        }
+        Ok(trajectories_to_json(&Trajectories {
+            dofs: self.dataset.dofs().to_vec(),
+            t: grid.t().to_vec(),
+            trajectories: list,
+        }))
+    }
+}
+
+type Fit = (ProPrimos, Vec<f64>, DMatrix<f64>, DVector<f64>);
+
+fn fit(dataset: &Dataset, settings: &FitSettings) -> Result<Fit, MathError> {
+    let params = FitParams::new(settings.basis, settings.width, settings.ridge)?;
+    let promp = ProMp::fit(dataset, &params)?;
+    let pm = crate::math::PrincipalMovements::fit(&promp);
+    let nc = settings.components.clamp(1, promp.weight_dim());
+    let model = ProPrimos::from_fits(dataset, &promp, &pm, nc)?;
+    let explained = (1..=nc)
+        .map(|k| pm.explained_variance(k) - pm.explained_variance(k - 1))
+        .collect();
+    // factor of the full ProMP covariance: centred weights / √m
+    let factor = promp.centred_weights() / (dataset.len() as f64).sqrt();
+    Ok((model, explained, factor, promp.mean().clone()))
+}
