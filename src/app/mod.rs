@@ -113,7 +113,9 @@ impl PrimosApp {
     fn fix_joint_selection(&mut self) {
         let d = self.editor.dofs();
         if self.prefs.shown_joints.len() != d {
-            self.prefs.shown_joints = (0..d).map(|i| i < 6).collect();
+            // a robot arm: every joint; motion capture (62 channels): the first six
+            let shown = if d <= 8 { d } else { 6 };
+            self.prefs.shown_joints = (0..d).map(|i| i < shown).collect();
         }
     }
 
