@@ -618,98 +618,50 @@ impl PrimosApp {
                                 col(&self.editor.promp_band.0),
                                 col(&self.editor.promp_band.1),
                             );
-                            let lo: Vec<f64> =
-                                pm.iter().zip(&ps).map(|(m, s)| m - 2.0 * s).collect();
-                            let hi: Vec<f64> =
-                                pm.iter().zip(&ps).map(|(m, s)| m + 2.0 * s).collect();
+                            let (lo, hi) = two_sigma(&pm, &ps);
                             pu.line(
-                                Line::new(
-                                    "ProMP ±2σ",
-                                    xs.iter()
-                                        .copied()
-                                        .zip(lo)
-                                        .map(|(x, y)| [x, y])
-                                        .collect::<PlotPoints>(),
-                                )
-                                .color(egui::Color32::GRAY)
-                                .style(egui_plot::LineStyle::dashed_dense()),
+                                Line::new("ProMP ±2σ", series(&xs, lo))
+                                    .color(egui::Color32::GRAY)
+                                    .style(egui_plot::LineStyle::dashed_dense()),
                             );
                             pu.line(
-                                Line::new(
-                                    "ProMP ±2σ",
-                                    xs.iter()
-                                        .copied()
-                                        .zip(hi)
-                                        .map(|(x, y)| [x, y])
-                                        .collect::<PlotPoints>(),
-                                )
-                                .color(egui::Color32::GRAY)
-                                .style(egui_plot::LineStyle::dashed_dense()),
+                                Line::new("ProMP ±2σ", series(&xs, hi))
+                                    .color(egui::Color32::GRAY)
+                                    .style(egui_plot::LineStyle::dashed_dense()),
                             );
                         }
                         if self.prefs.show_band {
-                            let lo: Vec<f64> =
-                                mean.iter().zip(&sd).map(|(m, s)| m - 2.0 * s).collect();
-                            let hi: Vec<f64> =
-                                mean.iter().zip(&sd).map(|(m, s)| m + 2.0 * s).collect();
+                            let (lo, hi) = two_sigma(&mean, &sd);
                             pu.add(
                                 FilledArea::new("Pro-PriMos ±2σ", &xs, &lo, &hi).fill_color(BAND),
                             );
                         }
                         for s in &self.editor.samples {
                             pu.line(
-                                Line::new(
-                                    "samples",
-                                    xs.iter()
-                                        .copied()
-                                        .zip(s.column(d).iter().copied())
-                                        .map(|(x, y)| [x, y])
-                                        .collect::<PlotPoints>(),
-                                )
-                                .color(SAMPLE)
-                                .width(1.0),
+                                Line::new("samples", series(&xs, s.column(d).iter().copied()))
+                                    .color(SAMPLE)
+                                    .width(1.0),
                             );
                         }
                         pu.line(
-                            Line::new(
-                                "mean",
-                                xs.iter()
-                                    .copied()
-                                    .zip(mean.iter().copied())
-                                    .map(|(x, y)| [x, y])
-                                    .collect::<PlotPoints>(),
-                            )
-                            .color(egui::Color32::DARK_GRAY)
-                            .style(egui_plot::LineStyle::dashed_loose()),
+                            Line::new("mean", series(&xs, mean.iter().copied()))
+                                .color(egui::Color32::DARK_GRAY)
+                                .style(egui_plot::LineStyle::dashed_loose()),
                         );
                         if let Some(c) = self.principal_shown
                             && let Some(pc) = self.principal_curves(c, d)
                         {
                             for (label, ys) in [("ω̄ + Ω_i", pc.0), ("ω̄ − Ω_i", pc.1)] {
                                 pu.line(
-                                    Line::new(
-                                        label,
-                                        xs.iter()
-                                            .copied()
-                                            .zip(ys)
-                                            .map(|(x, y)| [x, y])
-                                            .collect::<PlotPoints>(),
-                                    )
-                                    .color(egui::Color32::from_rgb(148, 103, 189)),
+                                    Line::new(label, series(&xs, ys))
+                                        .color(egui::Color32::from_rgb(148, 103, 189)),
                                 );
                             }
                         }
                         pu.line(
-                            Line::new(
-                                "current α",
-                                xs.iter()
-                                    .copied()
-                                    .zip(current.iter().copied())
-                                    .map(|(x, y)| [x, y])
-                                    .collect::<PlotPoints>(),
-                            )
-                            .color(ACCENT)
-                            .width(2.5),
+                            Line::new("current α", series(&xs, current.iter().copied()))
+                                .color(ACCENT)
+                                .width(2.5),
                         );
                         pu.vline(
                             VLine::new("playback", now).color(egui::Color32::from_rgb(44, 160, 44)),
@@ -860,6 +812,18 @@ impl PrimosApp {
             .show(ui, |ui| self.view_ui(ui));
         egui::CentralPanel::default().show(ui, |ui| self.plots_ui(ui));
     }
+}
+
+/// Plot points from x values and y values.
+fn series<'a>(xs: &[f64], ys: impl IntoIterator<Item = f64>) -> PlotPoints<'a> {
+    xs.iter().copied().zip(ys).map(|(x, y)| [x, y]).collect()
+}
+
+/// Mean ∓ 2σ.
+fn two_sigma(mean: &[f64], sd: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let lo = mean.iter().zip(sd).map(|(m, s)| m - 2.0 * s).collect();
+    let hi = mean.iter().zip(sd).map(|(m, s)| m + 2.0 * s).collect();
+    (lo, hi)
 }
 
 impl eframe::App for PrimosApp {
