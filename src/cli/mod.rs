@@ -42,7 +42,8 @@ pub enum CliError {
                   weights to a few principal movements by PCA, and generate, sample and condition movements with a \
                   handful of numbers α.\n\nDemonstrations are CSV files (a header row; a column `t` or `time` in \
                   seconds, every other column a degree of freedom) or primos JSON files. A folder means every \
-                  .csv and .json file in it, sorted by name (contexts.csv is skipped).",
+                  .csv and .json file in it, sorted by name (contexts.csv is skipped).\n\nRun `primos` without a command to \
+                  open the interactive editor.",
     after_help = "Examples:\n  primos eval ../shared/datasets/mocap_walk --loo\n  primos fit demos/ --components 5 -o model.json\n  primos sample model.json --count 10 --seed 1 -o samples.json\n  primos experiment demos/ --out results/"
 )]
 struct Cli {
