@@ -157,3 +157,34 @@ fn keyboard_toggles_playback() {
     assert!(h.state().playing);
     assert!(h.state().editor.phase > 0.0);
 }
+
+#[test]
+fn loading_a_robot_replaces_the_arm_and_bad_ones_keep_it() {
+    let mut h = harness();
+    let urdf = r#"<robot name="two_link"><link name="a"><visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual></link>
+        <link name="b"/><joint name="panda_joint1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+    h.state_mut().load_robot(
+        "two_link.urdf",
+        urdf,
+        primos::robot::MemoryMeshes::default(),
+    );
+    h.run();
+    assert_eq!(h.state().editor.robot.name, "two_link");
+    // panda_joint1 of the data drives the new robot's joint of that name
+    assert_eq!(h.state().editor.mapping[0], Some(0));
+    h.state_mut().load_robot(
+        "bad.urdf",
+        "<robot name='x'><link name='a'/><link name='b'/></robot>",
+        primos::robot::MemoryMeshes::default(),
+    );
+    h.run();
+    assert_eq!(h.state().editor.robot.name, "two_link");
+    assert!(
+        h.state()
+            .message
+            .as_deref()
+            .unwrap_or_default()
+            .contains("bad.urdf")
+    );
+}

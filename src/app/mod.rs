@@ -164,17 +164,8 @@ impl PrimosApp {
     pub fn load_robot(&mut self, urdf_name: &str, urdf: &str, meshes: crate::robot::MemoryMeshes) {
         match crate::robot::Robot::from_urdf(urdf_name, urdf, &meshes) {
             Ok((robot, warnings)) => {
-                self.message = (!warnings.is_empty()).then(|| {
-                    warnings
-                        .iter()
-                        .map(|w| w.0.clone())
-                        .collect::<Vec<_>>()
-                        .join("\n")
-                });
-                self.editor.set_robot(robot.clone());
-                let poses = robot.forward(&self.editor.robot_pose());
-                self.view.frame_request = Some(robot_bounds(&robot, &poses));
-                self.view.set_robot(Arc::new(robot));
+                self.message = warnings_message(&warnings);
+                self.install_robot(robot);
             }
             Err(e) => self.message = Some(e.to_string()),
         }
@@ -270,13 +261,7 @@ impl PrimosApp {
         };
         match crate::robot::load_urdf_file(urdf, &[]) {
             Ok((robot, warnings)) if warnings.is_empty() || paths.len() == 1 => {
-                self.message = (!warnings.is_empty()).then(|| {
-                    warnings
-                        .iter()
-                        .map(|w| w.0.clone())
-                        .collect::<Vec<_>>()
-                        .join("\n")
-                });
+                self.message = warnings_message(&warnings);
                 self.install_robot(robot);
             }
             Ok(_) | Err(_) => {
@@ -812,6 +797,17 @@ impl PrimosApp {
             .show(ui, |ui| self.view_ui(ui));
         egui::CentralPanel::default().show(ui, |ui| self.plots_ui(ui));
     }
+}
+
+/// The mesh warnings of a robot as one message (`None` when there are none).
+fn warnings_message(warnings: &[crate::robot::Warning]) -> Option<String> {
+    (!warnings.is_empty()).then(|| {
+        warnings
+            .iter()
+            .map(|w| w.0.as_str())
+            .collect::<Vec<_>>()
+            .join("\n")
+    })
 }
 
 /// Plot points from x values and y values.
