@@ -21,7 +21,7 @@ fn harness() -> Harness<'static, PrimosApp> {
 fn builtin_set_loads_and_fits() {
     let h = harness();
     let app = h.state();
-    assert_eq!(app.editor.dataset.len(), 16);
+    assert_eq!(app.editor.dataset.as_ref().unwrap().len(), 16);
     assert_eq!(app.editor.dofs(), 7);
     assert_eq!(app.editor.model.component_count(), 5);
     assert!(app.editor.explained.iter().sum::<f64>() > 0.9);
@@ -129,7 +129,7 @@ fn a_malformed_file_shows_an_error_and_keeps_the_session() {
         },
     ]);
     h.run();
-    assert_eq!(h.state().editor.dataset.len(), 2);
+    assert_eq!(h.state().editor.dataset.as_ref().unwrap().len(), 2);
     assert!(h.state().message.is_none());
 }
 
@@ -187,4 +187,308 @@ fn loading_a_robot_replaces_the_arm_and_bad_ones_keep_it() {
             .unwrap_or_default()
             .contains("bad.urdf")
     );
+}
+
+/// Screen position of (time, value) in the plot of DoF `dof` drawn in the last frame.
+fn plot_pos(app: &PrimosApp, dof: usize, time: f64, value: f64) -> egui::Pos2 {
+    let (_, tr) = app
+        .plot_frames
+        .iter()
+        .find(|(d, _)| *d == dof)
+        .expect("the joint's plot is drawn");
+    tr.position_from_point(&egui_plot::PlotPoint::new(time, value))
+}
+
+/// Moves the pointer to `pos` (`None`), or presses or releases the primary button there.
+fn pointer(h: &Harness<'_, PrimosApp>, pos: egui::Pos2, pressed: Option<bool>) {
+    match pressed {
+        None => h.event(egui::Event::PointerMoved(pos)),
+        Some(pressed) => h.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        }),
+    }
+}
+
+#[test]
+fn clicking_a_plot_adds_a_via_point_and_dragging_moves_it() {
+    let mut h = harness();
+    let dof = 3;
+    let duration = h.state().editor.duration;
+    let (time, value) = (0.4 * duration, h.state().editor.frame_at(0.4)[dof] + 0.15);
+    let at = plot_pos(h.state(), dof, time, value);
+    pointer(&h, at, None);
+    h.run();
+    pointer(&h, at, Some(true));
+    h.run();
+    pointer(&h, at, Some(false));
+    h.run();
+    let app = h.state();
+    assert_eq!(
+        app.editor.vias.len(),
+        1,
+        "{:?} {at:?} {:?}",
+        app.message,
+        app.plot_frames
+            .iter()
+            .map(|(d, t)| (*d, *t.frame()))
+            .collect::<Vec<_>>()
+    );
+    let via = &app.editor.vias[0];
+    assert_eq!(via.values[0].0, dof);
+    assert!((via.phase - 0.4).abs() < 0.01, "{}", via.phase);
+    // the conditioned trajectory passes through the clicked value
+    let clicked = via.values[0].1;
+    assert!((clicked - value).abs() < 0.02, "{clicked} vs {value}");
+    assert!((app.editor.frame_at(via.phase)[dof] - clicked).abs() < 1e-3);
+
+    // drag it to a later time and a lower value, in small moves
+    let phase0 = via.phase;
+    let start = plot_pos(app, dof, phase0 * duration, clicked);
+    let end = plot_pos(app, dof, 0.6 * duration, clicked - 0.2);
+    pointer(&h, start, None);
+    h.run();
+    pointer(&h, start, Some(true));
+    h.run();
+    for k in 1..=10 {
+        pointer(&h, start + (end - start) * (k as f32 / 10.0), None);
+        h.run();
+    }
+    pointer(&h, end, Some(false));
+    h.run();
+    let app = h.state();
+    assert_eq!(app.editor.vias.len(), 1, "a drag moves, it does not add");
+    let via = &app.editor.vias[0];
+    assert!((via.phase - 0.6).abs() < 0.02, "{}", via.phase);
+    assert!((via.values[0].1 - (clicked - 0.2)).abs() < 0.03);
+    assert!((app.editor.frame_at(via.phase)[dof] - via.values[0].1).abs() < 1e-3);
+}
+
+#[test]
+fn sweep_animates_one_component_until_stopped() {
+    let mut h = harness();
+    h.get_all_by_label("sweep").nth(1).unwrap().click();
+    h.step();
+    assert_eq!(h.state().animating, Some(1));
+    let mut seen = Vec::new();
+    for _ in 0..12 {
+        h.step();
+        seen.push(h.state().editor.sliders[1]);
+    }
+    assert!(seen.windows(2).any(|w| w[0] != w[1]), "{seen:?}");
+    assert!(seen.iter().all(|s| s.abs() <= 3.0));
+    assert_eq!(
+        h.state().editor.sliders[0],
+        0.0,
+        "only the swept component moves"
+    );
+    h.get_all_by_label("sweep").nth(1).unwrap().click();
+    h.step();
+    h.step();
+    let stopped = h.state().editor.sliders[1];
+    h.run_steps(3);
+    assert_eq!(h.state().animating, None);
+    assert_eq!(h.state().editor.sliders[1], stopped);
+}
+
+#[test]
+fn analysis_runs_over_frames_without_blocking() {
+    let mut h = harness();
+    h.get_by_label("Analysis").click();
+    h.run();
+    h.get_by_label("Run analysis").click();
+    h.step();
+    h.step();
+    let run = h.state().analysis.as_ref().expect("started");
+    let total = run.job.total_steps();
+    assert_eq!(
+        total,
+        1 + 16 + 12,
+        "fit, one per held-out demonstration, one per CPCA n"
+    );
+    assert!(
+        run.job.done_steps() < total,
+        "one step per frame, not all at once"
+    );
+    h.run_steps(total + 2);
+    let run = h.state().analysis.as_ref().unwrap();
+    assert!(run.job.is_done() && run.error.is_none(), "{:?}", run.error);
+    let r = run.job.report();
+    assert_eq!(r.primos.len(), 30);
+    assert!(r.primos.windows(2).all(|w| w[1].1 <= w[0].1 + 1e-12));
+    for (p, l) in r.primos.iter().zip(&r.loo) {
+        assert!(
+            l.1 >= p.1 - 1e-12,
+            "held-out error below the training error"
+        );
+    }
+    assert!(!r.cpca_front().is_empty());
+}
+
+#[test]
+fn joint_mapping_can_be_edited_and_says_what_is_unmapped() {
+    let mut h = harness();
+    h.get_by_label("Joint mapping (7 of 7 DoFs drive a joint)")
+        .click();
+    h.run();
+    h.state_mut().editor.phase = 0.5;
+    h.state_mut().editor.set_mapping(0, None);
+    h.run();
+    h.get_by_label("Joint mapping (6 of 7 DoFs drive a joint)");
+    let note = h.get_by_label_contains("joints no DoF drives stay at 0: ");
+    assert!(format!("{note:?}").contains("panda_joint1"));
+    let app = h.state();
+    let j = app.editor.robot.joint("panda_joint1").unwrap();
+    assert_eq!(app.editor.robot_pose()[j], 0.0);
+    let path_unmapped = app.editor.ee_current.clone();
+    h.get_by_label("Automatic mapping").click();
+    h.run();
+    let app = h.state();
+    assert_eq!(app.editor.mapping[0], Some(j));
+    assert_ne!(
+        app.editor.ee_current, path_unmapped,
+        "the cached path follows the mapping"
+    );
+}
+
+#[test]
+fn end_effector_export_is_forward_kinematics_of_the_exported_trajectories() {
+    let mut h = harness();
+    h.state_mut().editor.set_slider(0, 1.0).unwrap();
+    h.state_mut().editor.draw_samples(2, 9).unwrap();
+    let app = h.state();
+    let (steps, duration) = (37, 2.5);
+    let ee: serde_json::Value =
+        serde_json::from_str(&app.editor.export_end_effector(steps, duration).unwrap()).unwrap();
+    let traj = parse_trajectories(
+        "t.json",
+        app.editor
+            .export_trajectories(steps, duration)
+            .unwrap()
+            .as_bytes(),
+    )
+    .unwrap();
+    let link = ee["link"].as_str().unwrap();
+    assert!(link.starts_with("panda_hand"), "{link}");
+    assert_eq!(ee["t"].as_array().unwrap().len(), steps);
+    let paths = ee["paths"].as_array().unwrap();
+    assert_eq!(paths.len(), traj.trajectories.len());
+    let robot = &app.editor.robot;
+    let hand = robot.link(link).unwrap();
+    for (p, t) in paths.iter().zip(&traj.trajectories) {
+        assert_eq!(p["name"], t.name.as_str());
+        for k in [0, steps / 2, steps - 1] {
+            // independent: joint values by name, then forward kinematics
+            let named: Vec<(String, f64)> = traj
+                .dofs
+                .iter()
+                .cloned()
+                .zip(t.q.row(k).iter().copied())
+                .collect();
+            let q = robot.joint_values(&named).unwrap();
+            let want = robot.forward(&q)[hand].translation.vector;
+            let got = &p["xyz"][k];
+            for (c, w) in [want.x, want.y, want.z].iter().enumerate() {
+                assert!((got[c].as_f64().unwrap() - w).abs() < 1e-12);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_saved_model_loads_alone_and_a_bad_one_keeps_the_session() {
+    let mut h = harness();
+    let model = primos::io::model_to_json(&h.state().editor.model);
+    let mean = h.state().editor.current.clone();
+    h.state_mut().load_model(
+        "bad.json",
+        b"{\"format\": \"primos.model\", \"version\": 1}",
+    );
+    h.run();
+    assert!(h.state().message.as_deref().unwrap().contains("bad.json"));
+    assert!(h.state().editor.dataset.is_some());
+    h.state_mut()
+        .open_files(vec![primos::app::files::Picked::from_bytes(
+            "saved.json",
+            model.into_bytes(),
+        )]);
+    h.run();
+    let app = h.state();
+    assert!(app.message.is_none(), "{:?}", app.message);
+    assert!(app.editor.dataset.is_none());
+    assert_eq!(app.editor.sliders.len(), 5);
+    assert!((&app.editor.current - &mean).abs().max() < 1e-9);
+    h.get_by_label("model: saved.json");
+    // sliders still work on a model alone
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "α1")
+        .set_value_accesskit(1.0);
+    h.run();
+    assert!((&h.state().editor.current - &mean).abs().max() > 1e-3);
+}
+
+#[derive(Debug)]
+struct DroppedBytes {
+    path: std::path::PathBuf,
+    bytes: Vec<u8>,
+}
+
+impl egui::DroppedFile for DroppedBytes {
+    fn path(&self) -> &std::path::Path {
+        &self.path
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        Ok(self.bytes.clone())
+    }
+}
+
+#[test]
+fn dropped_files_load_like_opened_ones() {
+    let mut h = harness();
+    let csv = b"t,panda_joint1,panda_joint2\n0,0,1\n0.5,0.3,1.2\n1,0.1,0.9\n".to_vec();
+    for name in ["a.csv", "b.csv"] {
+        h.input_mut()
+            .dropped_files
+            .push(std::sync::Arc::new(DroppedBytes {
+                path: name.into(),
+                bytes: csv.clone(),
+            }));
+    }
+    h.run();
+    let app = h.state();
+    assert!(app.message.is_none(), "{:?}", app.message);
+    assert_eq!(app.editor.dataset.as_ref().unwrap().len(), 2);
+    assert_eq!(app.editor.dofs(), 2);
+    // a dropped mesh alone says what to do
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(DroppedBytes {
+            path: "link0.stl".into(),
+            bytes: vec![0; 10],
+        }));
+    h.run();
+    assert!(
+        h.state()
+            .message
+            .as_deref()
+            .unwrap()
+            .contains("with its .urdf")
+    );
+    assert_eq!(h.state().editor.dofs(), 2, "the session stays");
+}
+
+#[test]
+fn export_uses_the_chosen_steps() {
+    let mut h = harness();
+    h.state_mut().prefs.export_steps = 50;
+    h.run();
+    let app = h.state();
+    let text = app
+        .editor
+        .export_trajectories(app.prefs.export_steps, 3.0)
+        .unwrap();
+    let back = parse_trajectories("e.json", text.as_bytes()).unwrap();
+    assert_eq!(back.t.len(), 50);
+    assert!((back.t[49] - 3.0).abs() < 1e-12);
 }

@@ -1,8 +1,13 @@
 //! The editor (eframe/egui): load demonstrations, fit principal movements, move α with sliders,
 //! see the mean, the principal movements, samples, the ±2σ band and the robot arm, export JSON.
 
+pub mod analysis_panel;
+pub mod files;
+mod robot_panel;
 pub mod state;
 pub mod view3d;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 use std::sync::Arc;
 
@@ -31,6 +36,10 @@ pub struct Persisted {
     pub show_promp_band: bool,
     pub show_demos: bool,
     pub looping: bool,
+    /// Folders for `package://` URIs, one per line.
+    pub package_paths: String,
+    /// Time steps of exported trajectories.
+    pub export_steps: usize,
 }
 
 impl Default for Persisted {
@@ -44,6 +53,8 @@ impl Default for Persisted {
             show_promp_band: false,
             show_demos: true,
             looping: true,
+            package_paths: String::new(),
+            export_steps: state::STEPS,
         }
     }
 }
@@ -60,7 +71,28 @@ pub struct PrimosApp {
     pub message: Option<String>,
     rng: Rng,
     dragging_via: Option<usize>,
+    /// The params-vs-NRMSE analysis, advanced one step per frame.
+    pub analysis: Option<analysis_panel::AnalysisRun>,
+    /// Files from async dialogs.
+    pub inbox: files::Inbox,
+    /// Component whose slider sweeps −3…3 by itself, and the sweep's clock.
+    pub animating: Option<usize>,
+    sweep_clock: f64,
+    pub tab: Tab,
+    /// Screen transform of each joint plot drawn in the last frame (DoF, transform): lets tests
+    /// and tools click at a (time, value).
+    pub plot_frames: Vec<(usize, egui_plot::PlotTransform)>,
 }
+
+/// What the central panel shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tab {
+    Plots,
+    Analysis,
+}
+
+/// Seconds of one sweep of an animated component (−3 → 3 → −3).
+const SWEEP_PERIOD: f64 = 4.0;
 
 const ACCENT: egui::Color32 = egui::Color32::from_rgb(31, 119, 180);
 const BAND: egui::Color32 = egui::Color32::from_rgba_unmultiplied_const(31, 119, 180, 45);
@@ -90,6 +122,12 @@ impl PrimosApp {
             message: None,
             rng: Rng::new(1),
             dragging_via: None,
+            analysis: None,
+            inbox: files::Inbox::default(),
+            animating: None,
+            sweep_clock: 0.0,
+            tab: Tab::Plots,
+            plot_frames: Vec::new(),
         };
         app.fix_joint_selection();
         Ok(app)
@@ -138,6 +176,7 @@ impl PrimosApp {
     pub fn load_sources(&mut self, sources: &[crate::io::Source]) {
         match crate::io::dataset_from_sources(sources, None) {
             Ok(ds) => {
+                self.analysis = None;
                 let name = if sources.len() == 1 {
                     sources[0].file.clone()
                 } else {
@@ -171,61 +210,69 @@ impl PrimosApp {
         }
     }
 
+    /// The built-in pouring set again.
+    pub fn load_builtin_set(&mut self) {
+        match crate::math::synthetic::pouring_dataset(crate::math::synthetic::POURING_DEMOS) {
+            Ok(ds) => {
+                let r = self.editor.refit(
+                    Some((ds, "built-in pouring set".into())),
+                    self.prefs.settings.clone(),
+                );
+                if r.is_ok() {
+                    self.analysis = None;
+                    self.fix_joint_selection();
+                }
+                self.report(r);
+            }
+            Err(e) => self.message = Some(e.to_string()),
+        }
+    }
+
     fn menu_ui(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
                 if ui.button("Built-in pouring set").clicked() {
-                    match crate::math::synthetic::pouring_dataset(
-                        crate::math::synthetic::POURING_DEMOS,
-                    ) {
-                        Ok(ds) => {
-                            let r = self.editor.refit(
-                                Some((ds, "built-in pouring set".into())),
-                                self.prefs.settings.clone(),
-                            );
-                            self.report(r);
-                            self.fix_joint_selection();
-                        }
-                        Err(e) => self.message = Some(e.to_string()),
-                    }
                     ui.close();
+                    self.load_builtin_set();
+                }
+                if ui.button("Open demonstrations…").clicked() {
+                    ui.close();
+                    self.pick_files("demonstrations (CSV, JSON)", &["csv", "json", "txt", "tsv"]);
                 }
                 #[cfg(not(target_arch = "wasm32"))]
-                {
-                    if ui.button("Open demonstrations…").clicked() {
-                        ui.close();
-                        if let Some(files) = rfd::FileDialog::new()
-                            .add_filter("demonstrations", &["csv", "json"])
-                            .pick_files()
-                        {
-                            self.open_paths(&files);
-                        }
+                if ui.button("Open folder of demonstrations…").clicked() {
+                    ui.close();
+                    self.pick_folder();
+                }
+                if ui.button("Open model…").clicked() {
+                    ui.close();
+                    self.pick_files("primos model (JSON)", &["json"]);
+                }
+                ui.separator();
+                if ui.button("Open robot (URDF and meshes)…").clicked() {
+                    ui.close();
+                    self.pick_files("URDF and meshes", &["urdf", "stl", "dae", "obj"]);
+                }
+                if ui.button("Built-in Panda").clicked() {
+                    ui.close();
+                    match builtin_panda() {
+                        Ok((robot, _)) => self.install_robot(robot),
+                        Err(e) => self.message = Some(e.to_string()),
                     }
-                    if ui.button("Open robot (URDF and meshes)…").clicked() {
-                        ui.close();
-                        if let Some(files) = rfd::FileDialog::new()
-                            .add_filter("URDF and meshes", &["urdf", "stl", "dae", "obj"])
-                            .pick_files()
-                        {
-                            self.open_robot_paths(&files);
-                        }
-                    }
-                    ui.separator();
-                    if ui.button("Export trajectories…").clicked() {
-                        ui.close();
-                        match self
-                            .editor
-                            .export_trajectories(crate::app::state::STEPS, self.editor.duration)
-                        {
-                            Ok(text) => self.save_text("trajectories.json", &text),
-                            Err(e) => self.message = Some(e.to_string()),
-                        }
-                    }
-                    if ui.button("Export model…").clicked() {
-                        ui.close();
-                        let text = crate::io::model_to_json(&self.editor.model);
-                        self.save_text("model.json", &text);
-                    }
+                }
+                ui.separator();
+                if ui.button("Export trajectories…").clicked() {
+                    ui.close();
+                    self.export_trajectories();
+                }
+                if ui.button("Export end-effector path…").clicked() {
+                    ui.close();
+                    self.export_end_effector();
+                }
+                if ui.button("Export model…").clicked() {
+                    ui.close();
+                    let text = crate::io::model_to_json(&self.editor.model);
+                    self.save_text("model.json", text);
                 }
             });
             ui.menu_button("View", |ui| {
@@ -233,72 +280,77 @@ impl PrimosApp {
                     self.frame_robot();
                     ui.close();
                 }
+                if ui.button("Joint plots").clicked() {
+                    self.tab = Tab::Plots;
+                    ui.close();
+                }
+                if ui.button("Analysis").clicked() {
+                    self.tab = Tab::Analysis;
+                    ui.close();
+                }
             });
         });
     }
 
-    #[cfg(not(target_arch = "wasm32"))]
-    fn open_paths(&mut self, paths: &[std::path::PathBuf]) {
-        let sources: Result<Vec<_>, _> = crate::io::files::expand_paths(paths)
-            .and_then(|p| p.iter().map(|f| crate::io::files::read_source(f)).collect());
-        match sources {
-            Ok(s) => self.load_sources(&s),
+    /// The trajectories file (SPEC §9) with the chosen steps and duration.
+    pub fn export_trajectories(&mut self) {
+        match self
+            .editor
+            .export_trajectories(self.prefs.export_steps, self.editor.duration)
+        {
+            Ok(text) => self.save_text("trajectories.json", text),
             Err(e) => self.message = Some(e.to_string()),
         }
     }
 
-    #[cfg(not(target_arch = "wasm32"))]
-    fn open_robot_paths(&mut self, paths: &[std::path::PathBuf]) {
-        let Some(urdf) = paths.iter().find(|p| {
-            p.extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
-        }) else {
-            self.message = Some(
-                "pick a .urdf file (and its meshes, or keep them where its package:// paths point)"
-                    .into(),
-            );
-            return;
-        };
-        match crate::robot::load_urdf_file(urdf, &[]) {
-            Ok((robot, warnings)) if warnings.is_empty() || paths.len() == 1 => {
-                self.message = warnings_message(&warnings);
-                self.install_robot(robot);
-            }
-            Ok(_) | Err(_) => {
-                // resolve the meshes among the files picked together, by file name
-                let mut meshes = crate::robot::MemoryMeshes::default();
-                for p in paths {
-                    if let (Some(name), Ok(bytes)) =
-                        (p.file_name().and_then(|n| n.to_str()), std::fs::read(p))
-                    {
-                        meshes.files.insert(name.to_string(), bytes);
-                    }
-                }
-                match std::fs::read_to_string(urdf) {
-                    Ok(text) => self.load_robot(&urdf.display().to_string(), &text, meshes),
-                    Err(e) => {
-                        self.message = Some(format!("{}: cannot read it: {e}", urdf.display()))
-                    }
-                }
-            }
+    /// The end-effector paths with the chosen steps and duration.
+    pub fn export_end_effector(&mut self) {
+        match self
+            .editor
+            .export_end_effector(self.prefs.export_steps, self.editor.duration)
+        {
+            Ok(text) => self.save_text("end_effector.json", text),
+            Err(e) => self.message = Some(e.to_string()),
         }
+    }
+
+    fn export_ui(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Export");
+        ui.horizontal(|ui| {
+            let l = ui.label("steps");
+            ui.add(egui::DragValue::new(&mut self.prefs.export_steps).range(2..=100_000))
+                .labelled_by(l.id);
+            let l = ui.label("duration");
+            ui.add(
+                egui::DragValue::new(&mut self.editor.duration)
+                    .speed(0.05)
+                    .range(0.1..=600.0)
+                    .suffix(" s"),
+            )
+            .labelled_by(l.id);
+        });
+        ui.horizontal_wrapped(|ui| {
+            if ui
+                .button("Trajectories")
+                .on_hover_text("mean, current α, samples (SPEC §9)")
+                .clicked()
+            {
+                self.export_trajectories();
+            }
+            if ui.button("End-effector path").clicked() {
+                self.export_end_effector();
+            }
+            if ui.button("Model").clicked() {
+                let text = crate::io::model_to_json(&self.editor.model);
+                self.save_text("model.json", text);
+            }
+        });
     }
 
     fn install_robot(&mut self, robot: crate::robot::Robot) {
         self.editor.set_robot(robot.clone());
         self.view.set_robot(Arc::new(robot));
         self.frame_robot();
-    }
-
-    #[cfg(not(target_arch = "wasm32"))]
-    fn save_text(&mut self, default_name: &str, text: &str) {
-        if let Some(path) = rfd::FileDialog::new()
-            .set_file_name(default_name)
-            .save_file()
-        {
-            let r = crate::io::files::write_text(&path, text);
-            self.report(r);
-        }
     }
 
     fn frame_robot(&mut self) {
@@ -308,29 +360,35 @@ impl PrimosApp {
     }
 
     fn data_ui(&mut self, ui: &mut egui::Ui) {
-        egui::CollapsingHeader::new(format!("Demonstrations ({})", self.editor.dataset.len()))
+        let Some(dataset) = self.editor.dataset.as_ref() else {
+            ui.label(format!("model: {}", self.editor.dataset_name));
+            ui.weak(format!(
+                "fitted on {} demonstrations; load demonstrations to refit or analyse",
+                self.editor.model.demo_count()
+            ));
+            return;
+        };
+        egui::CollapsingHeader::new(format!("Demonstrations ({})", dataset.len()))
+            .id_salt("demonstrations")
             .default_open(false)
             .show(ui, |ui| {
                 ui.label(&self.editor.dataset_name);
+                ui.weak("drop CSV/JSON files or a folder on the window to load others");
                 egui::ScrollArea::vertical()
+                    .id_salt("demo list")
                     .max_height(160.0)
                     .show(ui, |ui| {
-                        let demos = self.editor.dataset.demos();
-                        for (i, d) in demos.iter().enumerate() {
-                            let mut v = self.editor.visible[i];
-                            if ui
-                                .checkbox(
-                                    &mut v,
+                        for (i, d) in dataset.demos().iter().enumerate() {
+                            if let Some(v) = self.editor.visible.get_mut(i) {
+                                ui.checkbox(
+                                    v,
                                     format!(
                                         "{} — {} frames, {:.2} s",
                                         d.name(),
                                         d.frames(),
                                         d.duration()
                                     ),
-                                )
-                                .changed()
-                            {
-                                self.editor.visible[i] = v;
+                                );
                             }
                         }
                     });
@@ -339,6 +397,18 @@ impl PrimosApp {
 
     fn fit_ui(&mut self, ui: &mut egui::Ui) {
         ui.heading("Fit");
+        if self.editor.dataset.is_none() {
+            let s = &self.editor.settings;
+            ui.weak(format!(
+                "from the model file: n = {}, h = {:.5}, λ = {:.1e}, n_c = {}",
+                s.basis,
+                s.width.unwrap_or_default(),
+                s.ridge,
+                s.components
+            ));
+            self.explained_ui(ui);
+            return;
+        }
         let mut s = self.prefs.settings.clone();
         let max_components = (s.basis * self.editor.dofs()).min(40);
         let mut changed = false;
@@ -395,6 +465,11 @@ impl PrimosApp {
         if changed {
             self.apply_settings(s);
         }
+        self.explained_ui(ui);
+    }
+
+    /// Explained variance per component (bars) and cumulative (line).
+    fn explained_ui(&mut self, ui: &mut egui::Ui) {
         let explained = &self.editor.explained;
         let total: f64 = explained.iter().sum();
         ui.label(format!(
@@ -442,8 +517,19 @@ impl PrimosApp {
                 let mut v = self.editor.sliders[i];
                 let slider = egui::Slider::new(&mut v, -3.0..=3.0).text(format!("α{}", i + 1));
                 if ui.add(slider).changed() {
+                    if self.animating == Some(i) {
+                        self.animating = None;
+                    }
                     let r = self.editor.set_slider(i, v);
                     self.report(r);
+                }
+                let sweeping = self.animating == Some(i);
+                if ui
+                    .selectable_label(sweeping, "sweep")
+                    .on_hover_text("animate this component from −3 to 3")
+                    .clicked()
+                {
+                    self.toggle_sweep(i);
                 }
                 let shown = self.principal_shown == Some(i);
                 if ui
@@ -456,7 +542,8 @@ impl PrimosApp {
             });
         }
         ui.horizontal(|ui| {
-            if ui.button("Reset to mean").clicked() {
+            if ui.button("Reset to mean").on_hover_text("R").clicked() {
+                self.animating = None;
                 let r = self.editor.reset_sliders();
                 self.report(r);
             }
@@ -479,12 +566,14 @@ impl PrimosApp {
                 self.report(r);
             }
             if ui.button("Clear").clicked() {
-                self.editor.samples.clear();
+                self.editor.clear_samples();
             }
         });
         ui.horizontal(|ui| {
             ui.checkbox(&mut self.prefs.show_band, "±2σ band");
-            ui.checkbox(&mut self.prefs.show_promp_band, "ProMP ±2σ");
+            if self.editor.promp_band.is_some() {
+                ui.checkbox(&mut self.prefs.show_promp_band, "ProMP ±2σ");
+            }
             ui.checkbox(&mut self.prefs.show_demos, "demonstrations");
         });
     }
@@ -500,8 +589,7 @@ impl PrimosApp {
                 let (dof, value) = v.values.first().copied().unwrap_or((0, 0.0));
                 let name = self
                     .editor
-                    .dataset
-                    .dofs()
+                    .dof_names()
                     .get(dof)
                     .cloned()
                     .unwrap_or_default();
@@ -542,7 +630,7 @@ impl PrimosApp {
             ui.checkbox(&mut self.prefs.looping, "loop");
             ui.separator();
             ui.label("joints:");
-            let names = self.editor.dataset.dofs().to_vec();
+            let names = self.editor.dof_names().to_vec();
             egui::ScrollArea::horizontal().show(ui, |ui| {
                 for (i, n) in names.iter().enumerate() {
                     if let Some(s) = self.prefs.shown_joints.get_mut(i) {
@@ -561,6 +649,10 @@ impl PrimosApp {
             ui.weak("no joint selected: pick some below");
             return;
         }
+        let previous = std::mem::take(&mut self.plot_frames);
+        let principal = self
+            .principal_shown
+            .and_then(|c| self.editor.principal(c).cloned());
         let height = (ui.available_height() / shown.len() as f32 - 6.0).max(60.0);
         let t = self.editor.times().to_vec();
         let scale = self.editor.duration / t.last().copied().unwrap_or(1.0).max(1e-9);
@@ -568,10 +660,19 @@ impl PrimosApp {
         let now = self.editor.phase * self.editor.duration;
         egui::ScrollArea::vertical().show(ui, |ui| {
             for &d in &shown {
-                let name = self.editor.dataset.dofs()[d].clone();
+                let name = self.editor.dof_names()[d].clone();
                 let col = |m: &nalgebra::DMatrix<f64>| -> Vec<f64> {
                     m.column(d).iter().copied().collect()
                 };
+                let press_on_via =
+                    previous
+                        .iter()
+                        .find(|(dd, _)| *dd == d)
+                        .is_some_and(|(_, tr)| {
+                            ui.input(|i| i.pointer.press_origin())
+                                .and_then(|pos| self.via_at(d, tr, pos))
+                                .is_some()
+                        });
                 let current = col(&self.editor.current);
                 let (mean, sd) = (col(&self.editor.band.0), col(&self.editor.band.1));
                 let response = Plot::new(("joint plot", d))
@@ -579,11 +680,13 @@ impl PrimosApp {
                     .y_axis_label(name.clone())
                     .link_axis(egui::Id::unique("joint plots"), [true, false])
                     .link_cursor(egui::Id::unique("joint plots"), [true, false])
-                    .allow_drag(self.dragging_via.is_none())
+                    .allow_drag(self.dragging_via.is_none() && !press_on_via)
                     .show(ui, |pu| {
-                        if self.prefs.show_demos {
-                            for (i, demo) in self.editor.dataset.demos().iter().enumerate() {
-                                if !self.editor.visible[i] {
+                        if self.prefs.show_demos
+                            && let Some(dataset) = self.editor.dataset.as_ref()
+                        {
+                            for (i, demo) in dataset.demos().iter().enumerate() {
+                                if !self.editor.visible.get(i).copied().unwrap_or(false) {
                                     continue;
                                 }
                                 let dt = demo.t();
@@ -598,11 +701,10 @@ impl PrimosApp {
                                 pu.line(Line::new("demonstrations", pts).color(DEMO).width(1.0));
                             }
                         }
-                        if self.prefs.show_promp_band {
-                            let (pm, ps) = (
-                                col(&self.editor.promp_band.0),
-                                col(&self.editor.promp_band.1),
-                            );
+                        if self.prefs.show_promp_band
+                            && let Some((pm, ps)) = self.editor.promp_band.as_ref()
+                        {
+                            let (pm, ps) = (col(pm), col(ps));
                             let (lo, hi) = two_sigma(&pm, &ps);
                             pu.line(
                                 Line::new("ProMP ±2σ", series(&xs, lo))
@@ -633,10 +735,9 @@ impl PrimosApp {
                                 .color(egui::Color32::DARK_GRAY)
                                 .style(egui_plot::LineStyle::dashed_loose()),
                         );
-                        if let Some(c) = self.principal_shown
-                            && let Some(pc) = self.principal_curves(c, d)
-                        {
-                            for (label, ys) in [("ω̄ + Ω_i", pc.0), ("ω̄ − Ω_i", pc.1)] {
+                        if let Some((plus, minus)) = principal.as_ref() {
+                            for (label, ys) in [("ω̄ + Ω_i", col(plus)), ("ω̄ − Ω_i", col(minus))]
+                            {
                                 pu.line(
                                     Line::new(label, series(&xs, ys))
                                         .color(egui::Color32::from_rgb(148, 103, 189)),
@@ -666,6 +767,7 @@ impl PrimosApp {
                             pu.points(Points::new("via-points", vias).radius(5.0).color(VIA));
                         }
                         (
+                            *pu.transform(),
                             pu.pointer_coordinate(),
                             pu.response().clicked(),
                             pu.response().drag_started(),
@@ -673,18 +775,17 @@ impl PrimosApp {
                             pu.response().drag_stopped(),
                         )
                     });
-                let (pointer, clicked, drag_start, dragged, drag_stop) = response.inner;
+                let (transform, pointer, clicked, drag_start, dragged, drag_stop) = response.inner;
+                self.plot_frames.push((d, transform));
                 let Some(p) = pointer else { continue };
                 let phase = (p.x / self.editor.duration).clamp(0.0, 1.0);
-                let near = self.editor.vias.iter().position(|v| {
-                    v.values.iter().any(|(dd, y)| {
-                        *dd == d
-                            && (v.phase - phase).abs() < 0.02
-                            && (y - p.y).abs() < 0.05 * (1.0 + y.abs())
-                    })
-                });
-                if drag_start && let Some(i) = near {
-                    self.dragging_via = Some(i);
+                let near = ui
+                    .input(|i| i.pointer.latest_pos())
+                    .and_then(|pos| self.via_at(d, &transform, pos));
+                if drag_start {
+                    self.dragging_via = ui
+                        .input(|i| i.pointer.press_origin())
+                        .and_then(|pos| self.via_at(d, &transform, pos));
                 }
                 if dragged && let Some(i) = self.dragging_via {
                     let r = self.editor.move_via(i, phase, p.y);
@@ -705,57 +806,48 @@ impl PrimosApp {
         });
     }
 
-    /// ω̄ ± Ω_c for DoF d on the editor's grid.
-    fn principal_curves(&self, c: usize, d: usize) -> Option<(Vec<f64>, Vec<f64>)> {
-        let m = &self.editor.model;
-        let omega = m.components().column(c).into_owned();
-        let synth = m.synthesizer(&crate::math::basis::uniform_phases(state::STEPS));
-        let plus = synth.trajectory(&(m.mean_weights() + &omega)).ok()?;
-        let minus = synth.trajectory(&(m.mean_weights() - &omega)).ok()?;
-        Some((
-            plus.column(d).iter().copied().collect(),
-            minus.column(d).iter().copied().collect(),
-        ))
+    /// The via-point of DoF `d` drawn within a few pixels of `pos`, if any.
+    fn via_at(&self, d: usize, tr: &egui_plot::PlotTransform, pos: egui::Pos2) -> Option<usize> {
+        const HIT_PIXELS: f32 = 10.0;
+        self.editor.vias.iter().position(|v| {
+            v.values.iter().any(|(dd, y)| {
+                let at = egui_plot::PlotPoint::new(v.phase * self.editor.duration, *y);
+                *dd == d && tr.position_from_point(&at).distance(pos) < HIT_PIXELS
+            })
+        })
     }
+
+    /// Sample paths drawn in 3D (more would hide the arm).
+    const SHOWN_SAMPLE_PATHS: usize = 20;
 
     fn view_ui(&mut self, ui: &mut egui::Ui) {
         let q = self.editor.robot_pose();
-        let mut paths = vec![Polyline {
-            points: self.editor.end_effector_path(&self.editor.current),
+        let mut paths = Vec::with_capacity(1 + Self::SHOWN_SAMPLE_PATHS);
+        paths.push(Polyline {
+            points: self.editor.ee_current.clone(),
             color: [0.12, 0.47, 0.71, 1.0],
-        }];
-        for s in self.editor.samples.iter().take(20) {
+        });
+        for p in self.editor.ee_samples.iter().take(Self::SHOWN_SAMPLE_PATHS) {
             paths.push(Polyline {
-                points: self.editor.end_effector_path(s),
+                points: p.clone(),
                 color: [1.0, 0.5, 0.05, 0.6],
             });
         }
-        let mapped = self.editor.mapping.iter().filter(|m| m.is_some()).count();
         ui.horizontal(|ui| {
-            ui.label(format!(
-                "{} — {mapped} of {} DoFs drive joints",
-                self.view.robot.name,
-                self.editor.dofs()
-            ));
+            ui.strong(&self.view.robot.name);
+            ui.weak("drag: turn · right-drag: pan · scroll: zoom");
             if ui.small_button("reset view").clicked() {
                 self.frame_robot();
             }
         });
+        self.robot_ui(ui);
         self.view.ui(ui, &q, paths);
     }
 
-    /// One frame of the whole editor (also what the UI tests drive).
-    pub fn show(&mut self, ui: &mut egui::Ui) {
-        let ctx = ui.ctx().clone();
-        if ctx.input(|i| i.key_pressed(egui::Key::Space)) {
-            self.playing = !self.playing;
-        }
-        if ctx.input(|i| i.key_pressed(egui::Key::R)) {
-            let r = self.editor.reset_sliders();
-            self.report(r);
-        }
+    /// Advances the playback phase and a component sweep by the frame time.
+    fn animate(&mut self, ctx: &egui::Context) {
+        let dt = ctx.input(|i| i.stable_dt).min(0.1) as f64;
         if self.playing {
-            let dt = ctx.input(|i| i.stable_dt).min(0.1) as f64;
             self.editor.phase += dt / self.editor.duration.max(1e-3);
             if self.editor.phase > 1.0 {
                 if self.prefs.looping {
@@ -767,6 +859,49 @@ impl PrimosApp {
             }
             ctx.request_repaint();
         }
+        if let Some(c) = self.animating {
+            if c >= self.editor.sliders.len() {
+                self.animating = None;
+                return;
+            }
+            self.sweep_clock += dt;
+            let value = 3.0 * (std::f64::consts::TAU * self.sweep_clock / SWEEP_PERIOD).sin();
+            let r = self.editor.set_slider(c, value);
+            self.report(r);
+            ctx.request_repaint();
+        }
+    }
+
+    /// Starts or stops the sweep of component `c`.
+    pub fn toggle_sweep(&mut self, c: usize) {
+        if self.animating == Some(c) {
+            self.animating = None;
+        } else {
+            self.animating = Some(c);
+            // start from the slider's value so the sweep does not jump
+            let s = self.editor.sliders.get(c).copied().unwrap_or(0.0);
+            self.sweep_clock =
+                (s / 3.0).clamp(-1.0, 1.0).asin() * SWEEP_PERIOD / std::f64::consts::TAU;
+        }
+    }
+
+    /// One frame of the whole editor (also what the UI tests drive).
+    pub fn show(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        self.take_dropped_files(&ctx);
+        self.take_inbox();
+        if !ctx.egui_wants_keyboard_input() {
+            if ctx.input(|i| i.key_pressed(egui::Key::Space)) {
+                self.playing = !self.playing;
+            }
+            if ctx.input(|i| i.key_pressed(egui::Key::R)) {
+                self.animating = None;
+                let r = self.editor.reset_sliders();
+                self.report(r);
+            }
+        }
+        self.animate(&ctx);
+        self.advance_analysis(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
         if let Some(msg) = self.message.clone() {
             egui::Panel::top("message").show(ui, |ui| {
@@ -790,12 +925,58 @@ impl PrimosApp {
                     self.sliders_ui(ui);
                     ui.separator();
                     self.vias_ui(ui);
+                    ui.separator();
+                    self.export_ui(ui);
                 });
             });
         egui::Panel::right("arm")
             .default_size(420.0)
             .show(ui, |ui| self.view_ui(ui));
-        egui::CentralPanel::default().show(ui, |ui| self.plots_ui(ui));
+        egui::CentralPanel::default().show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.selectable_value(&mut self.tab, Tab::Plots, "Joint plots");
+                ui.selectable_value(&mut self.tab, Tab::Analysis, "Analysis");
+                if let Some(run) = &self.analysis
+                    && run.running()
+                {
+                    ui.spinner();
+                    ui.weak(format!(
+                        "analysis {}/{}",
+                        run.job.done_steps(),
+                        run.job.total_steps()
+                    ));
+                }
+            });
+            ui.separator();
+            match self.tab {
+                Tab::Plots => self.plots_ui(ui),
+                Tab::Analysis => self.analysis_ui(ui),
+            }
+        });
+        self.drop_hint(&ctx);
+    }
+
+    /// A veil while files hover over the window.
+    fn drop_hint(&self, ctx: &egui::Context) {
+        let hovering = ctx.input(|i| i.raw.hovered_files.len());
+        if hovering == 0 {
+            return;
+        }
+        let rect = ctx.content_rect();
+        let painter = ctx.layer_painter(egui::LayerId::new(
+            egui::Order::Foreground,
+            egui::Id::unique("drop hint"),
+        ));
+        painter.rect_filled(rect, 0.0, egui::Color32::from_black_alpha(160));
+        painter.text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            format!(
+                "drop {hovering} file(s): demonstrations (CSV/JSON), a model, or a URDF with its meshes"
+            ),
+            egui::FontId::proportional(20.0),
+            egui::Color32::WHITE,
+        );
     }
 }
 

@@ -36,13 +36,19 @@ impl Default for FitSettings {
     }
 }
 
+/// Two T×d trajectories: (mean, σ) of a band, or (ω̄ + Ω_c, ω̄ − Ω_c) of a principal movement.
+pub type Band = (DMatrix<f64>, DMatrix<f64>);
+
 /// Steps of the editor's time grid.
 pub const STEPS: usize = 200;
 
 /// Everything the editor shows, derived from the data, the settings, the sliders and the vias.
 pub struct Editor {
-    pub dataset: Dataset,
+    /// The demonstrations; `None` when a saved model was loaded on its own.
+    pub dataset: Option<Dataset>,
+    /// Where the data or the model came from.
     pub dataset_name: String,
+    dofs: Vec<String>,
     pub visible: Vec<bool>,
     pub settings: FitSettings,
     pub model: ProPrimos,
@@ -60,14 +66,23 @@ pub struct Editor {
     /// Current trajectory (T×d) for the sliders' α.
     pub current: DMatrix<f64>,
     /// Mean and standard deviation of the active Pro-PriMos distribution.
-    pub band: (DMatrix<f64>, DMatrix<f64>),
-    /// The full ProMP's ±σ, for comparison.
-    pub promp_band: (DMatrix<f64>, DMatrix<f64>),
+    pub band: Band,
+    /// The full ProMP's ±σ, for comparison (needs the demonstrations).
+    pub promp_band: Option<Band>,
+    /// α of the drawn samples and their trajectories.
+    pub sample_alphas: Vec<DVector<f64>>,
     pub samples: Vec<DMatrix<f64>>,
     /// Playback phase in [0, 1].
     pub phase: f64,
     pub robot: Robot,
+    /// For each DoF, the robot joint it drives (`None`: unmapped).
     pub mapping: Vec<Option<usize>>,
+    /// End-effector path of the current trajectory (world, every other grid step).
+    pub ee_current: Vec<[f32; 3]>,
+    /// End-effector paths of the samples.
+    pub ee_samples: Vec<Vec<[f32; 3]>>,
+    /// ω̄ ± Ω_c on the grid for the component c last asked for.
+    principal: Option<(usize, Band)>,
 }
 
 impl Editor {
@@ -85,17 +100,57 @@ impl Editor {
         settings: FitSettings,
     ) -> Result<Self, MathError> {
         let (model, explained, promp_factor, promp_mean) = fit(&dataset, &settings)?;
+        let visible = vec![true; dataset.len()];
         let duration = dataset.mean_duration();
+        let mut editor = Self::assemble(model, explained, Some(dataset), dataset_name, robot)?;
+        editor.settings = settings;
+        editor.visible = visible;
+        editor.duration = duration;
+        editor.promp_band = Some(editor.synth.band(&promp_mean, &promp_factor, 0.0)?);
+        Ok(editor)
+    }
+
+    /// The editor on a saved model alone (SPEC model file): no demonstrations, so no refit and
+    /// no ProMP band; everything else works.
+    pub fn from_model(model: ProPrimos, name: String, robot: Robot) -> Result<Self, MathError> {
+        let total = model.total_variance();
+        let explained = model
+            .eigenvalues()
+            .iter()
+            .take(model.component_count())
+            .map(|l| if total > 0.0 { l / total } else { 0.0 })
+            .collect();
+        let p = model.params();
+        let settings = FitSettings {
+            basis: p.basis(),
+            width: Some(p.width()),
+            ridge: p.ridge(),
+            components: model.component_count(),
+        };
+        let mut editor = Self::assemble(model, explained, None, name, robot)?;
+        editor.settings = settings;
+        Ok(editor)
+    }
+
+    fn assemble(
+        model: ProPrimos,
+        explained: Vec<f64>,
+        dataset: Option<Dataset>,
+        dataset_name: String,
+        robot: Robot,
+    ) -> Result<Self, MathError> {
+        let duration = model.duration();
         let grid = TimeGrid::uniform(duration, STEPS)?;
         let synth = model.synthesizer(grid.phases());
-        let promp_band = synth.band(&promp_mean, &promp_factor, 0.0)?;
-        let mapping = map_dofs(dataset.dofs(), &robot);
+        let dofs = model.dofs().to_vec();
+        let mapping = map_dofs(&dofs, &robot);
         let nc = model.component_count();
         let mut editor = Self {
-            visible: vec![true; dataset.len()],
+            visible: Vec::new(),
             dataset,
             dataset_name,
-            settings,
+            dofs,
+            settings: FitSettings::default(),
             distribution: model.alpha_distribution().clone(),
             factor: DMatrix::zeros(nc, nc),
             model,
@@ -105,13 +160,17 @@ impl Editor {
             duration,
             current: DMatrix::zeros(0, 0),
             band: (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0)),
-            promp_band,
+            promp_band: None,
+            sample_alphas: Vec::new(),
             samples: Vec::new(),
             phase: 0.0,
             synth,
             grid,
             robot,
             mapping,
+            ee_current: Vec::new(),
+            ee_samples: Vec::new(),
+            principal: None,
         };
         editor.update_distribution()?;
         Ok(editor)
@@ -124,8 +183,11 @@ impl Editor {
         settings: FitSettings,
     ) -> Result<(), MathError> {
         let data_changed = dataset.is_some();
-        let (ds, name) =
-            dataset.unwrap_or_else(|| (self.dataset.clone(), self.dataset_name.clone()));
+        let (ds, name) = match (dataset, &self.dataset) {
+            (Some(d), _) => d,
+            (None, Some(d)) => (d.clone(), self.dataset_name.clone()),
+            (None, None) => return Err(MathError::NoDemonstrations),
+        };
         let old_sliders = self.sliders.clone();
         let old_vias = std::mem::take(&mut self.vias);
         let mut next = Self::new(ds, name, self.robot.clone(), settings)?;
@@ -139,6 +201,9 @@ impl Editor {
                 .collect();
             next.phase = self.phase;
         }
+        if !data_changed && next.dofs == self.dofs {
+            next.mapping = self.mapping.clone();
+        }
         next.update_distribution()?;
         *self = next;
         Ok(())
@@ -146,7 +211,12 @@ impl Editor {
 
     /// Number of DoFs.
     pub fn dofs(&self) -> usize {
-        self.dataset.dof_count()
+        self.dofs.len()
+    }
+
+    /// DoF names.
+    pub fn dof_names(&self) -> &[String] {
+        &self.dofs
     }
 
     /// The time stamps of the editor's grid.
@@ -176,7 +246,10 @@ impl Editor {
     /// Only Ψ(ω̄ + Ωα): what a slider move costs.
     pub fn update_trajectory(&mut self) -> Result<(), MathError> {
         let w = self.model.weights(&self.alpha())?;
-        self.synth.trajectory_into(w.as_slice(), &mut self.current)
+        self.synth
+            .trajectory_into(w.as_slice(), &mut self.current)?;
+        self.ee_current = self.end_effector_path(&self.current);
+        Ok(())
     }
 
     /// Moves one slider (standardized units).
@@ -204,13 +277,63 @@ impl Editor {
     /// `count` samples of the active distribution (seeded).
     pub fn draw_samples(&mut self, count: usize, seed: u64) -> Result<(), MathError> {
         let mut rng = Rng::new(seed);
-        self.samples = self
-            .model
-            .sample(&self.distribution, &mut rng, count)
+        let alphas = self.model.sample(&self.distribution, &mut rng, count);
+        self.samples = alphas
             .iter()
             .map(|a| self.synth.trajectory(&self.model.weights(a)?))
             .collect::<Result<_, _>>()?;
+        self.sample_alphas = alphas;
+        self.refresh_sample_paths();
         Ok(())
+    }
+
+    /// Removes the samples.
+    pub fn clear_samples(&mut self) {
+        self.samples.clear();
+        self.sample_alphas.clear();
+        self.ee_samples.clear();
+    }
+
+    fn refresh_sample_paths(&mut self) {
+        self.ee_samples = self
+            .samples
+            .iter()
+            .map(|s| self.end_effector_path(s))
+            .collect();
+    }
+
+    fn refresh_paths(&mut self) {
+        self.ee_current = self.end_effector_path(&self.current);
+        self.refresh_sample_paths();
+    }
+
+    /// Points DoF `dof` at a robot joint (`None`: unmapped); out-of-range indices are ignored.
+    pub fn set_mapping(&mut self, dof: usize, joint: Option<usize>) {
+        if dof < self.mapping.len() && joint.is_none_or(|j| j < self.robot.joints.len()) {
+            self.mapping[dof] = joint;
+            self.refresh_paths();
+        }
+    }
+
+    /// The automatic mapping again (SPEC §10).
+    pub fn auto_mapping(&mut self) {
+        self.mapping = map_dofs(&self.dofs, &self.robot);
+        self.refresh_paths();
+    }
+
+    /// Principal movement c as the trajectories Ψ(ω̄ + Ω_c) and Ψ(ω̄ − Ω_c) (cached).
+    pub fn principal(&mut self, c: usize) -> Option<&Band> {
+        if c >= self.model.component_count() {
+            return None;
+        }
+        if self.principal.as_ref().is_none_or(|(k, _)| *k != c) {
+            let omega = self.model.components().columns(c, 1).into_owned();
+            let mean = self.model.mean_weights();
+            let plus = self.synth.trajectory(&(mean + omega.column(0))).ok()?;
+            let minus = self.synth.trajectory(&(mean - omega.column(0))).ok()?;
+            self.principal = Some((c, (plus, minus)));
+        }
+        self.principal.as_ref().map(|(_, p)| p)
     }
 
     /// Adds a via-point and conditions on it.
@@ -288,45 +411,82 @@ impl Editor {
 
     /// Replaces the robot (keeps the data; the mapping is rebuilt).
     pub fn set_robot(&mut self, robot: Robot) {
-        self.mapping = map_dofs(self.dataset.dofs(), &robot);
+        self.mapping = map_dofs(&self.dofs, &robot);
         self.robot = robot;
+        self.refresh_paths();
+    }
+
+    /// The movements an export writes: the (conditioned) mean, the current α, the samples.
+    fn named_alphas(&self) -> Vec<(String, DVector<f64>)> {
+        let mean_name = if self.vias.is_empty() {
+            "mean"
+        } else {
+            "conditioned_mean"
+        };
+        let mut list = vec![
+            (mean_name.to_string(), self.distribution.mean.clone()),
+            ("current".to_string(), self.alpha()),
+        ];
+        for (i, a) in self.sample_alphas.iter().enumerate() {
+            list.push((format!("sample_{i}"), a.clone()));
+        }
+        list
     }
 
     /// The trajectories file of SPEC §9: mean, current α, samples (with `steps` and `duration`).
     pub fn export_trajectories(&self, steps: usize, duration: f64) -> Result<String, MathError> {
         let grid = TimeGrid::uniform(duration, steps)?;
         let synth = self.model.synthesizer(grid.phases());
-        let mut list = Vec::new();
-        let mut push = |name: String, alpha: DVector<f64>| -> Result<(), MathError> {
-            let q = synth.trajectory(&self.model.weights(&alpha)?)?;
-            list.push(NamedTrajectory {
-                name,
-                alpha: Some(alpha),
-                q,
-            });
-            Ok(())
-        };
-        let mean_name = if self.vias.is_empty() {
-            "mean"
-        } else {
-            "conditioned_mean"
-        };
-        push(mean_name.into(), self.distribution.mean.clone())?;
-        push("current".into(), self.alpha())?;
-        let mut rng = Rng::new(0);
-        for (i, a) in self
-            .model
-            .sample(&self.distribution, &mut rng, self.samples.len())
+        let trajectories = self
+            .named_alphas()
             .into_iter()
-            .enumerate()
-        {
-            push(format!("sample_{i}"), a)?;
-        }
+            .map(|(name, alpha)| {
+                let q = synth.trajectory(&self.model.weights(&alpha)?)?;
+                Ok(NamedTrajectory {
+                    name,
+                    alpha: Some(alpha),
+                    q,
+                })
+            })
+            .collect::<Result<Vec<_>, MathError>>()?;
         Ok(trajectories_to_json(&Trajectories {
-            dofs: self.dataset.dofs().to_vec(),
+            dofs: self.dofs.clone(),
             t: grid.t().to_vec(),
-            trajectories: list,
+            trajectories,
         }))
+    }
+
+    /// The end effector's world position along the same movements as
+    /// [`Self::export_trajectories`], one `[x, y, z]` per time step, through the joint mapping.
+    pub fn export_end_effector(&self, steps: usize, duration: f64) -> Result<String, MathError> {
+        let grid = TimeGrid::uniform(duration, steps)?;
+        let synth = self.model.synthesizer(grid.phases());
+        let ee = self.robot.end_effector();
+        let mut poses = Vec::new();
+        let mut paths = Vec::new();
+        for (name, alpha) in self.named_alphas() {
+            let q = synth.trajectory(&self.model.weights(&alpha)?)?;
+            let xyz: Vec<[f64; 3]> = (0..q.nrows())
+                .map(|k| {
+                    let frame: Vec<f64> = q.row(k).iter().copied().collect();
+                    let joints = pose_from_frame(&self.robot, &self.mapping, &frame);
+                    self.robot.forward_into(&joints, &mut poses);
+                    let p = poses[ee].translation.vector;
+                    [p.x, p.y, p.z]
+                })
+                .collect();
+            paths.push(serde_json::json!({ "name": name, "xyz": xyz }));
+        }
+        let doc = serde_json::json!({
+            "format": "primos-end-effector",
+            "version": 1,
+            "robot": self.robot.name,
+            "link": self.robot.links[ee].name,
+            "t": grid.t(),
+            "paths": paths,
+        });
+        // a `Value` of strings and numbers always serializes
+        Ok(serde_json::to_string_pretty(&doc).unwrap_or_default())
     }
 }
 

@@ -3,16 +3,15 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use nalgebra::DVector;
 
 use super::args::parse_via;
 use super::{CliError, DataArgs};
 use crate::io::files::write_text;
-use crate::io::{NamedTrajectory, Trajectories, model_to_json, parse_model, trajectories_to_json};
+use crate::io::{
+    SampleRequest, model_to_json, parse_model, sample_trajectories, trajectories_to_json,
+};
+use crate::math::ProPrimos;
 use crate::math::evaluation::{EvalRequest, evaluate};
-use crate::math::rng::Rng;
-use crate::math::trajectory::TimeGrid;
-use crate::math::{Gaussian, ProPrimos};
 
 /// Default number of components of `fit`.
 pub const DEFAULT_FIT_COMPONENTS: usize = 5;
@@ -132,44 +131,22 @@ pub struct SampleArgs {
 pub fn sample(a: &SampleArgs) -> Result<(), CliError> {
     let src = crate::io::files::read_source(&a.model)?;
     let model = parse_model(&src.file, &src.bytes)?;
-    let grid = TimeGrid::uniform(a.duration.unwrap_or(model.duration()), a.steps)?;
     let vias = a
         .via
         .iter()
         .map(|s| parse_via(s, model.dofs()))
         .collect::<Result<Vec<_>, _>>()?;
-    let dist: Gaussian = if vias.is_empty() {
-        model.alpha_distribution().clone()
-    } else {
-        model.condition(model.alpha_distribution(), &vias)?
-    };
-    let synth = model.synthesizer(grid.phases());
-    let alphas: Vec<(String, DVector<f64>)> = match (&a.alpha, a.count) {
-        (Some(alpha), _) => vec![("alpha".into(), DVector::from_vec(alpha.clone()))],
-        (None, Some(n)) => model
-            .sample(&dist, &mut Rng::new(a.seed), n)
-            .into_iter()
-            .enumerate()
-            .map(|(i, al)| (format!("sample_{i}"), al))
-            .collect(),
-        (None, None) => vec![("mean".into(), dist.mean.clone())],
-    };
-    let trajectories = alphas
-        .into_iter()
-        .map(|(name, alpha)| {
-            let q = synth.trajectory(&model.weights(&alpha)?)?;
-            Ok(NamedTrajectory {
-                name,
-                alpha: Some(alpha),
-                q,
-            })
-        })
-        .collect::<Result<Vec<_>, CliError>>()?;
-    let out = Trajectories {
-        dofs: model.dofs().to_vec(),
-        t: grid.t().to_vec(),
-        trajectories,
-    };
+    let out = sample_trajectories(
+        &model,
+        &SampleRequest {
+            steps: a.steps,
+            duration: a.duration,
+            vias,
+            alpha: a.alpha.clone(),
+            count: a.count,
+            seed: a.seed,
+        },
+    )?;
     write_text(&a.output, &trajectories_to_json(&out))?;
     Ok(())
 }

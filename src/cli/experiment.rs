@@ -12,8 +12,7 @@ use super::{CliError, DataArgs};
 use crate::io::files::write_text;
 use crate::math::evaluation::{CpcaRow, EvalRequest, Evaluation, cpca_rows, evaluate};
 
-/// Default CPCA basis sizes of the grid.
-pub const DEFAULT_CPCA_BASES: [usize; 12] = [2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 25, 30];
+pub use crate::math::analysis::DEFAULT_CPCA_BASES;
 
 #[derive(Args, Debug)]
 pub struct ExperimentArgs {
@@ -50,19 +49,12 @@ struct ExperimentDoc<'a> {
     cpca_front: Vec<FrontPoint>,
 }
 
-/// Grid points sorted by parameters, kept where the NRMSE improves on every cheaper point.
+/// The Pareto front of [`crate::math::analysis::front`], as serialized points.
 fn front(points: impl IntoIterator<Item = (usize, f64)>) -> Vec<FrontPoint> {
-    let mut pts: Vec<(usize, f64)> = points.into_iter().collect();
-    pts.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut best = f64::INFINITY;
-    let mut out = Vec::new();
-    for (params, nrmse) in pts {
-        if nrmse < best {
-            best = nrmse;
-            out.push(FrontPoint { params, nrmse });
-        }
-    }
-    out
+    crate::math::analysis::front(points)
+        .into_iter()
+        .map(|(params, nrmse)| FrontPoint { params, nrmse })
+        .collect()
 }
 
 pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
@@ -163,16 +155,4 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         a.out.display()
     );
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn front_keeps_only_improvements() {
-        let f = front([(10, 0.5), (4, 0.6), (6, 0.7), (8, 0.4), (12, 0.45)]);
-        let got: Vec<(usize, f64)> = f.iter().map(|p| (p.params, p.nrmse)).collect();
-        assert_eq!(got, vec![(4, 0.6), (8, 0.4)]);
-    }
 }

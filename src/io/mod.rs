@@ -13,7 +13,10 @@ pub mod trajectories;
 pub use demos::{Source, dataset_from_sources, demos_to_json, parse_demos_json};
 pub use error::{IoError, Location, Problem};
 pub use model::{model_to_json, parse_model};
-pub use trajectories::{NamedTrajectory, Trajectories, parse_trajectories, trajectories_to_json};
+pub use trajectories::{
+    NamedTrajectory, SampleRequest, Trajectories, parse_trajectories, sample_trajectories,
+    trajectories_to_json,
+};
 
 use nalgebra::DMatrix;
 

@@ -103,6 +103,61 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
     })
 }
 
+/// What `primos sample` (SPEC §8) draws: one α, `count` seeded samples, or the mean; on a
+/// uniform grid of `steps` over `duration` (default: the model's), conditioned on `vias`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleRequest {
+    pub steps: usize,
+    pub duration: Option<f64>,
+    pub vias: Vec<crate::math::conditioning::ViaPoint>,
+    pub alpha: Option<Vec<f64>>,
+    pub count: Option<usize>,
+    pub seed: u64,
+}
+
+/// The trajectories of a [`SampleRequest`]; natively and in a browser the same seed gives the
+/// same bits.
+pub fn sample_trajectories(
+    model: &crate::math::ProPrimos,
+    request: &SampleRequest,
+) -> std::result::Result<Trajectories, crate::math::MathError> {
+    use crate::math::rng::Rng;
+    use crate::math::trajectory::TimeGrid;
+    let grid = TimeGrid::uniform(request.duration.unwrap_or(model.duration()), request.steps)?;
+    let dist = if request.vias.is_empty() {
+        model.alpha_distribution().clone()
+    } else {
+        model.condition(model.alpha_distribution(), &request.vias)?
+    };
+    let synth = model.synthesizer(grid.phases());
+    let alphas: Vec<(String, DVector<f64>)> = match (&request.alpha, request.count) {
+        (Some(alpha), _) => vec![("alpha".into(), DVector::from_vec(alpha.clone()))],
+        (None, Some(n)) => model
+            .sample(&dist, &mut Rng::new(request.seed), n)
+            .into_iter()
+            .enumerate()
+            .map(|(i, al)| (format!("sample_{i}"), al))
+            .collect(),
+        (None, None) => vec![("mean".into(), dist.mean.clone())],
+    };
+    let trajectories = alphas
+        .into_iter()
+        .map(|(name, alpha)| {
+            let q = synth.trajectory(&model.weights(&alpha)?)?;
+            Ok(NamedTrajectory {
+                name,
+                alpha: Some(alpha),
+                q,
+            })
+        })
+        .collect::<std::result::Result<Vec<_>, crate::math::MathError>>()?;
+    Ok(Trajectories {
+        dofs: model.dofs().to_vec(),
+        t: grid.t().to_vec(),
+        trajectories,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,9 +3,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::dataset::{Dataset, Demonstration};
+use super::dataset::Dataset;
 use super::error::{MathError, Result};
-use super::nrmse::{pooled_nrmse, primos_errors};
+use super::nrmse::{SquaredError, pooled_nrmse, primos_errors};
 use super::parallel;
 use super::primos::PrincipalMovements;
 use super::promp::ProMp;
@@ -23,47 +23,60 @@ pub fn loo_nrmse(dataset: &Dataset, promp: &ProMp, components: &[usize]) -> Resu
     if let Some(&k) = components.iter().find(|&&k| k > dim) {
         return Err(MathError::TooManyComponents { asked: k, max: dim });
     }
-    let items: Vec<(usize, &Demonstration, &DemoFit)> = dataset
-        .demos()
-        .iter()
-        .zip(promp.fits())
-        .enumerate()
-        .map(|(i, (d, f))| (i, d, f))
-        .collect();
-    let per_demo = parallel::map(&items, |&(i, demo, fit)| {
-        let others: Vec<&DemoFit> = promp
-            .fits()
-            .iter()
-            .enumerate()
-            .filter(|(j, _)| *j != i)
-            .map(|(_, f)| f)
-            .collect();
-        let mut mean = DVector::zeros(dim);
-        for f in &others {
-            mean += &f.weights;
-        }
-        mean /= others.len() as f64;
-        let mut centred = DMatrix::zeros(dim, others.len());
-        for (c, f) in others.iter().enumerate() {
-            centred.set_column(c, &(&f.weights - &mean));
-        }
-        let pm = PrincipalMovements::from_weights(mean, &centred);
-        let omegas = components
-            .iter()
-            .map(|&k| pm.components(k))
-            .collect::<Result<Vec<_>>>()?;
-        primos_errors(promp, demo, fit, pm.mean_weights(), &omegas)
+    let indices: Vec<usize> = (0..m).collect();
+    let per_demo = parallel::map(&indices, |&i| {
+        held_out_errors(dataset, promp, i, components)
     })
     .into_iter()
     .collect::<Result<Vec<_>>>()?;
     pooled_nrmse(&per_demo, components.len(), dataset)
 }
 
+/// Squared errors of demonstration `held_out` for each n_c in `components`, with ω̄ and Ω from
+/// the PCA of the other demonstrations' weights: one term of [`loo_nrmse`], so that a caller
+/// without threads (the editor in a browser) can spread the work over frames.
+pub fn held_out_errors(
+    dataset: &Dataset,
+    promp: &ProMp,
+    held_out: usize,
+    components: &[usize],
+) -> Result<Vec<SquaredError>> {
+    let (Some(demo), Some(fit)) = (dataset.demos().get(held_out), promp.fits().get(held_out))
+    else {
+        return Err(MathError::LooNeedsTwo(dataset.len()));
+    };
+    let others: Vec<&DemoFit> = promp
+        .fits()
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| *j != held_out)
+        .map(|(_, f)| f)
+        .collect();
+    if others.is_empty() {
+        return Err(MathError::LooNeedsTwo(dataset.len()));
+    }
+    let dim = promp.weight_dim();
+    let mut mean = DVector::zeros(dim);
+    for f in &others {
+        mean += &f.weights;
+    }
+    mean /= others.len() as f64;
+    let mut centred = DMatrix::zeros(dim, others.len());
+    for (c, f) in others.iter().enumerate() {
+        centred.set_column(c, &(&f.weights - &mean));
+    }
+    let pm = PrincipalMovements::from_weights(mean, &centred);
+    let omegas = components
+        .iter()
+        .map(|&k| pm.components(k))
+        .collect::<Result<Vec<_>>>()?;
+    primos_errors(promp, demo, fit, pm.mean_weights(), &omegas)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::math::basis::phases;
-    use crate::math::nrmse::SquaredError;
     use crate::math::params::FitParams;
     use crate::math::primos::{alpha, weights_of};
     use crate::math::synthetic::wave_dataset;

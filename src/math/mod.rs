@@ -1,6 +1,7 @@
 //! The math core: movement primitives and principal movements as in Tosatto, Stadtmüller and
 //! Peters. No UI, no filesystem, no threads required; compiles for `wasm32-unknown-unknown`.
 
+pub mod analysis;
 pub mod basis;
 pub mod coactivation;
 pub mod conditioning;

@@ -146,7 +146,7 @@ pub fn primos_nrmse(
 
 /// NRMSE of column c of per-demonstration errors (one row per demonstration), pooled over all
 /// demonstrations, against the std of the whole dataset.
-pub(crate) fn pooled_nrmse(
+pub fn pooled_nrmse(
     per_demo: &[Vec<SquaredError>],
     columns: usize,
     dataset: &Dataset,

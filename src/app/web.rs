@@ -1,0 +1,135 @@
+//! The editor in a browser: the entry point that `trunk` calls, and the browser side of export
+//! (a download). wgpu picks WebGPU where the browser has it and WebGL2 otherwise; settings live
+//! in local storage through eframe's persistence.
+
+use eframe::wasm_bindgen::{JsCast, JsValue};
+
+use super::PrimosApp;
+
+/// Offers `text` as a file download named `name`.
+pub fn download(name: &str, text: &str) -> Result<(), String> {
+    let js = |e: JsValue| format!("{e:?}");
+    let window = web_sys::window().ok_or("no window")?;
+    let document = window.document().ok_or("no document")?;
+    let parts = js_sys::Array::of1(&JsValue::from_str(text));
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type("application/json");
+    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options).map_err(js)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js)?;
+    let anchor: web_sys::HtmlAnchorElement = document
+        .create_element("a")
+        .map_err(js)?
+        .dyn_into()
+        .map_err(|_| "not an anchor".to_string())?;
+    anchor.set_href(&url);
+    anchor.set_download(name);
+    anchor.click();
+    web_sys::Url::revoke_object_url(&url).map_err(js)?;
+    Ok(())
+}
+
+/// Shows a message in the page's status element (the loading text, or why the editor failed).
+fn set_status(text: &str, failed: bool) {
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
+    if let Some(el) = document.get_element_by_id("status") {
+        el.set_text_content(Some(text));
+        let class = if failed {
+            "status failed"
+        } else {
+            "status hidden"
+        };
+        el.set_class_name(class);
+    }
+}
+
+/// With `?selftest` in the URL: the built-in set fitted and sampled here, in wasm, written into
+/// `<pre id="selftest-model">` and `<pre id="selftest-samples">` so that a test can feed the
+/// model to the native `primos sample` and compare the bits.
+fn selftest() -> Result<(), String> {
+    use crate::io::{model_to_json, sample_trajectories, trajectories_to_json};
+    use crate::math::synthetic::{POURING_DEMOS, pouring_dataset};
+    use crate::math::{FitParams, ProPrimos};
+    let dataset = pouring_dataset(POURING_DEMOS).map_err(|e| e.to_string())?;
+    let model = ProPrimos::fit(&dataset, &FitParams::default(), 5).map_err(|e| e.to_string())?;
+    let samples = sample_trajectories(&model, &SELFTEST_REQUEST).map_err(|e| e.to_string())?;
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let body = document.body().ok_or("no body")?;
+    for (id, text) in [
+        ("selftest-model", model_to_json(&model)),
+        ("selftest-samples", trajectories_to_json(&samples)),
+    ] {
+        let pre = document
+            .create_element("pre")
+            .map_err(|e| format!("{e:?}"))?;
+        pre.set_id(id);
+        pre.set_attribute("hidden", "")
+            .map_err(|e| format!("{e:?}"))?;
+        pre.set_text_content(Some(&text));
+        body.append_child(&pre).map_err(|e| format!("{e:?}"))?;
+    }
+    Ok(())
+}
+
+/// The draw of the self-test: `primos sample MODEL --count 5 --seed 7 --steps 100`.
+const SELFTEST_REQUEST: crate::io::SampleRequest = crate::io::SampleRequest {
+    steps: 100,
+    duration: None,
+    vias: Vec::new(),
+    alpha: None,
+    count: Some(5),
+    seed: 7,
+};
+
+/// Starts the editor in the page's `<canvas id="primos">` (the wasm binary's `main`).
+pub fn start() {
+    let wants_selftest = web_sys::window()
+        .and_then(|w| w.location().search().ok())
+        .is_some_and(|q| q.contains("selftest"));
+    if wants_selftest && let Err(e) = selftest() {
+        log::error!("primos self-test failed: {e}");
+    }
+    eframe::WebLogger::init(log::LevelFilter::Warn).ok();
+    wasm_bindgen_futures::spawn_local(async {
+        let Some(canvas) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.get_element_by_id("primos"))
+            .and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok())
+        else {
+            set_status("primos: the page has no <canvas id=\"primos\">", true);
+            return;
+        };
+        let options = eframe::WebOptions {
+            depth_buffer: 32,
+            ..Default::default()
+        };
+        let result = eframe::WebRunner::new()
+            .start(
+                canvas,
+                options,
+                Box::new(|cc| {
+                    PrimosApp::from_creation_context(cc, 1)
+                        .map(|a| Box::new(a) as Box<dyn eframe::App>)
+                        .map_err(|e| e.into())
+                }),
+            )
+            .await;
+        match result {
+            Ok(()) => set_status("", false),
+            Err(e) => {
+                let detail = e.as_string().unwrap_or_else(|| format!("{e:?}"));
+                set_status(
+                    &format!(
+                        "primos could not start: {detail}. It needs a browser with WebGPU or \
+                         WebGL2 (a recent Chrome, Firefox, Safari or Edge, with hardware \
+                         acceleration or WebGL enabled)."
+                    ),
+                    true,
+                );
+            }
+        }
+    });
+}
