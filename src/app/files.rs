@@ -181,6 +181,7 @@ impl PrimosApp {
         #[cfg(target_arch = "wasm32")]
         {
             let inbox = self.inbox.clone();
+            let ctx = ctx.clone();
             wasm_bindgen_futures::spawn_local(async move {
                 let mut files = Vec::with_capacity(dropped.len());
                 for d in &dropped {
@@ -192,6 +193,7 @@ impl PrimosApp {
                 if let Ok(mut q) = inbox.lock() {
                     q.push(files);
                 }
+                ctx.request_repaint();
             });
         }
     }
@@ -252,6 +254,7 @@ impl PrimosApp {
         #[cfg(target_arch = "wasm32")]
         {
             let inbox = self.inbox.clone();
+            let ctx = self.ctx.clone();
             let dialog = rfd::AsyncFileDialog::new().add_filter(what, extensions);
             wasm_bindgen_futures::spawn_local(async move {
                 if let Some(handles) = dialog.pick_files().await {
@@ -261,6 +264,9 @@ impl PrimosApp {
                     }
                     if let Ok(mut q) = inbox.lock() {
                         q.push(files);
+                    }
+                    if let Some(ctx) = ctx {
+                        ctx.request_repaint();
                     }
                 }
             });

@@ -3,6 +3,8 @@
 
 pub mod analysis_panel;
 pub mod files;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod native;
 mod robot_panel;
 pub mod state;
 pub mod view3d;
@@ -82,6 +84,10 @@ pub struct PrimosApp {
     /// Screen transform of each joint plot drawn in the last frame (DoF, transform): lets tests
     /// and tools click at a (time, value).
     pub plot_frames: Vec<(usize, egui_plot::PlotTransform)>,
+    /// The title last set.
+    pub title: String,
+    /// The egui context of the last frame: async work (web dialogs, drops) wakes the UI with it.
+    ctx: Option<egui::Context>,
 }
 
 /// What the central panel shows.
@@ -90,6 +96,10 @@ pub enum Tab {
     Plots,
     Analysis,
 }
+
+/// Exports the trajectories file.
+const EXPORT_SHORTCUT: egui::KeyboardShortcut =
+    egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::E);
 
 /// Seconds of one sweep of an animated component (−3 → 3 → −3).
 const SWEEP_PERIOD: f64 = 4.0;
@@ -128,6 +138,8 @@ impl PrimosApp {
             sweep_clock: 0.0,
             tab: Tab::Plots,
             plot_frames: Vec::new(),
+            title: String::new(),
+            ctx: None,
         };
         app.fix_joint_selection();
         Ok(app)
@@ -261,7 +273,13 @@ impl PrimosApp {
                     }
                 }
                 ui.separator();
-                if ui.button("Export trajectories…").clicked() {
+                if ui
+                    .add(
+                        egui::Button::new("Export trajectories…")
+                            .shortcut_text(ui.ctx().format_shortcut(&EXPORT_SHORTCUT)),
+                    )
+                    .clicked()
+                {
                     ui.close();
                     self.export_trajectories();
                 }
@@ -888,18 +906,25 @@ impl PrimosApp {
     /// One frame of the whole editor (also what the UI tests drive).
     pub fn show(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
+        if self.ctx.is_none() {
+            self.ctx = Some(ctx.clone());
+        }
         self.take_dropped_files(&ctx);
         self.take_inbox();
         if !ctx.egui_wants_keyboard_input() {
             if ctx.input(|i| i.key_pressed(egui::Key::Space)) {
                 self.playing = !self.playing;
             }
-            if ctx.input(|i| i.key_pressed(egui::Key::R)) {
+            if ctx.input(|i| i.key_pressed(egui::Key::R) && !i.modifiers.command) {
                 self.animating = None;
                 let r = self.editor.reset_sliders();
                 self.report(r);
             }
         }
+        if ctx.input_mut(|i| i.consume_shortcut(&EXPORT_SHORTCUT)) {
+            self.export_trajectories();
+        }
+        self.update_title(&ctx);
         self.animate(&ctx);
         self.advance_analysis(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
@@ -956,6 +981,17 @@ impl PrimosApp {
         self.drop_hint(&ctx);
     }
 
+    /// The window (or browser tab) title names what is loaded.
+    fn update_title(&mut self, ctx: &egui::Context) {
+        let title = format!("primos — {}", self.editor.dataset_name);
+        if self.title != title {
+            #[cfg(target_arch = "wasm32")]
+            web::set_title(&title);
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+    }
+
     /// A veil while files hover over the window.
     fn drop_hint(&self, ctx: &egui::Context) {
         let hovering = ctx.input(|i| i.raw.hovered_files.len());
@@ -1008,32 +1044,12 @@ impl eframe::App for PrimosApp {
         self.show(ui);
     }
 
+    fn auto_save_interval(&self) -> std::time::Duration {
+        std::time::Duration::from_secs(5)
+    }
+
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         self.prefs.camera = Some(self.view.camera);
         eframe::set_value(storage, eframe::APP_KEY, &self.prefs);
     }
-}
-
-/// Opens the editor window (native).
-#[cfg(not(target_arch = "wasm32"))]
-pub fn run_native() -> eframe::Result {
-    const SAMPLES: u16 = 4;
-    let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
-            .with_inner_size([1400.0, 860.0])
-            .with_title("primos — principal movements"),
-        depth_buffer: 32,
-        multisampling: SAMPLES,
-        renderer: eframe::Renderer::Wgpu,
-        ..Default::default()
-    };
-    eframe::run_native(
-        "primos",
-        options,
-        Box::new(|cc| {
-            PrimosApp::from_creation_context(cc, SAMPLES as u32)
-                .map(|a| Box::new(a) as Box<dyn eframe::App>)
-                .map_err(|e| e.into())
-        }),
-    )
 }

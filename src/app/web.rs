@@ -28,6 +28,13 @@ pub fn download(name: &str, text: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// The tab's title (eframe leaves it to the page on the web).
+pub fn set_title(title: &str) {
+    if let Some(document) = web_sys::window().and_then(|w| w.document()) {
+        document.set_title(title);
+    }
+}
+
 /// Shows a message in the page's status element (the loading text, or why the editor failed).
 fn set_status(text: &str, failed: bool) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {

@@ -3,6 +3,7 @@
 
 mod args;
 mod commands;
+mod editor;
 mod experiment;
 mod plot;
 mod robot;
@@ -67,6 +68,9 @@ enum Command {
     Fk(robot::FkArgs),
     /// Draw a URDF robot headless (software rendering works) and write a PNG image.
     Render(robot::RenderArgs),
+    /// Open the editor (what `primos` alone does), optionally on files, a robot, or to write a
+    /// screenshot.
+    Editor(editor::EditorArgs),
 }
 
 /// Options shared by every command that reads demonstrations.
@@ -119,8 +123,8 @@ pub fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        None => crate::app::run_native()
-            .map_err(|e| CliError::Usage(format!("the editor could not start: {e}"))),
+        None => editor::launch(crate::app::native::Launch::default()),
+        Some(Command::Editor(a)) => editor::run(&a),
         Some(Command::Eval(a)) => commands::eval(&a),
         Some(Command::Fit(a)) => commands::fit(&a),
         Some(Command::Sample(a)) => commands::sample(&a),

@@ -150,6 +150,43 @@ try {
   check(changed > 500, `space (play) changes what is drawn: ${changed} pixels`);
   await page.keyboard.press("Space");
 
+  // export as a browser download: ctrl+E writes the trajectories file (SPEC §9)
+  const [download] = await Promise.all([
+    page.waitForEvent("download", { timeout: 20000 }),
+    page.keyboard.press("Control+KeyE"),
+  ]);
+  const exported = join(out, "trajectories.json");
+  await download.saveAs(exported);
+  const doc = JSON.parse(readFileSync(exported, "utf8"));
+  check(
+    doc.format === "primos.trajectories" && doc.t.length === 200 && doc.dofs.length === 7,
+    `ctrl+E downloads ${download.suggestedFilename()}: ${doc.trajectories?.length} trajectories`,
+  );
+
+  // drag & drop: two CSV files dropped on the canvas replace the demonstrations
+  const csv = "t,shoulder,elbow\n0,0,1\n0.5,0.4,1.3\n1,0.1,0.8\n1.5,0,1\n";
+  const transfer = await page.evaluateHandle((text) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], "walk_a.csv", { type: "text/csv" }));
+    dt.items.add(new File([text.replace("0.4", "0.6")], "walk_b.csv", { type: "text/csv" }));
+    return dt;
+  }, csv);
+  await page.dispatchEvent("#primos", "dragover", { dataTransfer: transfer });
+  await page.dispatchEvent("#primos", "drop", { dataTransfer: transfer });
+  await page.waitForFunction(() => document.title.includes("2 files"), null, { timeout: 20000 })
+    .catch(() => {});
+  const title = await page.title();
+  check(title.includes("2 files"), `dropped files load: the title says "${title}"`);
+  await page.waitForTimeout(1000);
+  const third = await page.screenshot({ path: join(out, "editor_dropped.png") });
+  const c = await pixels(browser, third);
+  check(differing(b, c) > 2000, "the plots show the dropped demonstrations");
+
+  // settings persist in local storage (eframe saves every few seconds)
+  await page.waitForTimeout(6000);
+  const stored = await page.evaluate(() => window.localStorage.getItem("app") ?? "");
+  check(stored.includes("sample_count"), `settings are in local storage (${stored.length} bytes)`);
+
   // same seed, same samples: the wasm draw against the native primos
   const model = await page.textContent("#selftest-model");
   const wasmSamples = await page.textContent("#selftest-samples");
