@@ -231,3 +231,11 @@ fn experiment_writes_json_and_plots() {
     assert_eq!(&png[1..4], b"PNG");
     assert!(out_dir.join("components.png").is_file());
 }
+
+#[test]
+fn editor_rejects_a_bad_window_size_before_opening() {
+    let out = common::primos(&["editor", "--size", "big", "--screenshot", "x.png"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("WIDTHxHEIGHT"), "{err}");
+}

@@ -428,45 +428,49 @@ fn a_saved_model_loads_alone_and_a_bad_one_keeps_the_session() {
     assert!((&h.state().editor.current - &mean).abs().max() > 1e-3);
 }
 
+/// A file dropped on the native window: a path on disk.
 #[derive(Debug)]
-struct DroppedBytes {
-    path: std::path::PathBuf,
-    bytes: Vec<u8>,
-}
+struct DroppedPath(std::path::PathBuf);
 
-impl egui::DroppedFile for DroppedBytes {
+impl egui::DroppedFile for DroppedPath {
     fn path(&self) -> &std::path::Path {
-        &self.path
+        &self.0
     }
     fn bytes(&self) -> Result<Vec<u8>, String> {
-        Ok(self.bytes.clone())
+        std::fs::read(&self.0).map_err(|e| e.to_string())
     }
 }
 
 #[test]
 fn dropped_files_load_like_opened_ones() {
     let mut h = harness();
-    let csv = b"t,panda_joint1,panda_joint2\n0,0,1\n0.5,0.3,1.2\n1,0.1,0.9\n".to_vec();
+    let dir = tempfile::tempdir().unwrap();
+    let csv = "t,panda_joint1,panda_joint2\n0,0,1\n0.5,0.3,1.2\n1,0.1,0.9\n";
     for name in ["a.csv", "b.csv"] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, csv).unwrap();
         h.input_mut()
             .dropped_files
-            .push(std::sync::Arc::new(DroppedBytes {
-                path: name.into(),
-                bytes: csv.clone(),
-            }));
+            .push(std::sync::Arc::new(DroppedPath(path)));
     }
     h.run();
     let app = h.state();
     assert!(app.message.is_none(), "{:?}", app.message);
     assert_eq!(app.editor.dataset.as_ref().unwrap().len(), 2);
     assert_eq!(app.editor.dofs(), 2);
-    // a dropped mesh alone says what to do
+    // a folder dropped loads every demonstration in it
+    std::fs::write(dir.path().join("c.csv"), csv).unwrap();
     h.input_mut()
         .dropped_files
-        .push(std::sync::Arc::new(DroppedBytes {
-            path: "link0.stl".into(),
-            bytes: vec![0; 10],
-        }));
+        .push(std::sync::Arc::new(DroppedPath(dir.path().to_path_buf())));
+    h.run();
+    assert_eq!(h.state().editor.dataset.as_ref().unwrap().len(), 3);
+    // a dropped mesh alone says what to do, and the session stays
+    let mesh = dir.path().join("link0.stl");
+    std::fs::write(&mesh, [0u8; 10]).unwrap();
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(DroppedPath(mesh)));
     h.run();
     assert!(
         h.state()
@@ -475,7 +479,7 @@ fn dropped_files_load_like_opened_ones() {
             .unwrap()
             .contains("with its .urdf")
     );
-    assert_eq!(h.state().editor.dofs(), 2, "the session stays");
+    assert_eq!(h.state().editor.dataset.as_ref().unwrap().len(), 3);
 }
 
 #[test]

@@ -3,24 +3,12 @@
 
 mod common;
 
+use common::offscreen;
 use primos::render::geometry::robot_bounds;
-use primos::render::offscreen::{BACKGROUND, Image, Offscreen, RenderError};
+use primos::render::offscreen::{BACKGROUND, Image, Offscreen};
 use primos::render::{OrbitCamera, Polyline};
 use primos::robot::panda::builtin_panda;
 use primos::robot::{MemoryMeshes, Robot};
-
-fn offscreen() -> Option<Offscreen> {
-    match Offscreen::new() {
-        Ok(o) => Some(o),
-        Err(RenderError::NoAdapter(e)) => {
-            eprintln!(
-                "skipped: no graphics adapter ({e}); install mesa-vulkan-drivers to run this test"
-            );
-            None
-        }
-        Err(e) => panic!("{e}"),
-    }
-}
 
 fn background() -> [u8; 3] {
     BACKGROUND.map(|c| (c * 255.0).round() as u8)

@@ -3,26 +3,17 @@
 //! empty 3D view fails. `UPDATE_SNAPSHOTS=1 cargo test --test snapshots` writes new ones.
 //! Without an adapter the tests say so and skip.
 
+mod common;
+
 use std::path::PathBuf;
+
+use common::offscreen as adapter;
 
 use egui_kittest::{Harness, SnapshotOptions};
 use primos::app::{Persisted, PrimosApp};
 use primos::render::geometry::robot_bounds;
-use primos::render::offscreen::{BACKGROUND, Image, Offscreen, RenderError};
+use primos::render::offscreen::{BACKGROUND, Image};
 use primos::render::{OrbitCamera, Polyline};
-
-fn adapter() -> Option<Offscreen> {
-    match Offscreen::new() {
-        Ok(o) => Some(o),
-        Err(RenderError::NoAdapter(e)) => {
-            eprintln!(
-                "skipped: no graphics adapter ({e}); install mesa-vulkan-drivers to run this test"
-            );
-            None
-        }
-        Err(e) => panic!("{e}"),
-    }
-}
 
 fn editor() -> PrimosApp {
     let mut app = PrimosApp::new(Persisted::default()).unwrap();

@@ -156,27 +156,10 @@ impl PrimosApp {
         }
         #[cfg(not(target_arch = "wasm32"))]
         {
+            // natively a drop names files (or folders) on disk: read them like opened ones
             let paths: Vec<std::path::PathBuf> =
                 dropped.iter().map(|d| d.path().to_path_buf()).collect();
-            if paths.iter().any(|p| p.is_dir()) {
-                self.open_paths(&paths);
-                return;
-            }
-            let mut files = Vec::with_capacity(dropped.len());
-            for (d, path) in dropped.iter().zip(paths) {
-                match d.bytes() {
-                    Ok(bytes) => files.push(Picked {
-                        name: path.display().to_string(),
-                        path: Some(path),
-                        bytes,
-                    }),
-                    Err(e) => {
-                        self.message = Some(format!("{}: cannot read it: {e}", path.display()));
-                        return;
-                    }
-                }
-            }
-            self.open_files(files);
+            self.open_paths(&paths);
         }
         #[cfg(target_arch = "wasm32")]
         {

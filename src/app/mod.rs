@@ -339,13 +339,7 @@ impl PrimosApp {
             ui.add(egui::DragValue::new(&mut self.prefs.export_steps).range(2..=100_000))
                 .labelled_by(l.id);
             let l = ui.label("duration");
-            ui.add(
-                egui::DragValue::new(&mut self.editor.duration)
-                    .speed(0.05)
-                    .range(0.1..=600.0)
-                    .suffix(" s"),
-            )
-            .labelled_by(l.id);
+            duration_ui(ui, &mut self.editor.duration, l.id);
         });
         ui.horizontal_wrapped(|ui| {
             if ui
@@ -638,13 +632,7 @@ impl PrimosApp {
             }
             ui.add(egui::Slider::new(&mut self.editor.phase, 0.0..=1.0).text("phase"));
             let l = ui.label("duration");
-            ui.add(
-                egui::DragValue::new(&mut self.editor.duration)
-                    .speed(0.05)
-                    .range(0.1..=600.0)
-                    .suffix(" s"),
-            )
-            .labelled_by(l.id);
+            duration_ui(ui, &mut self.editor.duration, l.id);
             ui.checkbox(&mut self.prefs.looping, "loop");
             ui.separator();
             ui.label("joints:");
@@ -709,11 +697,10 @@ impl PrimosApp {
                                 }
                                 let dt = demo.t();
                                 let span = (dt[dt.len() - 1] - dt[0]).max(1e-12);
-                                let pts: PlotPoints = dt
-                                    .iter()
-                                    .zip(demo.q().column(d).iter())
-                                    .map(|(&tk, &v)| {
-                                        [(tk - dt[0]) / span * self.editor.duration, v]
+                                let column = demo.q().column(d);
+                                let pts: PlotPoints = thinned(dt.len(), FAINT_POINTS)
+                                    .map(|k| {
+                                        [(dt[k] - dt[0]) / span * self.editor.duration, column[k]]
                                     })
                                     .collect();
                                 pu.line(Line::new("demonstrations", pts).color(DEMO).width(1.0));
@@ -742,11 +729,11 @@ impl PrimosApp {
                             );
                         }
                         for s in &self.editor.samples {
-                            pu.line(
-                                Line::new("samples", series(&xs, s.column(d).iter().copied()))
-                                    .color(SAMPLE)
-                                    .width(1.0),
-                            );
+                            let column = s.column(d);
+                            let pts: PlotPoints = thinned(xs.len(), FAINT_POINTS)
+                                .map(|k| [xs[k], column[k]])
+                                .collect();
+                            pu.line(Line::new("samples", pts).color(SAMPLE).width(1.0));
                         }
                         pu.line(
                             Line::new("mean", series(&xs, mean.iter().copied()))
@@ -1027,6 +1014,29 @@ fn warnings_message(warnings: &[crate::robot::Warning]) -> Option<String> {
     })
 }
 
+/// The duration of the movement (time modulation), labelled by `label`.
+fn duration_ui(ui: &mut egui::Ui, duration: &mut f64, label: egui::Id) {
+    ui.add(
+        egui::DragValue::new(duration)
+            .speed(0.05)
+            .range(0.1..=600.0)
+            .suffix(" s"),
+    )
+    .labelled_by(label);
+}
+
+/// Points drawn per faint line (a demonstration, a sample): enough for a smooth curve at plot
+/// widths, few enough that 18 demonstrations and 50 samples in 6 plots stay within a frame.
+const FAINT_POINTS: usize = 100;
+
+/// Indices 0..n thinned to about `max`, always keeping the first and the last.
+fn thinned(n: usize, max: usize) -> impl Iterator<Item = usize> {
+    let stride = n.div_ceil(max.max(2)).max(1);
+    (0..n)
+        .step_by(stride)
+        .chain((n > 0 && !(n - 1).is_multiple_of(stride)).then(|| n - 1))
+}
+
 /// Plot points from x values and y values.
 fn series<'a>(xs: &[f64], ys: impl IntoIterator<Item = f64>) -> PlotPoints<'a> {
     xs.iter().copied().zip(ys).map(|(x, y)| [x, y]).collect()
@@ -1051,5 +1061,21 @@ impl eframe::App for PrimosApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         self.prefs.camera = Some(self.view.camera);
         eframe::set_value(storage, eframe::APP_KEY, &self.prefs);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::thinned;
+
+    #[test]
+    fn thinning_keeps_both_ends_and_caps_the_count() {
+        assert_eq!(thinned(5, 100).collect::<Vec<_>>(), vec![0, 1, 2, 3, 4]);
+        assert_eq!(thinned(10, 4).collect::<Vec<_>>(), vec![0, 3, 6, 9]);
+        assert_eq!(thinned(11, 4).collect::<Vec<_>>(), vec![0, 3, 6, 9, 10]);
+        let long: Vec<usize> = thinned(600, 100).collect();
+        assert!(long.len() <= 101 && long[0] == 0 && *long.last().unwrap() == 599);
+        assert_eq!(thinned(0, 10).count(), 0);
+        assert_eq!(thinned(1, 10).collect::<Vec<_>>(), vec![0]);
     }
 }

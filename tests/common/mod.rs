@@ -53,3 +53,18 @@ pub fn write_demos(dir: &Path, m: usize) {
         std::fs::write(dir.join(format!("demo_{i:03}.csv")), text).unwrap();
     }
 }
+
+/// An offscreen renderer on whatever adapter exists; `None` (and a `skipped: …` line) without one.
+pub fn offscreen() -> Option<primos::render::offscreen::Offscreen> {
+    use primos::render::offscreen::{Offscreen, RenderError};
+    match Offscreen::new() {
+        Ok(o) => Some(o),
+        Err(RenderError::NoAdapter(e)) => {
+            eprintln!(
+                "skipped: no graphics adapter ({e}); install mesa-vulkan-drivers to run this test"
+            );
+            None
+        }
+        Err(e) => panic!("{e}"),
+    }
+}
