@@ -496,3 +496,59 @@ fn export_uses_the_chosen_steps() {
     assert_eq!(back.t.len(), 50);
     assert!((back.t[49] - 3.0).abs() < 1e-12);
 }
+
+#[test]
+fn a_settings_change_keeps_what_the_user_chose_and_a_failed_one_keeps_everything() {
+    let mut h = harness();
+    let via = ViaPoint::new(0.5, vec![(6, 2.0)], 1e-8).unwrap();
+    h.state_mut().editor.add_via(via).unwrap();
+    h.state_mut().editor.duration = 6.0;
+    h.state_mut().editor.visible[0] = false;
+    let mut s = h.state().prefs.settings.clone();
+    s.components = 3;
+    h.state_mut().apply_settings(s.clone());
+    h.run();
+    let e = &h.state().editor;
+    assert_eq!((e.duration, e.visible[0], e.vias.len()), (6.0, false, 1));
+    // an impossible setting is refused and nothing is lost
+    s.width = Some(-1.0);
+    h.state_mut().apply_settings(s);
+    h.run();
+    let app = h.state();
+    assert!(app.message.as_deref().unwrap().contains("could not fit"));
+    assert_eq!(app.editor.vias.len(), 1);
+    assert_eq!(app.editor.model.component_count(), 3);
+    assert!((app.editor.frame_at(0.5)[6] - 2.0).abs() < 1e-3);
+}
+
+#[test]
+fn samples_follow_the_via_points() {
+    let mut h = harness();
+    h.state_mut().editor.draw_samples(6, 11).unwrap();
+    let via = ViaPoint::new(0.5, vec![(6, 2.0)], 1e-8).unwrap();
+    h.state_mut().editor.add_via(via).unwrap();
+    h.run();
+    let e = &h.state().editor;
+    assert_eq!(e.samples.len(), 6);
+    // phase 0.5 lies halfway between grid points k and k + 1 of the 200-step grid
+    let k = (e.times().len() - 1) / 2;
+    for s in &e.samples {
+        let at_half = 0.5 * (s[(k, 6)] + s[(k + 1, 6)]);
+        assert!(
+            (at_half - 2.0).abs() < 1e-2,
+            "a sample misses the via-point: {at_half}"
+        );
+    }
+    assert_eq!(e.ee_samples.len(), 6, "the 3D paths follow too");
+}
+
+#[test]
+fn an_export_too_large_for_memory_is_refused_in_words() {
+    let mut h = harness();
+    h.state_mut().editor.draw_samples(200, 1).unwrap();
+    h.state_mut().prefs.export_steps = 100_000;
+    h.state_mut().export_trajectories();
+    h.run();
+    let msg = h.state().message.clone().unwrap_or_default();
+    assert!(msg.contains("too large"), "{msg}");
+}

@@ -65,6 +65,7 @@ fn idle_frames_do_not_grow_the_heap() {
     let c = run(200, &mut app);
     // the same live heap, to within a few kilobytes of bookkeeping, however long it idles
     let growth = [(b - a), (c - b)];
+    eprintln!("live heap after warm-up {a} bytes; growth per 200 idle frames {growth:?}");
     assert!(
         growth.iter().all(|g| g.abs() < 16 * 1024),
         "live heap grew by {growth:?} bytes over 200 idle frames"

@@ -141,7 +141,7 @@ impl PrimosApp {
                 self.editor = editor;
                 self.message = None;
                 self.analysis = None;
-                self.fix_joint_selection();
+                self.data_loaded();
             }
             Err(e) => self.message = Some(e),
         }

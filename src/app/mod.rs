@@ -86,6 +86,8 @@ pub struct PrimosApp {
     pub plot_frames: Vec<(usize, egui_plot::PlotTransform)>,
     /// The title last set.
     pub title: String,
+    /// Counts loads of data: a new count gives the plots fresh bounds.
+    data_generation: u64,
     /// The egui context of the last frame: async work (web dialogs, drops) wakes the UI with it.
     ctx: Option<egui::Context>,
 }
@@ -112,10 +114,20 @@ const VIA: egui::Color32 = egui::Color32::from_rgb(214, 39, 40);
 
 impl PrimosApp {
     /// The editor on the built-in Panda and pouring set.
-    pub fn new(prefs: Persisted) -> Result<Self, String> {
+    pub fn new(mut prefs: Persisted) -> Result<Self, String> {
         let (robot, _) = builtin_panda().map_err(|e| e.to_string())?;
-        let editor =
-            Editor::builtin(robot.clone(), prefs.settings.clone()).map_err(|e| e.to_string())?;
+        let mut startup_message = None;
+        let editor = match Editor::builtin(robot.clone(), prefs.settings.clone()) {
+            Ok(e) => e,
+            Err(e) => {
+                // settings stored by an older run that no longer fit: start on the defaults
+                startup_message = Some(format!(
+                    "the saved fit settings did not work ({e}); using the defaults"
+                ));
+                prefs.settings = FitSettings::default();
+                Editor::builtin(robot.clone(), prefs.settings.clone()).map_err(|e| e.to_string())?
+            }
+        };
         let frame_request = prefs
             .camera
             .is_none()
@@ -129,7 +141,7 @@ impl PrimosApp {
             prefs,
             playing: false,
             principal_shown: None,
-            message: None,
+            message: startup_message,
             rng: Rng::new(1),
             dragging_via: None,
             analysis: None,
@@ -139,6 +151,7 @@ impl PrimosApp {
             tab: Tab::Plots,
             plot_frames: Vec::new(),
             title: String::new(),
+            data_generation: 0,
             ctx: None,
         };
         app.fix_joint_selection();
@@ -158,6 +171,16 @@ impl PrimosApp {
             .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
             .unwrap_or_default();
         Self::new(prefs)
+    }
+
+    /// After new data or a model: the plots start afresh and indices into the old components
+    /// or via-points are dropped.
+    fn data_loaded(&mut self) {
+        self.data_generation += 1;
+        self.dragging_via = None;
+        self.animating = None;
+        self.principal_shown = None;
+        self.fix_joint_selection();
     }
 
     fn fix_joint_selection(&mut self) {
@@ -200,7 +223,7 @@ impl PrimosApp {
                 {
                     Ok(()) => {
                         self.message = None;
-                        self.fix_joint_selection();
+                        self.data_loaded();
                     }
                     Err(e) => {
                         self.message = Some(format!("the demonstrations could not be fitted: {e}"))
@@ -232,7 +255,7 @@ impl PrimosApp {
                 );
                 if r.is_ok() {
                     self.analysis = None;
-                    self.fix_joint_selection();
+                    self.data_loaded();
                 }
                 self.report(r);
             }
@@ -681,7 +704,7 @@ impl PrimosApp {
                         });
                 let current = col(&self.editor.current);
                 let (mean, sd) = (col(&self.editor.band.0), col(&self.editor.band.1));
-                let response = Plot::new(("joint plot", d))
+                let response = Plot::new(("joint plot", d, self.data_generation))
                     .height(height)
                     .y_axis_label(name.clone())
                     .link_axis(egui::Id::unique("joint plots"), [true, false])
@@ -782,6 +805,9 @@ impl PrimosApp {
                     });
                 let (transform, pointer, clicked, drag_start, dragged, drag_stop) = response.inner;
                 self.plot_frames.push((d, transform));
+                if drag_stop {
+                    self.dragging_via = None;
+                }
                 let Some(p) = pointer else { continue };
                 let phase = (p.x / self.editor.duration).clamp(0.0, 1.0);
                 let near = ui
@@ -795,9 +821,6 @@ impl PrimosApp {
                 if dragged && let Some(i) = self.dragging_via {
                     let r = self.editor.move_via(i, phase, p.y);
                     self.report(r);
-                }
-                if drag_stop {
-                    self.dragging_via = None;
                 }
                 if clicked && near.is_none() {
                     let r = ViaPoint::new(phase, vec![(d, p.y)], DEFAULT_VIA_VARIANCE)
@@ -1020,6 +1043,7 @@ fn duration_ui(ui: &mut egui::Ui, duration: &mut f64, label: egui::Id) {
         egui::DragValue::new(duration)
             .speed(0.05)
             .range(0.1..=600.0)
+            .max_decimals(2)
             .suffix(" s"),
     )
     .labelled_by(label);

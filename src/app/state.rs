@@ -39,6 +39,9 @@ impl Default for FitSettings {
 /// Two T×d trajectories: (mean, σ) of a band, or (ω̄ + Ω_c, ω̄ − Ω_c) of a principal movement.
 pub type Band = (DMatrix<f64>, DMatrix<f64>);
 
+/// The most numbers one export writes (about 200 MB of JSON).
+pub const MAX_EXPORT_VALUES: usize = 10_000_000;
+
 /// Steps of the editor's time grid.
 pub const STEPS: usize = 200;
 
@@ -71,6 +74,9 @@ pub struct Editor {
     pub promp_band: Option<Band>,
     /// α of the drawn samples and their trajectories.
     pub sample_alphas: Vec<DVector<f64>>,
+    /// (count, seed) of the samples on show: they are drawn again from each new distribution
+    /// (a via-point moved, a refit), so they always belong to the band they are drawn with.
+    samples_drawn: Option<(usize, u64)>,
     pub samples: Vec<DMatrix<f64>>,
     /// Playback phase in [0, 1].
     pub phase: f64,
@@ -162,6 +168,7 @@ impl Editor {
             band: (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0)),
             promp_band: None,
             sample_alphas: Vec::new(),
+            samples_drawn: None,
             samples: Vec::new(),
             phase: 0.0,
             synth,
@@ -188,21 +195,23 @@ impl Editor {
             (None, Some(d)) => (d.clone(), self.dataset_name.clone()),
             (None, None) => return Err(MathError::NoDemonstrations),
         };
-        let old_sliders = self.sliders.clone();
-        let old_vias = std::mem::take(&mut self.vias);
         let mut next = Self::new(ds, name, self.robot.clone(), settings)?;
-        for (s, o) in next.sliders.iter_mut().zip(&old_sliders) {
-            *s = *o;
-        }
         if !data_changed {
-            next.vias = old_vias
-                .into_iter()
+            // same data, other settings: the user's α, vias, playback, mapping and view stay
+            for (s, o) in next.sliders.iter_mut().zip(&self.sliders) {
+                *s = *o;
+            }
+            next.vias = self
+                .vias
+                .iter()
                 .filter(|v| v.values.iter().all(|(d, _)| *d < next.dofs()))
+                .cloned()
                 .collect();
             next.phase = self.phase;
-        }
-        if !data_changed && next.dofs == self.dofs {
+            next.duration = self.duration;
+            next.visible = self.visible.clone();
             next.mapping = self.mapping.clone();
+            next.samples_drawn = self.samples_drawn;
         }
         next.update_distribution()?;
         *self = next;
@@ -234,6 +243,9 @@ impl Editor {
         };
         self.factor = self.distribution.sampling_factor();
         self.band = self.model.band(&self.distribution, &self.synth)?;
+        if let Some((count, seed)) = self.samples_drawn {
+            self.draw_samples(count, seed)?;
+        }
         self.update_trajectory()
     }
 
@@ -283,12 +295,14 @@ impl Editor {
             .map(|a| self.synth.trajectory(&self.model.weights(a)?))
             .collect::<Result<_, _>>()?;
         self.sample_alphas = alphas;
+        self.samples_drawn = (count > 0).then_some((count, seed));
         self.refresh_sample_paths();
         Ok(())
     }
 
     /// Removes the samples.
     pub fn clear_samples(&mut self) {
+        self.samples_drawn = None;
         self.samples.clear();
         self.sample_alphas.clear();
         self.ee_samples.clear();
@@ -433,8 +447,27 @@ impl Editor {
         list
     }
 
+    /// Refuses an export too large to build in memory (a browser tab has a few hundred MB).
+    fn check_export_size(&self, steps: usize) -> Result<(), MathError> {
+        let values = steps
+            .saturating_mul(self.named_alphas_count())
+            .saturating_mul(self.dofs().max(3));
+        if values > MAX_EXPORT_VALUES {
+            return Err(MathError::ExportTooLarge {
+                values,
+                max: MAX_EXPORT_VALUES,
+            });
+        }
+        Ok(())
+    }
+
+    fn named_alphas_count(&self) -> usize {
+        2 + self.sample_alphas.len()
+    }
+
     /// The trajectories file of SPEC §9: mean, current α, samples (with `steps` and `duration`).
     pub fn export_trajectories(&self, steps: usize, duration: f64) -> Result<String, MathError> {
+        self.check_export_size(steps)?;
         let grid = TimeGrid::uniform(duration, steps)?;
         let synth = self.model.synthesizer(grid.phases());
         let trajectories = self
@@ -459,6 +492,7 @@ impl Editor {
     /// The end effector's world position along the same movements as
     /// [`Self::export_trajectories`], one `[x, y, z]` per time step, through the joint mapping.
     pub fn export_end_effector(&self, steps: usize, duration: f64) -> Result<String, MathError> {
+        self.check_export_size(steps)?;
         let grid = TimeGrid::uniform(duration, steps)?;
         let synth = self.model.synthesizer(grid.phases());
         let ee = self.robot.end_effector();

@@ -23,9 +23,22 @@ pub fn download(name: &str, text: &str) -> Result<(), String> {
         .map_err(|_| "not an anchor".to_string())?;
     anchor.set_href(&url);
     anchor.set_download(name);
+    anchor.style().set_property("display", "none").map_err(js)?;
+    let body = document.body().ok_or("no body")?;
+    body.append_child(&anchor).map_err(js)?;
     anchor.click();
-    web_sys::Url::revoke_object_url(&url).map_err(js)?;
+    body.remove_child(&anchor).map_err(js)?;
+    // the browser may still be reading this URL: free the previous download's instead
+    LAST_DOWNLOAD.with(|last| {
+        if let Some(old) = last.replace(Some(url)) {
+            let _ = web_sys::Url::revoke_object_url(&old);
+        }
+    });
     Ok(())
+}
+
+thread_local! {
+    static LAST_DOWNLOAD: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
 }
 
 /// The tab's title (eframe leaves it to the page on the web).
@@ -93,13 +106,13 @@ const SELFTEST_REQUEST: crate::io::SampleRequest = crate::io::SampleRequest {
 
 /// Starts the editor in the page's `<canvas id="primos">` (the wasm binary's `main`).
 pub fn start() {
+    eframe::WebLogger::init(log::LevelFilter::Warn).ok();
     let wants_selftest = web_sys::window()
         .and_then(|w| w.location().search().ok())
         .is_some_and(|q| q.contains("selftest"));
     if wants_selftest && let Err(e) = selftest() {
         log::error!("primos self-test failed: {e}");
     }
-    eframe::WebLogger::init(log::LevelFilter::Warn).ok();
     wasm_bindgen_futures::spawn_local(async {
         let Some(canvas) = web_sys::window()
             .and_then(|w| w.document())

@@ -66,6 +66,10 @@ pub enum MathError {
     },
     #[error("every value of the dataset is the same ({0}): NRMSE is undefined")]
     ZeroSpread(f64),
+    #[error(
+        "an export of {values} numbers is too large (at most {max}): use fewer steps or samples"
+    )]
+    ExportTooLarge { values: usize, max: usize },
     #[error("leave-one-out needs at least 2 demonstrations (got {0})")]
     LooNeedsTwo(usize),
     #[error("the latent dimension k must be between 1 and the number of DoFs {dofs} (got {k})")]

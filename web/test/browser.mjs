@@ -56,41 +56,50 @@ function check(ok, what) {
   if (!ok) failures.push(what);
 }
 
-// Pixel statistics of a PNG, decoded by the browser itself.
-async function pixels(browser, png) {
-  const page = await browser.newPage();
-  const stats = await page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = "data:image/png;base64," + b64;
-    await img.decode();
-    const c = document.createElement("canvas");
-    c.width = img.width;
-    c.height = img.height;
-    const g = c.getContext("2d");
-    g.drawImage(img, 0, 0);
-    const d = g.getImageData(0, 0, c.width, c.height).data;
-    const counts = new Map();
-    for (let i = 0; i < d.length; i += 4) {
-      const k = (d[i] << 16) | (d[i + 1] << 8) | d[i + 2];
-      counts.set(k, (counts.get(k) ?? 0) + 1);
-    }
-    let top = 0;
-    for (const v of counts.values()) top = Math.max(top, v);
-    return { w: c.width, h: c.height, colors: counts.size, background: top, data: Array.from(d) };
-  }, png.toString("base64"));
-  await page.close();
-  return stats;
-}
-
-function differing(a, b) {
-  let n = 0;
-  for (let i = 0; i < a.data.length; i += 4) {
-    const dr = Math.abs(a.data[i] - b.data[i]);
-    const dg = Math.abs(a.data[i + 1] - b.data[i + 1]);
-    const db = Math.abs(a.data[i + 2] - b.data[i + 2]);
-    if (dr + dg + db > 30) n++;
-  }
-  return n;
+// Screenshots are decoded and compared inside a page of their own, so only numbers cross over.
+async function imageLab(browser) {
+  const lab = await browser.newPage();
+  await lab.evaluate(() => {
+    window.decode = async (b64) => {
+      const img = new Image();
+      img.src = "data:image/png;base64," + b64;
+      await img.decode();
+      const c = document.createElement("canvas");
+      c.width = img.width;
+      c.height = img.height;
+      const g = c.getContext("2d");
+      g.drawImage(img, 0, 0);
+      return g.getImageData(0, 0, c.width, c.height).data;
+    };
+  });
+  return {
+    // distinct colours, and the share of pixels off the most common one (the background)
+    async stats(png) {
+      return lab.evaluate(async (b64) => {
+        const d = await window.decode(b64);
+        const counts = new Map();
+        for (let i = 0; i < d.length; i += 4) {
+          const k = (d[i] << 16) | (d[i + 1] << 8) | d[i + 2];
+          counts.set(k, (counts.get(k) ?? 0) + 1);
+        }
+        let top = 0;
+        for (const v of counts.values()) top = Math.max(top, v);
+        return { colors: counts.size, covered: 1 - top / (d.length / 4) };
+      }, png.toString("base64"));
+    },
+    // pixels that clearly differ between two screenshots of the same size
+    async differing(pngA, pngB) {
+      return lab.evaluate(async ([a64, b64]) => {
+        const [a, b] = [await window.decode(a64), await window.decode(b64)];
+        let n = 0;
+        for (let i = 0; i < a.length; i += 4) {
+          const d = Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]);
+          if (d > 30) n++;
+        }
+        return n;
+      }, [pngA.toString("base64"), pngB.toString("base64")]);
+    },
+  };
 }
 
 const server = await serve();
@@ -106,10 +115,13 @@ const browser = await chromium.launch({
     "--disable-background-networking",
     "--disable-component-update",
     "--disable-sync",
+    // software WebGL (SwiftShader) without a GPU: newer Chromium wants it asked for
+    "--enable-unsafe-swiftshader",
   ],
 });
 let code = 0;
 try {
+  const lab = await imageLab(browser);
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const problems = [];
   page.on("console", (m) => {
@@ -135,18 +147,16 @@ try {
   await page.waitForTimeout(3000);
 
   const first = await page.screenshot({ path: join(out, "editor.png") });
-  const a = await pixels(browser, first);
-  const covered = 1 - a.background / (a.w * a.h);
+  const a = await lab.stats(first);
   check(a.colors > 200, `the canvas draws the editor: ${a.colors} colours`);
-  check(covered > 0.05, `not a blank page: ${(100 * covered).toFixed(1)}% off the background`);
+  check(a.covered > 0.05, `not a blank page: ${(100 * a.covered).toFixed(1)}% off the background`);
 
   // one real interaction: focus the canvas, press space (play), and the drawing changes
   await page.evaluate(() => document.getElementById("primos").focus());
   await page.keyboard.press("Space");
   await page.waitForTimeout(1500);
   const second = await page.screenshot({ path: join(out, "editor_playing.png") });
-  const b = await pixels(browser, second);
-  const changed = differing(a, b);
+  const changed = await lab.differing(first, second);
   check(changed > 500, `space (play) changes what is drawn: ${changed} pixels`);
   await page.keyboard.press("Space");
 
@@ -179,12 +189,23 @@ try {
   check(title.includes("2 files"), `dropped files load: the title says "${title}"`);
   await page.waitForTimeout(1000);
   const third = await page.screenshot({ path: join(out, "editor_dropped.png") });
-  const c = await pixels(browser, third);
-  check(differing(b, c) > 2000, "the plots show the dropped demonstrations");
+  check(
+    (await lab.differing(second, third)) > 2000,
+    "the plots show the dropped demonstrations",
+  );
 
-  // settings persist in local storage (eframe saves every few seconds)
-  await page.waitForTimeout(6000);
-  const stored = await page.evaluate(() => window.localStorage.getItem("app") ?? "");
+  // settings persist in local storage: eframe saves every 5 s, during a frame, so keep the
+  // pointer moving over the canvas until it has
+  const saved = (async () => {
+    for (let i = 0; i < 40; i++) {
+      const v = await page.evaluate(() => window.localStorage.getItem("app") ?? "");
+      if (v.includes("sample_count")) return v;
+      await page.mouse.move(1000 + (i % 2) * 20, 600);
+      await page.waitForTimeout(500);
+    }
+    return "";
+  })();
+  const stored = await saved;
   check(stored.includes("sample_count"), `settings are in local storage (${stored.length} bytes)`);
 
   // same seed, same samples: the wasm draw against the native primos
