@@ -552,3 +552,31 @@ fn an_export_too_large_for_memory_is_refused_in_words() {
     let msg = h.state().message.clone().unwrap_or_default();
     assert!(msg.contains("too large"), "{msg}");
 }
+
+#[test]
+fn a_typed_path_opens_files_where_no_dialog_exists() {
+    let mut h = harness();
+    let dir = tempfile::tempdir().unwrap();
+    for (name, peak) in [("one.csv", 0.4), ("two.csv", 0.7)] {
+        let csv = format!("t,a,b\n0,0,1\n0.5,{peak},1.2\n1,0.1,0.9\n");
+        std::fs::write(dir.path().join(name), csv).unwrap();
+    }
+    h.state_mut().path_input = dir.path().join("missing.csv").display().to_string();
+    h.run();
+    h.get_by_label("Open").click();
+    h.run();
+    let msg = h.state().message.clone().unwrap_or_default();
+    assert!(
+        msg.contains("missing.csv") && msg.contains("cannot read"),
+        "{msg}"
+    );
+    assert_eq!(h.state().editor.dofs(), 7, "the session stays");
+    h.state_mut().path_input = dir.path().display().to_string();
+    h.run();
+    h.get_by_label("Open").click();
+    h.run();
+    let app = h.state();
+    assert!(app.message.is_none(), "{:?}", app.message);
+    assert_eq!(app.editor.dataset.as_ref().unwrap().len(), 2);
+    assert_eq!(app.editor.dof_names(), ["a", "b"]);
+}

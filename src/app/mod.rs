@@ -88,6 +88,8 @@ pub struct PrimosApp {
     pub title: String,
     /// Counts loads of data: a new count gives the plots fresh bounds.
     data_generation: u64,
+    /// The "open" path field (native).
+    pub path_input: String,
     /// The egui context of the last frame: async work (web dialogs, drops) wakes the UI with it.
     ctx: Option<egui::Context>,
 }
@@ -152,6 +154,7 @@ impl PrimosApp {
             plot_frames: Vec::new(),
             title: String::new(),
             data_generation: 0,
+            path_input: String::new(),
             ctx: None,
         };
         app.fix_joint_selection();
@@ -394,7 +397,37 @@ impl PrimosApp {
         self.view.frame_request = Some(robot_bounds(robot, &poses));
     }
 
+    /// Native: a path typed or pasted (where no file dialog is available, e.g. a bare X server).
+    #[cfg(not(target_arch = "wasm32"))]
+    fn open_path_ui(&mut self, ui: &mut egui::Ui) {
+        let (open, enter) = ui
+            .horizontal(|ui| {
+                let l = ui.label("open");
+                // right to left: the button keeps its size, the field takes what is left
+                ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                    let open = ui.button("Open").clicked();
+                    let edit = ui
+                        .add(
+                            egui::TextEdit::singleline(&mut self.path_input)
+                                .hint_text("path: CSV/JSON files or folder, a model, a URDF")
+                                .desired_width(f32::INFINITY),
+                        )
+                        .labelled_by(l.id);
+                    let enter = edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                    (open, enter)
+                })
+                .inner
+            })
+            .inner;
+        if (open || enter) && !self.path_input.trim().is_empty() {
+            let path = std::path::PathBuf::from(self.path_input.trim());
+            self.open_paths(&[path]);
+        }
+    }
+
     fn data_ui(&mut self, ui: &mut egui::Ui) {
+        #[cfg(not(target_arch = "wasm32"))]
+        self.open_path_ui(ui);
         let Some(dataset) = self.editor.dataset.as_ref() else {
             ui.label(format!("model: {}", self.editor.dataset_name));
             ui.weak(format!(
