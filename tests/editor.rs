@@ -580,3 +580,24 @@ fn a_typed_path_opens_files_where_no_dialog_exists() {
     assert_eq!(app.editor.dataset.as_ref().unwrap().len(), 2);
     assert_eq!(app.editor.dof_names(), ["a", "b"]);
 }
+
+#[test]
+fn show_draws_the_principal_movement_around_the_mean() {
+    let mut h = harness();
+    h.get_all_by_label("show").next().unwrap().click();
+    h.run();
+    let e = &h.state().editor;
+    let (plus, minus) = e.principal(0).expect("computed for the plots");
+    // independently: Ψ(ω̄ ± Ω_1) on the editor's uniform grid
+    let m = &e.model;
+    let synth = m.synthesizer(&primos::math::basis::uniform_phases(
+        primos::app::state::STEPS,
+    ));
+    let omega = m.components().column(0).into_owned();
+    let want_plus = synth.trajectory(&(m.mean_weights() + &omega)).unwrap();
+    let want_minus = synth.trajectory(&(m.mean_weights() - &omega)).unwrap();
+    assert!((plus - want_plus).abs().max() < 1e-12);
+    assert!((minus - want_minus).abs().max() < 1e-12);
+    assert!((plus - minus).abs().max() > 1e-3);
+    assert!(e.principal(1).is_none(), "only the shown component is kept");
+}

@@ -315,8 +315,7 @@ impl PrimosApp {
                 }
                 if ui.button("Export model…").clicked() {
                     ui.close();
-                    let text = crate::io::model_to_json(&self.editor.model);
-                    self.save_text("model.json", text);
+                    self.export_model();
                 }
             });
             ui.menu_button("View", |ui| {
@@ -338,22 +337,27 @@ impl PrimosApp {
 
     /// The trajectories file (SPEC §9) with the chosen steps and duration.
     pub fn export_trajectories(&mut self) {
-        match self
-            .editor
-            .export_trajectories(self.prefs.export_steps, self.editor.duration)
-        {
-            Ok(text) => self.save_text("trajectories.json", text),
-            Err(e) => self.message = Some(e.to_string()),
-        }
+        self.export("trajectories.json", Editor::export_trajectories);
     }
 
     /// The end-effector paths with the chosen steps and duration.
     pub fn export_end_effector(&mut self) {
-        match self
-            .editor
-            .export_end_effector(self.prefs.export_steps, self.editor.duration)
-        {
-            Ok(text) => self.save_text("end_effector.json", text),
+        self.export("end_effector.json", Editor::export_end_effector);
+    }
+
+    /// The model file.
+    pub fn export_model(&mut self) {
+        let text = crate::io::model_to_json(&self.editor.model);
+        self.save_text("model.json", text);
+    }
+
+    fn export(
+        &mut self,
+        file: &str,
+        make: fn(&Editor, usize, f64) -> Result<String, crate::math::MathError>,
+    ) {
+        match make(&self.editor, self.prefs.export_steps, self.editor.duration) {
+            Ok(text) => self.save_text(file, text),
             Err(e) => self.message = Some(e.to_string()),
         }
     }
@@ -379,8 +383,7 @@ impl PrimosApp {
                 self.export_end_effector();
             }
             if ui.button("Model").clicked() {
-                let text = crate::io::model_to_json(&self.editor.model);
-                self.save_text("model.json", text);
+                self.export_model();
             }
         });
     }
@@ -712,9 +715,9 @@ impl PrimosApp {
             return;
         }
         let previous = std::mem::take(&mut self.plot_frames);
-        let principal = self
-            .principal_shown
-            .and_then(|c| self.editor.principal(c).cloned());
+        if let Some(c) = self.principal_shown {
+            self.editor.prepare_principal(c);
+        }
         let height = (ui.available_height() / shown.len() as f32 - 6.0).max(60.0);
         let t = self.editor.times().to_vec();
         let scale = self.editor.duration / t.last().copied().unwrap_or(1.0).max(1e-9);
@@ -796,7 +799,9 @@ impl PrimosApp {
                                 .color(egui::Color32::DARK_GRAY)
                                 .style(egui_plot::LineStyle::dashed_loose()),
                         );
-                        if let Some((plus, minus)) = principal.as_ref() {
+                        if let Some((plus, minus)) =
+                            self.principal_shown.and_then(|c| self.editor.principal(c))
+                        {
                             for (label, ys) in [("ω̄ + Ω_i", col(plus)), ("ω̄ − Ω_i", col(minus))]
                             {
                                 pu.line(

@@ -335,19 +335,27 @@ impl Editor {
         self.refresh_paths();
     }
 
-    /// Principal movement c as the trajectories Ψ(ω̄ + Ω_c) and Ψ(ω̄ − Ω_c) (cached).
-    pub fn principal(&mut self, c: usize) -> Option<&Band> {
-        if c >= self.model.component_count() {
-            return None;
+    /// Computes principal movement c as the trajectories Ψ(ω̄ + Ω_c) and Ψ(ω̄ − Ω_c) (kept until
+    /// another component is asked for).
+    pub fn prepare_principal(&mut self, c: usize) {
+        if c >= self.model.component_count()
+            || self.principal.as_ref().is_some_and(|(k, _)| *k == c)
+        {
+            return;
         }
-        if self.principal.as_ref().is_none_or(|(k, _)| *k != c) {
-            let omega = self.model.components().columns(c, 1).into_owned();
-            let mean = self.model.mean_weights();
-            let plus = self.synth.trajectory(&(mean + omega.column(0))).ok()?;
-            let minus = self.synth.trajectory(&(mean - omega.column(0))).ok()?;
-            self.principal = Some((c, (plus, minus)));
-        }
-        self.principal.as_ref().map(|(_, p)| p)
+        let omega = self.model.components().column(c);
+        let mean = self.model.mean_weights();
+        let plus = self.synth.trajectory(&(mean + omega));
+        let minus = self.synth.trajectory(&(mean - omega));
+        self.principal = plus.ok().zip(minus.ok()).map(|band| (c, band));
+    }
+
+    /// The curves of component c, once [`Self::prepare_principal`] has computed them.
+    pub fn principal(&self, c: usize) -> Option<&Band> {
+        self.principal
+            .as_ref()
+            .filter(|(k, _)| *k == c)
+            .map(|(_, band)| band)
     }
 
     /// Adds a via-point and conditions on it.
