@@ -9,7 +9,7 @@ use std::path::Path;
 use criterion::{Criterion, criterion_group, criterion_main};
 use eframe::egui;
 use primos::app::native::Launch;
-use primos::app::{Persisted, PrimosApp};
+use primos::app::{Action, PrimosApp, State};
 
 const SIZE: egui::Vec2 = egui::vec2(1400.0, 860.0);
 
@@ -18,14 +18,14 @@ fn app() -> PrimosApp {
     let mocap = shared.join("datasets/mocap_walk");
     let robots = shared.join("robots");
     let urdf = robots.join("example-robot-data/robots/panda_description/urdf/panda.urdf");
-    let mut app = PrimosApp::new(Persisted::default()).unwrap();
+    let mut app = PrimosApp::new(State::default()).unwrap();
     if !mocap.is_dir() {
         eprintln!("no ../shared/datasets/mocap_walk: a synthetic set of the same shape");
         let ds = primos::math::synthetic::wave_dataset(18, 62, 600).unwrap();
-        app.editor
-            .refit(Some((ds, "synthetic".into())), app.prefs.settings.clone())
-            .unwrap();
-        app.prefs.shown_joints = (0..62).map(|i| i < 6).collect();
+        let json = primos::io::demos_to_json(&ds).unwrap();
+        app.apply(Action::OpenFiles(vec![
+            primos::app::files::Picked::from_bytes("synthetic.json", json.into_bytes()),
+        ]));
     }
     app.apply_launch(&Launch {
         files: if mocap.is_dir() { vec![mocap] } else { vec![] },
@@ -34,16 +34,16 @@ fn app() -> PrimosApp {
         samples: Some(50),
         ..Default::default()
     });
-    if let Some(m) = &app.message {
+    if let Some(m) = app.message() {
         eprintln!("editor message: {m}");
     }
-    app.playing = true;
+    app.apply(Action::TogglePlay);
     eprintln!(
         "{} DoF, {} samples, {} joints plotted, robot {}",
-        app.editor.dofs(),
-        app.editor.samples.len(),
-        app.prefs.shown_joints.iter().filter(|s| **s).count(),
-        app.editor.robot.name
+        app.editor().dofs(),
+        app.editor().samples().len(),
+        app.state().plot.shown_joints.iter().filter(|s| **s).count(),
+        app.editor().robot().name
     );
     app
 }
@@ -78,12 +78,15 @@ fn editor_frame(c: &mut Criterion) {
             })
         },
     );
-    app.playing = false;
+    app.apply(Action::TogglePlay);
     let mut v = 0.5;
     group.bench_function("slider move + frame (no refit)", |b| {
         b.iter(|| {
             v = -v;
-            app.editor.set_slider(0, v).unwrap();
+            app.apply(Action::SetSlider {
+                component: 0,
+                value: v,
+            });
             t += 1.0 / 60.0;
             black_box(frame(&ctx, &mut app, t))
         })

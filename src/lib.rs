@@ -1,12 +1,19 @@
 //! primos — principal movements: compact, editable, probabilistic movement primitives.
 //!
-//! Layers, one way: [`math`] (no UI, no filesystem) → [`io`] (CSV/JSON) → the command line.
+//! Layers, one way: [`math`] (no UI, no filesystem) → [`io`] (CSV/JSON) → [`robot`] (URDF, FK,
+//! meshes) → `render` (wgpu) → `app` (the egui editor) and the command line. The core (math, io,
+//! robot, [`theme`]) builds without default features: `render`, `editor` and `cli` are cargo
+//! features, on by default.
 
-pub mod app;
 pub mod io;
 pub mod math;
-pub mod render;
 pub mod robot;
+pub mod theme;
 
-#[cfg(not(target_arch = "wasm32"))]
+#[cfg(feature = "editor")]
+pub mod app;
+#[cfg(feature = "render")]
+pub mod render;
+
+#[cfg(all(feature = "cli", not(target_arch = "wasm32")))]
 pub mod cli;

@@ -5,7 +5,10 @@ fn main() -> std::process::ExitCode {
     primos::cli::main()
 }
 
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", feature = "editor"))]
 fn main() {
     primos::app::web::start();
 }
+
+#[cfg(all(target_arch = "wasm32", not(feature = "editor")))]
+compile_error!("the browser build of primos is the editor: build it with the `editor` feature");

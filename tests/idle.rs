@@ -5,7 +5,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicIsize, Ordering};
 
 use eframe::egui;
-use primos::app::{Persisted, PrimosApp};
+use primos::app::{Action, PrimosApp, State};
 
 struct Counting;
 
@@ -49,8 +49,11 @@ fn frame(ctx: &egui::Context, app: &mut PrimosApp, t: f64) {
 #[test]
 fn idle_frames_do_not_grow_the_heap() {
     let ctx = egui::Context::default();
-    let mut app = PrimosApp::new(Persisted::default()).unwrap();
-    app.editor.draw_samples(20, 3).unwrap();
+    let mut app = PrimosApp::new(State::default()).unwrap();
+    app.apply(Action::DrawSamples {
+        count: 20,
+        seed: Some(3),
+    });
     let mut t = 0.0;
     let mut run = |n: usize, app: &mut PrimosApp| {
         for _ in 0..n {

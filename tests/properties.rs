@@ -60,7 +60,7 @@ proptest! {
                 q: nalgebra::DMatrix::from_row_slice(3, 2, &values),
             }],
         };
-        let back = parse_trajectories("t.json", trajectories_to_json(&t).as_bytes()).unwrap();
+        let back = parse_trajectories("t.json", trajectories_to_json(&t).unwrap().as_bytes()).unwrap();
         let bits = |t: &Trajectories| t.trajectories[0].q.iter().chain(t.trajectories[0].alpha.as_ref().unwrap().iter()).map(|v| v.to_bits()).collect::<Vec<_>>();
         prop_assert_eq!(bits(&back), bits(&t));
     }

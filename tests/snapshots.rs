@@ -10,16 +10,24 @@ use std::path::PathBuf;
 use common::offscreen as adapter;
 
 use egui_kittest::{Harness, SnapshotOptions};
-use primos::app::{Persisted, PrimosApp};
+use primos::app::panels::arm::ArmPanel;
+use primos::app::{Action, PrimosApp, State};
+use primos::render::OrbitCamera;
 use primos::render::geometry::robot_bounds;
 use primos::render::offscreen::{BACKGROUND, Image};
-use primos::render::{OrbitCamera, Polyline};
 
 fn editor() -> PrimosApp {
-    let mut app = PrimosApp::new(Persisted::default()).unwrap();
-    app.editor.set_slider(0, 1.5).unwrap();
-    app.editor.draw_samples(8, 4).unwrap();
-    app.editor.phase = 0.5;
+    let mut app = PrimosApp::new(State::default()).unwrap();
+    app.apply(Action::SetSlider {
+        component: 0,
+        value: 1.5,
+    });
+    app.apply(Action::DrawSamples {
+        count: 8,
+        seed: Some(4),
+    });
+    app.apply(Action::SetPhase(0.5));
+    assert!(app.message().is_none(), "{:?}", app.message());
     app
 }
 
@@ -69,19 +77,13 @@ fn decode(bytes: &[u8]) -> Image {
 fn arm_view_matches_its_snapshot() {
     let Some(mut off) = adapter() else { return };
     let app = editor();
-    let robot = &app.editor.robot;
-    let poses = robot.forward(&app.editor.robot_pose());
+    let robot = app.editor().robot();
+    let poses = robot.forward(&app.editor().robot_pose());
     let (lo, hi) = robot_bounds(robot, &poses);
     let mut camera = OrbitCamera::framing(lo, hi);
     camera.frame_for_aspect(lo, hi, 4.0 / 3.0);
-    let mut paths = vec![Polyline {
-        points: app.editor.ee_current.clone(),
-        color: [0.12, 0.47, 0.71, 1.0],
-    }];
-    paths.extend(app.editor.ee_samples.iter().map(|p| Polyline {
-        points: p.clone(),
-        color: [1.0, 0.5, 0.05, 0.6],
-    }));
+    // the paths exactly as the editor's view hands them to the renderer
+    let paths = ArmPanel::paths(app.editor());
     off.set_robot(robot);
     let img = off.render(400, 300, &camera, &poses, &paths).unwrap();
 

@@ -1,4 +1,4 @@
-//! Any bytes given to the JSON readers (demonstrations, model, trajectories) give a value or an
+//! Any bytes given to the JSON readers (demonstrations, model, trajectories, end-effector paths) give a value or an
 //! error, never a panic; a model that loads can generate a trajectory.
 #![no_main]
 
@@ -7,6 +7,7 @@ use libfuzzer_sys::fuzz_target;
 fuzz_target!(|data: &[u8]| {
     let _ = primos::io::parse_demos_json("fuzz.json", data);
     let _ = primos::io::parse_trajectories("fuzz.json", data);
+    let _ = primos::io::parse_end_effector("fuzz.json", data);
     if let Ok(model) = primos::io::parse_model("fuzz.json", data) {
         let synth = model.synthesizer(&[0.0, 0.5, 1.0]);
         let mean = model.alpha_distribution().mean.clone();

@@ -1,17 +1,20 @@
 //! Files in and out of the editor, the same way natively and in a browser: whatever arrives — a
 //! dialog's pick, a drop, bytes from the web — becomes [`Picked`] files, sorted by kind
-//! (demonstrations, a saved model, a URDF with its meshes); exports go through [`save_text`].
-//! A bad file only sets the message: the session stays as it was.
+//! (demonstrations, a saved model, a URDF with its meshes); exports go through `save_text`. These
+//! are the file actions' handlers: a bad file is an error for [`PrimosApp::apply`] to show, and
+//! the session stays as it was.
 
 use std::sync::{Arc, Mutex};
 
 use super::PrimosApp;
+use super::action::{AppError, Feedback, FileKind, Outcome};
+use super::editor::Editor;
 use crate::io::Source;
 use crate::io::model::MODEL_FORMAT;
 use crate::robot::MemoryMeshes;
 
 /// One file the user gave the editor.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Picked {
     /// Shown in messages; a file name on the web, a path natively.
     pub name: String,
@@ -34,8 +37,8 @@ impl Picked {
         std::path::Path::new(&self.name)
             .extension()
             .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
             .unwrap_or_default()
-            .to_ascii_lowercase()
     }
 
     fn file_name(&self) -> &str {
@@ -51,187 +54,138 @@ impl Picked {
     }
 }
 
-/// Files that arrive later (an async dialog on the web), picked up at the next frame.
+/// Files that arrive later (an async dialog or a drop on the web), taken at the next frame.
 pub type Inbox = Arc<Mutex<Vec<Vec<Picked>>>>;
 
 /// Mesh extensions a robot pick may carry.
 const MESH_EXTENSIONS: [&str; 3] = ["stl", "dae", "obj"];
 
+impl FileKind {
+    /// The dialog's filter: a name and the extensions.
+    fn filter(self) -> (&'static str, &'static [&'static str]) {
+        match self {
+            Self::Demonstrations => ("demonstrations (CSV, JSON)", &["csv", "json", "txt", "tsv"]),
+            Self::Model => ("primos model (JSON)", &["json"]),
+            Self::Robot => ("URDF and meshes", &["urdf", "stl", "dae", "obj"]),
+        }
+    }
+}
+
 impl PrimosApp {
     /// Loads what the user gave: a URDF (with any meshes picked alongside), a saved model, or
     /// demonstration files.
-    pub fn open_files(&mut self, files: Vec<Picked>) {
+    pub(super) fn open_files(&mut self, files: Vec<Picked>) -> Outcome {
         if files.is_empty() {
-            return;
+            return Ok(Feedback::Quiet);
         }
         if let Some(urdf) = files.iter().position(|f| f.extension() == "urdf") {
-            self.open_robot(&files, urdf);
-        } else if files.len() == 1 && files[0].is_model() {
-            self.load_model(&files[0].name, &files[0].bytes);
-        } else if let Some(f) = files
+            return self.open_robot(&files, urdf);
+        }
+        if files.len() == 1 && files[0].is_model() {
+            return self.load_model(&files[0].name, &files[0].bytes);
+        }
+        if let Some(f) = files
             .iter()
             .find(|f| MESH_EXTENSIONS.contains(&f.extension().as_str()))
         {
-            self.message = Some(format!(
-                "{}: a mesh alone cannot be loaded; pick it together with its .urdf file",
-                f.name
-            ));
-        } else {
-            let sources: Vec<Source> = files
-                .into_iter()
-                .map(|f| Source {
-                    file: f.name,
-                    bytes: f.bytes,
-                })
-                .collect();
-            self.load_sources(&sources);
+            return Err(AppError::LoneMesh {
+                file: f.name.clone(),
+            });
         }
+        let sources: Vec<Source> = files
+            .into_iter()
+            .map(|f| Source {
+                file: f.name,
+                bytes: f.bytes,
+            })
+            .collect();
+        self.load_sources(&sources)
     }
 
-    fn open_robot(&mut self, files: &[Picked], urdf: usize) {
+    /// Replaces the demonstrations (keeps the session when the files are bad).
+    fn load_sources(&mut self, sources: &[Source]) -> Outcome {
+        let dataset = crate::io::dataset_from_sources(sources, None)?;
+        let name = match sources {
+            [one] => one.file.clone(),
+            many => format!("{} files", many.len()),
+        };
+        let editor = Editor::new(
+            dataset,
+            name,
+            self.editor.robot().clone(),
+            self.fit_settings(),
+        )
+        .map_err(AppError::Fit)?;
+        self.install_editor(editor);
+        Ok(Feedback::Clear)
+    }
+
+    fn open_robot(&mut self, files: &[Picked], urdf: usize) -> Outcome {
         let file = &files[urdf];
         #[cfg(not(target_arch = "wasm32"))]
         if let Some(path) = &file.path {
             // on disk: package:// and relative paths resolve around the file and the package paths
-            let package_paths: Vec<std::path::PathBuf> = self
-                .prefs
-                .package_paths
-                .lines()
-                .map(str::trim)
-                .filter(|l| !l.is_empty())
-                .map(std::path::PathBuf::from)
-                .collect();
-            match crate::robot::load_urdf_file(path, &package_paths) {
-                Ok((robot, warnings)) if warnings.is_empty() || files.len() == 1 => {
-                    self.message = super::warnings_message(&warnings);
-                    self.install_robot(robot);
-                    return;
-                }
-                // meshes missing on disk: try the files picked together
-                Ok(_) => {}
-                Err(e) => {
-                    self.message = Some(e.to_string());
-                    return;
-                }
+            let package_paths = self.state.robot.package_paths();
+            let (robot, warnings) = crate::robot::load_urdf_file(path, &package_paths)?;
+            // meshes missing on disk may be among the files picked together
+            if warnings.is_empty() || files.len() == 1 {
+                return Ok(self.install_robot(robot, &warnings));
             }
         }
-        let Ok(text) = std::str::from_utf8(&file.bytes) else {
-            self.message = Some(format!("{}: not a text file (UTF-8 expected)", file.name));
-            return;
-        };
+        let text = std::str::from_utf8(&file.bytes).map_err(|_| AppError::NotText {
+            file: file.name.clone(),
+        })?;
         let mut meshes = MemoryMeshes::default();
         for f in files.iter().filter(|f| f.extension() != "urdf") {
             meshes
                 .files
                 .insert(f.file_name().to_string(), f.bytes.clone());
         }
-        self.load_robot(&file.name, text, meshes);
+        let (robot, warnings) = crate::robot::Robot::from_urdf(&file.name, text, &meshes)?;
+        Ok(self.install_robot(robot, &warnings))
     }
 
     /// Replaces the session by a saved model (SPEC model file); keeps it when the file is bad.
-    pub fn load_model(&mut self, name: &str, bytes: &[u8]) {
-        let result = crate::io::parse_model(name, bytes)
-            .map_err(|e| e.to_string())
-            .and_then(|model| {
-                super::state::Editor::from_model(model, name.to_string(), self.editor.robot.clone())
-                    .map_err(|e| format!("{name}: {e}"))
-            });
-        match result {
-            Ok(editor) => {
-                self.editor = editor;
-                self.message = None;
-                self.analysis = None;
-                self.data_loaded();
-            }
-            Err(e) => self.message = Some(e),
-        }
-    }
-
-    /// Files dropped on the window this frame: read at once natively, asynchronously (through
-    /// the inbox) in a browser.
-    pub(super) fn take_dropped_files(&mut self, ctx: &eframe::egui::Context) {
-        let dropped = ctx.input_mut(|i| std::mem::take(&mut i.raw.dropped_files));
-        if dropped.is_empty() {
-            return;
-        }
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            // natively a drop names files (or folders) on disk: read them like opened ones
-            let paths: Vec<std::path::PathBuf> =
-                dropped.iter().map(|d| d.path().to_path_buf()).collect();
-            self.open_paths(&paths);
-        }
-        #[cfg(target_arch = "wasm32")]
-        {
-            let inbox = self.inbox.clone();
-            let ctx = ctx.clone();
-            wasm_bindgen_futures::spawn_local(async move {
-                let mut files = Vec::with_capacity(dropped.len());
-                for d in &dropped {
-                    let name = d.path().display().to_string();
-                    // a file the browser cannot read arrives empty and fails to parse, by name
-                    let bytes = d.bytes_async().await.unwrap_or_default();
-                    files.push(Picked::from_bytes(name, bytes));
-                }
-                if let Ok(mut q) = inbox.lock() {
-                    q.push(files);
-                }
-                ctx.request_repaint();
-            });
-        }
+    fn load_model(&mut self, name: &str, bytes: &[u8]) -> Outcome {
+        let model = crate::io::parse_model(name, bytes)?;
+        let editor = Editor::from_model(model, name.to_string(), self.editor.robot().clone())
+            .map_err(|source| AppError::Model {
+                file: name.to_string(),
+                source,
+            })?;
+        self.install_editor(editor);
+        Ok(Feedback::Clear)
     }
 
     /// Files or folders on disk: folders expand to their CSV/JSON files (SPEC §1).
     #[cfg(not(target_arch = "wasm32"))]
-    pub fn open_paths(&mut self, paths: &[std::path::PathBuf]) {
-        let expanded = if paths.iter().any(|p| p.is_dir()) {
-            match crate::io::files::expand_paths(paths) {
-                Ok(p) => p,
-                Err(e) => {
-                    self.message = Some(e.to_string());
-                    return;
-                }
-            }
-        } else {
-            paths.to_vec()
-        };
-        let mut files = Vec::with_capacity(expanded.len());
-        for path in expanded {
-            match std::fs::read(&path) {
-                Ok(bytes) => files.push(Picked {
-                    name: path.display().to_string(),
+    pub(super) fn open_paths(&mut self, paths: &[std::path::PathBuf]) -> Outcome {
+        let expanded = crate::io::files::expand_paths(paths)?;
+        let files = expanded
+            .into_iter()
+            .map(|path| {
+                let source = crate::io::files::read_source(&path)?;
+                Ok(Picked {
+                    name: source.file,
                     path: Some(path),
-                    bytes,
-                }),
-                Err(e) => {
-                    self.message = Some(format!("{}: cannot read it: {e}", path.display()));
-                    return;
-                }
-            }
-        }
-        self.open_files(files);
+                    bytes: source.bytes,
+                })
+            })
+            .collect::<Result<Vec<_>, AppError>>()?;
+        self.open_files(files)
     }
 
-    /// Files that arrived since the last frame (async dialogs).
-    pub(super) fn take_inbox(&mut self) {
-        let batches: Vec<Vec<Picked>> = match self.inbox.lock() {
-            Ok(mut q) => std::mem::take(&mut *q),
-            Err(_) => return,
-        };
-        for files in batches {
-            self.open_files(files);
-        }
-    }
-
-    /// Asks for files of the given extensions and loads them.
-    pub(super) fn pick_files(&mut self, what: &str, extensions: &[&str]) {
+    /// Asks for files of a kind and loads them: at once natively, through the inbox on the web.
+    pub(super) fn pick_files(&mut self, kind: FileKind) -> Outcome {
+        let (what, extensions) = kind.filter();
         #[cfg(not(target_arch = "wasm32"))]
         {
-            if let Some(paths) = rfd::FileDialog::new()
+            match rfd::FileDialog::new()
                 .add_filter(what, extensions)
                 .pick_files()
             {
-                self.open_paths(&paths);
+                Some(paths) => self.open_paths(&paths),
+                None => Ok(Feedback::Quiet),
             }
         }
         #[cfg(target_arch = "wasm32")]
@@ -245,42 +199,52 @@ impl PrimosApp {
                     for h in handles {
                         files.push(Picked::from_bytes(h.file_name(), h.read().await));
                     }
-                    if let Ok(mut q) = inbox.lock() {
-                        q.push(files);
-                    }
-                    if let Some(ctx) = ctx {
-                        ctx.request_repaint();
-                    }
+                    deliver(&inbox, ctx.as_ref(), files);
                 }
             });
+            Ok(Feedback::Quiet)
         }
     }
 
     /// Asks for a folder of demonstrations (native).
     #[cfg(not(target_arch = "wasm32"))]
-    pub(super) fn pick_folder(&mut self) {
-        if let Some(dir) = rfd::FileDialog::new().pick_folder() {
-            self.open_paths(&[dir]);
+    pub(super) fn pick_folder(&mut self) -> Outcome {
+        match rfd::FileDialog::new().pick_folder() {
+            Some(dir) => self.open_paths(&[dir]),
+            None => Ok(Feedback::Quiet),
         }
     }
 
     /// Saves a text export: a save dialog natively, a download in the browser.
-    pub(super) fn save_text(&mut self, default_name: &str, text: String) {
+    pub(super) fn save_text(&mut self, default_name: &str, text: String) -> Outcome {
         #[cfg(not(target_arch = "wasm32"))]
         {
             if let Some(path) = rfd::FileDialog::new()
                 .set_file_name(default_name)
                 .save_file()
             {
-                let r = crate::io::files::write_text(&path, &text);
-                self.report(r);
+                crate::io::files::write_text(&path, &text)?;
             }
+            Ok(Feedback::Quiet)
         }
         #[cfg(target_arch = "wasm32")]
         {
-            if let Err(e) = super::web::download(default_name, &text) {
-                self.message = Some(format!("could not download {default_name}: {e}"));
-            }
+            super::web::download(default_name, &text).map_err(|reason| AppError::Download {
+                file: default_name.to_string(),
+                reason,
+            })?;
+            Ok(Feedback::Quiet)
         }
+    }
+}
+
+/// Puts files that arrived asynchronously into the inbox and wakes the UI.
+#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+pub(super) fn deliver(inbox: &Inbox, ctx: Option<&eframe::egui::Context>, files: Vec<Picked>) {
+    if let Ok(mut q) = inbox.lock() {
+        q.push(files);
+    }
+    if let Some(ctx) = ctx {
+        ctx.request_repaint();
     }
 }

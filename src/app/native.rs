@@ -6,7 +6,8 @@ use std::sync::{Arc, Mutex};
 
 use eframe::egui;
 
-use super::{Persisted, PrimosApp};
+use super::action::Action;
+use super::{PrimosApp, State};
 
 /// What to open the editor with.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,32 +59,31 @@ impl PrimosApp {
     /// bar like any other.
     pub fn apply_launch(&mut self, launch: &Launch) {
         if !launch.package_paths.is_empty() {
-            self.prefs.package_paths = launch
+            self.state.robot.package_paths = launch
                 .package_paths
                 .iter()
                 .map(|p| p.display().to_string())
                 .collect::<Vec<_>>()
                 .join("\n");
         }
+        let mut actions = Vec::new();
         if !launch.files.is_empty() {
-            self.open_paths(&launch.files);
+            actions.push(Action::OpenPaths(launch.files.clone()));
         }
         if let Some(urdf) = &launch.urdf {
-            match crate::robot::load_urdf_file(urdf, &launch.package_paths) {
-                Ok((robot, warnings)) => {
-                    if let Some(w) = super::warnings_message(&warnings) {
-                        self.message = Some(w);
-                    }
-                    self.install_robot(robot);
-                }
-                Err(e) => self.message = Some(e.to_string()),
-            }
+            actions.push(Action::OpenRobotFile {
+                urdf: urdf.clone(),
+                package_paths: launch.package_paths.clone(),
+            });
         }
-        if let Some(n) = launch.samples {
-            self.prefs.sample_count = n;
-            let r = self.editor.draw_samples(n, 1);
-            self.report(r);
+        if let Some(count) = launch.samples {
+            self.state.alpha.sample_count = count;
+            actions.push(Action::DrawSamples {
+                count,
+                seed: Some(1),
+            });
         }
+        self.apply_all(actions);
     }
 }
 
@@ -116,7 +116,7 @@ impl eframe::App for NativeApp {
                 Ok(()) => eprintln!("primos: wrote {}", shot.path.display()),
                 Err(e) => eprintln!("primos: error: {e}"),
             }
-            if let Some(msg) = &self.app.message {
+            if let Some(msg) = self.app.message() {
                 eprintln!("primos: the editor said: {msg}");
             }
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
@@ -171,7 +171,7 @@ pub fn run(launch: Launch) -> eframe::Result {
                 if let Some(rs) = cc.wgpu_render_state.as_ref() {
                     super::view3d::install(rs, SAMPLES as u32);
                 }
-                PrimosApp::new(Persisted::default())
+                PrimosApp::new(State::default())
             } else {
                 PrimosApp::from_creation_context(cc, SAMPLES as u32)
             }?;

@@ -7,13 +7,14 @@ use eframe::egui;
 use eframe::egui_wgpu::{self, wgpu};
 use nalgebra::{Isometry3, Matrix4};
 
-use crate::render::{Frame, OrbitCamera, Polyline, RobotRenderer};
+use crate::render::{Frame, Polyline, RobotRenderer};
 use crate::robot::Robot;
 
-/// The renderer and which robot generation it holds.
+/// The renderer and the robot whose buffers it holds (kept alive, so a new robot is never
+/// mistaken for it).
 pub struct ViewResources {
     renderer: RobotRenderer,
-    generation: u64,
+    robot: Option<Arc<Robot>>,
 }
 
 /// Creates the renderer once, for the target format and sample count of eframe's render pass.
@@ -29,17 +30,24 @@ pub fn install(render_state: &egui_wgpu::RenderState, sample_count: u32) {
         .callback_resources
         .insert(ViewResources {
             renderer,
-            generation: u64::MAX,
+            robot: None,
         });
 }
 
 /// What one frame of the 3D view draws.
-struct RobotPaint {
-    robot: Arc<Robot>,
-    generation: u64,
-    view_proj: Matrix4<f32>,
-    poses: Vec<Isometry3<f64>>,
-    paths: Vec<Polyline>,
+pub struct RobotPaint {
+    pub robot: Arc<Robot>,
+    pub view_proj: Matrix4<f32>,
+    pub poses: Vec<Isometry3<f64>>,
+    pub paths: Vec<Polyline>,
+}
+
+impl RobotPaint {
+    /// Adds the paint callback for `rect`.
+    pub fn paint(self, ui: &egui::Ui, rect: egui::Rect) {
+        ui.painter()
+            .add(egui_wgpu::Callback::new_paint_callback(rect, self));
+    }
 }
 
 impl egui_wgpu::CallbackTrait for RobotPaint {
@@ -52,9 +60,13 @@ impl egui_wgpu::CallbackTrait for RobotPaint {
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         if let Some(res) = resources.get_mut::<ViewResources>() {
-            if res.generation != self.generation {
+            if !res
+                .robot
+                .as_ref()
+                .is_some_and(|r| Arc::ptr_eq(r, &self.robot))
+            {
                 res.renderer.set_robot(device, &self.robot);
-                res.generation = self.generation;
+                res.robot = Some(self.robot.clone());
             }
             res.renderer.prepare(
                 device,
@@ -78,70 +90,5 @@ impl egui_wgpu::CallbackTrait for RobotPaint {
         if let Some(res) = resources.get::<ViewResources>() {
             res.renderer.paint(pass);
         }
-    }
-}
-
-/// The orbit view: drag to turn, right- or middle-drag to pan, scroll to zoom.
-pub struct RobotView {
-    pub robot: Arc<Robot>,
-    pub generation: u64,
-    pub camera: OrbitCamera,
-    /// Bounds to frame on the next frame, once the view's aspect ratio is known.
-    pub frame_request: Option<([f64; 3], [f64; 3])>,
-}
-
-impl RobotView {
-    pub fn new(robot: Arc<Robot>, camera: OrbitCamera) -> Self {
-        Self {
-            robot,
-            generation: 0,
-            camera,
-            frame_request: None,
-        }
-    }
-
-    /// Swaps the robot (the renderer re-uploads it on the next frame).
-    pub fn set_robot(&mut self, robot: Arc<Robot>) {
-        self.robot = robot;
-        self.generation += 1;
-    }
-
-    /// Draws the robot at `q` with the paths into the available space.
-    pub fn ui(&mut self, ui: &mut egui::Ui, q: &[f64], paths: Vec<Polyline>) -> egui::Response {
-        let size = ui.available_size().max(egui::vec2(50.0, 50.0));
-        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
-        if let Some((lo, hi)) = self.frame_request.take() {
-            self.camera
-                .frame_for_aspect(lo, hi, rect.width() / rect.height());
-        }
-        if response.dragged_by(egui::PointerButton::Primary) {
-            let d = response.drag_delta();
-            self.camera.orbit(-d.x * 0.01, d.y * 0.01);
-        }
-        if response.dragged_by(egui::PointerButton::Secondary)
-            || response.dragged_by(egui::PointerButton::Middle)
-        {
-            let d = response.drag_delta();
-            self.camera.pan(d.x / rect.height(), d.y / rect.height());
-        }
-        if response.hovered() {
-            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-            if scroll != 0.0 {
-                self.camera.zoom((-scroll * 0.002).exp());
-            }
-        }
-        ui.painter()
-            .rect_filled(rect, 4.0, egui::Color32::from_rgb(245, 245, 247));
-        let poses = self.robot.forward(q);
-        let callback = RobotPaint {
-            robot: self.robot.clone(),
-            generation: self.generation,
-            view_proj: self.camera.view_proj(rect.width() / rect.height()),
-            poses,
-            paths,
-        };
-        ui.painter()
-            .add(egui_wgpu::Callback::new_paint_callback(rect, callback));
-        response
     }
 }

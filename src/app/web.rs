@@ -79,8 +79,14 @@ fn selftest() -> Result<(), String> {
         .ok_or("no document")?;
     let body = document.body().ok_or("no body")?;
     for (id, text) in [
-        ("selftest-model", model_to_json(&model)),
-        ("selftest-samples", trajectories_to_json(&samples)),
+        (
+            "selftest-model",
+            model_to_json(&model).map_err(|e| e.to_string())?,
+        ),
+        (
+            "selftest-samples",
+            trajectories_to_json(&samples).map_err(|e| e.to_string())?,
+        ),
     ] {
         let pre = document
             .create_element("pre")

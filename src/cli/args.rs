@@ -1,4 +1,5 @@
-//! Parsers for the command line's small languages: `--via "z=0.5,DOF=VALUE,…[,var=V]"`.
+//! Parsers for the command line's small languages: `--via "z=0.5,DOF=VALUE,…[,var=V]"` and
+//! `--size WIDTHxHEIGHT`.
 
 use crate::math::conditioning::{DEFAULT_VIA_VARIANCE, ViaPoint};
 
@@ -50,9 +51,34 @@ pub fn parse_via(spec: &str, dofs: &[String]) -> Result<ViaPoint, CliError> {
     Ok(ViaPoint::new(phase, values, variance)?)
 }
 
+/// Parses `--size WIDTHxHEIGHT` (pixels, each between 16 and 8192): of images and windows.
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
+    let side = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|v| (16..=8192).contains(v))
+            .ok_or_else(|| format!("{v:?} is not a whole number between 16 and 8192"))
+    };
+    Ok((side(w)?, side(h)?))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sizes_parse_and_bad_ones_say_why() {
+        assert_eq!(parse_size("1280x720"), Ok((1280, 720)));
+        assert_eq!(parse_size("640X480"), Ok((640, 480)));
+        assert!(parse_size("1280").unwrap_err().contains("WIDTHxHEIGHT"));
+        assert!(parse_size("10x720").unwrap_err().contains("between"));
+        assert!(parse_size("1280x-5").unwrap_err().contains("between"));
+        assert!(parse_size("1e3x720").is_err());
+    }
 
     #[test]
     fn parses_and_rejects() {

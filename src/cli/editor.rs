@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
+use super::args::parse_size;
 use crate::app::native::Launch;
 
 #[derive(Args, Debug)]
@@ -27,21 +28,7 @@ pub struct EditorArgs {
     screenshot: Option<PathBuf>,
     /// Window size in logical pixels, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "1400x860")]
-    size: (f32, f32),
-}
-
-fn parse_size(s: &str) -> Result<(f32, f32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
-    let num = |v: &str| -> Result<f32, String> {
-        v.trim()
-            .parse::<f32>()
-            .ok()
-            .filter(|x| x.is_finite() && *x >= 200.0 && *x <= 8192.0)
-            .ok_or_else(|| format!("{v:?} is not a size between 200 and 8192"))
-    };
-    Ok((num(w)?, num(h)?))
+    size: (u32, u32),
 }
 
 pub fn run(a: &EditorArgs) -> Result<(), CliError> {
@@ -51,7 +38,7 @@ pub fn run(a: &EditorArgs) -> Result<(), CliError> {
         package_paths: a.package_paths.clone(),
         samples: a.samples,
         screenshot: a.screenshot.clone(),
-        size: [a.size.0, a.size.1],
+        size: [a.size.0 as f32, a.size.1 as f32],
     };
     launch(options)
 }
@@ -60,16 +47,4 @@ pub fn run(a: &EditorArgs) -> Result<(), CliError> {
 pub fn launch(launch: Launch) -> Result<(), CliError> {
     crate::app::native::run(launch)
         .map_err(|e| CliError::Usage(format!("the editor could not start: {e}")))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn sizes_parse_and_bad_ones_say_why() {
-        assert_eq!(parse_size("1280x720"), Ok((1280.0, 720.0)));
-        assert!(parse_size("1280").unwrap_err().contains("WIDTHxHEIGHT"));
-        assert!(parse_size("10x720").unwrap_err().contains("between"));
-    }
 }

@@ -106,7 +106,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     };
     write_text(
         &a.out.join("experiment.json"),
-        &serde_json::to_string_pretty(&doc).unwrap_or_default(),
+        &crate::io::to_json("experiment report", &doc, true)?,
     )?;
 
     let primos: Vec<(usize, f64)> = report.primos.iter().map(|r| (r.params, r.nrmse)).collect();
@@ -121,14 +121,22 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
             .collect::<Vec<_>>()
     };
     let mut fig3 = vec![
-        Curve::new("PriMos", to_pairs(front(primos.clone())), plot::BLUE),
-        Curve::new("CPCA (best k, n)", to_pairs(cpca_front), plot::ORANGE),
+        Curve::new(
+            "PriMos",
+            to_pairs(front(primos.clone())),
+            plot::rgb(crate::theme::CURRENT),
+        ),
+        Curve::new(
+            "CPCA (best k, n)",
+            to_pairs(cpca_front),
+            plot::rgb(crate::theme::CPCA),
+        ),
     ];
     if !loo.is_empty() {
         fig3.push(Curve::new(
             "PriMos, leave-one-out",
             to_pairs(front(loo.clone())),
-            plot::GREEN,
+            plot::rgb(crate::theme::LEAVE_ONE_OUT),
         ));
     }
     let promp = (report.promp.params, report.promp.nrmse);
@@ -140,12 +148,16 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         let file = a.out.join(format!("fig3.{ext}"));
         plot::params_vs_nrmse(&file, &title, &fig3, promp)?;
         let file = a.out.join(format!("components.{ext}"));
-        let mut curves = vec![Curve::new("PriMos", primos.clone(), plot::BLUE)];
+        let mut curves = vec![Curve::new(
+            "PriMos",
+            primos.clone(),
+            plot::rgb(crate::theme::CURRENT),
+        )];
         if !loo.is_empty() {
             curves.push(Curve::new(
                 "PriMos, leave-one-out",
                 loo.clone(),
-                plot::GREEN,
+                plot::rgb(crate::theme::LEAVE_ONE_OUT),
             ));
         }
         plot::nrmse_vs_components(&file, &title, &curves, promp.1)?;

@@ -2,11 +2,14 @@
 //! Every error is printed once, in plain words, on stderr, with exit code 2.
 
 mod args;
-mod commands;
+#[cfg(feature = "editor")]
 mod editor;
+mod eval;
 mod experiment;
+mod fit;
 mod plot;
 mod robot;
+mod sample;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -26,6 +29,7 @@ pub enum CliError {
     Math(#[from] MathError),
     #[error(transparent)]
     Robot(#[from] crate::robot::RobotError),
+    #[cfg(feature = "render")]
     #[error(transparent)]
     Render(#[from] crate::render::offscreen::RenderError),
     #[error("{0}")]
@@ -55,21 +59,23 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Reconstruction error (NRMSE) of ProMP, PriMos and CPCA on a dataset, printed as JSON.
-    Eval(commands::EvalArgs),
+    Eval(eval::EvalArgs),
     /// Fit a Pro-PriMos model and write it as JSON.
-    Fit(commands::FitArgs),
+    Fit(fit::FitArgs),
     /// Generate trajectories from a model: the mean, a given α, or random samples; optionally
     /// through via-points.
-    Sample(commands::SampleArgs),
+    Sample(sample::SampleArgs),
     /// The paper's comparison: parameters against NRMSE for PriMos and a full CPCA grid, plus the
     /// leave-one-out curve, written as JSON and SVG/PNG plots.
     Experiment(experiment::ExperimentArgs),
     /// Forward kinematics of a URDF: the world position of every link, as JSON.
     Fk(robot::FkArgs),
     /// Draw a URDF robot headless (software rendering works) and write a PNG image.
+    #[cfg(feature = "render")]
     Render(robot::RenderArgs),
     /// Open the editor (what `primos` alone does), optionally on files, a robot, or to write a
     /// screenshot.
+    #[cfg(feature = "editor")]
     Editor(editor::EditorArgs),
 }
 
@@ -123,13 +129,20 @@ pub fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
+        #[cfg(feature = "editor")]
         None => editor::launch(crate::app::native::Launch::default()),
+        #[cfg(not(feature = "editor"))]
+        None => Err(CliError::Usage(
+            "this primos was built without the editor: name a command (see --help)".into(),
+        )),
+        #[cfg(feature = "editor")]
         Some(Command::Editor(a)) => editor::run(&a),
-        Some(Command::Eval(a)) => commands::eval(&a),
-        Some(Command::Fit(a)) => commands::fit(&a),
-        Some(Command::Sample(a)) => commands::sample(&a),
+        Some(Command::Eval(a)) => eval::run(&a),
+        Some(Command::Fit(a)) => fit::run(&a),
+        Some(Command::Sample(a)) => sample::run(&a),
         Some(Command::Experiment(a)) => experiment::run(&a),
         Some(Command::Fk(a)) => robot::fk(&a),
+        #[cfg(feature = "render")]
         Some(Command::Render(a)) => robot::render(&a),
     };
     match result {

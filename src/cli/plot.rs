@@ -9,10 +9,14 @@ use plotters::prelude::*;
 
 use super::CliError;
 
-pub const BLUE: RGBColor = RGBColor(31, 119, 180);
-pub const ORANGE: RGBColor = RGBColor(255, 127, 14);
-pub const GREEN: RGBColor = RGBColor(44, 160, 44);
-const GREY: RGBColor = RGBColor(120, 120, 120);
+use crate::theme::{self, Rgba};
+
+/// A theme colour for plotters (alpha is not used: the figures draw opaque lines).
+pub const fn rgb(c: Rgba) -> RGBColor {
+    RGBColor(c.r, c.g, c.b)
+}
+
+const GREY: RGBColor = rgb(theme::SECONDARY);
 const SIZE: (u32, u32) = (900, 600);
 
 /// A named series of (parameters or components, NRMSE) points.

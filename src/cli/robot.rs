@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
+#[cfg(feature = "render")]
+use super::args::parse_size;
 use crate::robot::fk::parse_joint_list;
 use crate::robot::{Robot, load_urdf_file};
 
@@ -58,7 +60,7 @@ pub fn fk(a: &FkArgs) -> Result<(), CliError> {
             let t = p.translation.vector;
             format!(
                 "    {}: [{}, {}, {}]",
-                serde_json::to_string(&l.name).unwrap_or_default(),
+                json_string(&l.name),
                 json_number(t.x),
                 json_number(t.y),
                 json_number(t.z)
@@ -69,10 +71,17 @@ pub fn fk(a: &FkArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// A JSON number; non-finite values (not produced by FK of finite joints) as `null`.
 fn json_number(x: f64) -> String {
-    serde_json::to_string(&x).unwrap_or_else(|_| "null".into())
+    serde_json::Value::from(x).to_string()
 }
 
+/// A JSON string literal, escaped.
+fn json_string(s: &str) -> String {
+    serde_json::Value::from(s).to_string()
+}
+
+#[cfg(feature = "render")]
 #[derive(Args, Debug)]
 pub struct RenderArgs {
     #[command(flatten)]
@@ -85,21 +94,8 @@ pub struct RenderArgs {
     output: PathBuf,
 }
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT"))?;
-    let p = |v: &str| {
-        v.trim()
-            .parse::<u32>()
-            .ok()
-            .filter(|&v| v > 0)
-            .ok_or_else(|| format!("'{v}' is not a positive whole number"))
-    };
-    Ok((p(w)?, p(h)?))
-}
-
 /// Draws the posed robot headless and writes a PNG.
+#[cfg(feature = "render")]
 pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     let (robot, q) = a.robot.load()?;
     let (w, h) = a.size;

@@ -252,7 +252,7 @@ struct DemoDoc<'a> {
 }
 
 /// Writes a dataset as a `primos.demonstrations` JSON document.
-pub fn demos_to_json(dataset: &Dataset) -> String {
+pub fn demos_to_json(dataset: &Dataset) -> Result<String> {
     let doc = DemosDoc {
         format: DEMOS_FORMAT,
         version: DEMOS_VERSION,
@@ -267,7 +267,7 @@ pub fn demos_to_json(dataset: &Dataset) -> String {
             })
             .collect(),
     };
-    serde_json::to_string(&doc).unwrap_or_default()
+    super::to_json("demonstrations", &doc, false)
 }
 
 #[cfg(test)]
@@ -338,7 +338,7 @@ mod tests {
             None,
         )
         .unwrap();
-        let text = demos_to_json(&ds);
+        let text = demos_to_json(&ds).unwrap();
         let back = dataset_from_sources(&[src("d.json", &text)], None).unwrap();
         assert_eq!(back, ds);
         for (a, b) in ds.demos()[0].q().iter().zip(back.demos()[0].q().iter()) {

@@ -128,6 +128,8 @@ pub enum IoError {
         #[source]
         source: std::io::Error,
     },
+    #[error("cannot write the {what} as JSON: {reason}")]
+    Serialize { what: &'static str, reason: String },
     #[error("{file}{location}: {problem}")]
     Content {
         file: String,

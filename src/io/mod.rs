@@ -3,6 +3,7 @@
 
 pub mod csv;
 pub mod demos;
+pub mod end_effector;
 pub mod error;
 pub mod files;
 pub mod json;
@@ -11,6 +12,7 @@ mod schema;
 pub mod trajectories;
 
 pub use demos::{Source, dataset_from_sources, demos_to_json, parse_demos_json};
+pub use end_effector::{EndEffectorPaths, end_effector_to_json, parse_end_effector};
 pub use error::{IoError, Location, Problem};
 pub use model::{model_to_json, parse_model};
 pub use trajectories::{
@@ -19,6 +21,24 @@ pub use trajectories::{
 };
 
 use nalgebra::DMatrix;
+use serde::Serialize;
+
+/// A document as JSON text, compact or pretty-printed; a failure names what was being written.
+pub(crate) fn to_json<T: Serialize>(
+    what: &'static str,
+    doc: &T,
+    pretty: bool,
+) -> Result<String, IoError> {
+    let text = if pretty {
+        serde_json::to_string_pretty(doc)
+    } else {
+        serde_json::to_string(doc)
+    };
+    text.map_err(|e| IoError::Serialize {
+        what,
+        reason: e.to_string(),
+    })
+}
 
 /// A matrix as a list of rows (the JSON layout of SPEC §9).
 pub(crate) fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {

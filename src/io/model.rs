@@ -38,7 +38,7 @@ struct ModelDoc<'a> {
 }
 
 /// Serializes a model (pretty-printed, DoF-major weight vectors).
-pub fn model_to_json(model: &ProPrimos) -> String {
+pub fn model_to_json(model: &ProPrimos) -> Result<String> {
     let omega = model.components();
     let n = omega.nrows();
     let doc = ModelDoc {
@@ -63,7 +63,7 @@ pub fn model_to_json(model: &ProPrimos) -> String {
         mu_alpha: model.alpha_distribution().mean.as_slice(),
         sigma_alpha: super::rows(&model.alpha_distribution().cov),
     };
-    serde_json::to_string_pretty(&doc).unwrap_or_default()
+    super::to_json("model", &doc, true)
 }
 
 /// Reads a model file, checking format, version and every shape.
@@ -144,7 +144,7 @@ mod tests {
     fn round_trip_is_bit_exact() {
         let ds = wave_dataset(7, 3, 33).unwrap();
         let m = ProPrimos::fit(&ds, &FitParams::new(9, None, 1e-6).unwrap(), 4).unwrap();
-        let text = model_to_json(&m);
+        let text = model_to_json(&m).unwrap();
         let back = parse_model("m.json", text.as_bytes()).unwrap();
         assert_eq!(back, m);
         let bits = |p: &ProPrimos| -> Vec<u64> {
@@ -161,7 +161,9 @@ mod tests {
     fn shape_errors_point_at_members() {
         let ds = wave_dataset(4, 1, 20).unwrap();
         let m = ProPrimos::fit(&ds, &FitParams::new(3, None, 1e-6).unwrap(), 2).unwrap();
-        let text = model_to_json(&m).replace("\"mu_alpha\": [", "\"mu_alpha\": [1.0, ");
+        let text = model_to_json(&m)
+            .unwrap()
+            .replace("\"mu_alpha\": [", "\"mu_alpha\": [1.0, ");
         let e = parse_model("m.json", text.as_bytes())
             .unwrap_err()
             .to_string();

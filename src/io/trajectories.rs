@@ -43,7 +43,7 @@ struct TrajDoc<'a> {
 }
 
 /// Serializes trajectories.
-pub fn trajectories_to_json(t: &Trajectories) -> String {
+pub fn trajectories_to_json(t: &Trajectories) -> Result<String> {
     let doc = Doc {
         format: TRAJECTORIES_FORMAT,
         version: TRAJECTORIES_VERSION,
@@ -59,7 +59,7 @@ pub fn trajectories_to_json(t: &Trajectories) -> String {
             })
             .collect(),
     };
-    serde_json::to_string(&doc).unwrap_or_default()
+    super::to_json("trajectories", &doc, false)
 }
 
 /// Reads a trajectories file back.
@@ -180,7 +180,7 @@ mod tests {
                 },
             ],
         };
-        let text = trajectories_to_json(&t);
+        let text = trajectories_to_json(&t).unwrap();
         assert!(text.contains("\"alpha\":null"));
         assert_eq!(parse_trajectories("t.json", text.as_bytes()).unwrap(), t);
     }

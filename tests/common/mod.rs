@@ -54,6 +54,7 @@ pub fn write_demos(dir: &Path, m: usize) {
     }
 }
 
+#[cfg(feature = "render")]
 /// An offscreen renderer on whatever adapter exists; `None` (and a `skipped: …` line) without one.
 pub fn offscreen() -> Option<primos::render::offscreen::Offscreen> {
     use primos::render::offscreen::{Offscreen, RenderError};

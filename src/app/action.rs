@@ -1,0 +1,401 @@
+//! Everything the editor can be asked to do. Panels, shortcuts, drops and the native launch
+//! describe a change as an [`Action`]; [`PrimosApp::apply`] carries it out, and is the one
+//! place where a failure becomes the message bar (in plain words, the session kept as it was).
+
+use std::sync::Arc;
+
+use thiserror::Error;
+
+use super::editor::{Editor, FitSettings};
+use super::files::Picked;
+use super::panels::analysis::AnalysisRun;
+use super::{PrimosApp, Tab};
+use crate::io::IoError;
+use crate::math::MathError;
+use crate::math::conditioning::{DEFAULT_VIA_VARIANCE, ViaPoint};
+use crate::robot::{Robot, RobotError};
+
+/// What a dialog asks the user for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    Demonstrations,
+    Model,
+    /// A URDF with its meshes.
+    Robot,
+}
+
+/// What an export writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExportKind {
+    /// The trajectories file (SPEC §9): mean, current α, samples.
+    Trajectories,
+    /// The end effector's path along the same movements.
+    EndEffector,
+    /// The model file.
+    Model,
+}
+
+/// One change asked of the editor.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Action {
+    /// Files picked, dropped or fetched: a URDF with meshes, a model, or demonstrations.
+    OpenFiles(Vec<Picked>),
+    /// Files or folders on disk.
+    #[cfg(not(target_arch = "wasm32"))]
+    OpenPaths(Vec<std::path::PathBuf>),
+    /// A URDF on disk, with folders for its `package://` meshes.
+    #[cfg(not(target_arch = "wasm32"))]
+    OpenRobotFile {
+        urdf: std::path::PathBuf,
+        package_paths: Vec<std::path::PathBuf>,
+    },
+    /// Ask for files with a dialog.
+    PickFiles(FileKind),
+    /// Ask for a folder of demonstrations.
+    #[cfg(not(target_arch = "wasm32"))]
+    PickFolder,
+    LoadBuiltinSet,
+    LoadBuiltinRobot,
+    /// Refit the demonstrations with these settings.
+    ApplySettings(FitSettings),
+    SetVisible {
+        demo: usize,
+        shown: bool,
+    },
+    SetSlider {
+        component: usize,
+        value: f64,
+    },
+    ResetSliders,
+    /// The sliders drawn from the active distribution.
+    SampleSliders,
+    /// `count` samples; `None`: a fresh seed.
+    DrawSamples {
+        count: usize,
+        seed: Option<u64>,
+    },
+    ClearSamples,
+    /// Start or stop animating a component from −3 to 3.
+    ToggleSweep(usize),
+    /// Draw ω̄ ± Ω_c in the plots (or nothing).
+    ShowPrincipal(Option<usize>),
+    AddVia {
+        dof: usize,
+        phase: f64,
+        value: f64,
+    },
+    MoveVia {
+        index: usize,
+        phase: f64,
+        value: f64,
+    },
+    RemoveVia(usize),
+    TogglePlay,
+    SetPhase(f64),
+    SetDuration(f64),
+    SetMapping {
+        dof: usize,
+        joint: Option<usize>,
+    },
+    AutoMapping,
+    /// Frame the robot in the 3D view.
+    FrameCamera,
+    Export(ExportKind),
+    StartAnalysis,
+    StopAnalysis,
+    ShowTab(Tab),
+    DismissMessage,
+}
+
+/// Why an action failed, in the words the message bar shows.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum AppError {
+    #[error(transparent)]
+    Io(#[from] IoError),
+    #[error(transparent)]
+    Robot(#[from] RobotError),
+    #[error(transparent)]
+    Math(#[from] MathError),
+    #[error("could not fit with these settings: {0}")]
+    Settings(MathError),
+    #[error("the demonstrations could not be fitted: {0}")]
+    Fit(MathError),
+    #[error("{file}: {source}")]
+    Model { file: String, source: MathError },
+    #[error("via-point on {dof}: {source}")]
+    Via { dof: String, source: MathError },
+    #[error("{file}: a mesh alone cannot be loaded; pick it together with its .urdf file")]
+    LoneMesh { file: String },
+    #[error("{file}: not a text file (UTF-8 expected)")]
+    NotText { file: String },
+    #[error("could not download {file}: {reason}")]
+    Download { file: String, reason: String },
+    #[error("the analysis needs demonstrations: load some first")]
+    AnalysisNeedsData,
+}
+
+/// What a successful action does to the message bar.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Feedback {
+    /// Leaves it as it is.
+    Quiet,
+    /// Clears it (new data or a new robot loaded cleanly).
+    Clear,
+    /// Says something that is not a failure (meshes that were not found).
+    Notice(String),
+}
+
+/// A change's outcome.
+pub type Outcome = Result<Feedback, AppError>;
+
+fn quiet<E: Into<AppError>>(r: Result<(), E>) -> Outcome {
+    r.map(|()| Feedback::Quiet).map_err(Into::into)
+}
+
+impl PrimosApp {
+    /// Carries out an action; a failure is shown in the message bar and changes nothing else.
+    pub fn apply(&mut self, action: Action) {
+        let outcome = self.run(action);
+        self.report(outcome);
+        if let Some(ctx) = &self.ctx {
+            // the frame that asked was laid out before the change: draw it
+            ctx.request_repaint();
+        }
+    }
+
+    /// Carries out several actions as one step (the native launch): every failure and notice
+    /// among them is shown, none hides another.
+    pub fn apply_all(&mut self, actions: Vec<Action>) {
+        let mut said = Vec::new();
+        let mut clear = false;
+        for action in actions {
+            match self.run(action) {
+                Ok(Feedback::Quiet) => {}
+                Ok(Feedback::Clear) => clear = true,
+                Ok(Feedback::Notice(text)) => said.push(text),
+                Err(e) => said.push(e.to_string()),
+            }
+        }
+        let outcome = if said.is_empty() {
+            Ok(if clear {
+                Feedback::Clear
+            } else {
+                Feedback::Quiet
+            })
+        } else {
+            Ok(Feedback::Notice(said.join("\n")))
+        };
+        self.report(outcome);
+    }
+
+    /// The message bar's one writer.
+    pub(super) fn report(&mut self, outcome: Outcome) {
+        match outcome {
+            Ok(Feedback::Quiet) => {}
+            Ok(Feedback::Clear) => self.message = None,
+            Ok(Feedback::Notice(text)) => self.message = Some(text),
+            Err(e) => self.message = Some(e.to_string()),
+        }
+    }
+
+    fn run(&mut self, action: Action) -> Outcome {
+        match action {
+            Action::OpenFiles(files) => self.open_files(files),
+            #[cfg(not(target_arch = "wasm32"))]
+            Action::OpenPaths(paths) => self.open_paths(&paths),
+            #[cfg(not(target_arch = "wasm32"))]
+            Action::OpenRobotFile {
+                urdf,
+                package_paths,
+            } => {
+                let (robot, warnings) = crate::robot::load_urdf_file(&urdf, &package_paths)?;
+                Ok(self.install_robot(robot, &warnings))
+            }
+            Action::PickFiles(kind) => self.pick_files(kind),
+            #[cfg(not(target_arch = "wasm32"))]
+            Action::PickFolder => self.pick_folder(),
+            Action::LoadBuiltinSet => {
+                let editor = Editor::builtin(self.editor.robot().clone(), self.fit_settings())
+                    .map_err(AppError::Fit)?;
+                self.install_editor(editor);
+                Ok(Feedback::Clear)
+            }
+            Action::LoadBuiltinRobot => {
+                let (robot, warnings) = crate::robot::panda::builtin_panda()?;
+                Ok(self.install_robot(robot, &warnings))
+            }
+            Action::ApplySettings(settings) => {
+                self.editor.refit(settings).map_err(AppError::Settings)?;
+                Ok(Feedback::Quiet)
+            }
+            Action::SetVisible { demo, shown } => {
+                self.editor.set_visible(demo, shown);
+
+                Ok(Feedback::Quiet)
+            }
+            Action::SetSlider { component, value } => {
+                if self.clocks.sweeping() == Some(component) {
+                    self.clocks.stop_sweep();
+                }
+                quiet(self.editor.set_slider(component, value))
+            }
+            Action::ResetSliders => {
+                self.clocks.stop_sweep();
+                quiet(self.editor.reset_sliders())
+            }
+            Action::SampleSliders => quiet(self.editor.sample_sliders(&mut self.rng)),
+            Action::DrawSamples { count, seed } => {
+                let seed = seed.unwrap_or_else(|| self.rng.next_u64());
+                quiet(self.editor.draw_samples(count, seed))
+            }
+            Action::ClearSamples => {
+                self.editor.clear_samples();
+
+                Ok(Feedback::Quiet)
+            }
+            Action::ToggleSweep(c) => {
+                let from = self.editor.sliders().get(c).copied();
+                self.clocks.toggle_sweep(c, from);
+                Ok(Feedback::Quiet)
+            }
+            Action::ShowPrincipal(c) => {
+                self.editor.show_principal(c);
+
+                Ok(Feedback::Quiet)
+            }
+            Action::AddVia { dof, phase, value } => {
+                let dof_name = self
+                    .editor
+                    .dof_names()
+                    .get(dof)
+                    .cloned()
+                    .unwrap_or_default();
+                ViaPoint::new(phase, vec![(dof, value)], DEFAULT_VIA_VARIANCE)
+                    .and_then(|via| self.editor.add_via(via))
+                    .map_err(|source| AppError::Via {
+                        dof: dof_name,
+                        source,
+                    })?;
+                Ok(Feedback::Quiet)
+            }
+            Action::MoveVia {
+                index,
+                phase,
+                value,
+            } => quiet(self.editor.move_via(index, phase, value)),
+            Action::RemoveVia(i) => quiet(self.editor.remove_via(i)),
+            Action::TogglePlay => {
+                self.clocks.toggle_play();
+
+                Ok(Feedback::Quiet)
+            }
+            Action::SetPhase(p) => {
+                self.editor.set_phase(p);
+
+                Ok(Feedback::Quiet)
+            }
+            Action::SetDuration(d) => {
+                self.editor.set_duration(d);
+
+                Ok(Feedback::Quiet)
+            }
+            Action::SetMapping { dof, joint } => {
+                self.editor.set_mapping(dof, joint);
+
+                Ok(Feedback::Quiet)
+            }
+            Action::AutoMapping => {
+                self.editor.auto_mapping();
+
+                Ok(Feedback::Quiet)
+            }
+            Action::FrameCamera => {
+                self.state.arm.frame(&self.editor);
+
+                Ok(Feedback::Quiet)
+            }
+            Action::Export(kind) => self.export(kind),
+            Action::StartAnalysis => {
+                let run = AnalysisRun::start(&self.editor).ok_or(AppError::AnalysisNeedsData)??;
+                self.analysis = Some(run);
+                Ok(Feedback::Quiet)
+            }
+            Action::StopAnalysis => {
+                self.analysis = None;
+                Ok(Feedback::Quiet)
+            }
+            Action::ShowTab(tab) => {
+                self.tab = tab;
+                Ok(Feedback::Quiet)
+            }
+            Action::DismissMessage => Ok(Feedback::Clear),
+        }
+    }
+
+    /// The settings new demonstrations are fitted with: those in force, or, after a model
+    /// loaded alone, those of the last demonstrations.
+    pub(super) fn fit_settings(&self) -> FitSettings {
+        if self.editor.dataset().is_some() {
+            self.editor.settings().clone()
+        } else {
+            self.state.settings.clone()
+        }
+    }
+
+    /// A new editor (new data or a model): the views start afresh, indices into the old
+    /// components, via-points or demonstrations are dropped, a running analysis stops.
+    pub(super) fn install_editor(&mut self, editor: Editor) {
+        self.state.settings = self.fit_settings();
+        self.editor = editor;
+        self.analysis = None;
+        self.clocks.stop_sweep();
+        self.state.plots.data_loaded();
+        self.state.plot.fit_joints(self.editor.dofs());
+    }
+
+    /// Shows a robot (the data stay; the mapping is rebuilt and the view framed).
+    pub(super) fn install_robot(
+        &mut self,
+        robot: Robot,
+        warnings: &[crate::robot::Warning],
+    ) -> Feedback {
+        self.editor.set_robot(Arc::new(robot));
+        self.state.arm.frame(&self.editor);
+        match warnings_message(warnings) {
+            Some(text) => Feedback::Notice(text),
+            None => Feedback::Clear,
+        }
+    }
+
+    fn export(&mut self, kind: ExportKind) -> Outcome {
+        let (steps, duration) = (self.state.export.steps, self.editor.duration());
+        let (file, text) = match kind {
+            ExportKind::Trajectories => (
+                "trajectories.json",
+                crate::io::trajectories_to_json(
+                    &self.editor.export_trajectories(steps, duration)?,
+                )?,
+            ),
+            ExportKind::EndEffector => (
+                "end_effector.json",
+                crate::io::end_effector_to_json(
+                    &self.editor.export_end_effector(steps, duration)?,
+                )?,
+            ),
+            ExportKind::Model => ("model.json", crate::io::model_to_json(self.editor.model())?),
+        };
+        self.save_text(file, text)
+    }
+}
+
+/// The mesh warnings of a robot as one message (`None` when there are none).
+pub(super) fn warnings_message(warnings: &[crate::robot::Warning]) -> Option<String> {
+    (!warnings.is_empty()).then(|| {
+        warnings
+            .iter()
+            .map(|w| w.0.as_str())
+            .collect::<Vec<_>>()
+            .join("\n")
+    })
+}

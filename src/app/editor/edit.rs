@@ -1,0 +1,244 @@
+//! The editor's changes: sliders, samples, via-points, the principal movement shown, the robot
+//! and its mapping. Each method updates everything that depends on what it changes.
+
+use std::sync::Arc;
+
+use nalgebra::{DMatrix, DVector};
+
+use super::{Band, Editor, Samples};
+use crate::math::MathError;
+use crate::math::conditioning::ViaPoint;
+use crate::math::rng::Rng;
+use crate::robot::Robot;
+use crate::robot::mapping::{map_dofs, pose_from_frame};
+
+impl Editor {
+    /// Recomputes the distribution (via-points), its band, the samples and the current trajectory.
+    pub(super) fn update_distribution(&mut self) -> Result<(), MathError> {
+        self.distribution = if self.vias.is_empty() {
+            self.model.alpha_distribution().clone()
+        } else {
+            self.model
+                .condition(self.model.alpha_distribution(), &self.vias)?
+        };
+        self.factor = self.distribution.sampling_factor();
+        self.band = self.model.band(&self.distribution, &self.synth)?;
+        if let Some((count, seed)) = self.samples.drawn {
+            self.draw_samples(count, seed)?;
+        }
+        self.update_trajectory()
+    }
+
+    /// α of the current sliders: μ + L·s.
+    pub fn alpha(&self) -> DVector<f64> {
+        let s = DVector::from_column_slice(&self.sliders);
+        &self.distribution.mean + &self.factor * s
+    }
+
+    /// Only Ψ(ω̄ + Ωα): what a slider move costs.
+    fn update_trajectory(&mut self) -> Result<(), MathError> {
+        let w = self.model.weights(&self.alpha())?;
+        self.synth
+            .trajectory_into(w.as_slice(), &mut self.current)?;
+        self.ee_current = self.end_effector_path(&self.current);
+        Ok(())
+    }
+
+    /// Moves one slider (standardized units); other indices are ignored.
+    pub fn set_slider(&mut self, component: usize, value: f64) -> Result<(), MathError> {
+        match self.sliders.get_mut(component) {
+            Some(s) if value.is_finite() => *s = value,
+            _ => return Ok(()),
+        }
+        self.update_trajectory()
+    }
+
+    /// All sliders to 0: the mean of the active distribution.
+    pub fn reset_sliders(&mut self) -> Result<(), MathError> {
+        self.sliders.iter_mut().for_each(|s| *s = 0.0);
+        self.update_trajectory()
+    }
+
+    /// Draws the sliders from N(0, I), i.e. α from the active distribution.
+    pub fn sample_sliders(&mut self, rng: &mut Rng) -> Result<(), MathError> {
+        self.sliders
+            .iter_mut()
+            .for_each(|s| *s = rng.normal().clamp(-3.0, 3.0));
+        self.update_trajectory()
+    }
+
+    /// `count` samples of the active distribution (seeded).
+    pub fn draw_samples(&mut self, count: usize, seed: u64) -> Result<(), MathError> {
+        let mut rng = Rng::new(seed);
+        let alphas = self.model.sample(&self.distribution, &mut rng, count);
+        let trajectories = alphas
+            .iter()
+            .map(|a| self.synth.trajectory(&self.model.weights(a)?))
+            .collect::<Result<Vec<_>, _>>()?;
+        let paths = trajectories
+            .iter()
+            .map(|s| self.end_effector_path(s))
+            .collect();
+        self.samples = Samples {
+            drawn: (count > 0).then_some((count, seed)),
+            alphas,
+            trajectories,
+            paths,
+        };
+        Ok(())
+    }
+
+    /// Removes the samples.
+    pub fn clear_samples(&mut self) {
+        self.samples = Samples::default();
+    }
+
+    fn refresh_paths(&mut self) {
+        self.ee_current = self.end_effector_path(&self.current);
+        self.samples.paths = self
+            .samples
+            .trajectories
+            .iter()
+            .map(|s| self.end_effector_path(s))
+            .collect();
+    }
+
+    /// Points DoF `dof` at a robot joint (`None`: unmapped); out-of-range indices are ignored.
+    pub fn set_mapping(&mut self, dof: usize, joint: Option<usize>) {
+        if dof < self.mapping.len() && joint.is_none_or(|j| j < self.robot.joints.len()) {
+            self.mapping[dof] = joint;
+            self.refresh_paths();
+        }
+    }
+
+    /// The automatic mapping again (SPEC §10).
+    pub fn auto_mapping(&mut self) {
+        self.mapping = map_dofs(&self.dofs, &self.robot);
+        self.refresh_paths();
+    }
+
+    /// Draws principal movement c in the plots as Ψ(ω̄ + Ω_c) and Ψ(ω̄ − Ω_c), or none.
+    pub fn show_principal(&mut self, component: Option<usize>) {
+        let Some(c) = component.filter(|&c| c < self.model.component_count()) else {
+            self.principal = None;
+            return;
+        };
+        if self.principal.as_ref().is_some_and(|(k, _)| *k == c) {
+            return;
+        }
+        let omega = self.model.components().column(c);
+        let mean = self.model.mean_weights();
+        let plus = self.synth.trajectory(&(mean + omega));
+        let minus = self.synth.trajectory(&(mean - omega));
+        self.principal = plus.ok().zip(minus.ok()).map(|band| (c, band));
+    }
+
+    /// The component whose principal movement is shown.
+    pub fn shown_principal(&self) -> Option<usize> {
+        self.principal.as_ref().map(|(c, _)| *c)
+    }
+
+    /// The curves of component c, when it is the one shown.
+    pub fn principal(&self, c: usize) -> Option<&Band> {
+        self.principal
+            .as_ref()
+            .filter(|(k, _)| *k == c)
+            .map(|(_, band)| band)
+    }
+
+    /// Adds a via-point and conditions on it; on failure nothing changes.
+    pub fn add_via(&mut self, via: ViaPoint) -> Result<(), MathError> {
+        self.vias.push(via);
+        if let Err(e) = self.update_distribution() {
+            self.vias.pop();
+            self.update_distribution()?;
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    /// Changes a via-point (dragging it) and conditions again; on failure nothing changes.
+    pub fn move_via(&mut self, index: usize, phase: f64, value: f64) -> Result<(), MathError> {
+        let Some(v) = self.vias.get_mut(index) else {
+            return Ok(());
+        };
+        let old = v.clone();
+        v.phase = phase.clamp(0.0, 1.0);
+        if let Some(first) = v.values.first_mut() {
+            first.1 = value;
+        }
+        if let Err(e) = self.update_distribution() {
+            self.vias[index] = old;
+            self.update_distribution()?;
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    /// Removes a via-point.
+    pub fn remove_via(&mut self, index: usize) -> Result<(), MathError> {
+        if index < self.vias.len() {
+            self.vias.remove(index);
+        }
+        self.update_distribution()
+    }
+
+    /// Current trajectory values at a phase (linear interpolation on the grid).
+    pub fn frame_at(&self, phase: f64) -> Vec<f64> {
+        let t = self.current.nrows();
+        if t == 0 {
+            return vec![0.0; self.dofs()];
+        }
+        let x = phase.clamp(0.0, 1.0) * (t - 1) as f64;
+        let k = (x.floor() as usize).min(t - 1);
+        let k1 = (k + 1).min(t - 1);
+        let f = x - k as f64;
+        (0..self.dofs())
+            .map(|d| self.current[(k, d)] * (1.0 - f) + self.current[(k1, d)] * f)
+            .collect()
+    }
+
+    /// Joint values of the robot at the playback phase.
+    pub fn robot_pose(&self) -> Vec<f64> {
+        pose_from_frame(&self.robot, &self.mapping, &self.frame_at(self.phase))
+    }
+
+    /// Path of the robot's end effector along a trajectory (world positions, every other step).
+    fn end_effector_path(&self, trajectory: &DMatrix<f64>) -> Vec<[f32; 3]> {
+        self.end_effector_positions(trajectory, 2)
+            .into_iter()
+            .map(|p| p.map(|c| c as f32))
+            .collect()
+    }
+
+    /// World position of the end effector at every `stride`-th row of a trajectory.
+    pub(super) fn end_effector_positions(
+        &self,
+        trajectory: &DMatrix<f64>,
+        stride: usize,
+    ) -> Vec<[f64; 3]> {
+        let ee = self.robot.end_effector();
+        let mut poses = Vec::new();
+        let mut frame = vec![0.0; trajectory.ncols()];
+        (0..trajectory.nrows())
+            .step_by(stride.max(1))
+            .map(|k| {
+                frame
+                    .iter_mut()
+                    .zip(trajectory.row(k).iter())
+                    .for_each(|(f, v)| *f = *v);
+                let q = pose_from_frame(&self.robot, &self.mapping, &frame);
+                self.robot.forward_into(&q, &mut poses);
+                let p = poses[ee].translation.vector;
+                [p.x, p.y, p.z]
+            })
+            .collect()
+    }
+
+    /// Replaces the robot (keeps the data; the mapping is rebuilt).
+    pub fn set_robot(&mut self, robot: Arc<Robot>) {
+        self.mapping = map_dofs(&self.dofs, &robot);
+        self.robot = robot;
+        self.refresh_paths();
+    }
+}

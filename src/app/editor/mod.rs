@@ -1,0 +1,383 @@
+//! The editor's model, apart from any widget: the demonstrations, the fit, the α of the sliders,
+//! the trajectories they give, the via-points, samples, playback and the robot pose. Fields are
+//! private: every change goes through a method that also updates what depends on it (the current
+//! trajectory, the band, the samples, the end-effector paths), so they never disagree. Testable
+//! without a UI (`tests.rs`).
+
+mod edit;
+mod export;
+#[cfg(test)]
+mod tests;
+
+use std::sync::Arc;
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::math::conditioning::ViaPoint;
+use crate::math::synthetic::{POURING_DEMOS, pouring_dataset};
+use crate::math::trajectory::{Synthesizer, TimeGrid};
+use crate::math::{Dataset, FitParams, Gaussian, MathError, ProMp, ProPrimos};
+use crate::robot::Robot;
+use crate::robot::mapping::map_dofs;
+
+pub use export::MAX_EXPORT_VALUES;
+
+/// Fit settings (persisted between runs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FitSettings {
+    pub basis: usize,
+    /// `None`: the default rule h(n).
+    pub width: Option<f64>,
+    pub ridge: f64,
+    pub components: usize,
+}
+
+impl Default for FitSettings {
+    fn default() -> Self {
+        Self {
+            basis: 20,
+            width: None,
+            ridge: 1e-6,
+            components: 5,
+        }
+    }
+}
+
+/// Two T×d trajectories: (mean, σ) of a band, or (ω̄ + Ω_c, ω̄ − Ω_c) of a principal movement.
+pub type Band = (DMatrix<f64>, DMatrix<f64>);
+
+/// Steps of the editor's time grid.
+pub const STEPS: usize = 200;
+
+/// Shortest and longest duration of the movement (time modulation), seconds.
+pub const DURATION_RANGE: std::ops::RangeInclusive<f64> = 0.1..=600.0;
+
+/// Seeded samples of the active distribution, with their trajectories and end-effector paths.
+#[derive(Default)]
+struct Samples {
+    /// (count, seed): drawn again from each new distribution (a via-point moved, a refit), so
+    /// they always belong to the band they are drawn with.
+    drawn: Option<(usize, u64)>,
+    alphas: Vec<DVector<f64>>,
+    trajectories: Vec<DMatrix<f64>>,
+    paths: Vec<Vec<[f32; 3]>>,
+}
+
+/// Everything the editor shows, derived from the data, the settings, the sliders and the vias.
+pub struct Editor {
+    /// The demonstrations; `None` when a saved model was loaded on its own.
+    dataset: Option<Dataset>,
+    /// Where the data or the model came from.
+    dataset_name: String,
+    dofs: Vec<String>,
+    visible: Vec<bool>,
+    settings: FitSettings,
+    model: ProPrimos,
+    /// Explained variance of each component (fraction of the total).
+    explained: Vec<f64>,
+    /// Slider values: α = μ + L·s with LLᵀ = Σ of the active distribution (standardized).
+    sliders: Vec<f64>,
+    vias: Vec<ViaPoint>,
+    /// N(μ_α, Σ_α), conditioned on the via-points when there are any, and its factor L.
+    distribution: Gaussian,
+    factor: DMatrix<f64>,
+    duration: f64,
+    synth: Synthesizer,
+    grid: TimeGrid,
+    /// Current trajectory (T×d) for the sliders' α.
+    current: DMatrix<f64>,
+    /// Mean and standard deviation of the active Pro-PriMos distribution.
+    band: Band,
+    /// The full ProMP's ±σ, for comparison (needs the demonstrations).
+    promp_band: Option<Band>,
+    samples: Samples,
+    /// Playback phase in [0, 1].
+    phase: f64,
+    robot: Arc<Robot>,
+    /// For each DoF, the robot joint it drives (`None`: unmapped).
+    mapping: Vec<Option<usize>>,
+    /// End-effector path of the current trajectory (world, every other grid step).
+    ee_current: Vec<[f32; 3]>,
+    /// The principal movement drawn in the plots: component c and Ψ(ω̄ ± Ω_c).
+    principal: Option<(usize, Band)>,
+}
+
+impl Editor {
+    /// The editor on the built-in pouring set and a robot.
+    pub fn builtin(robot: Arc<Robot>, settings: FitSettings) -> Result<Self, MathError> {
+        let dataset = pouring_dataset(POURING_DEMOS)?;
+        Self::new(dataset, "built-in pouring set".into(), robot, settings)
+    }
+
+    /// Fits a dataset.
+    pub fn new(
+        dataset: Dataset,
+        dataset_name: String,
+        robot: Arc<Robot>,
+        settings: FitSettings,
+    ) -> Result<Self, MathError> {
+        let (model, explained, promp_factor, promp_mean) = fit(&dataset, &settings)?;
+        let visible = vec![true; dataset.len()];
+        let duration = dataset.mean_duration();
+        let mut editor = Self::assemble(model, explained, Some(dataset), dataset_name, robot)?;
+        editor.settings = settings;
+        editor.visible = visible;
+        editor.duration = duration;
+        editor.promp_band = Some(editor.synth.band(&promp_mean, &promp_factor, 0.0)?);
+        Ok(editor)
+    }
+
+    /// The editor on a saved model alone (SPEC model file): no demonstrations, so no refit and
+    /// no ProMP band; everything else works.
+    pub fn from_model(
+        model: ProPrimos,
+        name: String,
+        robot: Arc<Robot>,
+    ) -> Result<Self, MathError> {
+        let total = model.total_variance();
+        let explained = model
+            .eigenvalues()
+            .iter()
+            .take(model.component_count())
+            .map(|l| if total > 0.0 { l / total } else { 0.0 })
+            .collect();
+        let p = model.params();
+        let settings = FitSettings {
+            basis: p.basis(),
+            width: Some(p.width()),
+            ridge: p.ridge(),
+            components: model.component_count(),
+        };
+        let mut editor = Self::assemble(model, explained, None, name, robot)?;
+        editor.settings = settings;
+        Ok(editor)
+    }
+
+    fn assemble(
+        model: ProPrimos,
+        explained: Vec<f64>,
+        dataset: Option<Dataset>,
+        dataset_name: String,
+        robot: Arc<Robot>,
+    ) -> Result<Self, MathError> {
+        let duration = model.duration();
+        let grid = TimeGrid::uniform(duration, STEPS)?;
+        let synth = model.synthesizer(grid.phases());
+        let dofs = model.dofs().to_vec();
+        let mapping = map_dofs(&dofs, &robot);
+        let nc = model.component_count();
+        let mut editor = Self {
+            visible: Vec::new(),
+            dataset,
+            dataset_name,
+            dofs,
+            settings: FitSettings::default(),
+            distribution: model.alpha_distribution().clone(),
+            factor: DMatrix::zeros(nc, nc),
+            model,
+            explained,
+            sliders: vec![0.0; nc],
+            vias: Vec::new(),
+            duration,
+            current: DMatrix::zeros(0, 0),
+            band: (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0)),
+            promp_band: None,
+            samples: Samples::default(),
+            phase: 0.0,
+            synth,
+            grid,
+            robot,
+            mapping,
+            ee_current: Vec::new(),
+            principal: None,
+        };
+        editor.update_distribution()?;
+        Ok(editor)
+    }
+
+    /// The same data fitted with other settings, keeping what the user chose: the sliders of the
+    /// components that remain, the via-points, playback, visibility, mapping and samples. On
+    /// failure `self` is unchanged.
+    pub fn refit(&mut self, settings: FitSettings) -> Result<(), MathError> {
+        let Some(dataset) = &self.dataset else {
+            return Err(MathError::NoDemonstrations);
+        };
+        let mut next = Self::new(
+            dataset.clone(),
+            self.dataset_name.clone(),
+            self.robot.clone(),
+            settings,
+        )?;
+        for (s, o) in next.sliders.iter_mut().zip(&self.sliders) {
+            *s = *o;
+        }
+        next.vias = self
+            .vias
+            .iter()
+            .filter(|v| v.values.iter().all(|(d, _)| *d < next.dofs()))
+            .cloned()
+            .collect();
+        next.phase = self.phase;
+        next.duration = self.duration;
+        next.visible = self.visible.clone();
+        next.mapping = self.mapping.clone();
+        next.samples.drawn = self.samples.drawn;
+        next.update_distribution()?;
+        if let Some((c, _)) = self.principal {
+            next.show_principal(Some(c));
+        }
+        *self = next;
+        Ok(())
+    }
+
+    /// Number of DoFs.
+    pub fn dofs(&self) -> usize {
+        self.dofs.len()
+    }
+
+    /// DoF names.
+    pub fn dof_names(&self) -> &[String] {
+        &self.dofs
+    }
+
+    /// The demonstrations, unless a model was loaded alone.
+    pub fn dataset(&self) -> Option<&Dataset> {
+        self.dataset.as_ref()
+    }
+
+    /// What the data or the model is called (a file, "3 files", the built-in set).
+    pub fn dataset_name(&self) -> &str {
+        &self.dataset_name
+    }
+
+    /// Which demonstrations the plots show.
+    pub fn visible(&self) -> &[bool] {
+        &self.visible
+    }
+
+    /// Shows or hides demonstration `i` in the plots.
+    pub fn set_visible(&mut self, i: usize, shown: bool) {
+        if let Some(v) = self.visible.get_mut(i) {
+            *v = shown;
+        }
+    }
+
+    /// The settings of the fit on show (those of the model file in a model-only session).
+    pub fn settings(&self) -> &FitSettings {
+        &self.settings
+    }
+
+    pub fn model(&self) -> &ProPrimos {
+        &self.model
+    }
+
+    /// Explained variance of each component (fraction of the total).
+    pub fn explained(&self) -> &[f64] {
+        &self.explained
+    }
+
+    /// Slider values (standardized within the active distribution).
+    pub fn sliders(&self) -> &[f64] {
+        &self.sliders
+    }
+
+    pub fn vias(&self) -> &[ViaPoint] {
+        &self.vias
+    }
+
+    /// N(μ_α, Σ_α), conditioned on the via-points when there are any.
+    pub fn distribution(&self) -> &Gaussian {
+        &self.distribution
+    }
+
+    /// The movement's duration in seconds (time modulation: plots, playback, exports).
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// Sets the duration, kept within [`DURATION_RANGE`].
+    pub fn set_duration(&mut self, seconds: f64) {
+        if seconds.is_finite() {
+            self.duration = seconds.clamp(*DURATION_RANGE.start(), *DURATION_RANGE.end());
+        }
+    }
+
+    /// Playback phase in [0, 1].
+    pub fn phase(&self) -> f64 {
+        self.phase
+    }
+
+    /// Sets the playback phase (clamped to [0, 1]).
+    pub fn set_phase(&mut self, phase: f64) {
+        if phase.is_finite() {
+            self.phase = phase.clamp(0.0, 1.0);
+        }
+    }
+
+    /// The time stamps of the editor's grid (over the model's duration).
+    pub fn times(&self) -> &[f64] {
+        self.grid.t()
+    }
+
+    /// The current trajectory (T×d) for the sliders' α.
+    pub fn current(&self) -> &DMatrix<f64> {
+        &self.current
+    }
+
+    /// Mean and σ of the active Pro-PriMos distribution on the grid.
+    pub fn band(&self) -> &Band {
+        &self.band
+    }
+
+    /// Mean and σ of the full ProMP (with demonstrations only).
+    pub fn promp_band(&self) -> Option<&Band> {
+        self.promp_band.as_ref()
+    }
+
+    /// α of the samples on show.
+    pub fn sample_alphas(&self) -> &[DVector<f64>] {
+        &self.samples.alphas
+    }
+
+    /// The samples' trajectories (T×d each).
+    pub fn samples(&self) -> &[DMatrix<f64>] {
+        &self.samples.trajectories
+    }
+
+    pub fn robot(&self) -> &Arc<Robot> {
+        &self.robot
+    }
+
+    /// For each DoF, the robot joint it drives.
+    pub fn mapping(&self) -> &[Option<usize>] {
+        &self.mapping
+    }
+
+    /// End-effector path of the current trajectory (world).
+    pub fn ee_current(&self) -> &[[f32; 3]] {
+        &self.ee_current
+    }
+
+    /// End-effector paths of the samples.
+    pub fn ee_samples(&self) -> &[Vec<[f32; 3]>] {
+        &self.samples.paths
+    }
+}
+
+type Fit = (ProPrimos, Vec<f64>, DMatrix<f64>, DVector<f64>);
+
+fn fit(dataset: &Dataset, settings: &FitSettings) -> Result<Fit, MathError> {
+    let params = FitParams::new(settings.basis, settings.width, settings.ridge)?;
+    let promp = ProMp::fit(dataset, &params)?;
+    let pm = crate::math::PrincipalMovements::fit(&promp);
+    let nc = settings.components.clamp(1, promp.weight_dim());
+    let model = ProPrimos::from_fits(dataset, &promp, &pm, nc)?;
+    let explained = (1..=nc)
+        .map(|k| pm.explained_variance(k) - pm.explained_variance(k - 1))
+        .collect();
+    // factor of the full ProMP covariance: centred weights / √m
+    let factor = promp.centred_weights() / (dataset.len() as f64).sqrt();
+    Ok((model, explained, factor, promp.mean().clone()))
+}

@@ -1,0 +1,101 @@
+//! The arm: the robot at the playback phase with the end-effector paths of the current trajectory
+//! and of the samples, in an orbit view (drag to turn, right- or middle-drag to pan, scroll to
+//! zoom).
+
+use eframe::egui;
+use serde::{Deserialize, Serialize};
+
+use crate::app::action::Action;
+use crate::app::editor::Editor;
+use crate::app::theme;
+use crate::app::view3d::RobotPaint;
+use crate::render::geometry::robot_bounds;
+use crate::render::{OrbitCamera, Polyline};
+
+/// Sample paths drawn in 3D (more would hide the arm).
+const SHOWN_SAMPLE_PATHS: usize = 20;
+
+/// The arm panel's own state: the camera (persisted; `None` until the user has a view of their
+/// own, then the robot is framed) and a framing asked for.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ArmPanel {
+    pub camera: Option<OrbitCamera>,
+    /// Bounds to frame on the next frame, once the view's aspect ratio is known.
+    #[serde(skip)]
+    frame_request: Option<([f64; 3], [f64; 3])>,
+}
+
+impl ArmPanel {
+    /// Frames the robot at its current pose on the next frame.
+    pub fn frame(&mut self, editor: &Editor) {
+        let robot = editor.robot();
+        let poses = robot.forward(&editor.robot_pose());
+        self.frame_request = Some(robot_bounds(robot, &poses));
+    }
+
+    /// The end-effector paths the view draws (what a snapshot of it must show too).
+    pub fn paths(editor: &Editor) -> Vec<Polyline> {
+        let mut paths = Vec::with_capacity(1 + SHOWN_SAMPLE_PATHS);
+        paths.push(Polyline {
+            points: editor.ee_current().to_vec(),
+            color: theme::current_path(),
+        });
+        for p in editor.ee_samples().iter().take(SHOWN_SAMPLE_PATHS) {
+            paths.push(Polyline {
+                points: p.clone(),
+                color: theme::sample_path(),
+            });
+        }
+        paths
+    }
+
+    /// The robot's name, how to steer the view, and *reset view*.
+    pub fn header_ui(&mut self, ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
+        ui.horizontal(|ui| {
+            ui.strong(&editor.robot().name);
+            ui.weak("drag: turn · right-drag: pan · scroll: zoom");
+            if ui.small_button("reset view").clicked() {
+                actions.push(Action::FrameCamera);
+            }
+        });
+    }
+
+    /// The 3D view in the space left.
+    pub fn view_ui(&mut self, ui: &mut egui::Ui, editor: &Editor) -> egui::Response {
+        let size = ui.available_size().max(egui::vec2(50.0, 50.0));
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        let aspect = rect.width() / rect.height();
+        let camera = self.camera.get_or_insert_with(OrbitCamera::default);
+        if let Some((lo, hi)) = self.frame_request.take() {
+            camera.frame_for_aspect(lo, hi, aspect);
+        }
+        if response.dragged_by(egui::PointerButton::Primary) {
+            let d = response.drag_delta();
+            camera.orbit(-d.x * 0.01, d.y * 0.01);
+        }
+        if response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+        {
+            let d = response.drag_delta();
+            camera.pan(d.x / rect.height(), d.y / rect.height());
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                camera.zoom((-scroll * 0.002).exp());
+            }
+        }
+        ui.painter().rect_filled(rect, 4.0, theme::VIEW_BACKGROUND);
+        let robot = editor.robot().clone();
+        let poses = robot.forward(&editor.robot_pose());
+        RobotPaint {
+            view_proj: camera.view_proj(aspect),
+            robot,
+            poses,
+            paths: Self::paths(editor),
+        }
+        .paint(ui, rect);
+        response
+    }
+}

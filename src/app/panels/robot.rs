@@ -1,0 +1,121 @@
+//! The robot section: which DoF drives which URDF joint (SPEC §10, automatic and editable), the
+//! joints nothing drives, and where `package://` meshes are looked for.
+
+use eframe::egui;
+use serde::{Deserialize, Serialize};
+
+use crate::app::action::Action;
+use crate::app::editor::Editor;
+
+/// Label of the "no joint" choice.
+const UNMAPPED: &str = "unmapped (stays at 0)";
+
+/// The robot panel's own state: the package paths (persisted).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RobotPanel {
+    /// Folders for `package://` URIs, one per line.
+    pub package_paths: String,
+}
+
+impl RobotPanel {
+    /// The package folders, one per non-empty line.
+    pub fn package_paths(&self) -> Vec<std::path::PathBuf> {
+        self.package_paths
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .map(std::path::PathBuf::from)
+            .collect()
+    }
+
+    pub fn ui(&mut self, ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
+        let mapped = editor.mapping().iter().filter(|m| m.is_some()).count();
+        egui::CollapsingHeader::new(format!(
+            "Joint mapping ({mapped} of {} DoFs drive a joint)",
+            editor.dofs()
+        ))
+        .id_salt("joint mapping")
+        .default_open(false)
+        .show(ui, |ui| mapping_ui(ui, editor, actions));
+        #[cfg(not(target_arch = "wasm32"))]
+        egui::CollapsingHeader::new("Package paths")
+            .id_salt("package paths")
+            .default_open(false)
+            .show(ui, |ui| {
+                ui.weak(
+                    "folders that hold ROS packages: package://NAME/… resolves to FOLDER/NAME/… \
+                     (one folder per line; used by the next robot you open)",
+                );
+                let edit = egui::TextEdit::multiline(&mut self.package_paths)
+                    .desired_rows(2)
+                    .hint_text("/opt/ros/share");
+                ui.add(edit);
+            });
+    }
+}
+
+/// The DoF → joint table, the joints nothing drives, *Automatic mapping*.
+fn mapping_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
+    let robot = editor.robot();
+    let active = robot.active_joints();
+    let frame = editor.frame_at(editor.phase());
+    egui::ScrollArea::vertical()
+        .id_salt("mapping scroll")
+        .max_height(220.0)
+        .show(ui, |ui| {
+            egui::Grid::new("mapping grid")
+                .num_columns(3)
+                .striped(true)
+                .show(ui, |ui| {
+                    ui.strong("DoF");
+                    ui.strong("URDF joint");
+                    ui.strong("value");
+                    ui.end_row();
+                    for (dof, name) in editor.dof_names().iter().enumerate() {
+                        let l = ui.label(name);
+                        let current = editor.mapping().get(dof).copied().flatten();
+                        let text = current
+                            .map(|j| robot.joints[j].name.as_str())
+                            .unwrap_or(UNMAPPED);
+                        egui::ComboBox::from_id_salt(("map", dof))
+                            .selected_text(text)
+                            .show_ui(ui, |ui| {
+                                let choices = std::iter::once((None, UNMAPPED)).chain(
+                                    active
+                                        .iter()
+                                        .map(|&j| (Some(j), robot.joints[j].name.as_str())),
+                                );
+                                for (joint, label) in choices {
+                                    if ui.selectable_label(current == joint, label).clicked() {
+                                        actions.push(Action::SetMapping { dof, joint });
+                                    }
+                                }
+                            })
+                            .response
+                            .labelled_by(l.id);
+                        let v = frame.get(dof).copied().unwrap_or(0.0);
+                        if current.is_some() {
+                            ui.label(format!("{v:.3}"));
+                        } else {
+                            ui.weak(format!("{v:.3} (not shown)"));
+                        }
+                        ui.end_row();
+                    }
+                });
+        });
+    let idle: Vec<&str> = active
+        .iter()
+        .filter(|j| !editor.mapping().contains(&Some(**j)))
+        .map(|&j| robot.joints[j].name.as_str())
+        .collect();
+    if !idle.is_empty() {
+        ui.weak(format!(
+            "joints no DoF drives stay at 0: {}",
+            idle.join(", ")
+        ));
+    }
+    if ui.button("Automatic mapping").clicked() {
+        actions.push(Action::AutoMapping);
+    }
+}

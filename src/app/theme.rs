@@ -1,0 +1,35 @@
+//! The editor's colours: the crate's [`crate::theme`] as egui colours, so that the plots, the 3D
+//! paths, the command line's figures and the tests share one set of constants.
+
+use eframe::egui::Color32;
+
+use crate::theme::{self, Rgba};
+
+/// A theme colour for egui.
+pub const fn color(c: Rgba) -> Color32 {
+    Color32::from_rgba_unmultiplied_const(c.r, c.g, c.b, c.a)
+}
+
+pub const CURRENT: Color32 = color(theme::CURRENT);
+pub const BAND: Color32 = color(theme::BAND);
+pub const PROMP_BAND: Color32 = color(theme::PROMP_BAND);
+pub const MEAN: Color32 = color(theme::MEAN);
+pub const DEMONSTRATION: Color32 = color(theme::DEMONSTRATION);
+pub const SAMPLE: Color32 = color(theme::SAMPLE);
+pub const VIA: Color32 = color(theme::VIA);
+pub const PRINCIPAL: Color32 = color(theme::PRINCIPAL);
+pub const PLAYBACK: Color32 = color(theme::PLAYBACK);
+pub const LEAVE_ONE_OUT: Color32 = color(theme::LEAVE_ONE_OUT);
+pub const CPCA: Color32 = color(theme::CPCA);
+pub const ERROR: Color32 = color(theme::ERROR);
+pub const VIEW_BACKGROUND: Color32 = color(theme::VIEW_BACKGROUND);
+
+/// The 3D view's end-effector paths (renderer colours, 0…1).
+pub fn current_path() -> [f32; 4] {
+    theme::CURRENT.to_f32()
+}
+
+/// The samples' end-effector paths in the 3D view.
+pub fn sample_path() -> [f32; 4] {
+    theme::SAMPLE_PATH.to_f32()
+}

@@ -1,0 +1,44 @@
+//! `primos fit`: a Pro-PriMos model of a dataset, written as JSON (SPEC §9).
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::{CliError, DataArgs};
+use crate::io::files::write_text;
+use crate::io::model_to_json;
+use crate::math::ProPrimos;
+
+/// Default number of components of `fit`.
+pub const DEFAULT_FIT_COMPONENTS: usize = 5;
+
+#[derive(Args, Debug)]
+pub struct FitArgs {
+    #[command(flatten)]
+    data: DataArgs,
+    /// Number of principal movements n_c to keep.
+    #[arg(long, value_name = "K", default_value_t = DEFAULT_FIT_COMPONENTS)]
+    components: usize,
+    /// Observation noise σ_τ² of the trajectory distribution (stored in the model).
+    #[arg(long, value_name = "VAR", default_value_t = 0.0)]
+    noise: f64,
+    /// Where to write the model (JSON, format primos.model).
+    #[arg(short, long, value_name = "MODEL.json")]
+    output: PathBuf,
+}
+
+pub fn run(a: &FitArgs) -> Result<(), CliError> {
+    let params = a.data.params()?;
+    let dataset = a.data.load()?;
+    let model = ProPrimos::fit(&dataset, &params, a.components)?.with_noise(a.noise)?;
+    write_text(&a.output, &model_to_json(&model)?)?;
+    eprintln!(
+        "primos: {} demonstrations, {} DoFs, {} components explain {:.2}% of the weight variance → {}",
+        dataset.len(),
+        dataset.dof_count(),
+        a.components,
+        100.0 * model.explained_variance(),
+        a.output.display()
+    );
+    Ok(())
+}

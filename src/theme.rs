@@ -1,0 +1,80 @@
+//! Every colour and line width primos draws with, named by what it shows: the editor's plots and
+//! 3D paths (`app::theme` turns them into egui colours), the command line's SVG/PNG plots and the
+//! tests use these constants, so a curve has the same colour wherever it appears.
+
+/// A colour in sRGB with straight (unmultiplied) alpha.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rgba {
+    pub r: u8,
+    pub g: u8,
+    pub b: u8,
+    pub a: u8,
+}
+
+impl Rgba {
+    /// An opaque colour.
+    pub const fn rgb(r: u8, g: u8, b: u8) -> Self {
+        Self { r, g, b, a: 255 }
+    }
+
+    /// The same colour with another alpha.
+    pub const fn with_alpha(self, a: u8) -> Self {
+        Self { a, ..self }
+    }
+
+    /// Components in 0…1 (what the wgpu renderer takes for its polylines).
+    pub fn to_f32(self) -> [f32; 4] {
+        [self.r, self.g, self.b, self.a].map(|c| c as f32 / 255.0)
+    }
+}
+
+// The palette (matplotlib's "tab10", which colour-blind readers tell apart best of the usual sets).
+pub const BLUE: Rgba = Rgba::rgb(31, 119, 180);
+pub const ORANGE: Rgba = Rgba::rgb(255, 127, 14);
+pub const GREEN: Rgba = Rgba::rgb(44, 160, 44);
+pub const RED: Rgba = Rgba::rgb(214, 39, 40);
+pub const PURPLE: Rgba = Rgba::rgb(148, 103, 189);
+pub const GREY: Rgba = Rgba::rgb(120, 120, 120);
+pub const LIGHT_GREY: Rgba = Rgba::rgb(160, 160, 160);
+pub const DARK_GREY: Rgba = Rgba::rgb(96, 96, 96);
+
+/// The current trajectory (the sliders' α), PriMos curves, explained-variance bars.
+pub const CURRENT: Rgba = BLUE;
+/// The Pro-PriMos ±2σ band (filled).
+pub const BAND: Rgba = BLUE.with_alpha(45);
+/// The full ProMP's ±2σ (dashed lines).
+pub const PROMP_BAND: Rgba = LIGHT_GREY;
+/// The mean trajectory and the full ProMP's point in the analysis.
+pub const MEAN: Rgba = DARK_GREY;
+/// The demonstrations, drawn faint behind everything.
+pub const DEMONSTRATION: Rgba = Rgba {
+    r: 150,
+    g: 150,
+    b: 150,
+    a: 70,
+};
+/// Samples of the distribution in the plots.
+pub const SAMPLE: Rgba = ORANGE.with_alpha(120);
+/// End-effector paths of the samples in the 3D view (more opaque: thin lines over the arm).
+pub const SAMPLE_PATH: Rgba = ORANGE.with_alpha(153);
+/// Via-points.
+pub const VIA: Rgba = RED;
+/// ω̄ ± Ω_i of a shown principal movement.
+pub const PRINCIPAL: Rgba = PURPLE;
+/// The playback phase line.
+pub const PLAYBACK: Rgba = GREEN;
+/// Leave-one-out curves.
+pub const LEAVE_ONE_OUT: Rgba = GREEN;
+/// CPCA curves (the paper's baseline).
+pub const CPCA: Rgba = ORANGE;
+/// Secondary marks on plots (grids, reference points).
+pub const SECONDARY: Rgba = GREY;
+/// Messages that report a failure.
+pub const ERROR: Rgba = Rgba::rgb(200, 60, 40);
+/// Behind the 3D view.
+pub const VIEW_BACKGROUND: Rgba = Rgba::rgb(245, 245, 247);
+
+/// Line widths in points.
+pub const CURRENT_WIDTH: f32 = 2.5;
+pub const CURVE_WIDTH: f32 = 2.0;
+pub const FAINT_WIDTH: f32 = 1.0;
