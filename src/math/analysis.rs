@@ -7,7 +7,7 @@
 use super::cpca::{Cpca, CpcaPoint};
 use super::dataset::Dataset;
 use super::error::Result;
-use super::loo::held_out_errors;
+use super::loo::{LeaveOneOut, held_out_errors};
 use super::nrmse::{SquaredError, pooled_nrmse, primos_nrmse, promp_nrmse};
 use super::params::FitParams;
 use super::primos::PrincipalMovements;
@@ -64,6 +64,8 @@ pub struct Analysis {
     bases: Vec<usize>,
     loo: bool,
     promp: Option<ProMp>,
+    /// What every held-out step shares (built with the fit).
+    folds: Option<LeaveOneOut>,
     cpca: Option<Cpca>,
     loo_errors: Vec<Vec<SquaredError>>,
     done: usize,
@@ -91,6 +93,7 @@ impl Analysis {
             bases,
             loo,
             promp: None,
+            folds: None,
             cpca: None,
             loo_errors: Vec::new(),
             done: 0,
@@ -150,13 +153,16 @@ impl Analysis {
                 let nrmse = primos_nrmse(&self.dataset, &promp, &pm, &self.components)?;
                 self.report.promp = Some((promp.weight_dim(), promp_nrmse(&self.dataset, &promp)?));
                 self.report.primos = self.components.iter().copied().zip(nrmse).collect();
+                if self.loo {
+                    self.folds = Some(LeaveOneOut::new(&promp));
+                }
                 self.promp = Some(promp);
             }
             i if i <= loo => {
-                let Some(promp) = self.promp.as_ref() else {
+                let (Some(promp), Some(folds)) = (self.promp.as_ref(), self.folds.as_ref()) else {
                     return Ok(());
                 };
-                let errors = held_out_errors(&self.dataset, promp, i - 1, &self.components)?;
+                let errors = held_out_errors(&self.dataset, promp, folds, i - 1, &self.components)?;
                 self.loo_errors.push(errors);
                 if i == loo {
                     let nrmse =

@@ -7,6 +7,7 @@ pub mod coactivation;
 pub mod conditioning;
 pub mod cpca;
 pub mod dataset;
+pub mod downdate;
 pub mod error;
 pub mod evaluation;
 pub mod gaussian;

@@ -48,20 +48,28 @@ impl PrincipalMovements {
             super::linalg::symmetrize(&mut cov);
             (sorted_pairs(cov), false)
         };
-        // Zero variance up to round-off: relative to the largest eigenvalue, and absolutely
-        // relative to the size of the weights themselves (identical demonstrations).
-        let top = pairs.first().map_or(0.0, |p| p.0);
-        let weight_scale = mean.norm_squared() / dim.max(1) as f64;
-        let floor = (top * RANK_TOLERANCE).max(weight_scale * ABSOLUTE_TOLERANCE);
-        pairs.retain(|p| p.0 > 0.0 && p.0 > floor);
+        retain_nonzero(&mut pairs, &mean);
+        if vectors_from_gram {
+            for (lambda, u) in pairs.iter_mut() {
+                *u = centred * &*u / (m as f64 * *lambda).sqrt();
+            }
+        }
+        Self::from_eigenpairs(mean, pairs, total_variance)
+    }
+
+    /// ω̄ and the eigenpairs (λ, v) of Σ_ω, largest first, with trace Σ_ω: eigenvalues that are
+    /// zero up to round-off are dropped, vectors are normalized and get the sign rule. Also
+    /// what leave-one-out builds each fold from (then with the top eigenpairs only).
+    pub(crate) fn from_eigenpairs(
+        mean: DVector<f64>,
+        mut pairs: Vec<(f64, DVector<f64>)>,
+        total_variance: f64,
+    ) -> Self {
+        let dim = mean.len();
+        retain_nonzero(&mut pairs, &mean);
         let mut directions = DMatrix::zeros(dim, pairs.len());
         let mut eigenvalues = Vec::with_capacity(pairs.len());
-        for (c, (lambda, u)) in pairs.into_iter().enumerate() {
-            let mut v = if vectors_from_gram {
-                centred * u / (m as f64 * lambda).sqrt()
-            } else {
-                u
-            };
+        for (c, (lambda, mut v)) in pairs.into_iter().enumerate() {
             // renormalize: the Gram route loses a little orthonormality for small λ
             let norm = v.norm();
             if norm > 0.0 {
@@ -134,6 +142,15 @@ impl PrincipalMovements {
         let part: f64 = self.eigenvalues.iter().take(nc).sum();
         (part / self.total_variance).min(1.0)
     }
+}
+
+/// Drops eigenvalues that are zero up to round-off: relative to the largest eigenvalue, and
+/// absolutely relative to the size of the weights themselves (identical demonstrations).
+fn retain_nonzero(pairs: &mut Vec<(f64, DVector<f64>)>, mean: &DVector<f64>) {
+    let top = pairs.first().map_or(0.0, |p| p.0);
+    let weight_scale = mean.norm_squared() / mean.len().max(1) as f64;
+    let floor = (top * RANK_TOLERANCE).max(weight_scale * ABSOLUTE_TOLERANCE);
+    pairs.retain(|p| p.0 > 0.0 && p.0 > floor);
 }
 
 fn sorted_pairs(sym: DMatrix<f64>) -> Vec<(f64, DVector<f64>)> {
