@@ -1,45 +1,64 @@
-//! One frame of the editor, CPU only (UI + plots + FK + tessellation; the GPU work of the 3D view
-//! runs elsewhere): the mocap walks (62 DoF, or a synthetic set of the same shape without
-//! `../shared`), 50 samples, 6 joint plots, the meshed Panda playing. Also a slider move with its
-//! redraw. Run: `cargo bench --bench editor`.
+//! Whole editor frames, CPU only (UI, plots, FK, tessellation; the GPU work of the 3D view runs
+//! elsewhere), at the sizes users have:
+//! - the built-in pouring set, 7 plots, 10 samples;
+//! - the mocap walks (18 × ~600 × 62), 6 plots, 50 samples, the meshed Panda playing;
+//! - 200 demonstrations × 8 DoF (the `panda_reach_target` set), all 8 plots, 10 samples, the
+//!   meshed Panda; and the same with a slider moved every frame.
+//!
+//! Without `../shared` the data sets are synthetic ones of the same shape (and the Panda the
+//! built-in one). Run: `cargo bench --bench editor`.
 
 use std::hint::black_box;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use eframe::egui;
+use primos::app::files::Picked;
 use primos::app::native::Launch;
 use primos::app::{Action, PrimosApp, State};
 
 const SIZE: egui::Vec2 = egui::vec2(1400.0, 860.0);
 
-fn app() -> PrimosApp {
-    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared");
-    let mocap = shared.join("datasets/mocap_walk");
-    let robots = shared.join("robots");
+fn shared() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared")
+}
+
+/// The editor on a shared dataset (or a synthetic one of `m` × `frames` × `d`), the meshed
+/// Panda when it is there, `samples` samples and the first `plots` joints plotted.
+fn app(
+    set: &str,
+    (m, d, frames): (usize, usize, usize),
+    plots: usize,
+    samples: usize,
+) -> PrimosApp {
+    let data = shared().join("datasets").join(set);
+    let robots = shared().join("robots");
     let urdf = robots.join("example-robot-data/robots/panda_description/urdf/panda.urdf");
     let mut app = PrimosApp::new(State::default()).unwrap();
-    if !mocap.is_dir() {
-        eprintln!("no ../shared/datasets/mocap_walk: a synthetic set of the same shape");
-        let ds = primos::math::synthetic::wave_dataset(18, 62, 600).unwrap();
+    if !data.is_dir() {
+        eprintln!("no ../shared/datasets/{set}: a synthetic set of the same shape");
+        let ds = primos::math::synthetic::wave_dataset(m, d, frames).unwrap();
         let json = primos::io::demos_to_json(&ds).unwrap();
-        app.apply(Action::OpenFiles(vec![
-            primos::app::files::Picked::from_bytes("synthetic.json", json.into_bytes()),
-        ]));
+        app.apply(Action::OpenFiles(vec![Picked::from_bytes(
+            "synthetic.json",
+            json.into_bytes(),
+        )]));
     }
     app.apply_launch(&Launch {
-        files: if mocap.is_dir() { vec![mocap] } else { vec![] },
+        files: if data.is_dir() { vec![data] } else { vec![] },
         urdf: urdf.is_file().then_some(urdf),
         package_paths: vec![robots],
-        samples: Some(50),
+        samples: Some(samples),
         ..Default::default()
     });
+    let dofs = app.editor().dofs();
+    app.state_mut().plot.shown_joints = (0..dofs).map(|i| i < plots).collect();
     if let Some(m) = app.message() {
         eprintln!("editor message: {m}");
     }
-    app.apply(Action::TogglePlay);
     eprintln!(
-        "{} DoF, {} samples, {} joints plotted, robot {}",
+        "{} demonstrations, {} DoF, {} samples, {} joints plotted, robot {}",
+        app.editor().dataset().map_or(0, |d| d.len()),
         app.editor().dofs(),
         app.editor().samples().len(),
         app.state().plot.shown_joints.iter().filter(|s| **s).count(),
@@ -48,6 +67,7 @@ fn app() -> PrimosApp {
     app
 }
 
+/// One frame with its tessellation; returns the number of primitives.
 fn frame(ctx: &egui::Context, app: &mut PrimosApp, t: f64) -> usize {
     let input = egui::RawInput {
         screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, SIZE)),
@@ -60,39 +80,88 @@ fn frame(ctx: &egui::Context, app: &mut PrimosApp, t: f64) -> usize {
     ctx.tessellate(out.shapes, out.pixels_per_point).len()
 }
 
-fn editor_frame(c: &mut Criterion) {
+/// Frames of `app`, playing, each after `before` (a slider move, or nothing).
+fn bench_frames(
+    c: &mut Criterion,
+    name: &str,
+    mut app: PrimosApp,
+    mut before: impl FnMut(&mut PrimosApp),
+) {
     let ctx = egui::Context::default();
-    let mut app = app();
     let mut t = 0.0;
     for _ in 0..5 {
         t += 1.0 / 60.0;
         frame(&ctx, &mut app, t);
     }
-    let mut group = c.benchmark_group("editor");
-    group.bench_function(
-        "frame: mocap 62 DoF, 50 samples, 6 plots, Panda playing",
-        |b| {
-            b.iter(|| {
-                t += 1.0 / 60.0;
-                black_box(frame(&ctx, &mut app, t))
-            })
-        },
-    );
-    app.apply(Action::TogglePlay);
-    let mut v = 0.5;
-    group.bench_function("slider move + frame (no refit)", |b| {
+    c.bench_function(name, |b| {
         b.iter(|| {
-            v = -v;
-            app.apply(Action::SetSlider {
-                component: 0,
-                value: v,
-            });
+            before(&mut app);
             t += 1.0 / 60.0;
             black_box(frame(&ctx, &mut app, t))
         })
     });
-    group.finish();
 }
 
-criterion_group!(benches, editor_frame);
+/// A slider moved to and fro, one step per frame.
+fn slider_mover() -> impl FnMut(&mut PrimosApp) {
+    let mut v = 0.5;
+    move |app: &mut PrimosApp| {
+        v = -v;
+        app.apply(Action::SetSlider {
+            component: 0,
+            value: v,
+        });
+    }
+}
+
+fn editor_frames(c: &mut Criterion) {
+    let mut builtin = PrimosApp::new(State::default()).unwrap();
+    builtin.apply(Action::DrawSamples {
+        count: 10,
+        seed: Some(1),
+    });
+    builtin.apply(Action::TogglePlay);
+    bench_frames(
+        c,
+        "editor/frame: built-in pouring set, 7 plots, 10 samples",
+        builtin,
+        |_| {},
+    );
+
+    let mut mocap = app("mocap_walk", (18, 62, 600), 6, 50);
+    mocap.apply(Action::TogglePlay);
+    bench_frames(
+        c,
+        "editor/frame: mocap 62 DoF, 50 samples, 6 plots, Panda playing",
+        mocap,
+        |_| {},
+    );
+
+    let mocap = app("mocap_walk", (18, 62, 600), 6, 50);
+    bench_frames(
+        c,
+        "editor/slider move + frame (no refit)",
+        mocap,
+        slider_mover(),
+    );
+
+    let mut reach = app("panda_reach_target", (200, 8, 40), 8, 10);
+    reach.apply(Action::TogglePlay);
+    bench_frames(
+        c,
+        "editor/frame: 200 demonstrations, 8 DoF, 8 plots, 10 samples, Panda",
+        reach,
+        |_| {},
+    );
+
+    let reach = app("panda_reach_target", (200, 8, 40), 8, 10);
+    bench_frames(
+        c,
+        "editor/slider move + frame: 200 demonstrations, 8 plots",
+        reach,
+        slider_mover(),
+    );
+}
+
+criterion_group!(benches, editor_frames);
 criterion_main!(benches);

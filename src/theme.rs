@@ -71,6 +71,14 @@ pub const CPCA: Rgba = ORANGE;
 pub const SECONDARY: Rgba = GREY;
 /// Messages that report a failure.
 pub const ERROR: Rgba = Rgba::rgb(200, 60, 40);
+/// The veil over the window while files are dragged over it, and its text.
+pub const DROP_VEIL: Rgba = Rgba {
+    r: 0,
+    g: 0,
+    b: 0,
+    a: 160,
+};
+pub const DROP_TEXT: Rgba = Rgba::rgb(255, 255, 255);
 /// Behind the 3D view.
 pub const VIEW_BACKGROUND: Rgba = Rgba::rgb(245, 245, 247);
 

@@ -601,3 +601,105 @@ fn show_draws_the_principal_movement_around_the_mean() {
     assert!((plus - minus).abs().max() > 1e-3);
     assert!(e.principal(1).is_none(), "only the shown component is kept");
 }
+
+/// The lines a plot's cached layer holds against the same lines made afresh.
+fn assert_layers_fresh(app: &PrimosApp, dof: usize) {
+    use primos::app::plots::layers::{demo_lines, sample_lines};
+    let faint = app.state().plots.faint(dof).expect("the plot was drawn");
+    let e = app.editor();
+    assert_eq!(faint.demos.borrow().lines(), demo_lines(e, dof).as_slice());
+    let scale = e.duration() / e.times().last().unwrap();
+    let xs: Vec<f64> = e.times().iter().map(|t| t * scale).collect();
+    assert_eq!(
+        faint.samples.borrow().lines(),
+        sample_lines(e, dof, &xs).as_slice()
+    );
+}
+
+#[test]
+fn faint_layers_are_reused_until_their_content_or_place_changes() {
+    let mut h = harness();
+    let dof = 2;
+    h.state_mut().apply(Action::DrawSamples {
+        count: 5,
+        seed: Some(3),
+    });
+    h.run();
+    let made = |h: &Harness<'_, PrimosApp>| {
+        let f = h.state().state().plots.faint(dof).unwrap();
+        (
+            f.demos.borrow().tessellations,
+            f.samples.borrow().tessellations,
+        )
+    };
+    let before = made(&h);
+    h.run_steps(5);
+    assert_eq!(made(&h), before, "idle frames reuse the meshes");
+    assert_layers_fresh(h.state(), dof);
+    assert_eq!(
+        h.state()
+            .state()
+            .plots
+            .faint(dof)
+            .unwrap()
+            .samples
+            .borrow()
+            .lines()
+            .len(),
+        5
+    );
+
+    // hiding a demonstration: one line fewer, the same as made afresh
+    h.state_mut().apply(Action::SetVisible {
+        demo: 0,
+        shown: false,
+    });
+    h.run();
+    assert_layers_fresh(h.state(), dof);
+    assert_eq!(
+        h.state()
+            .state()
+            .plots
+            .faint(dof)
+            .unwrap()
+            .demos
+            .borrow()
+            .lines()
+            .len(),
+        15
+    );
+    // a via-point redraws the samples; a longer duration stretches every line
+    h.state_mut().apply(Action::AddVia {
+        dof,
+        phase: 0.5,
+        value: 0.3,
+    });
+    h.state_mut().apply(Action::SetDuration(7.0));
+    h.run();
+    assert_layers_fresh(h.state(), dof);
+    let after = made(&h);
+    assert!(
+        after.0 > before.0 && after.1 > before.1,
+        "{before:?} → {after:?}"
+    );
+    // other data: other lines
+    let csv = b"t,a,b,c\n0,0,1,2\n0.5,1,2,0\n1,0,3,1\n".to_vec();
+    h.state_mut().apply(Action::OpenFiles(vec![
+        Picked::from_bytes("x.csv", csv.clone()),
+        Picked::from_bytes("y.csv", csv),
+    ]));
+    h.run();
+    assert_layers_fresh(h.state(), dof);
+    assert_eq!(
+        h.state()
+            .state()
+            .plots
+            .faint(dof)
+            .unwrap()
+            .demos
+            .borrow()
+            .lines()
+            .len(),
+        2
+    );
+}

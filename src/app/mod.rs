@@ -267,7 +267,7 @@ fn drop_hint(ctx: &egui::Context) {
         egui::Order::Foreground,
         egui::Id::unique("drop hint"),
     ));
-    painter.rect_filled(rect, 0.0, egui::Color32::from_black_alpha(160));
+    painter.rect_filled(rect, 0.0, theme::DROP_VEIL);
     painter.text(
         rect.center(),
         egui::Align2::CENTER_CENTER,
@@ -275,7 +275,7 @@ fn drop_hint(ctx: &egui::Context) {
             "drop {hovering} file(s): demonstrations (CSV/JSON), a model, or a URDF with its meshes"
         ),
         egui::FontId::proportional(20.0),
-        egui::Color32::WHITE,
+        theme::DROP_TEXT,
     );
 }
 

@@ -23,6 +23,8 @@ pub const LEAVE_ONE_OUT: Color32 = color(theme::LEAVE_ONE_OUT);
 pub const CPCA: Color32 = color(theme::CPCA);
 pub const ERROR: Color32 = color(theme::ERROR);
 pub const VIEW_BACKGROUND: Color32 = color(theme::VIEW_BACKGROUND);
+pub const DROP_VEIL: Color32 = color(theme::DROP_VEIL);
+pub const DROP_TEXT: Color32 = color(theme::DROP_TEXT);
 
 /// The 3D view's end-effector paths (renderer colours, 0…1).
 pub fn current_path() -> [f32; 4] {

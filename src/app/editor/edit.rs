@@ -84,13 +84,17 @@ impl Editor {
             alphas,
             trajectories,
             paths,
+            revision: super::fresh_revision(),
         };
         Ok(())
     }
 
     /// Removes the samples.
     pub fn clear_samples(&mut self) {
-        self.samples = Samples::default();
+        self.samples = Samples {
+            revision: super::fresh_revision(),
+            ..Samples::default()
+        };
     }
 
     fn refresh_paths(&mut self) {

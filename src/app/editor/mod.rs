@@ -54,6 +54,13 @@ pub const STEPS: usize = 200;
 /// Shortest and longest duration of the movement (time modulation), seconds.
 pub const DURATION_RANGE: std::ops::RangeInclusive<f64> = 0.1..=600.0;
 
+/// A number no other state of any editor has had: what caches key on to know that the
+/// demonstrations or the samples they drew have changed.
+pub(crate) fn fresh_revision() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
 /// Seeded samples of the active distribution, with their trajectories and end-effector paths.
 #[derive(Default)]
 struct Samples {
@@ -63,6 +70,8 @@ struct Samples {
     alphas: Vec<DVector<f64>>,
     trajectories: Vec<DMatrix<f64>>,
     paths: Vec<Vec<[f32; 3]>>,
+    /// Changes with every draw (see [`fresh_revision`]).
+    revision: u64,
 }
 
 /// Everything the editor shows, derived from the data, the settings, the sliders and the vias.
@@ -73,6 +82,8 @@ pub struct Editor {
     dataset_name: String,
     dofs: Vec<String>,
     visible: Vec<bool>,
+    /// Changes whenever the demonstrations or their visibility do.
+    demos_revision: u64,
     settings: FitSettings,
     model: ProPrimos,
     /// Explained variance of each component (fraction of the total).
@@ -170,6 +181,7 @@ impl Editor {
         let nc = model.component_count();
         let mut editor = Self {
             visible: Vec::new(),
+            demos_revision: fresh_revision(),
             dataset,
             dataset_name,
             dofs,
@@ -184,7 +196,10 @@ impl Editor {
             current: DMatrix::zeros(0, 0),
             band: (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0)),
             promp_band: None,
-            samples: Samples::default(),
+            samples: Samples {
+                revision: fresh_revision(),
+                ..Samples::default()
+            },
             phase: 0.0,
             synth,
             grid,
@@ -222,6 +237,7 @@ impl Editor {
         next.phase = self.phase;
         next.duration = self.duration;
         next.visible = self.visible.clone();
+        next.demos_revision = self.demos_revision;
         next.mapping = self.mapping.clone();
         next.samples.drawn = self.samples.drawn;
         next.update_distribution()?;
@@ -259,9 +275,22 @@ impl Editor {
 
     /// Shows or hides demonstration `i` in the plots.
     pub fn set_visible(&mut self, i: usize, shown: bool) {
-        if let Some(v) = self.visible.get_mut(i) {
+        if let Some(v) = self.visible.get_mut(i)
+            && *v != shown
+        {
             *v = shown;
+            self.demos_revision = fresh_revision();
         }
+    }
+
+    /// Changes whenever the demonstrations or their visibility change.
+    pub fn demos_revision(&self) -> u64 {
+        self.demos_revision
+    }
+
+    /// Changes whenever the samples on show change.
+    pub fn samples_revision(&self) -> u64 {
+        self.samples.revision
     }
 
     /// The settings of the fit on show (those of the model file in a model-only session).

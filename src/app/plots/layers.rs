@@ -2,10 +2,13 @@
 //! the Pro-PriMos ±2σ band, the samples, the mean, a shown principal movement, the current
 //! trajectory (bold), the playback phase and the via-points.
 
-use egui_plot::{FilledArea, Line, PlotPoints, PlotUi, Points, VLine};
+use std::cell::RefCell;
+
+use egui_plot::{FilledArea, Line, PlotPoint, PlotUi, Points, VLine};
 use nalgebra::DMatrix;
 
 use super::PlotOptions;
+use super::faint::{FaintItem, Layer};
 use super::series::{FAINT_POINTS, series, thinned, two_sigma};
 use crate::app::editor::Editor;
 use crate::app::theme;
@@ -17,17 +20,28 @@ pub struct Layers<'a> {
     pub options: &'a PlotOptions,
     pub dof: usize,
     pub xs: &'a [f64],
+    /// The demonstrations' and the samples' prepared lines.
+    pub demos: &'a RefCell<Layer>,
+    pub samples: &'a RefCell<Layer>,
 }
 
-impl Layers<'_> {
+impl<'a> Layers<'a> {
     fn column(&self, m: &DMatrix<f64>) -> Vec<f64> {
         m.column(self.dof).iter().copied().collect()
     }
 
-    pub fn draw(&self, pu: &mut PlotUi<'_>) {
+    pub fn draw<'p>(&self, pu: &mut PlotUi<'p>)
+    where
+        'a: 'p,
+    {
         let e = self.editor;
-        if self.options.show_demos {
-            self.demonstrations(pu);
+        if self.options.show_demos && e.dataset().is_some() {
+            pu.add(FaintItem::new(
+                "demonstrations",
+                self.demos,
+                theme::DEMONSTRATION,
+                FAINT_WIDTH,
+            ));
         }
         if self.options.show_promp_band
             && let Some((mean, sd)) = e.promp_band()
@@ -46,16 +60,13 @@ impl Layers<'_> {
             let (lo, hi) = two_sigma(&mean, &sd);
             pu.add(FilledArea::new("Pro-PriMos ±2σ", self.xs, &lo, &hi).fill_color(theme::BAND));
         }
-        for s in e.samples() {
-            let column = s.column(self.dof);
-            let pts: PlotPoints = thinned(self.xs.len(), FAINT_POINTS)
-                .map(|k| [self.xs[k], column[k]])
-                .collect();
-            pu.line(
-                Line::new("samples", pts)
-                    .color(theme::SAMPLE)
-                    .width(FAINT_WIDTH),
-            );
+        if !e.samples().is_empty() {
+            pu.add(FaintItem::new(
+                "samples",
+                self.samples,
+                theme::SAMPLE,
+                FAINT_WIDTH,
+            ));
         }
         pu.line(
             Line::new("mean", series(self.xs, mean))
@@ -91,30 +102,41 @@ impl Layers<'_> {
             );
         }
     }
+}
 
-    /// The visible demonstrations, each over its own time span stretched to the duration.
-    fn demonstrations(&self, pu: &mut PlotUi<'_>) {
-        let Some(dataset) = self.editor.dataset() else {
-            return;
-        };
-        let duration = self.editor.duration();
-        for (demo, _) in dataset
-            .demos()
-            .iter()
-            .zip(self.editor.visible())
-            .filter(|(_, shown)| **shown)
-        {
+/// The visible demonstrations' lines for DoF `dof`, each over its own time span stretched to
+/// the duration, thinned.
+pub fn demo_lines(editor: &Editor, dof: usize) -> Vec<Vec<PlotPoint>> {
+    let Some(dataset) = editor.dataset() else {
+        return Vec::new();
+    };
+    let duration = editor.duration();
+    dataset
+        .demos()
+        .iter()
+        .zip(editor.visible())
+        .filter(|(_, shown)| **shown)
+        .map(|(demo, _)| {
             let t = demo.t();
             let span = (t[t.len() - 1] - t[0]).max(1e-12);
-            let column = demo.q().column(self.dof);
-            let pts: PlotPoints = thinned(t.len(), FAINT_POINTS)
-                .map(|k| [(t[k] - t[0]) / span * duration, column[k]])
-                .collect();
-            pu.line(
-                Line::new("demonstrations", pts)
-                    .color(theme::DEMONSTRATION)
-                    .width(FAINT_WIDTH),
-            );
-        }
-    }
+            let column = demo.q().column(dof);
+            thinned(t.len(), FAINT_POINTS)
+                .map(|k| PlotPoint::new((t[k] - t[0]) / span * duration, column[k]))
+                .collect()
+        })
+        .collect()
+}
+
+/// The samples' lines for DoF `dof` on the x values `xs`, thinned.
+pub fn sample_lines(editor: &Editor, dof: usize, xs: &[f64]) -> Vec<Vec<PlotPoint>> {
+    editor
+        .samples()
+        .iter()
+        .map(|s| {
+            let column = s.column(dof);
+            thinned(xs.len(), FAINT_POINTS)
+                .map(|k| PlotPoint::new(xs[k], column[k]))
+                .collect()
+        })
+        .collect()
 }

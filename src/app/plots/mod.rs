@@ -2,8 +2,11 @@
 //! a click adds a via-point at that (time, value), a drag moves the via under the pointer —
 //! while `layers` draws and `series` holds the helpers.
 
-mod layers;
+pub mod faint;
+pub mod layers;
 pub mod series;
+
+use std::cell::RefCell;
 
 use eframe::egui;
 use egui_plot::{Plot, PlotTransform};
@@ -11,7 +14,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::app::action::Action;
 use crate::app::editor::Editor;
-use layers::Layers;
+use faint::{Content, Layer};
+use layers::{Layers, demo_lines, sample_lines};
 
 /// Pixels within which a press picks a via-point.
 const HIT_PIXELS: f32 = 10.0;
@@ -60,6 +64,15 @@ pub struct JointPlots {
     frames: Vec<(usize, PlotTransform)>,
     /// Counts loads of data: a new count gives the plots fresh bounds.
     generation: u64,
+    /// Per DoF, the prepared demonstrations and samples.
+    faint: Vec<FaintLayers>,
+}
+
+/// A plot's faint layers.
+#[derive(Debug, Default)]
+pub struct FaintLayers {
+    pub demos: RefCell<Layer>,
+    pub samples: RefCell<Layer>,
 }
 
 /// What the pointer did in one plot this frame.
@@ -82,6 +95,12 @@ impl JointPlots {
     pub fn data_loaded(&mut self) {
         self.generation += 1;
         self.dragging_via = None;
+        self.faint.clear();
+    }
+
+    /// The faint layers of DoF `dof`'s plot, once it has been drawn.
+    pub fn faint(&self, dof: usize) -> Option<&FaintLayers> {
+        self.faint.get(dof)
     }
 
     pub fn ui(
@@ -104,8 +123,37 @@ impl JointPlots {
         let scale = editor.duration() / t.last().copied().unwrap_or(1.0).max(1e-9);
         let xs: Vec<f64> = t.iter().map(|x| x * scale).collect();
         let press = ui.input(|i| i.pointer.press_origin());
+        let mut faint = std::mem::take(&mut self.faint);
+        faint.resize_with(editor.dofs(), FaintLayers::default);
         egui::ScrollArea::vertical().show(ui, |ui| {
             for &dof in &shown {
+                // a plot scrolled out of sight only takes its place
+                let place = egui::Rect::from_min_size(
+                    ui.cursor().min,
+                    egui::vec2(ui.available_width(), height),
+                );
+                if !ui.is_rect_visible(place) {
+                    ui.allocate_space(place.size());
+                    continue;
+                }
+                let layers_of = &faint[dof];
+                let content = |revision| Content {
+                    revision,
+                    dof,
+                    duration: editor.duration(),
+                };
+                if options.show_demos {
+                    layers_of
+                        .demos
+                        .borrow_mut()
+                        .update(content(editor.demos_revision()), || demo_lines(editor, dof));
+                }
+                layers_of
+                    .samples
+                    .borrow_mut()
+                    .update(content(editor.samples_revision()), || {
+                        sample_lines(editor, dof, &xs)
+                    });
                 let press_on_via = previous
                     .iter()
                     .find(|(d, _)| *d == dof)
@@ -116,6 +164,8 @@ impl JointPlots {
                     options,
                     dof,
                     xs: &xs,
+                    demos: &layers_of.demos,
+                    samples: &layers_of.samples,
                 };
                 let input = Plot::new(("joint plot", dof, self.generation))
                     .height(height)
@@ -139,6 +189,7 @@ impl JointPlots {
                 self.frames.push((dof, input.transform));
             }
         });
+        self.faint = faint;
     }
 
     /// Turns a plot's pointer input into via-point actions.
