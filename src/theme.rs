@@ -53,6 +53,25 @@ pub const DEMONSTRATION: Rgba = Rgba {
     b: 150,
     a: 70,
 };
+/// Many demonstrations drawn as their spread: the 5–95 % and 25–75 % envelopes and the median.
+pub const SPREAD_OUTER: Rgba = Rgba {
+    r: 150,
+    g: 150,
+    b: 150,
+    a: 40,
+};
+pub const SPREAD_INNER: Rgba = Rgba {
+    r: 150,
+    g: 150,
+    b: 150,
+    a: 70,
+};
+pub const SPREAD_MEDIAN: Rgba = Rgba {
+    r: 130,
+    g: 130,
+    b: 130,
+    a: 170,
+};
 /// Samples of the distribution in the plots.
 pub const SAMPLE: Rgba = ORANGE.with_alpha(120);
 /// End-effector paths of the samples in the 3D view (more opaque: thin lines over the arm).

@@ -703,3 +703,57 @@ fn faint_layers_are_reused_until_their_content_or_place_changes() {
         2
     );
 }
+
+#[test]
+fn many_demonstrations_are_drawn_as_their_spread() {
+    let mut h = harness();
+    // 60 demonstrations, each flat at its own value i for DoF a, a ramp for b
+    let files = (0..60)
+        .map(|i| {
+            let csv = format!("t,a,b\n0,{i},0\n0.5,{i},1\n1,{i},2\n");
+            Picked::from_bytes(format!("d{i:02}.csv"), csv.into_bytes())
+        })
+        .collect();
+    h.state_mut().apply(Action::OpenFiles(files));
+    h.run();
+    assert!(h.state().message().is_none(), "{:?}", h.state().message());
+    let app = h.state();
+    assert!(app.state().plot.draws_spread(app.editor()));
+    let faint = app.state().plots.faint(0).unwrap();
+    // quantiles of 0…59 by hand: position p·59 between order statistics
+    let [p5, p25, p50, p75, p95] = &faint.spread.curves;
+    for (curve, want) in [
+        (p5, 2.95),
+        (p25, 14.75),
+        (p50, 29.5),
+        (p75, 44.25),
+        (p95, 56.05),
+    ] {
+        assert!(
+            curve.iter().all(|v| (v - want).abs() < 1e-9),
+            "{want}: {:?}",
+            &curve[..3]
+        );
+    }
+    assert_eq!(faint.demos.borrow().tessellations, 0, "no curve was drawn");
+    // hiding demonstrations 40…59 leaves 40: every curve again
+    for demo in 40..60 {
+        h.state_mut()
+            .apply(Action::SetVisible { demo, shown: false });
+    }
+    h.run();
+    let app = h.state();
+    assert!(!app.state().plot.draws_spread(app.editor()));
+    assert_layers_fresh(app, 0);
+    assert_eq!(
+        app.state()
+            .plots
+            .faint(0)
+            .unwrap()
+            .demos
+            .borrow()
+            .lines()
+            .len(),
+        40
+    );
+}

@@ -157,8 +157,9 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
         ));
     };
     let dofs = first.dofs.clone();
+    let first_file = first.file.clone();
     let mut demos = Vec::new();
-    for f in &files {
+    for f in files {
         let mut order = Vec::with_capacity(dofs.len());
         let missing: Vec<&str> = dofs
             .iter()
@@ -183,7 +184,7 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
                 &f.file,
                 Location::default(),
                 Problem::DofMismatch {
-                    first_file: first.file.clone(),
+                    first_file: first_file.clone(),
                     details: details.join("; "),
                 },
             ));
@@ -192,12 +193,8 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
             order.push(f.dofs.iter().position(|m| m == n).unwrap_or_default());
         }
         let identity = order.iter().enumerate().all(|(i, &j)| i == j);
-        for d in &f.demos {
-            demos.push(if identity {
-                d.clone()
-            } else {
-                d.select(&order)
-            });
+        for d in f.demos {
+            demos.push(if identity { d } else { d.select(&order) });
         }
     }
     let (dofs, demos) = match columns {
@@ -218,7 +215,7 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
                 }
                 let Some(i) = dofs.iter().position(|n| n == c) else {
                     return Err(IoError::content(
-                        &first.file,
+                        &first_file,
                         Location::default(),
                         Problem::UnknownColumn {
                             name: c.clone(),
@@ -233,7 +230,7 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
         }
     };
     Dataset::new(dofs, demos)
-        .map_err(|e| IoError::content(&first.file, Location::default(), Problem::Invalid(e)))
+        .map_err(|e| IoError::content(&first_file, Location::default(), Problem::Invalid(e)))
 }
 
 #[derive(Serialize)]

@@ -57,9 +57,10 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
 
 /// Loads a dataset from files and folders, restricted to `columns` when given.
 pub fn load_dataset(paths: &[PathBuf], columns: Option<&[String]>) -> Result<Dataset> {
-    let sources = expand_paths(paths)?
-        .iter()
-        .map(|p| read_source(p))
+    // many small files: read them in parallel where threads exist
+    let paths = expand_paths(paths)?;
+    let sources = crate::math::parallel::map(&paths, |p| read_source(p))
+        .into_iter()
         .collect::<Result<Vec<_>>>()?;
     dataset_from_sources(&sources, columns)
 }

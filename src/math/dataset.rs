@@ -86,6 +86,8 @@ impl Demonstration {
 pub struct Dataset {
     dofs: Vec<String>,
     demos: Vec<Demonstration>,
+    /// [`Self::value_std`], computed once (every NRMSE divides by it).
+    value_std: f64,
 }
 
 impl Dataset {
@@ -107,7 +109,12 @@ impl Dataset {
                 });
             }
         }
-        Ok(Self { dofs, demos })
+        let value_std = two_pass_std(&demos);
+        Ok(Self {
+            dofs,
+            demos,
+            value_std,
+        })
     }
 
     /// DoF names.
@@ -142,26 +149,25 @@ impl Dataset {
     /// Population standard deviation of every value entry of every demonstration (the NRMSE
     /// denominator of SPEC §7), computed in two passes for accuracy.
     pub fn value_std(&self) -> f64 {
-        let count: usize = self.demos.iter().map(|d| d.q.len()).sum();
-        let mean = self
-            .demos
-            .iter()
-            .map(|d| d.q.iter().sum::<f64>())
-            .sum::<f64>()
-            / count as f64;
-        let var = self
-            .demos
-            .iter()
-            .map(|d| d.q.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>())
-            .sum::<f64>()
-            / count as f64;
-        var.sqrt()
+        self.value_std
     }
 
     /// First value of the dataset (used to report a constant dataset).
     pub(crate) fn first_value(&self) -> f64 {
         self.demos[0].q[(0, 0)]
     }
+}
+
+/// Population standard deviation of every value of `demos`, in two passes for accuracy.
+fn two_pass_std(demos: &[Demonstration]) -> f64 {
+    let count: usize = demos.iter().map(|d| d.q.len()).sum();
+    let mean = demos.iter().map(|d| d.q.iter().sum::<f64>()).sum::<f64>() / count as f64;
+    let var = demos
+        .iter()
+        .map(|d| d.q.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>())
+        .sum::<f64>()
+        / count as f64;
+    var.sqrt()
 }
 
 #[cfg(test)]

@@ -144,13 +144,10 @@ pub fn held_out_errors(
     else {
         return Err(MathError::LooNeedsTwo(dataset.len()));
     };
-    let k = components.iter().copied().max().unwrap_or(0);
+    let k = components.iter().copied().max().unwrap_or(1);
     let pm = loo.fold(promp, held_out, k)?;
-    let omegas = components
-        .iter()
-        .map(|&k| pm.components(k))
-        .collect::<Result<Vec<_>>>()?;
-    primos_errors(promp, demo, fit, pm.mean_weights(), &omegas)
+    let omega = pm.components(k)?;
+    primos_errors(promp, demo, fit, pm.mean_weights(), &omega, components)
 }
 
 #[cfg(test)]
@@ -239,15 +236,9 @@ mod tests {
                     assert!(rel(*a, *b) < 1e-9, "m={m} fold {i} λ{c}: {a} vs {b}");
                 }
                 let errors = |pm: &PrincipalMovements| {
-                    let omegas: Vec<_> = k.iter().map(|&k| pm.components(k).unwrap()).collect();
-                    primos_errors(
-                        &promp,
-                        &ds.demos()[i],
-                        &promp.fits()[i],
-                        pm.mean_weights(),
-                        &omegas,
-                    )
-                    .unwrap()
+                    let omega = pm.components(*k.last().unwrap()).unwrap();
+                    let (demo, fit) = (&ds.demos()[i], &promp.fits()[i]);
+                    primos_errors(&promp, demo, fit, pm.mean_weights(), &omega, &k).unwrap()
                 };
                 for (a, b) in errors(&fast).iter().zip(errors(&slow)) {
                     assert!(

@@ -7,7 +7,7 @@ use super::basis::phases;
 use super::dataset::{Dataset, Demonstration};
 use super::error::{MathError, Result};
 use super::parallel;
-use super::primos::{PrincipalMovements, alpha};
+use super::primos::{PrincipalMovements, nested_alphas};
 use super::promp::ProMp;
 use super::ridge::DemoFit;
 
@@ -92,36 +92,87 @@ pub(crate) fn reconstruct_with(
 pub fn promp_nrmse(dataset: &Dataset, promp: &ProMp) -> Result<f64> {
     let pairs: Vec<(&Demonstration, &DemoFit)> = dataset.demos().iter().zip(promp.fits()).collect();
     let err = parallel::map(&pairs, |(demo, fit)| {
-        let mut e = SquaredError::default();
-        e.add(&reconstruct(promp, demo, &fit.weights), demo.q());
-        e
+        demo_squared_error(promp, demo, fit, &fit.weights)
     })
     .into_iter()
     .fold(SquaredError::default(), SquaredError::merged);
     err.nrmse(dataset.value_std(), dataset)
 }
 
-/// PriMos reconstruction error Ψ(ω̄ + Ωα_i) of one demonstration for several n_c at once
-/// (Φ is computed once; the Ω of each n_c is given).
+/// Below this fraction of the centred sum of squares, the error of a DoF from the sufficient
+/// statistics has lost more than about six of its digits to cancellation: it is reconstructed.
+const CANCELLATION: f64 = 1e-6;
+
+/// ‖Φw_d − q_d‖² summed over the DoFs of one demonstration, from its sufficient statistics
+/// alone (O(n²·d), no reconstruction): the normalized basis has Φ1 = 1, so with v = w_d − c_d·1,
+/// ‖Φw_d − q_d‖² = vᵀ(ΦᵀΦ)v − 2vᵀ(Φᵀq_d − c_d·Φᵀ1) + Σ_t(q_td − c_d)². `None` where a DoF's
+/// error is so small against its spread that cancellation would make it inaccurate.
+pub(crate) fn squared_error_from_stats(fit: &DemoFit, weights: &[f64]) -> Option<f64> {
+    let n = fit.gram.nrows();
+    let mut total = 0.0;
+    let mut v = vec![0.0; n];
+    for (d, (&c, &spread)) in fit.value_means.iter().zip(&fit.centred_squares).enumerate() {
+        for (i, vi) in v.iter_mut().enumerate() {
+            *vi = weights[d * n + i] - c;
+        }
+        let mut quad = 0.0;
+        let mut lin = 0.0;
+        for i in 0..n {
+            let gv: f64 = (0..n).map(|j| fit.gram[(i, j)] * v[j]).sum();
+            quad += v[i] * gv;
+            lin += v[i] * (fit.projection[(i, d)] - c * fit.column_sums[i]);
+        }
+        let e = quad - 2.0 * lin + spread;
+        // (NaN fails the test too)
+        if e.is_nan() || e < CANCELLATION * (spread + quad.abs()) {
+            return None;
+        }
+        total += e;
+    }
+    Some(total)
+}
+
+/// The squared reconstruction error of one demonstration for weights w: from the sufficient
+/// statistics where they are accurate, otherwise by reconstructing Ψw on its time stamps.
+pub(crate) fn demo_squared_error(
+    promp: &ProMp,
+    demo: &Demonstration,
+    fit: &DemoFit,
+    weights: &DVector<f64>,
+) -> SquaredError {
+    match squared_error_from_stats(fit, weights.as_slice()) {
+        Some(sum) => SquaredError {
+            sum,
+            count: demo.q().len(),
+        },
+        None => {
+            let mut e = SquaredError::default();
+            e.add(&reconstruct(promp, demo, weights), demo.q());
+            e
+        }
+    }
+}
+
+/// PriMos reconstruction error Ψ(ω̄ + Ωα_i) of one demonstration for each n_c in `components`
+/// (Ω has at least the largest of them as columns; n_c uses the first n_c).
 pub(crate) fn primos_errors(
     promp: &ProMp,
     demo: &Demonstration,
     fit: &DemoFit,
     mean: &DVector<f64>,
-    omegas: &[DMatrix<f64>],
+    omega: &DMatrix<f64>,
+    components: &[usize],
 ) -> Result<Vec<SquaredError>> {
-    let phi = promp.basis().matrix(&phases(demo.t()));
     let ridge = promp.params().ridge();
-    omegas
+    let alphas = nested_alphas(omega, mean, fit, ridge, components)?;
+    Ok(components
         .iter()
-        .map(|omega| {
-            let a = alpha(omega, mean, fit, ridge)?;
-            let w = super::primos::weights_of(mean, omega, &a);
-            let mut e = SquaredError::default();
-            e.add(&reconstruct_with(&phi, &w, promp.dofs()), demo.q());
-            Ok(e)
+        .zip(alphas)
+        .map(|(&k, a)| {
+            let w = mean + omega.columns(0, k) * a;
+            demo_squared_error(promp, demo, fit, &w)
         })
-        .collect()
+        .collect())
 }
 
 /// NRMSE of the PriMos reconstruction (Eq. 7 then Ψ(ω̄ + Ωα)) for each n_c in `components`.
@@ -131,13 +182,10 @@ pub fn primos_nrmse(
     pm: &PrincipalMovements,
     components: &[usize],
 ) -> Result<Vec<f64>> {
-    let omegas = components
-        .iter()
-        .map(|&k| pm.components(k))
-        .collect::<Result<Vec<_>>>()?;
+    let omega = pm.components(components.iter().copied().max().unwrap_or(1))?;
     let pairs: Vec<(&Demonstration, &DemoFit)> = dataset.demos().iter().zip(promp.fits()).collect();
     let per_demo = parallel::map(&pairs, |(demo, fit)| {
-        primos_errors(promp, demo, fit, pm.mean_weights(), &omegas)
+        primos_errors(promp, demo, fit, pm.mean_weights(), &omega, components)
     })
     .into_iter()
     .collect::<Result<Vec<_>>>()?;
@@ -181,6 +229,37 @@ mod tests {
         let rec = DMatrix::from_row_slice(3, 1, &[1.0, 3.0, 5.0]);
         let expected = (2.0f64 / 3.0).sqrt() / (14.0f64 / 3.0).sqrt();
         assert!((nrmse(&ds, &[rec]).unwrap() - expected).abs() < 1e-15);
+    }
+
+    #[test]
+    fn errors_from_the_statistics_equal_reconstructing() {
+        let ds = crate::math::synthetic::wave_dataset(6, 3, 40).unwrap();
+        let params = FitParams::new(7, None, 1e-6).unwrap();
+        let promp = ProMp::fit(&ds, &params).unwrap();
+        let mut rng = crate::math::rng::Rng::new(9);
+        for (demo, fit) in ds.demos().iter().zip(promp.fits()) {
+            // weights away from the fit: a large error, computed both ways
+            let w = fit.weights.map(|x| x + 0.2 * rng.normal());
+            let mut direct = SquaredError::default();
+            direct.add(&reconstruct(&promp, demo, &w), demo.q());
+            let stats = squared_error_from_stats(fit, w.as_slice()).unwrap();
+            assert!(
+                (stats - direct.sum).abs() < 1e-10 * direct.sum,
+                "{stats} vs {}",
+                direct.sum
+            );
+            // the fit itself: small errors reconstruct where the statistics would cancel
+            let mut exact = SquaredError::default();
+            exact.add(&reconstruct(&promp, demo, &fit.weights), demo.q());
+            let e = demo_squared_error(&promp, demo, fit, &fit.weights);
+            assert_eq!(e.count, demo.q().len());
+            assert!(
+                (e.sum - exact.sum).abs() <= 1e-9 * exact.sum.max(1e-300),
+                "{} vs {}",
+                e.sum,
+                exact.sum
+            );
+        }
     }
 
     #[test]

@@ -175,37 +175,60 @@ pub fn alpha(
     fit: &DemoFit,
     ridge: f64,
 ) -> Result<DVector<f64>> {
+    let mut out = nested_alphas(omega, mean, fit, ridge, &[omega.ncols()])?;
+    Ok(out.pop().unwrap_or_else(|| DVector::zeros(omega.ncols())))
+}
+
+/// Eq. 7 for the leading k columns of Ω, for every k in `ks` (each ≤ Ω's columns): the normal
+/// equations of the first k columns are the leading block of those of all columns, so they are
+/// formed once. Entry i of the result is α for Ω's first `ks[i]` columns.
+pub fn nested_alphas(
+    omega: &DMatrix<f64>,
+    mean: &DVector<f64>,
+    fit: &DemoFit,
+    ridge: f64,
+    ks: &[usize],
+) -> Result<Vec<DVector<f64>>> {
     let n = fit.gram.nrows();
     let dofs = fit.projection.ncols();
-    let k_all = omega.ncols();
-    let active: Vec<usize> = (0..k_all)
+    let active: Vec<usize> = (0..omega.ncols())
         .filter(|&c| omega.column(c).iter().any(|&x| x != 0.0))
         .collect();
-    let mut out = DVector::zeros(k_all);
-    if active.is_empty() {
-        return Ok(out);
-    }
     let k = active.len();
-    let om = DMatrix::from_fn(omega.nrows(), k, |r, c| omega[(r, active[c])]);
     let mut lhs = DMatrix::zeros(k, k);
     let mut rhs = DVector::zeros(k);
-    for d in 0..dofs {
-        let om_d = om.rows(d * n, n);
-        let g_om = &fit.gram * om_d; // n×k
-        lhs += om_d.tr_mul(&g_om);
-        let mean_d = mean.rows(d * n, n);
-        rhs += om_d.tr_mul(&fit.projection.column(d)) - g_om.tr_mul(&mean_d);
+    if k > 0 {
+        let om = DMatrix::from_fn(omega.nrows(), k, |r, c| omega[(r, active[c])]);
+        for d in 0..dofs {
+            let om_d = om.rows(d * n, n);
+            let g_om = &fit.gram * om_d; // n×k
+            lhs += om_d.tr_mul(&g_om);
+            let mean_d = mean.rows(d * n, n);
+            rhs += om_d.tr_mul(&fit.projection.column(d)) - g_om.tr_mul(&mean_d);
+        }
     }
-    for i in 0..k {
-        lhs[(i, i)] += ridge;
-    }
-    let sol = solve_spd(lhs, &rhs).ok_or(MathError::Singular {
-        what: "the α projection of Eq. 7",
-    })?;
-    for (c, &a) in active.iter().zip(sol.iter()) {
-        out[*c] = a;
-    }
-    Ok(out)
+    ks.iter()
+        .map(|&kk| {
+            let mut out = DVector::zeros(kk);
+            // the active columns among the first kk, as positions in `active`
+            let take: Vec<usize> = (0..k).filter(|&i| active[i] < kk).collect();
+            if take.is_empty() {
+                return Ok(out);
+            }
+            let mut a = DMatrix::from_fn(take.len(), take.len(), |i, j| lhs[(take[i], take[j])]);
+            for i in 0..take.len() {
+                a[(i, i)] += ridge;
+            }
+            let b = DVector::from_fn(take.len(), |i, _| rhs[take[i]]);
+            let sol = solve_spd(a, &b).ok_or(MathError::Singular {
+                what: "the α projection of Eq. 7",
+            })?;
+            for (&i, &x) in take.iter().zip(sol.iter()) {
+                out[active[i]] = x;
+            }
+            Ok(out)
+        })
+        .collect()
 }
 
 /// Solves a symmetric positive definite system, falling back to LU; `None` if singular.
@@ -225,6 +248,25 @@ pub fn weights_of(mean: &DVector<f64>, omega: &DMatrix<f64>, alpha: &DVector<f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nested_alphas_equal_one_projection_per_component_count() {
+        let ds = crate::math::synthetic::wave_dataset(8, 2, 30).unwrap();
+        let params = crate::math::params::FitParams::new(6, None, 1e-6).unwrap();
+        let promp = ProMp::fit(&ds, &params).unwrap();
+        let pm = PrincipalMovements::fit(&promp);
+        // more columns than the rank: the trailing ones are zero and get α = 0
+        let ks = [1, 3, 2, 7];
+        let omega = pm.components(7).unwrap();
+        for fit in promp.fits() {
+            let nested = nested_alphas(&omega, pm.mean_weights(), fit, 1e-6, &ks).unwrap();
+            for (&k, got) in ks.iter().zip(&nested) {
+                let want = alpha(&pm.components(k).unwrap(), pm.mean_weights(), fit, 1e-6).unwrap();
+                assert_eq!(got.len(), k);
+                assert!((got - &want).abs().max() < 1e-9 * want.abs().max().max(1.0));
+            }
+        }
+    }
     use crate::math::basis::{RbfBasis, phases};
     use crate::math::dataset::Dataset;
     use crate::math::params::FitParams;

@@ -19,6 +19,11 @@ pub struct DemoFit {
     pub projection: DMatrix<f64>,
     /// ω stacked DoF-major, length n·d (Eq. 2).
     pub weights: DVector<f64>,
+    /// Φᵀ1: the column sums of Φ, n.
+    pub column_sums: DVector<f64>,
+    /// Per DoF, the mean c_d of its values and Σ_t (q_td − c_d)².
+    pub value_means: Vec<f64>,
+    pub centred_squares: Vec<f64>,
 }
 
 /// Eq. 2 for every DoF of one demonstration.
@@ -39,10 +44,21 @@ pub fn fit_design(phi: &DMatrix<f64>, ridge: f64, q: &DMatrix<f64>, name: &str) 
             basis: n,
             ridge,
         })?;
+    let column_sums = DVector::from_fn(n, |i, _| phi.column(i).sum());
+    let frames = q.nrows().max(1) as f64;
+    let value_means: Vec<f64> = q.column_iter().map(|c| c.sum() / frames).collect();
+    let centred_squares = q
+        .column_iter()
+        .zip(&value_means)
+        .map(|(c, m)| c.iter().map(|v| (v - m) * (v - m)).sum())
+        .collect();
     Ok(DemoFit {
         gram,
         projection,
         weights: DVector::from_vec(weights.as_slice().to_vec()),
+        column_sums,
+        value_means,
+        centred_squares,
     })
 }
 

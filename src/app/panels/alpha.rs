@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::app::action::Action;
 use crate::app::editor::Editor;
 use crate::app::plots::PlotOptions;
+use crate::app::plots::spread::SPREAD_ABOVE;
 
 /// Slider range: ±3 standard deviations covers the data.
 pub const SLIDER_RANGE: std::ops::RangeInclusive<f64> = -3.0..=3.0;
@@ -101,6 +102,13 @@ impl AlphaPanel {
                 ui.checkbox(&mut plot.show_promp_band, "ProMP ±2σ");
             }
             ui.checkbox(&mut plot.show_demos, "demonstrations");
+            if editor.dataset().is_some_and(|d| d.len() > SPREAD_ABOVE) {
+                ui.checkbox(&mut plot.spread, "as spread")
+                    .on_hover_text(format!(
+                        "above {SPREAD_ABOVE} demonstrations, draw their 5–95 % and 25–75 % \
+                     envelopes and median instead of every curve"
+                    ));
+            }
         });
     }
 }

@@ -10,6 +10,7 @@ use nalgebra::DMatrix;
 use super::PlotOptions;
 use super::faint::{FaintItem, Layer};
 use super::series::{FAINT_POINTS, series, thinned, two_sigma};
+use super::spread::Spread;
 use crate::app::editor::Editor;
 use crate::app::theme;
 use crate::theme::{CURRENT_WIDTH, FAINT_WIDTH};
@@ -23,6 +24,8 @@ pub struct Layers<'a> {
     /// The demonstrations' and the samples' prepared lines.
     pub demos: &'a RefCell<Layer>,
     pub samples: &'a RefCell<Layer>,
+    /// The demonstrations' spread, drawn instead of them when there are many.
+    pub spread: Option<&'a Spread>,
 }
 
 impl<'a> Layers<'a> {
@@ -36,12 +39,15 @@ impl<'a> Layers<'a> {
     {
         let e = self.editor;
         if self.options.show_demos && e.dataset().is_some() {
-            pu.add(FaintItem::new(
-                "demonstrations",
-                self.demos,
-                theme::DEMONSTRATION,
-                FAINT_WIDTH,
-            ));
+            match self.spread {
+                Some(spread) => draw_spread(pu, spread),
+                None => pu.add(FaintItem::new(
+                    "demonstrations",
+                    self.demos,
+                    theme::DEMONSTRATION,
+                    FAINT_WIDTH,
+                )),
+            }
         }
         if self.options.show_promp_band
             && let Some((mean, sd)) = e.promp_band()
@@ -102,6 +108,30 @@ impl<'a> Layers<'a> {
             );
         }
     }
+}
+
+/// The demonstrations' 5–95 % and 25–75 % envelopes and median.
+fn draw_spread(pu: &mut PlotUi<'_>, spread: &Spread) {
+    let [p5, p25, p50, p75, p95] = &spread.curves;
+    if spread.xs.is_empty() {
+        return;
+    }
+    pu.add(
+        FilledArea::new("demonstrations 5–95 %", &spread.xs, p5, p95)
+            .fill_color(theme::SPREAD_OUTER),
+    );
+    pu.add(
+        FilledArea::new("demonstrations 25–75 %", &spread.xs, p25, p75)
+            .fill_color(theme::SPREAD_INNER),
+    );
+    pu.line(
+        Line::new(
+            "demonstrations, median",
+            series(&spread.xs, p50.iter().copied()),
+        )
+        .color(theme::SPREAD_MEDIAN)
+        .width(FAINT_WIDTH),
+    );
 }
 
 /// The visible demonstrations' lines for DoF `dof`, each over its own time span stretched to

@@ -5,6 +5,7 @@
 pub mod faint;
 pub mod layers;
 pub mod series;
+pub mod spread;
 
 use std::cell::RefCell;
 
@@ -29,6 +30,8 @@ pub struct PlotOptions {
     pub show_band: bool,
     pub show_promp_band: bool,
     pub show_demos: bool,
+    /// Above [`spread::SPREAD_ABOVE`] visible demonstrations, draw their spread instead.
+    pub spread: bool,
 }
 
 impl Default for PlotOptions {
@@ -38,6 +41,7 @@ impl Default for PlotOptions {
             show_band: true,
             show_promp_band: false,
             show_demos: true,
+            spread: true,
         }
     }
 }
@@ -73,6 +77,14 @@ pub struct JointPlots {
 pub struct FaintLayers {
     pub demos: RefCell<Layer>,
     pub samples: RefCell<Layer>,
+    pub spread: spread::Spread,
+}
+
+impl PlotOptions {
+    /// Whether the plots draw the demonstrations' spread rather than each of them.
+    pub fn draws_spread(&self, editor: &Editor) -> bool {
+        self.spread && editor.visible().iter().filter(|v| **v).count() > spread::SPREAD_ABOVE
+    }
 }
 
 /// What the pointer did in one plot this frame.
@@ -136,13 +148,19 @@ impl JointPlots {
                     ui.allocate_space(place.size());
                     continue;
                 }
-                let layers_of = &faint[dof];
                 let content = |revision| Content {
                     revision,
                     dof,
                     duration: editor.duration(),
                 };
-                if options.show_demos {
+                let as_spread = options.show_demos && options.draws_spread(editor);
+                if as_spread {
+                    faint[dof]
+                        .spread
+                        .update(content(editor.demos_revision()), editor);
+                }
+                let layers_of = &faint[dof];
+                if options.show_demos && !as_spread {
                     layers_of
                         .demos
                         .borrow_mut()
@@ -166,6 +184,7 @@ impl JointPlots {
                     xs: &xs,
                     demos: &layers_of.demos,
                     samples: &layers_of.samples,
+                    spread: as_spread.then_some(&layers_of.spread),
                 };
                 let input = Plot::new(("joint plot", dof, self.generation))
                     .height(height)

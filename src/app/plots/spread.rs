@@ -1,0 +1,124 @@
+//! Many demonstrations as their spread: above [`SPREAD_ABOVE`] visible demonstrations a joint
+//! plot draws the 5–95 % and 25–75 % envelopes and the median over them (each demonstration
+//! stretched to the duration and sampled on a common grid) instead of hundreds of curves — what
+//! a paper's figure shows, and a few shapes to draw instead of a hairball.
+
+use super::faint::Content;
+use crate::app::editor::Editor;
+
+/// Above this many visible demonstrations the plots draw their spread (when the user wants it).
+pub const SPREAD_ABOVE: usize = 40;
+
+/// Points of the common grid.
+const GRID: usize = 120;
+
+/// The quantiles the spread draws.
+pub const QUANTILES: [f64; 5] = [0.05, 0.25, 0.5, 0.75, 0.95];
+
+/// The spread of the visible demonstrations of one DoF: x values and one curve per quantile.
+#[derive(Debug, Default)]
+pub struct Spread {
+    content: Option<Content>,
+    pub xs: Vec<f64>,
+    /// `curves[q][j]`: quantile `QUANTILES[q]` at `xs[j]`.
+    pub curves: [Vec<f64>; 5],
+}
+
+impl Spread {
+    /// Keeps the curves while `content` is the same; otherwise computes them.
+    pub fn update(&mut self, content: Content, editor: &Editor) {
+        if self.content.as_ref() == Some(&content) {
+            return;
+        }
+        (self.xs, self.curves) = spread(editor, content.dof);
+        self.content = Some(content);
+    }
+}
+
+/// The value of a demonstration's column at phase z ∈ [0, 1] of its own time span (linear).
+fn value_at(t: &[f64], column: impl Fn(usize) -> f64, z: f64) -> f64 {
+    let span = (t[t.len() - 1] - t[0]).max(1e-12);
+    let at = t[0] + z * span;
+    let k = t.partition_point(|&x| x <= at).clamp(1, t.len() - 1);
+    let (t0, t1) = (t[k - 1], t[k]);
+    let f = if t1 > t0 {
+        ((at - t0) / (t1 - t0)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    column(k - 1) * (1.0 - f) + column(k) * f
+}
+
+/// Quantile p of sorted values, interpolating linearly between order statistics (NumPy's
+/// default): position p·(N − 1).
+pub fn quantile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let x = p.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
+    let k = (x.floor() as usize).min(sorted.len() - 1);
+    let k1 = (k + 1).min(sorted.len() - 1);
+    sorted[k] + (sorted[k1] - sorted[k]) * (x - k as f64)
+}
+
+/// The spread of the visible demonstrations of DoF `dof` on a grid over the duration.
+fn spread(editor: &Editor, dof: usize) -> (Vec<f64>, [Vec<f64>; 5]) {
+    let mut curves: [Vec<f64>; 5] = Default::default();
+    let Some(dataset) = editor.dataset() else {
+        return (Vec::new(), curves);
+    };
+    let shown: Vec<_> = dataset
+        .demos()
+        .iter()
+        .zip(editor.visible())
+        .filter(|(_, s)| **s)
+        .map(|(d, _)| d)
+        .collect();
+    if shown.is_empty() {
+        return (Vec::new(), curves);
+    }
+    let duration = editor.duration();
+    let xs: Vec<f64> = (0..GRID)
+        .map(|j| j as f64 / (GRID - 1) as f64 * duration)
+        .collect();
+    let mut values = Vec::with_capacity(shown.len());
+    for j in 0..GRID {
+        let z = j as f64 / (GRID - 1) as f64;
+        values.clear();
+        values.extend(shown.iter().map(|d| {
+            let q = d.q();
+            value_at(d.t(), |k| q[(k, dof)], z)
+        }));
+        values.sort_by(f64::total_cmp);
+        for (curve, &p) in curves.iter_mut().zip(&QUANTILES) {
+            curve.push(quantile(&values, p));
+        }
+    }
+    (xs, curves)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_interpolate_between_order_statistics() {
+        let v = [1.0, 2.0, 4.0, 8.0, 16.0];
+        assert_eq!(quantile(&v, 0.0), 1.0);
+        assert_eq!(quantile(&v, 0.5), 4.0);
+        assert_eq!(quantile(&v, 1.0), 16.0);
+        // 0.25·4 = 1 → the second value; 0.05·4 = 0.2 → 1 + 0.2·(2 − 1)
+        assert_eq!(quantile(&v, 0.25), 2.0);
+        assert!((quantile(&v, 0.05) - 1.2).abs() < 1e-15);
+        assert!(quantile(&[], 0.5).is_nan());
+    }
+
+    #[test]
+    fn values_between_samples_are_linear() {
+        let t = [0.0, 1.0, 3.0];
+        let q = [0.0, 10.0, 30.0];
+        assert_eq!(value_at(&t, |k| q[k], 0.0), 0.0);
+        assert!((value_at(&t, |k| q[k], 0.5) - 15.0).abs() < 1e-12);
+        assert_eq!(value_at(&t, |k| q[k], 1.0), 30.0);
+    }
+}
