@@ -30,26 +30,17 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
     };
     let delimiter = detect_delimiter(header_line);
 
-    let mut reader = ::csv::ReaderBuilder::new()
-        .delimiter(delimiter)
-        .has_headers(false)
-        .flexible(true)
-        .comment(Some(b'#'))
-        .from_reader(bytes);
-
-    let mut records = reader.byte_records();
+    let mut records = Records::new(delimiter, bytes);
     let header = loop {
         match records.next() {
-            Some(Ok(r)) if r.iter().all(|f| f.trim_ascii().is_empty()) && r.len() <= 1 => continue,
-            Some(Ok(r)) => break r,
-            Some(Err(e)) => return Err(csv_error(file, &e)),
+            Some(r) if r.fields().all(|f| f.trim_ascii().is_empty()) && r.len() <= 1 => continue,
+            Some(r) => break r.to_owned(),
             None => return Err(err(Location::default(), Problem::Empty)),
         }
     };
-    let header_line_no = header
-        .position()
-        .map_or(header_no + 1, |p| p.line() as usize);
+    let header_line_no = header.line.max(header_no + 1);
     let names: Vec<String> = header
+        .fields
         .iter()
         .map(|f| f.trim_ascii())
         .map(|f| {
@@ -103,13 +94,8 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
     let mut t: Vec<f64> = Vec::new();
     let mut values: Vec<f64> = Vec::new(); // row-major while reading
     // one record buffer for every row: no allocation per line
-    drop(records);
-    let mut rec = ::csv::ByteRecord::new();
-    while reader
-        .read_byte_record(&mut rec)
-        .map_err(|e| csv_error(file, &e))?
-    {
-        let line = rec.position().map_or(0, |p| p.line() as usize);
+    while let Some(rec) = records.next() {
+        let line = rec.line;
         if rec.len() == 1 && rec.get(0).is_some_and(|f| f.trim_ascii().is_empty()) {
             continue; // a blank line
         }
@@ -201,15 +187,150 @@ fn detect_delimiter(header: &[u8]) -> u8 {
     best.0
 }
 
-fn csv_error(file: &str, e: &::csv::Error) -> IoError {
-    let location = e
-        .position()
-        .map_or(Location::default(), |p| Location::line(p.line() as usize));
-    let problem = match e.kind() {
-        ::csv::ErrorKind::Utf8 { .. } => Problem::NotUtf8,
-        _ => Problem::Syntax(e.to_string()),
-    };
-    IoError::content(file, location, problem)
+// Reading goes through `csv_core` (the csv crate's own parser) so that one reader per
+// delimiter and thread is built once — building one makes its DFA, which costs more than
+// parsing a small file — and reset for every file.
+
+/// The records of one file: fields as byte slices, each with the line it starts on (1-based;
+/// after comment lines, the line the comment started, as the csv crate reports it).
+struct Records<'a> {
+    core: CoreReader,
+    input: &'a [u8],
+    at: usize,
+    line: u64,
+    fields: Vec<u8>,
+    ends: Vec<usize>,
+    done: bool,
+}
+
+/// A record of [`Records`]: borrowed until the next one is read.
+struct Record<'r> {
+    line: usize,
+    fields: &'r [u8],
+    ends: &'r [usize],
+}
+
+/// A header kept after the next record is read.
+struct OwnedRecord {
+    line: usize,
+    fields: Vec<Vec<u8>>,
+}
+
+impl Record<'_> {
+    fn len(&self) -> usize {
+        self.ends.len()
+    }
+
+    fn get(&self, i: usize) -> Option<&[u8]> {
+        let end = *self.ends.get(i)?;
+        let start = if i == 0 { 0 } else { self.ends[i - 1] };
+        self.fields.get(start..end)
+    }
+
+    fn fields(&self) -> impl Iterator<Item = &[u8]> {
+        (0..self.len()).filter_map(|i| self.get(i))
+    }
+
+    fn to_owned(&self) -> OwnedRecord {
+        OwnedRecord {
+            line: self.line,
+            fields: self.fields().map(<[u8]>::to_vec).collect(),
+        }
+    }
+}
+
+thread_local! {
+    static CORES: std::cell::RefCell<Vec<(u8, csv_core::Reader)>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// A `csv_core` reader taken from the thread's cache (or built) and given back on drop.
+struct CoreReader {
+    delimiter: u8,
+    reader: Option<csv_core::Reader>,
+}
+
+impl CoreReader {
+    fn take(delimiter: u8) -> Self {
+        let cached = CORES.with(|c| {
+            let mut c = c.borrow_mut();
+            c.iter()
+                .position(|(d, _)| *d == delimiter)
+                .map(|i| c.swap_remove(i).1)
+        });
+        let mut reader = cached.unwrap_or_else(|| {
+            csv_core::ReaderBuilder::new()
+                .delimiter(delimiter)
+                .comment(Some(b'#'))
+                .build()
+        });
+        reader.reset();
+        Self {
+            delimiter,
+            reader: Some(reader),
+        }
+    }
+}
+
+impl Drop for CoreReader {
+    fn drop(&mut self) {
+        if let Some(r) = self.reader.take() {
+            let d = self.delimiter;
+            CORES.with(|c| c.borrow_mut().push((d, r)));
+        }
+    }
+}
+
+impl<'a> Records<'a> {
+    fn new(delimiter: u8, input: &'a [u8]) -> Self {
+        Self {
+            core: CoreReader::take(delimiter),
+            input,
+            at: 0,
+            line: 1,
+            fields: vec![0; 256],
+            ends: vec![0; 16],
+            done: false,
+        }
+    }
+
+    /// The next record, `None` at the end.
+    fn next(&mut self) -> Option<Record<'_>> {
+        use csv_core::ReadRecordResult as R;
+        let core = self.core.reader.as_mut()?;
+        if self.done {
+            return None;
+        }
+        let line = self.line as usize;
+        let (mut out, mut end) = (0, 0);
+        loop {
+            let (res, nin, nout, nend) = core.read_record(
+                &self.input[self.at..],
+                &mut self.fields[out..],
+                &mut self.ends[end..],
+            );
+            self.at += nin;
+            out += nout;
+            end += nend;
+            self.line = core.line();
+            match res {
+                // all of the input was given at once: an empty rest tells the end
+                R::InputEmpty => {}
+                R::OutputFull => self.fields.resize(self.fields.len() * 2, 0),
+                R::OutputEndsFull => self.ends.resize(self.ends.len() * 2, 0),
+                R::Record => {
+                    return Some(Record {
+                        line,
+                        fields: &self.fields[..out],
+                        ends: &self.ends[..end],
+                    });
+                }
+                R::End => {
+                    self.done = true;
+                    return None;
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -109,18 +109,17 @@ const CANCELLATION: f64 = 1e-6;
 /// error is so small against its spread that cancellation would make it inaccurate.
 pub(crate) fn squared_error_from_stats(fit: &DemoFit, weights: &[f64]) -> Option<f64> {
     let n = fit.gram.nrows();
+    let dofs = fit.value_means.len();
+    // V = W − 1cᵀ (n×d) and R = Φᵀq − s·cᵀ, the projection of the centred values
+    let v = DMatrix::from_fn(n, dofs, |i, d| weights[d * n + i] - fit.value_means[d]);
+    let gv = &fit.gram * &v;
     let mut total = 0.0;
-    let mut v = vec![0.0; n];
-    for (d, (&c, &spread)) in fit.value_means.iter().zip(&fit.centred_squares).enumerate() {
-        for (i, vi) in v.iter_mut().enumerate() {
-            *vi = weights[d * n + i] - c;
-        }
-        let mut quad = 0.0;
-        let mut lin = 0.0;
+    for (d, &spread) in fit.centred_squares.iter().enumerate() {
+        let c = fit.value_means[d];
+        let (mut quad, mut lin) = (0.0, 0.0);
         for i in 0..n {
-            let gv: f64 = (0..n).map(|j| fit.gram[(i, j)] * v[j]).sum();
-            quad += v[i] * gv;
-            lin += v[i] * (fit.projection[(i, d)] - c * fit.column_sums[i]);
+            quad += v[(i, d)] * gv[(i, d)];
+            lin += v[(i, d)] * (fit.projection[(i, d)] - c * fit.column_sums[i]);
         }
         let e = quad - 2.0 * lin + spread;
         // (NaN fails the test too)
