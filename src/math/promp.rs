@@ -4,11 +4,32 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::basis::RbfBasis;
+use super::basis::phases;
 use super::dataset::Dataset;
 use super::error::Result;
 use super::parallel;
 use super::params::FitParams;
-use super::ridge::{DemoFit, fit_demo};
+use super::ridge::{DemoFit, fit_with_gram};
+
+/// The distinct phase grids of a dataset's demonstrations (equal to the bit) and, per
+/// demonstration, the index of its grid.
+fn distinct_phases(dataset: &Dataset) -> (Vec<Vec<f64>>, Vec<usize>) {
+    let mut index = std::collections::HashMap::new();
+    let mut grids = Vec::new();
+    let grid_of = dataset
+        .demos()
+        .iter()
+        .map(|d| {
+            let z = phases(d.t());
+            let key: Vec<u64> = z.iter().map(|x| x.to_bits()).collect();
+            *index.entry(key).or_insert_with(|| {
+                grids.push(z);
+                grids.len() - 1
+            })
+        })
+        .collect();
+    (grids, grid_of)
+}
 
 /// Weights of every demonstration of a dataset, fitted with one basis.
 #[derive(Debug, Clone)]
@@ -22,12 +43,24 @@ pub struct ProMp {
 
 impl ProMp {
     /// Fits Eq. 2 for every demonstration (in parallel natively) and takes the mean of Eq. 3.
+    /// Demonstrations recorded on the same phases share one Φ and ΦᵀΦ.
     pub fn fit(dataset: &Dataset, params: &FitParams) -> Result<Self> {
         let basis = RbfBasis::new(params);
         let ridge = params.ridge();
-        let fits = parallel::map(dataset.demos(), |d| fit_demo(&basis, ridge, d))
-            .into_iter()
-            .collect::<Result<Vec<_>>>()?;
+        let (grids, grid_of) = distinct_phases(dataset);
+        let designs = parallel::map(&grids, |z| {
+            let phi = basis.matrix(z);
+            let gram = phi.tr_mul(&phi);
+            (phi, gram)
+        });
+        let indices: Vec<usize> = (0..dataset.len()).collect();
+        let fits = parallel::map(&indices, |&i| {
+            let demo = &dataset.demos()[i];
+            let (phi, gram) = &designs[grid_of[i]];
+            fit_with_gram(phi, gram.clone(), ridge, demo.q(), demo.name())
+        })
+        .into_iter()
+        .collect::<Result<Vec<_>>>()?;
         let dim = basis.len() * dataset.dof_count();
         let mut mean = DVector::zeros(dim);
         for f in &fits {
@@ -90,6 +123,21 @@ impl ProMp {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn shared_time_grids_give_the_fits_of_one_demonstration_at_a_time() {
+        // wave_dataset records every demonstration on the same grid: one Φ for all of them
+        let ds = crate::math::synthetic::wave_dataset(6, 3, 25).unwrap();
+        let params = FitParams::new(7, None, 1e-6).unwrap();
+        let promp = ProMp::fit(&ds, &params).unwrap();
+        let (grids, _) = distinct_phases(&ds);
+        assert_eq!(grids.len(), 1);
+        let basis = RbfBasis::new(&params);
+        for (demo, fit) in ds.demos().iter().zip(promp.fits()) {
+            let alone = crate::math::ridge::fit_demo(&basis, params.ridge(), demo).unwrap();
+            assert_eq!(&alone, fit, "bit for bit");
+        }
+    }
     use crate::math::dataset::Demonstration;
 
     #[test]

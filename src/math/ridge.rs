@@ -34,8 +34,18 @@ pub fn fit_demo(basis: &RbfBasis, ridge: f64, demo: &Demonstration) -> Result<De
 
 /// Eq. 2 given the design matrix Φ (T×n) and the values q (T×d).
 pub fn fit_design(phi: &DMatrix<f64>, ridge: f64, q: &DMatrix<f64>, name: &str) -> Result<DemoFit> {
+    fit_with_gram(phi, phi.tr_mul(phi), ridge, q, name)
+}
+
+/// Eq. 2 given Φ and its ΦᵀΦ, shared by demonstrations recorded on the same time grid.
+pub fn fit_with_gram(
+    phi: &DMatrix<f64>,
+    gram: DMatrix<f64>,
+    ridge: f64,
+    q: &DMatrix<f64>,
+    name: &str,
+) -> Result<DemoFit> {
     let n = phi.ncols();
-    let gram = phi.tr_mul(phi);
     let projection = phi.tr_mul(q);
     let weights =
         solve_regularized(&gram, ridge, &projection).ok_or_else(|| MathError::SingularFit {
