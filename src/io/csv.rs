@@ -192,12 +192,14 @@ fn detect_delimiter(header: &[u8]) -> u8 {
 // parsing a small file — and reset for every file.
 
 /// The records of one file: fields as byte slices, each with the line it starts on (1-based;
-/// after comment lines, the line the comment started, as the csv crate reports it).
+/// counted from the record's first byte, past blank lines, `\r\n` ends and comment lines).
 struct Records<'a> {
     core: CoreReader,
     input: &'a [u8],
     at: usize,
-    line: u64,
+    /// The line of byte `counted` of the input.
+    line: usize,
+    counted: usize,
     fields: Vec<u8>,
     ends: Vec<usize>,
     done: bool,
@@ -287,6 +289,7 @@ impl<'a> Records<'a> {
             input,
             at: 0,
             line: 1,
+            counted: 0,
             fields: vec![0; 256],
             ends: vec![0; 16],
             done: false,
@@ -300,7 +303,26 @@ impl<'a> Records<'a> {
         if self.done {
             return None;
         }
-        let line = self.line as usize;
+        // the record starts past line ends and comment lines (csv_core skips them itself)
+        let mut start = self.at;
+        loop {
+            match self.input.get(start) {
+                Some(b'\r' | b'\n') => start += 1,
+                Some(b'#') => {
+                    start += self.input[start..]
+                        .iter()
+                        .position(|&b| b == b'\n')
+                        .map_or(self.input.len() - start, |p| p + 1);
+                }
+                _ => break,
+            }
+        }
+        self.line += self.input[self.counted..start]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        self.counted = start;
+        let line = self.line;
         let (mut out, mut end) = (0, 0);
         loop {
             let (res, nin, nout, nend) = core.read_record(
@@ -311,7 +333,6 @@ impl<'a> Records<'a> {
             self.at += nin;
             out += nout;
             end += nend;
-            self.line = core.line();
             match res {
                 // all of the input was given at once: an empty rest tells the end
                 R::InputEmpty => {}
@@ -344,6 +365,28 @@ mod tests {
         parse_csv("x.csv", "x", text.as_bytes())
             .unwrap_err()
             .to_string()
+    }
+
+    #[test]
+    fn errors_name_the_line_of_the_record_with_crlf_and_comments() {
+        assert!(
+            fail("t,a\r\n0,1\r\n1,x\r\n").starts_with("x.csv: line 3, column 2: 'x'"),
+            "{}",
+            fail("t,a\r\n0,1\r\n1,x\r\n")
+        );
+        let commented = "t,a\n0,1\n# a note\n\n1,x\n";
+        assert!(
+            fail(commented).starts_with("x.csv: line 5, column 2"),
+            "{}",
+            fail(commented)
+        );
+        let quoted = "t,a\n0,\"1\"\n\"0.5\",\"2\"\n1,y\n";
+        assert!(
+            fail(quoted).starts_with("x.csv: line 4, column 2"),
+            "{}",
+            fail(quoted)
+        );
+        assert_eq!(ok("t,a\r\n0,1\r\n1,2\r\n").demo.q().len(), 2);
     }
 
     #[test]
