@@ -7,7 +7,7 @@ use super::basis::phases;
 use super::dataset::{Dataset, Demonstration};
 use super::error::{MathError, Result};
 use super::parallel;
-use super::primos::{PrincipalMovements, nested_alphas};
+use super::primos::{NormalEquations, PrincipalMovements};
 use super::promp::ProMp;
 use super::ridge::DemoFit;
 
@@ -162,8 +162,22 @@ pub(crate) fn primos_errors(
     omega: &DMatrix<f64>,
     components: &[usize],
 ) -> Result<Vec<SquaredError>> {
+    let equations = NormalEquations::new(omega, &fit.gram);
+    primos_errors_with(promp, demo, fit, mean, omega, components, &equations)
+}
+
+/// [`primos_errors`] with the normal equations' left side given (shared per time grid).
+fn primos_errors_with(
+    promp: &ProMp,
+    demo: &Demonstration,
+    fit: &DemoFit,
+    mean: &DVector<f64>,
+    omega: &DMatrix<f64>,
+    components: &[usize],
+    equations: &NormalEquations,
+) -> Result<Vec<SquaredError>> {
     let ridge = promp.params().ridge();
-    let alphas = nested_alphas(omega, mean, fit, ridge, components)?;
+    let alphas = equations.alphas(omega, mean, fit, ridge, components)?;
     Ok(components
         .iter()
         .zip(alphas)
@@ -182,9 +196,22 @@ pub fn primos_nrmse(
     components: &[usize],
 ) -> Result<Vec<f64>> {
     let omega = pm.components(components.iter().copied().max().unwrap_or(1))?;
-    let pairs: Vec<(&Demonstration, &DemoFit)> = dataset.demos().iter().zip(promp.fits()).collect();
-    let per_demo = parallel::map(&pairs, |(demo, fit)| {
-        primos_errors(promp, demo, fit, pm.mean_weights(), &omega, components)
+    // one left side of Eq. 7 per time grid (the first demonstration on it has its ΦᵀΦ)
+    let grids = promp.grid_of().iter().copied().max().map_or(0, |g| g + 1);
+    let mut first = vec![usize::MAX; grids];
+    for (i, &g) in promp.grid_of().iter().enumerate() {
+        if first[g] == usize::MAX {
+            first[g] = i;
+        }
+    }
+    let equations = parallel::map(&first, |&i| {
+        NormalEquations::new(&omega, &promp.fits()[i].gram)
+    });
+    let indices: Vec<usize> = (0..dataset.len()).collect();
+    let per_demo = parallel::map(&indices, |&i| {
+        let (demo, fit) = (&dataset.demos()[i], &promp.fits()[i]);
+        let eq = &equations[promp.grid_of()[i]];
+        primos_errors_with(promp, demo, fit, pm.mean_weights(), &omega, components, eq)
     })
     .into_iter()
     .collect::<Result<Vec<_>>>()?;

@@ -189,46 +189,80 @@ pub fn nested_alphas(
     ridge: f64,
     ks: &[usize],
 ) -> Result<Vec<DVector<f64>>> {
-    let n = fit.gram.nrows();
-    let dofs = fit.projection.ncols();
-    let active: Vec<usize> = (0..omega.ncols())
-        .filter(|&c| omega.column(c).iter().any(|&x| x != 0.0))
-        .collect();
-    let k = active.len();
-    let mut lhs = DMatrix::zeros(k, k);
-    let mut rhs = DVector::zeros(k);
-    if k > 0 {
-        let om = DMatrix::from_fn(omega.nrows(), k, |r, c| omega[(r, active[c])]);
-        for d in 0..dofs {
-            let om_d = om.rows(d * n, n);
-            let g_om = &fit.gram * om_d; // n×k
-            lhs += om_d.tr_mul(&g_om);
-            let mean_d = mean.rows(d * n, n);
-            rhs += om_d.tr_mul(&fit.projection.column(d)) - g_om.tr_mul(&mean_d);
+    NormalEquations::new(omega, &fit.gram).alphas(omega, mean, fit, ridge, ks)
+}
+
+/// The left side of Eq. 7's normal equations, Σ_d Ω_dᵀ(ΦᵀΦ)Ω_d over Ω's non-zero columns: it
+/// depends on Ω and ΦᵀΦ only, so demonstrations recorded on one time grid share it.
+#[derive(Debug, Clone)]
+pub struct NormalEquations {
+    active: Vec<usize>,
+    lhs: DMatrix<f64>,
+}
+
+impl NormalEquations {
+    pub fn new(omega: &DMatrix<f64>, gram: &DMatrix<f64>) -> Self {
+        let n = gram.nrows();
+        let dofs = omega.nrows() / n.max(1);
+        let active: Vec<usize> = (0..omega.ncols())
+            .filter(|&c| omega.column(c).iter().any(|&x| x != 0.0))
+            .collect();
+        let k = active.len();
+        let mut lhs = DMatrix::zeros(k, k);
+        if k > 0 {
+            let om = DMatrix::from_fn(omega.nrows(), k, |r, c| omega[(r, active[c])]);
+            for d in 0..dofs {
+                let om_d = om.rows(d * n, n);
+                lhs += om_d.tr_mul(&(gram * om_d));
+            }
         }
+        Self { active, lhs }
     }
-    ks.iter()
-        .map(|&kk| {
-            let mut out = DVector::zeros(kk);
-            // the active columns among the first kk, as positions in `active`
-            let take: Vec<usize> = (0..k).filter(|&i| active[i] < kk).collect();
-            if take.is_empty() {
-                return Ok(out);
+
+    /// α of one demonstration (whose ΦᵀΦ these equations were made with) for Ω's first k
+    /// columns, every k in `ks`: the right side is Σ_d Ω_dᵀ(Φᵀτ_d − ΦᵀΦ ω̄_d).
+    pub fn alphas(
+        &self,
+        omega: &DMatrix<f64>,
+        mean: &DVector<f64>,
+        fit: &DemoFit,
+        ridge: f64,
+        ks: &[usize],
+    ) -> Result<Vec<DVector<f64>>> {
+        let n = fit.gram.nrows();
+        let dofs = fit.projection.ncols();
+        let k = self.active.len();
+        let mut rhs = DVector::zeros(k);
+        for d in 0..dofs {
+            let residual = fit.projection.column(d) - &fit.gram * mean.rows(d * n, n);
+            for (i, &c) in self.active.iter().enumerate() {
+                rhs[i] += omega.column(c).rows(d * n, n).dot(&residual);
             }
-            let mut a = DMatrix::from_fn(take.len(), take.len(), |i, j| lhs[(take[i], take[j])]);
-            for i in 0..take.len() {
-                a[(i, i)] += ridge;
-            }
-            let b = DVector::from_fn(take.len(), |i, _| rhs[take[i]]);
-            let sol = solve_spd(a, &b).ok_or(MathError::Singular {
-                what: "the α projection of Eq. 7",
-            })?;
-            for (&i, &x) in take.iter().zip(sol.iter()) {
-                out[active[i]] = x;
-            }
-            Ok(out)
-        })
-        .collect()
+        }
+        ks.iter()
+            .map(|&kk| {
+                let mut out = DVector::zeros(kk);
+                // the active columns among the first kk, as positions in `active`
+                let take: Vec<usize> = (0..k).filter(|&i| self.active[i] < kk).collect();
+                if take.is_empty() {
+                    return Ok(out);
+                }
+                let mut a =
+                    DMatrix::from_fn(take.len(), take.len(), |i, j| self.lhs[(take[i], take[j])]);
+                for i in 0..take.len() {
+                    a[(i, i)] += ridge;
+                }
+                let b = DVector::from_fn(take.len(), |i, _| rhs[take[i]]);
+                let sol = solve_spd(a, &b).ok_or(MathError::Singular {
+                    what: "the α projection of Eq. 7",
+                })?;
+                for (&i, &x) in take.iter().zip(sol.iter()) {
+                    out[self.active[i]] = x;
+                }
+                Ok(out)
+            })
+            .collect()
+    }
 }
 
 /// Solves a symmetric positive definite system, falling back to LU; `None` if singular.

@@ -39,6 +39,8 @@ pub struct ProMp {
     dofs: usize,
     fits: Vec<DemoFit>,
     mean: DVector<f64>,
+    /// For each demonstration, which of the distinct phase grids it was recorded on.
+    grid_of: Vec<usize>,
 }
 
 impl ProMp {
@@ -73,6 +75,7 @@ impl ProMp {
             dofs: dataset.dof_count(),
             fits,
             mean,
+            grid_of,
         })
     }
 
@@ -92,6 +95,11 @@ impl ProMp {
     pub fn weight_dim(&self) -> usize {
         self.basis.len() * self.dofs
     }
+    /// For each demonstration, the index of its phase grid: equal indices, equal Φ and ΦᵀΦ.
+    pub fn grid_of(&self) -> &[usize] {
+        &self.grid_of
+    }
+
     /// Per-demonstration fits, in dataset order.
     pub fn fits(&self) -> &[DemoFit] {
         &self.fits
