@@ -602,6 +602,12 @@ fn show_draws_the_principal_movement_around_the_mean() {
     assert!(e.principal(1).is_none(), "only the shown component is kept");
 }
 
+/// How many demonstration lines the plot of `dof` holds.
+fn demo_lines_drawn(app: &PrimosApp, dof: usize) -> usize {
+    let faint = app.state().plots.faint(dof).expect("the plot was drawn");
+    faint.demos.borrow().lines().len()
+}
+
 /// The lines a plot's cached layer holds against the same lines made afresh.
 fn assert_layers_fresh(app: &PrimosApp, dof: usize) {
     use primos::app::plots::layers::{demo_lines, sample_lines};
@@ -656,18 +662,7 @@ fn faint_layers_are_reused_until_their_content_or_place_changes() {
     });
     h.run();
     assert_layers_fresh(h.state(), dof);
-    assert_eq!(
-        h.state()
-            .state()
-            .plots
-            .faint(dof)
-            .unwrap()
-            .demos
-            .borrow()
-            .lines()
-            .len(),
-        15
-    );
+    assert_eq!(demo_lines_drawn(h.state(), dof), 15);
     // a via-point redraws the samples; a longer duration stretches every line
     h.state_mut().apply(Action::AddVia {
         dof,
@@ -690,18 +685,7 @@ fn faint_layers_are_reused_until_their_content_or_place_changes() {
     ]));
     h.run();
     assert_layers_fresh(h.state(), dof);
-    assert_eq!(
-        h.state()
-            .state()
-            .plots
-            .faint(dof)
-            .unwrap()
-            .demos
-            .borrow()
-            .lines()
-            .len(),
-        2
-    );
+    assert_eq!(demo_lines_drawn(h.state(), dof), 2);
 }
 
 #[test]
