@@ -47,31 +47,11 @@ pub const PROMP_BAND: Rgba = LIGHT_GREY;
 /// The mean trajectory and the full ProMP's point in the analysis.
 pub const MEAN: Rgba = DARK_GREY;
 /// The demonstrations, drawn faint behind everything.
-pub const DEMONSTRATION: Rgba = Rgba {
-    r: 150,
-    g: 150,
-    b: 150,
-    a: 70,
-};
+pub const DEMONSTRATION: Rgba = Rgba::rgb(150, 150, 150).with_alpha(70);
 /// Many demonstrations drawn as their spread: the 5–95 % and 25–75 % envelopes and the median.
-pub const SPREAD_OUTER: Rgba = Rgba {
-    r: 150,
-    g: 150,
-    b: 150,
-    a: 40,
-};
-pub const SPREAD_INNER: Rgba = Rgba {
-    r: 150,
-    g: 150,
-    b: 150,
-    a: 70,
-};
-pub const SPREAD_MEDIAN: Rgba = Rgba {
-    r: 130,
-    g: 130,
-    b: 130,
-    a: 170,
-};
+pub const SPREAD_OUTER: Rgba = DEMONSTRATION.with_alpha(40);
+pub const SPREAD_INNER: Rgba = DEMONSTRATION;
+pub const SPREAD_MEDIAN: Rgba = Rgba::rgb(130, 130, 130).with_alpha(170);
 /// Samples of the distribution in the plots.
 pub const SAMPLE: Rgba = ORANGE.with_alpha(120);
 /// End-effector paths of the samples in the 3D view (more opaque: thin lines over the arm).
@@ -91,12 +71,7 @@ pub const SECONDARY: Rgba = GREY;
 /// Messages that report a failure.
 pub const ERROR: Rgba = Rgba::rgb(200, 60, 40);
 /// The veil over the window while files are dragged over it, and its text.
-pub const DROP_VEIL: Rgba = Rgba {
-    r: 0,
-    g: 0,
-    b: 0,
-    a: 160,
-};
+pub const DROP_VEIL: Rgba = Rgba::rgb(0, 0, 0).with_alpha(160);
 pub const DROP_TEXT: Rgba = Rgba::rgb(255, 255, 255);
 /// Behind the 3D view.
 pub const VIEW_BACKGROUND: Rgba = Rgba::rgb(245, 245, 247);

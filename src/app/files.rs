@@ -239,7 +239,7 @@ impl PrimosApp {
 }
 
 /// Puts files that arrived asynchronously into the inbox and wakes the UI.
-#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+#[cfg(target_arch = "wasm32")]
 pub(super) fn deliver(inbox: &Inbox, ctx: Option<&eframe::egui::Context>, files: Vec<Picked>) {
     if let Ok(mut q) = inbox.lock() {
         q.push(files);

@@ -7,6 +7,7 @@ use super::dataset::Dataset;
 use super::error::{MathError, Result};
 use super::nrmse::{SquaredError, pooled_nrmse, primos_errors};
 use super::parallel;
+use super::primos::NormalEquations;
 use super::primos::PrincipalMovements;
 use super::promp::ProMp;
 use super::ridge::DemoFit;
@@ -147,7 +148,16 @@ pub fn held_out_errors(
     let k = components.iter().copied().max().unwrap_or(1);
     let pm = loo.fold(promp, held_out, k)?;
     let omega = pm.components(k)?;
-    primos_errors(promp, demo, fit, pm.mean_weights(), &omega, components)
+    let equations = NormalEquations::new(&omega, &fit.gram);
+    primos_errors(
+        promp,
+        demo,
+        fit,
+        pm.mean_weights(),
+        &omega,
+        components,
+        &equations,
+    )
 }
 
 #[cfg(test)]
@@ -238,7 +248,8 @@ mod tests {
                 let errors = |pm: &PrincipalMovements| {
                     let omega = pm.components(*k.last().unwrap()).unwrap();
                     let (demo, fit) = (&ds.demos()[i], &promp.fits()[i]);
-                    primos_errors(&promp, demo, fit, pm.mean_weights(), &omega, &k).unwrap()
+                    let eq = NormalEquations::new(&omega, &fit.gram);
+                    primos_errors(&promp, demo, fit, pm.mean_weights(), &omega, &k, &eq).unwrap()
                 };
                 for (a, b) in errors(&fast).iter().zip(errors(&slow)) {
                     assert!(

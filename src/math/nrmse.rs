@@ -153,21 +153,9 @@ pub(crate) fn demo_squared_error(
 }
 
 /// PriMos reconstruction error Ψ(ω̄ + Ωα_i) of one demonstration for each n_c in `components`
-/// (Ω has at least the largest of them as columns; n_c uses the first n_c).
+/// (Ω has at least the largest of them as columns; n_c uses the first n_c), with Eq. 7's left
+/// side for Ω and this demonstration's ΦᵀΦ (shared by every demonstration on its time grid).
 pub(crate) fn primos_errors(
-    promp: &ProMp,
-    demo: &Demonstration,
-    fit: &DemoFit,
-    mean: &DVector<f64>,
-    omega: &DMatrix<f64>,
-    components: &[usize],
-) -> Result<Vec<SquaredError>> {
-    let equations = NormalEquations::new(omega, &fit.gram);
-    primos_errors_with(promp, demo, fit, mean, omega, components, &equations)
-}
-
-/// [`primos_errors`] with the normal equations' left side given (shared per time grid).
-fn primos_errors_with(
     promp: &ProMp,
     demo: &Demonstration,
     fit: &DemoFit,
@@ -211,7 +199,7 @@ pub fn primos_nrmse(
     let per_demo = parallel::map(&indices, |&i| {
         let (demo, fit) = (&dataset.demos()[i], &promp.fits()[i]);
         let eq = &equations[promp.grid_of()[i]];
-        primos_errors_with(promp, demo, fit, pm.mean_weights(), &omega, components, eq)
+        primos_errors(promp, demo, fit, pm.mean_weights(), &omega, components, eq)
     })
     .into_iter()
     .collect::<Result<Vec<_>>>()?;

@@ -175,25 +175,14 @@ pub fn alpha(
     fit: &DemoFit,
     ridge: f64,
 ) -> Result<DVector<f64>> {
-    let mut out = nested_alphas(omega, mean, fit, ridge, &[omega.ncols()])?;
+    let mut out =
+        NormalEquations::new(omega, &fit.gram).alphas(omega, mean, fit, ridge, &[omega.ncols()])?;
     Ok(out.pop().unwrap_or_else(|| DVector::zeros(omega.ncols())))
 }
 
-/// Eq. 7 for the leading k columns of Ω, for every k in `ks` (each ≤ Ω's columns): the normal
-/// equations of the first k columns are the leading block of those of all columns, so they are
-/// formed once. Entry i of the result is α for Ω's first `ks[i]` columns.
-pub fn nested_alphas(
-    omega: &DMatrix<f64>,
-    mean: &DVector<f64>,
-    fit: &DemoFit,
-    ridge: f64,
-    ks: &[usize],
-) -> Result<Vec<DVector<f64>>> {
-    NormalEquations::new(omega, &fit.gram).alphas(omega, mean, fit, ridge, ks)
-}
-
 /// The left side of Eq. 7's normal equations, Σ_d Ω_dᵀ(ΦᵀΦ)Ω_d over Ω's non-zero columns: it
-/// depends on Ω and ΦᵀΦ only, so demonstrations recorded on one time grid share it.
+/// depends on Ω and ΦᵀΦ only, so demonstrations recorded on one time grid share it. The equations
+/// of Ω's first k columns are its leading block, so α for several k come from one left side.
 #[derive(Debug, Clone)]
 pub struct NormalEquations {
     active: Vec<usize>,
@@ -293,7 +282,9 @@ mod tests {
         let ks = [1, 3, 2, 7];
         let omega = pm.components(7).unwrap();
         for fit in promp.fits() {
-            let nested = nested_alphas(&omega, pm.mean_weights(), fit, 1e-6, &ks).unwrap();
+            let nested = NormalEquations::new(&omega, &fit.gram)
+                .alphas(&omega, pm.mean_weights(), fit, 1e-6, &ks)
+                .unwrap();
             for (&k, got) in ks.iter().zip(&nested) {
                 let want = alpha(&pm.components(k).unwrap(), pm.mean_weights(), fit, 1e-6).unwrap();
                 assert_eq!(got.len(), k);

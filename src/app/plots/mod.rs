@@ -135,6 +135,7 @@ impl JointPlots {
         let scale = editor.duration() / t.last().copied().unwrap_or(1.0).max(1e-9);
         let xs: Vec<f64> = t.iter().map(|x| x * scale).collect();
         let press = ui.input(|i| i.pointer.press_origin());
+        let as_spread = options.show_demos && options.draws_spread(editor);
         let mut faint = std::mem::take(&mut self.faint);
         faint.resize_with(editor.dofs(), FaintLayers::default);
         egui::ScrollArea::vertical().show(ui, |ui| {
@@ -153,7 +154,6 @@ impl JointPlots {
                     dof,
                     duration: editor.duration(),
                 };
-                let as_spread = options.show_demos && options.draws_spread(editor);
                 if as_spread {
                     faint[dof]
                         .spread
