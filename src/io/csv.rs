@@ -91,8 +91,10 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
         return Err(err(Location::line(header_line_no), Problem::NoDofColumn));
     }
 
-    let mut t: Vec<f64> = Vec::new();
-    let mut values: Vec<f64> = Vec::new(); // row-major while reading
+    // at most one row per line end after the header
+    let rows = memchr::memchr_iter(b'\n', bytes).count() + 1;
+    let mut t: Vec<f64> = Vec::with_capacity(rows);
+    let mut values: Vec<f64> = Vec::with_capacity(rows * dof_cols.len()); // row-major while reading
     // one record buffer for every row: no allocation per line
     while let Some(rec) = records.next() {
         let line = rec.line;
@@ -109,10 +111,13 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
             ));
         }
         let cell = |i: usize| -> Result<f64> {
-            let raw = rec.get(i).unwrap_or_default().trim_ascii();
-            let problem_cell = || (String::from_utf8_lossy(raw).into_owned(), names[i].clone());
-            let v: f64 = std::str::from_utf8(raw)
-                .ok()
+            let problem_cell = || {
+                let raw = rec.get(i).unwrap_or_default().trim_ascii();
+                (String::from_utf8_lossy(raw).into_owned(), names[i].clone())
+            };
+            let v: f64 = rec
+                .text(i)
+                .map(str::trim_ascii)
                 .and_then(parse_number)
                 .ok_or_else(|| {
                     let (cell, column_name) = problem_cell();
@@ -203,13 +208,23 @@ struct Records<'a> {
     fields: Vec<u8>,
     ends: Vec<usize>,
     done: bool,
+    /// No `"` anywhere in the input: records are its lines split at the delimiter, read without
+    /// `csv_core` (the same records, tested against it; quoting is all it would add).
+    simple: bool,
+    /// The whole input as text where it is UTF-8 (checked once; simple records slice it).
+    text: Option<&'a str>,
 }
 
-/// A record of [`Records`]: borrowed until the next one is read.
+/// A record of [`Records`]: borrowed until the next one is read. Field `i` is
+/// `fields[ends[i - 1] + gap .. ends[i]]` (from 0 for the first): `gap` is 0 where the fields
+/// were unquoted into a buffer, 1 where they are the line itself, delimiters included.
 struct Record<'r> {
     line: usize,
     fields: &'r [u8],
     ends: &'r [usize],
+    gap: usize,
+    /// `fields` as text, checked once per record (`None` if it is not UTF-8).
+    text: Option<&'r str>,
 }
 
 /// A header kept after the next record is read.
@@ -223,10 +238,26 @@ impl Record<'_> {
         self.ends.len()
     }
 
-    fn get(&self, i: usize) -> Option<&[u8]> {
+    fn range(&self, i: usize) -> Option<std::ops::Range<usize>> {
         let end = *self.ends.get(i)?;
-        let start = if i == 0 { 0 } else { self.ends[i - 1] };
-        self.fields.get(start..end)
+        let start = if i == 0 {
+            0
+        } else {
+            self.ends[i - 1] + self.gap
+        };
+        Some(start..end)
+    }
+
+    fn get(&self, i: usize) -> Option<&[u8]> {
+        self.fields.get(self.range(i)?)
+    }
+
+    /// Field `i` as text; `None` if it is missing or not UTF-8.
+    fn text(&self, i: usize) -> Option<&str> {
+        match self.text {
+            Some(text) => text.get(self.range(i)?),
+            None => std::str::from_utf8(self.get(i)?).ok(),
+        }
     }
 
     fn fields(&self) -> impl Iterator<Item = &[u8]> {
@@ -293,6 +324,8 @@ impl<'a> Records<'a> {
             fields: vec![0; 256],
             ends: vec![0; 16],
             done: false,
+            simple: !input.contains(&b'"'),
+            text: std::str::from_utf8(input).ok(),
         }
     }
 
@@ -323,6 +356,32 @@ impl<'a> Records<'a> {
             .count();
         self.counted = start;
         let line = self.line;
+        if self.simple {
+            if start >= self.input.len() {
+                self.done = true;
+                return None;
+            }
+            // a record ends at `\n`, `\r` or `\r\n`, as `csv_core` ends them
+            let stop = memchr::memchr2(b'\n', b'\r', &self.input[start..])
+                .map_or(self.input.len(), |p| start + p);
+            let fields = &self.input[start..stop];
+            self.at = stop;
+            self.ends.clear();
+            self.ends
+                .extend(memchr::memchr_iter(self.core.delimiter, fields));
+            self.ends.push(fields.len());
+            return Some(Record {
+                line,
+                fields,
+                ends: &self.ends,
+                gap: 1,
+                text: match self.text {
+                    // the record starts and ends at ASCII bytes: character boundaries
+                    Some(text) => text.get(start..stop),
+                    None => std::str::from_utf8(fields).ok(),
+                },
+            });
+        }
         let (mut out, mut end) = (0, 0);
         loop {
             let (res, nin, nout, nend) = core.read_record(
@@ -339,10 +398,13 @@ impl<'a> Records<'a> {
                 R::OutputFull => self.fields.resize(self.fields.len() * 2, 0),
                 R::OutputEndsFull => self.ends.resize(self.ends.len() * 2, 0),
                 R::Record => {
+                    let fields = &self.fields[..out];
                     return Some(Record {
                         line,
-                        fields: &self.fields[..out],
+                        fields,
                         ends: &self.ends[..end],
+                        gap: 0,
+                        text: std::str::from_utf8(fields).ok(),
                     });
                 }
                 R::End => {
@@ -442,6 +504,58 @@ mod tests {
         );
         assert!(fail("t,a\n0,1\n1,\u{00ff}\n").contains("line 3"));
         assert!(fail("# only a comment\n").contains("empty"));
+    }
+
+    fn all_records(input: &[u8], delimiter: u8, simple: bool) -> Vec<(usize, Vec<Vec<u8>>)> {
+        let mut records = Records::new(delimiter, input);
+        records.simple = simple;
+        let mut out = Vec::new();
+        while let Some(r) = records.next() {
+            // parse_csv skips blank records (csv_core also makes one of a last comment line
+            // without a line end)
+            if r.len() == 1 && r.get(0).is_some_and(|f| f.trim_ascii().is_empty()) {
+                continue;
+            }
+            let o = r.to_owned();
+            out.push((o.line, o.fields));
+        }
+        out
+    }
+
+    #[test]
+    fn lines_split_at_the_delimiter_are_the_records_of_csv_core() {
+        // every quote-free text over an alphabet of the characters that matter: the records
+        // parse_csv reads (blank ones it skips left out)
+        let alphabet: &[u8] = b"1,;\t\r\n# a\xc3\xa9";
+        let mut rng = crate::math::rng::Rng::new(7);
+        for case in 0..4000 {
+            let len = case % 40;
+            let input: Vec<u8> = (0..len)
+                .map(|_| alphabet[(rng.next_u64() % alphabet.len() as u64) as usize])
+                .collect();
+            for delimiter in [b',', b';', b'\t'] {
+                assert_eq!(
+                    all_records(&input, delimiter, true),
+                    all_records(&input, delimiter, false),
+                    "{:?}",
+                    String::from_utf8_lossy(&input)
+                );
+            }
+        }
+        assert!(Records::new(b',', b"t,a\n0,1\n").simple);
+        assert!(!Records::new(b',', b"t,a\n0,\"1\"\n").simple);
+    }
+
+    #[test]
+    fn a_bad_byte_in_one_cell_is_reported_in_that_cell() {
+        let e = parse_csv("x.csv", "x", b"t,a,b\n0,1,2\n1,\xff,3\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("x.csv: line 3, column 2:"), "{e}");
+        let e = parse_csv("x.csv", "x", b"t,a,b\n0,1,2\n1,2,\xff\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("x.csv: line 3, column 3:"), "{e}");
     }
 
     #[test]

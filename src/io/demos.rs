@@ -23,7 +23,7 @@ pub struct Source {
 }
 
 /// Demonstrations of one file with their DoF names.
-struct FileDemos {
+pub(crate) struct FileDemos {
     file: String,
     dofs: Vec<String>,
     demos: Vec<Demonstration>,
@@ -124,18 +124,19 @@ pub fn parse_demos_json(file: &str, bytes: &[u8]) -> Result<(Vec<String>, Vec<De
     Ok((dofs, demos))
 }
 
-fn parse_source(src: &Source) -> Result<FileDemos> {
-    if is_json(&src.file) {
-        let (dofs, demos) = parse_demos_json(&src.file, &src.bytes)?;
+/// Parses one file (JSON by its extension, otherwise CSV).
+pub(crate) fn parse_file(file: &str, bytes: &[u8]) -> Result<FileDemos> {
+    if is_json(file) {
+        let (dofs, demos) = parse_demos_json(file, bytes)?;
         Ok(FileDemos {
-            file: src.file.clone(),
+            file: file.to_string(),
             dofs,
             demos,
         })
     } else {
-        let c = parse_csv(&src.file, &stem(&src.file), &src.bytes)?;
+        let c = parse_csv(file, &stem(file), bytes)?;
         Ok(FileDemos {
-            file: src.file.clone(),
+            file: file.to_string(),
             dofs: c.dofs,
             demos: vec![c.demo],
         })
@@ -146,9 +147,17 @@ fn parse_source(src: &Source) -> Result<FileDemos> {
 /// restricted to `columns` (in the order given) when present.
 pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> Result<Dataset> {
     // files parse independently: in parallel where threads exist
-    let files = crate::math::parallel::map(sources, parse_source)
+    let files = crate::math::parallel::map(sources, |s| parse_file(&s.file, &s.bytes))
         .into_iter()
         .collect::<Result<Vec<_>>>()?;
+    dataset_from_files(files, columns)
+}
+
+/// [`dataset_from_sources`] for files already parsed (in the order given).
+pub(crate) fn dataset_from_files(
+    files: Vec<FileDemos>,
+    columns: Option<&[String]>,
+) -> Result<Dataset> {
     let Some(first) = files.first() else {
         return Err(IoError::content(
             "(no files)",
@@ -160,6 +169,10 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
     let first_file = first.file.clone();
     let mut demos = Vec::new();
     for f in files {
+        if f.dofs == dofs {
+            demos.extend(f.demos);
+            continue;
+        }
         let mut order = Vec::with_capacity(dofs.len());
         let missing: Vec<&str> = dofs
             .iter()

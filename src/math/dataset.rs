@@ -159,15 +159,15 @@ impl Dataset {
 }
 
 /// Population standard deviation of every value of `demos`, in two passes for accuracy.
+/// Each pass sums per demonstration (in parallel where threads exist), then in order.
 fn two_pass_std(demos: &[Demonstration]) -> f64 {
     let count: usize = demos.iter().map(|d| d.q.len()).sum();
-    let mean = demos.iter().map(|d| d.q.iter().sum::<f64>()).sum::<f64>() / count as f64;
-    let var = demos
-        .iter()
-        .map(|d| d.q.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>())
-        .sum::<f64>()
-        / count as f64;
-    var.sqrt()
+    let sums = super::parallel::map(demos, |d| d.q.iter().sum::<f64>());
+    let mean = sums.iter().sum::<f64>() / count as f64;
+    let squares = super::parallel::map(demos, |d| {
+        d.q.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>()
+    });
+    (squares.iter().sum::<f64>() / count as f64).sqrt()
 }
 
 #[cfg(test)]

@@ -220,6 +220,24 @@ pub fn matvec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
     out
 }
 
+/// X·Xᵀ, summed over blocks of X's columns in parallel where threads exist (a wide X: the
+/// weight covariance of many demonstrations). The blocks are fixed by X's shape only, so the
+/// result does not depend on the number of threads.
+pub fn outer_gram(x: &DMatrix<f64>) -> DMatrix<f64> {
+    const BLOCK: usize = 512;
+    let (rows, cols) = x.shape();
+    if cols <= BLOCK {
+        return x * x.transpose();
+    }
+    let starts: Vec<usize> = (0..cols).step_by(BLOCK).collect();
+    super::parallel::map(&starts, |&a| {
+        let block = x.columns(a, BLOCK.min(cols - a));
+        block * block.transpose()
+    })
+    .into_iter()
+    .fold(DMatrix::zeros(rows, rows), |acc, b| acc + b)
+}
+
 /// Makes a matrix exactly symmetric by averaging it with its transpose.
 pub fn symmetrize(m: &mut DMatrix<f64>) {
     let n = m.nrows();
@@ -274,6 +292,20 @@ mod tests {
         let mut w = vec![0.5, -0.5];
         apply_sign_rule(&mut w);
         assert_eq!(w, vec![0.5, -0.5]);
+    }
+
+    #[test]
+    fn outer_gram_of_a_wide_matrix_is_the_product() {
+        let mut rng = crate::math::rng::Rng::new(3);
+        for cols in [5, 512, 2500] {
+            let x = DMatrix::from_fn(7, cols, |_, _| rng.normal());
+            let direct = &x * x.transpose();
+            let blocks = outer_gram(&x);
+            assert!(
+                (&blocks - &direct).abs().max() < 1e-11 * direct.abs().max(),
+                "{cols}"
+            );
+        }
     }
 
     #[test]

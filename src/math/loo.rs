@@ -148,7 +148,7 @@ pub fn held_out_errors(
     let k = components.iter().copied().max().unwrap_or(1);
     let pm = loo.fold(promp, held_out, k)?;
     let omega = pm.components(k)?;
-    let equations = NormalEquations::new(&omega, &fit.gram);
+    let equations = NormalEquations::new(&omega, &fit.gram, pm.mean_weights());
     primos_errors(
         promp,
         demo,
@@ -248,7 +248,7 @@ mod tests {
                 let errors = |pm: &PrincipalMovements| {
                     let omega = pm.components(*k.last().unwrap()).unwrap();
                     let (demo, fit) = (&ds.demos()[i], &promp.fits()[i]);
-                    let eq = NormalEquations::new(&omega, &fit.gram);
+                    let eq = NormalEquations::new(&omega, &fit.gram, pm.mean_weights());
                     primos_errors(&promp, demo, fit, pm.mean_weights(), &omega, &k, &eq).unwrap()
                 };
                 for (a, b) in errors(&fast).iter().zip(errors(&slow)) {

@@ -103,17 +103,35 @@ pub fn promp_nrmse(dataset: &Dataset, promp: &ProMp) -> Result<f64> {
 /// statistics has lost more than about six of its digits to cancellation: it is reconstructed.
 const CANCELLATION: f64 = 1e-6;
 
+/// A squared error and the size of the terms that cancelled in computing it (its own size
+/// where it was summed from squares): the error is accurate to about ε·`scale`.
+#[derive(Debug, Clone, Copy)]
+struct Estimate {
+    sum: f64,
+    scale: f64,
+}
+
+impl Estimate {
+    /// `sum` unless cancellation cost it more than about six digits (or it is NaN).
+    fn accurate(sum: f64, scale: f64) -> Option<Self> {
+        (sum >= CANCELLATION * scale).then_some(Self { sum, scale })
+    }
+}
+
 /// ‖Φw_d − q_d‖² summed over the DoFs of one demonstration, from its sufficient statistics
 /// alone (O(n²·d), no reconstruction): the normalized basis has Φ1 = 1, so with v = w_d − c_d·1,
 /// ‖Φw_d − q_d‖² = vᵀ(ΦᵀΦ)v − 2vᵀ(Φᵀq_d − c_d·Φᵀ1) + Σ_t(q_td − c_d)². `None` where a DoF's
 /// error is so small against its spread that cancellation would make it inaccurate.
-pub(crate) fn squared_error_from_stats(fit: &DemoFit, weights: &[f64]) -> Option<f64> {
+fn stats_estimate(fit: &DemoFit, weights: &[f64]) -> Option<Estimate> {
     let n = fit.gram.nrows();
     let dofs = fit.value_means.len();
     // V = W − 1cᵀ (n×d) and R = Φᵀq − s·cᵀ, the projection of the centred values
     let v = DMatrix::from_fn(n, dofs, |i, d| weights[d * n + i] - fit.value_means[d]);
-    let gv = &fit.gram * &v;
-    let mut total = 0.0;
+    let gv = &*fit.gram * &v;
+    let mut total = Estimate {
+        sum: 0.0,
+        scale: 0.0,
+    };
     for (d, &spread) in fit.centred_squares.iter().enumerate() {
         let c = fit.value_means[d];
         let (mut quad, mut lin) = (0.0, 0.0);
@@ -121,14 +139,29 @@ pub(crate) fn squared_error_from_stats(fit: &DemoFit, weights: &[f64]) -> Option
             quad += v[(i, d)] * gv[(i, d)];
             lin += v[(i, d)] * (fit.projection[(i, d)] - c * fit.column_sums[i]);
         }
-        let e = quad - 2.0 * lin + spread;
-        // (NaN fails the test too)
-        if e.is_nan() || e < CANCELLATION * (spread + quad.abs()) {
-            return None;
-        }
-        total += e;
+        let e = Estimate::accurate(quad - 2.0 * lin + spread, spread + quad.abs())?;
+        total.sum += e.sum;
+        total.scale += e.scale;
     }
     Some(total)
+}
+
+/// The squared error of one demonstration for weights w: from the sufficient statistics where
+/// they are accurate, otherwise by reconstructing Ψw on its time stamps.
+fn demo_estimate(
+    promp: &ProMp,
+    demo: &Demonstration,
+    fit: &DemoFit,
+    weights: &DVector<f64>,
+) -> Estimate {
+    stats_estimate(fit, weights.as_slice()).unwrap_or_else(|| {
+        let mut e = SquaredError::default();
+        e.add(&reconstruct(promp, demo, weights), demo.q());
+        Estimate {
+            sum: e.sum,
+            scale: e.sum,
+        }
+    })
 }
 
 /// The squared reconstruction error of one demonstration for weights w: from the sufficient
@@ -139,22 +172,18 @@ pub(crate) fn demo_squared_error(
     fit: &DemoFit,
     weights: &DVector<f64>,
 ) -> SquaredError {
-    match squared_error_from_stats(fit, weights.as_slice()) {
-        Some(sum) => SquaredError {
-            sum,
-            count: demo.q().len(),
-        },
-        None => {
-            let mut e = SquaredError::default();
-            e.add(&reconstruct(promp, demo, weights), demo.q());
-            e
-        }
+    SquaredError {
+        sum: demo_estimate(promp, demo, fit, weights).sum,
+        count: demo.q().len(),
     }
 }
 
 /// PriMos reconstruction error Ψ(ω̄ + Ωα_i) of one demonstration for each n_c in `components`
 /// (Ω has at least the largest of them as columns; n_c uses the first n_c), with Eq. 7's left
 /// side for Ω and this demonstration's ΦᵀΦ (shared by every demonstration on its time grid).
+///
+/// The error of ω̄ is computed once; each n_c's follows in O(n_c²) as
+/// ‖τ − Ψω̄‖² − 2αᵀb + αᵀ(ΩᵀΨᵀΨΩ)α (b: Eq. 7's right side), or directly where that cancels.
 pub(crate) fn primos_errors(
     promp: &ProMp,
     demo: &Demonstration,
@@ -165,13 +194,23 @@ pub(crate) fn primos_errors(
     equations: &NormalEquations,
 ) -> Result<Vec<SquaredError>> {
     let ridge = promp.params().ridge();
-    let alphas = equations.alphas(omega, mean, fit, ridge, components)?;
+    let rhs = equations.rhs(fit);
+    let alphas = equations.solve(&rhs, ridge, components)?;
+    let base = demo_estimate(promp, demo, fit, mean);
+    let count = demo.q().len();
     Ok(components
         .iter()
         .zip(alphas)
         .map(|(&k, a)| {
-            let w = mean + omega.columns(0, k) * a;
-            demo_squared_error(promp, demo, fit, &w)
+            let (quad, lin) = equations.quadratic_and_linear(&a, &rhs);
+            let sum = match Estimate::accurate(
+                base.sum - 2.0 * lin + quad,
+                base.scale + 2.0 * lin.abs() + quad.abs(),
+            ) {
+                Some(e) => e.sum,
+                None => demo_estimate(promp, demo, fit, &(mean + omega.columns(0, k) * a)).sum,
+            };
+            SquaredError { sum, count }
         })
         .collect())
 }
@@ -193,7 +232,7 @@ pub fn primos_nrmse(
         }
     }
     let equations = parallel::map(&first, |&i| {
-        NormalEquations::new(&omega, &promp.fits()[i].gram)
+        NormalEquations::new(&omega, &promp.fits()[i].gram, pm.mean_weights())
     });
     let indices: Vec<usize> = (0..dataset.len()).collect();
     let per_demo = parallel::map(&indices, |&i| {
@@ -256,7 +295,7 @@ mod tests {
             let w = fit.weights.map(|x| x + 0.2 * rng.normal());
             let mut direct = SquaredError::default();
             direct.add(&reconstruct(&promp, demo, &w), demo.q());
-            let stats = squared_error_from_stats(fit, w.as_slice()).unwrap();
+            let stats = stats_estimate(fit, w.as_slice()).unwrap().sum;
             assert!(
                 (stats - direct.sum).abs() < 1e-10 * direct.sum,
                 "{stats} vs {}",
@@ -273,6 +312,47 @@ mod tests {
                 e.sum,
                 exact.sum
             );
+        }
+    }
+
+    #[test]
+    fn primos_errors_equal_reconstructing_each_alpha() {
+        // offset data (cancellation-prone) and clean data, several component counts
+        for offset in [0.0, 50.0] {
+            let ds = crate::math::synthetic::wave_dataset(9, 3, 45).unwrap();
+            let demos = ds
+                .demos()
+                .iter()
+                .map(|d| {
+                    Demonstration::new(d.name(), d.t().to_vec(), d.q().map(|v| v + offset)).unwrap()
+                })
+                .collect();
+            let ds = Dataset::new(ds.dofs().to_vec(), demos).unwrap();
+            let params = FitParams::new(7, None, 1e-6).unwrap();
+            let promp = ProMp::fit(&ds, &params).unwrap();
+            let pm = PrincipalMovements::fit(&promp);
+            let ks = [1, 2, 4, 8];
+            let omega = pm.components(8).unwrap();
+            for (demo, fit) in ds.demos().iter().zip(promp.fits()) {
+                let eq = NormalEquations::new(&omega, &fit.gram, pm.mean_weights());
+                let got =
+                    primos_errors(&promp, demo, fit, pm.mean_weights(), &omega, &ks, &eq).unwrap();
+                for (&k, e) in ks.iter().zip(&got) {
+                    let om = pm.components(k).unwrap();
+                    let a = crate::math::primos::alpha(&om, pm.mean_weights(), fit, 1e-6).unwrap();
+                    let w = pm.mean_weights() + &om * a;
+                    let mut direct = SquaredError::default();
+                    direct.add(&reconstruct(&promp, demo, &w), demo.q());
+                    assert_eq!(e.count, direct.count);
+                    // accurate to ε·scale, where scale ≤ sum / CANCELLATION (a few ε·10⁶)
+                    assert!(
+                        (e.sum - direct.sum).abs() <= 1e-8 * direct.sum,
+                        "offset {offset} k {k}: {} vs {}",
+                        e.sum,
+                        direct.sum
+                    );
+                }
+            }
         }
     }
 

@@ -43,7 +43,7 @@ impl PrincipalMovements {
             super::linalg::symmetrize(&mut k);
             (sorted_pairs(k), true)
         } else {
-            let mut cov = centred * centred.transpose();
+            let mut cov = super::linalg::outer_gram(centred);
             cov /= m as f64;
             super::linalg::symmetrize(&mut cov);
             (sorted_pairs(cov), false)
@@ -176,63 +176,74 @@ pub fn alpha(
     ridge: f64,
 ) -> Result<DVector<f64>> {
     let mut out =
-        NormalEquations::new(omega, &fit.gram).alphas(omega, mean, fit, ridge, &[omega.ncols()])?;
+        NormalEquations::new(omega, &fit.gram, mean).alphas(fit, ridge, &[omega.ncols()])?;
     Ok(out.pop().unwrap_or_else(|| DVector::zeros(omega.ncols())))
 }
 
-/// The left side of Eq. 7's normal equations, Σ_d Ω_dᵀ(ΦᵀΦ)Ω_d over Ω's non-zero columns: it
-/// depends on Ω and ΦᵀΦ only, so demonstrations recorded on one time grid share it. The equations
-/// of Ω's first k columns are its leading block, so α for several k come from one left side.
+/// Eq. 7's normal equations for one Ω, ω̄ and time grid: the left side Σ_d Ω_dᵀ(ΦᵀΦ)Ω_d over
+/// Ω's non-zero columns and the part Σ_d Ω_dᵀ(ΦᵀΦ)ω̄_d of the right side that does not depend on
+/// the demonstration, so demonstrations recorded on one grid share them. The equations of Ω's
+/// first k columns are its leading block, so α for several k come from one left side.
 #[derive(Debug, Clone)]
 pub struct NormalEquations {
     active: Vec<usize>,
+    /// Ω's active columns, (n·d)×k.
+    omega: DMatrix<f64>,
     lhs: DMatrix<f64>,
+    offset: DVector<f64>,
 }
 
 impl NormalEquations {
-    pub fn new(omega: &DMatrix<f64>, gram: &DMatrix<f64>) -> Self {
+    pub fn new(omega: &DMatrix<f64>, gram: &DMatrix<f64>, mean: &DVector<f64>) -> Self {
         let n = gram.nrows();
         let dofs = omega.nrows() / n.max(1);
         let active: Vec<usize> = (0..omega.ncols())
             .filter(|&c| omega.column(c).iter().any(|&x| x != 0.0))
             .collect();
         let k = active.len();
+        let om = DMatrix::from_fn(omega.nrows(), k, |r, c| omega[(r, active[c])]);
         let mut lhs = DMatrix::zeros(k, k);
+        let mut offset = DVector::zeros(k);
         if k > 0 {
-            let om = DMatrix::from_fn(omega.nrows(), k, |r, c| omega[(r, active[c])]);
             for d in 0..dofs {
                 let om_d = om.rows(d * n, n);
-                lhs += om_d.tr_mul(&(gram * om_d));
+                let g_om = gram * om_d;
+                lhs += om_d.tr_mul(&g_om);
+                offset += g_om.tr_mul(&mean.rows(d * n, n));
             }
         }
-        Self { active, lhs }
+        Self {
+            active,
+            omega: om,
+            lhs,
+            offset,
+        }
     }
 
-    /// α of one demonstration (whose ΦᵀΦ these equations were made with) for Ω's first k
-    /// columns, every k in `ks`: the right side is Σ_d Ω_dᵀ(Φᵀτ_d − ΦᵀΦ ω̄_d).
-    pub fn alphas(
-        &self,
-        omega: &DMatrix<f64>,
-        mean: &DVector<f64>,
-        fit: &DemoFit,
-        ridge: f64,
-        ks: &[usize],
-    ) -> Result<Vec<DVector<f64>>> {
-        let n = fit.gram.nrows();
-        let dofs = fit.projection.ncols();
-        let k = self.active.len();
-        let mut rhs = DVector::zeros(k);
-        for d in 0..dofs {
-            let residual = fit.projection.column(d) - &fit.gram * mean.rows(d * n, n);
-            for (i, &c) in self.active.iter().enumerate() {
-                rhs[i] += omega.column(c).rows(d * n, n).dot(&residual);
-            }
-        }
+    /// α of one demonstration (recorded on the grid these equations were made for) for Ω's
+    /// first k columns, every k in `ks`.
+    pub fn alphas(&self, fit: &DemoFit, ridge: f64, ks: &[usize]) -> Result<Vec<DVector<f64>>> {
+        self.solve(&self.rhs(fit), ridge, ks)
+    }
+
+    /// The right side b = Σ_d Ω_dᵀ(Φᵀτ_d − ΦᵀΦ ω̄_d) of one demonstration, over the active columns.
+    pub fn rhs(&self, fit: &DemoFit) -> DVector<f64> {
+        // Φᵀτ stacked DoF-major is the projection's column-major storage
+        let projection = DVector::from_column_slice(fit.projection.as_slice());
+        self.omega.tr_mul(&projection) - &self.offset
+    }
+
+    /// The active columns among Ω's first k, as positions in `active`.
+    fn leading(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
+        (0..self.active.len()).filter(move |&i| self.active[i] < k)
+    }
+
+    /// α for Ω's first k columns, every k in `ks`, from the right side [`Self::rhs`].
+    pub fn solve(&self, rhs: &DVector<f64>, ridge: f64, ks: &[usize]) -> Result<Vec<DVector<f64>>> {
         ks.iter()
             .map(|&kk| {
                 let mut out = DVector::zeros(kk);
-                // the active columns among the first kk, as positions in `active`
-                let take: Vec<usize> = (0..k).filter(|&i| self.active[i] < kk).collect();
+                let take: Vec<usize> = self.leading(kk).collect();
                 if take.is_empty() {
                     return Ok(out);
                 }
@@ -251,6 +262,25 @@ impl NormalEquations {
                 Ok(out)
             })
             .collect()
+    }
+
+    /// (αᵀ(ΩᵀΨᵀΨΩ)α, αᵀb) for an α of Ω's first `alpha.len()` columns and the right side b of
+    /// the same demonstration: ‖τ − Ψ(ω̄ + Ωα)‖² = ‖τ − Ψω̄‖² − 2αᵀb + αᵀ(ΩᵀΨᵀΨΩ)α.
+    pub(crate) fn quadratic_and_linear(
+        &self,
+        alpha: &DVector<f64>,
+        rhs: &DVector<f64>,
+    ) -> (f64, f64) {
+        let take: Vec<usize> = self.leading(alpha.len()).collect();
+        let (mut quad, mut lin) = (0.0, 0.0);
+        for &i in &take {
+            let ai = alpha[self.active[i]];
+            lin += ai * rhs[i];
+            for &j in &take {
+                quad += ai * self.lhs[(i, j)] * alpha[self.active[j]];
+            }
+        }
+        (quad, lin)
     }
 }
 
@@ -282,8 +312,8 @@ mod tests {
         let ks = [1, 3, 2, 7];
         let omega = pm.components(7).unwrap();
         for fit in promp.fits() {
-            let nested = NormalEquations::new(&omega, &fit.gram)
-                .alphas(&omega, pm.mean_weights(), fit, 1e-6, &ks)
+            let nested = NormalEquations::new(&omega, &fit.gram, pm.mean_weights())
+                .alphas(fit, 1e-6, &ks)
                 .unwrap();
             for (&k, got) in ks.iter().zip(&nested) {
                 let want = alpha(&pm.components(k).unwrap(), pm.mean_weights(), fit, 1e-6).unwrap();

@@ -9,7 +9,7 @@ use super::dataset::Dataset;
 use super::error::Result;
 use super::parallel;
 use super::params::FitParams;
-use super::ridge::{DemoFit, fit_with_gram};
+use super::ridge::{DemoFit, Design};
 
 /// The distinct phase grids of a dataset's demonstrations (equal to the bit) and, per
 /// demonstration, the index of its grid.
@@ -50,16 +50,11 @@ impl ProMp {
         let basis = RbfBasis::new(params);
         let ridge = params.ridge();
         let (grids, grid_of) = distinct_phases(dataset);
-        let designs = parallel::map(&grids, |z| {
-            let phi = basis.matrix(z);
-            let gram = phi.tr_mul(&phi);
-            (phi, gram)
-        });
+        let designs = parallel::map(&grids, |z| Design::new(basis.matrix(z), ridge));
         let indices: Vec<usize> = (0..dataset.len()).collect();
         let fits = parallel::map(&indices, |&i| {
             let demo = &dataset.demos()[i];
-            let (phi, gram) = &designs[grid_of[i]];
-            fit_with_gram(phi, gram.clone(), ridge, demo.q(), demo.name())
+            designs[grid_of[i]].fit(demo.q(), demo.name())
         })
         .into_iter()
         .collect::<Result<Vec<_>>>()?;
@@ -121,7 +116,7 @@ impl ProMp {
     /// Σ_ω = (1/m) Σ (ω_i − μ_ω)(ω_i − μ_ω)ᵀ (Eq. 3, population). O((n·d)²·m): computed on demand.
     pub fn covariance(&self) -> DMatrix<f64> {
         let x = self.centred_weights();
-        let mut cov = &x * x.transpose();
+        let mut cov = super::linalg::outer_gram(&x);
         cov /= self.fits.len() as f64;
         super::linalg::symmetrize(&mut cov);
         cov

@@ -1,7 +1,9 @@
 //! Ridge regression of one demonstration onto the basis (Eq. 2), one n×n Cholesky shared by
 //! every DoF: ω_d = (ΦᵀΦ + λI)⁻¹ Φᵀ τ_d. No Kronecker matrix is ever formed.
 
-use nalgebra::{DMatrix, DVector};
+use std::sync::Arc;
+
+use nalgebra::{Cholesky, Const, DMatrix, DVector, Dyn};
 
 use super::basis::{RbfBasis, phases};
 use super::dataset::Demonstration;
@@ -10,17 +12,18 @@ use super::error::{MathError, Result};
 /// The sufficient statistics and weights of one demonstration's fit.
 ///
 /// `gram` = ΦᵀΦ and `projection` = Φᵀq are all that Eq. 7 needs later, so the α of a
-/// demonstration for any set of components costs O(n²·d·n_c), independent of T.
+/// demonstration for any set of components costs O(n²·d·n_c), independent of T. What depends on
+/// the time grid only (ΦᵀΦ, Φᵀ1) is shared by every demonstration recorded on it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DemoFit {
     /// ΦᵀΦ, n×n.
-    pub gram: DMatrix<f64>,
+    pub gram: Arc<DMatrix<f64>>,
     /// Φᵀq, n×d.
     pub projection: DMatrix<f64>,
     /// ω stacked DoF-major, length n·d (Eq. 2).
     pub weights: DVector<f64>,
     /// Φᵀ1: the column sums of Φ, n.
-    pub column_sums: DVector<f64>,
+    pub column_sums: Arc<DVector<f64>>,
     /// Per DoF, the mean c_d of its values and Σ_t (q_td − c_d)².
     pub value_means: Vec<f64>,
     pub centred_squares: Vec<f64>,
@@ -29,55 +32,88 @@ pub struct DemoFit {
 /// Eq. 2 for every DoF of one demonstration.
 pub fn fit_demo(basis: &RbfBasis, ridge: f64, demo: &Demonstration) -> Result<DemoFit> {
     let phi = basis.matrix(&phases(demo.t()));
-    fit_design(&phi, ridge, demo.q(), demo.name())
+    Design::new(phi, ridge).fit(demo.q(), demo.name())
 }
 
 /// Eq. 2 given the design matrix Φ (T×n) and the values q (T×d).
 pub fn fit_design(phi: &DMatrix<f64>, ridge: f64, q: &DMatrix<f64>, name: &str) -> Result<DemoFit> {
-    fit_with_gram(phi, phi.tr_mul(phi), ridge, q, name)
+    Design::new(phi.clone(), ridge).fit(q, name)
 }
 
-/// Eq. 2 given Φ and its ΦᵀΦ, shared by demonstrations recorded on the same time grid.
-pub fn fit_with_gram(
-    phi: &DMatrix<f64>,
-    gram: DMatrix<f64>,
+/// The design matrix Φ (T×n) of one time grid with what every demonstration recorded on it
+/// shares: ΦᵀΦ, Φᵀ1 and the Cholesky factor of ΦᵀΦ + λI (Eq. 2's left side).
+#[derive(Debug, Clone)]
+pub struct Design {
+    phi: DMatrix<f64>,
     ridge: f64,
-    q: &DMatrix<f64>,
-    name: &str,
-) -> Result<DemoFit> {
-    let n = phi.ncols();
-    let projection = phi.tr_mul(q);
-    let weights =
-        solve_regularized(&gram, ridge, &projection).ok_or_else(|| MathError::SingularFit {
-            name: name.to_string(),
-            frames: phi.nrows(),
-            basis: n,
+    gram: Arc<DMatrix<f64>>,
+    column_sums: Arc<DVector<f64>>,
+    /// `None` when ΦᵀΦ + λI is (numerically) singular.
+    factor: Option<Cholesky<f64, Dyn>>,
+}
+
+impl Design {
+    pub fn new(phi: DMatrix<f64>, ridge: f64) -> Self {
+        let gram = phi.tr_mul(&phi);
+        let factor = regularized_factor(&gram, ridge);
+        let column_sums = DVector::from_fn(phi.ncols(), |i, _| phi.column(i).sum());
+        Self {
+            phi,
             ridge,
-        })?;
-    let column_sums = DVector::from_fn(n, |i, _| phi.column(i).sum());
-    let frames = q.nrows().max(1) as f64;
-    let value_means: Vec<f64> = q.column_iter().map(|c| c.sum() / frames).collect();
-    let centred_squares = q
-        .column_iter()
-        .zip(&value_means)
-        .map(|(c, m)| c.iter().map(|v| (v - m) * (v - m)).sum())
-        .collect();
-    Ok(DemoFit {
-        gram,
-        projection,
-        weights: DVector::from_vec(weights.as_slice().to_vec()),
-        column_sums,
-        value_means,
-        centred_squares,
-    })
+            gram: Arc::new(gram),
+            column_sums: Arc::new(column_sums),
+            factor,
+        }
+    }
+
+    /// Φ.
+    pub fn phi(&self) -> &DMatrix<f64> {
+        &self.phi
+    }
+
+    /// ΦᵀΦ.
+    pub fn gram(&self) -> &DMatrix<f64> {
+        &self.gram
+    }
+
+    /// Eq. 2 for the values q (T×d) of the demonstration `name` recorded on this grid.
+    pub fn fit(&self, q: &DMatrix<f64>, name: &str) -> Result<DemoFit> {
+        let singular = || MathError::SingularFit {
+            name: name.to_string(),
+            frames: self.phi.nrows(),
+            basis: self.phi.ncols(),
+            ridge: self.ridge,
+        };
+        let projection = self.phi.tr_mul(q);
+        let weights = self
+            .factor
+            .as_ref()
+            .ok_or_else(singular)?
+            .solve(&projection);
+        if !weights.iter().all(|v| v.is_finite()) {
+            return Err(singular());
+        }
+        let frames = q.nrows().max(1) as f64;
+        let value_means: Vec<f64> = q.column_iter().map(|c| c.sum() / frames).collect();
+        let centred_squares = q
+            .column_iter()
+            .zip(&value_means)
+            .map(|(c, m)| c.iter().map(|v| (v - m) * (v - m)).sum())
+            .collect();
+        Ok(DemoFit {
+            gram: Arc::clone(&self.gram),
+            projection,
+            // ω stacked DoF-major: the n×d solution's column-major storage, no copy
+            weights: weights.reshape_generic(Dyn(self.phi.ncols() * q.ncols()), Const::<1>),
+            column_sums: Arc::clone(&self.column_sums),
+            value_means,
+            centred_squares,
+        })
+    }
 }
 
-/// (G + λI)⁻¹ B by Cholesky; `None` when the system is singular or the result is not finite.
-pub fn solve_regularized(
-    gram: &DMatrix<f64>,
-    ridge: f64,
-    rhs: &DMatrix<f64>,
-) -> Option<DMatrix<f64>> {
+/// The Cholesky factor of G + λI; `None` when it is singular or numerically so.
+fn regularized_factor(gram: &DMatrix<f64>, ridge: f64) -> Option<Cholesky<f64, Dyn>> {
     let mut a = gram.clone();
     for i in 0..a.nrows() {
         a[(i, i)] += ridge;
@@ -92,8 +128,7 @@ pub fn solve_regularized(
     if min_pivot.is_nan() || min_pivot * min_pivot <= scale * 1e-14 {
         return None;
     }
-    let x = chol.solve(rhs);
-    x.iter().all(|v| v.is_finite()).then_some(x)
+    Some(chol)
 }
 
 #[cfg(test)]
