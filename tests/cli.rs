@@ -239,3 +239,119 @@ fn editor_rejects_a_bad_window_size_before_opening() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("WIDTHxHEIGHT"), "{err}");
 }
+
+/// `write_demos` plus one take whose shoulder sits 15 units away from the others.
+fn demos_with_a_bad_take(dir: &std::path::Path) {
+    write_demos(dir, 10);
+    let good = std::fs::read_to_string(dir.join("demo_004.csv")).unwrap();
+    let mut bad = String::from("t,shoulder,elbow\n");
+    for line in good.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        bad.push_str(&format!("{},{},{}\n", v[0], v[1] + 15.0, v[2]));
+    }
+    std::fs::write(dir.join("bad_take.csv"), bad).unwrap();
+}
+
+#[test]
+fn eval_per_demo_flags_the_bad_take_and_exclude_leaves_it_out() {
+    let dir = tempfile::tempdir().unwrap();
+    demos_with_a_bad_take(dir.path());
+    let d = dir.path().to_str().unwrap();
+    let out = primos(&[
+        "eval",
+        d,
+        "--basis",
+        "8",
+        "--per-demo",
+        "--per-demo-components",
+        "3",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&stdout(&out));
+    assert_eq!(v["per_demo_components"], 3);
+    assert!(v["per_demo_note"].is_null());
+    let rows = v["per_demo"].as_array().unwrap();
+    assert_eq!(rows.len(), 11);
+    // files sorted by name: bad_take first, then demo_000…
+    assert_eq!(rows[0]["name"], "bad_take");
+    assert_eq!(rows[1]["name"], "demo_000");
+    assert_eq!(rows[1]["frames"], 30);
+    let flagged: Vec<&str> = rows
+        .iter()
+        .filter(|r| r["outlier"].as_bool().unwrap())
+        .map(|r| r["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(flagged, ["bad_take"]);
+    for r in rows {
+        assert!(r["nrmse"].is_f64() && r["loo_nrmse"].is_f64() && r["score"].is_f64());
+        assert!(r["mahalanobis"].as_f64().unwrap() >= 0.0);
+        assert_eq!(r["alpha"].as_array().unwrap().len(), 3);
+    }
+    // the same numbers without the flag have no table
+    let plain = json(&stdout(&primos(&["eval", d, "--basis", "8"])));
+    assert!(plain.get("per_demo").is_none());
+    assert_eq!(plain["primos"], v["primos"]);
+
+    let out = primos(&[
+        "eval",
+        d,
+        "--basis",
+        "8",
+        "--per-demo",
+        "--exclude",
+        "bad_take",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&stdout(&out));
+    assert_eq!(v["demos"], 10);
+    let rows = v["per_demo"].as_array().unwrap();
+    assert_eq!(rows[0]["name"], "demo_000");
+    assert!(rows.iter().all(|r| r["name"] != "bad_take"));
+
+    let out = primos(&["eval", d, "--exclude", "demo_000,nope"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(
+        err.contains("no demonstration is named 'nope'")
+            && err.contains("bad_take, demo_000, demo_001"),
+        "{err}"
+    );
+    // fewer than 4: the table says why there are no scores
+    let out = primos(&[
+        "eval",
+        d,
+        "--per-demo",
+        "--exclude",
+        "bad_take,demo_000,demo_001,demo_002,demo_003,demo_004,demo_005,demo_006",
+    ]);
+    let v = json(&stdout(&out));
+    assert_eq!(v["demos"], 3);
+    assert!(v["per_demo_note"].as_str().unwrap().contains("at least 4"));
+    assert!(v["per_demo"][0]["score"].is_null());
+}
+
+#[test]
+fn experiment_reports_the_flagged_take() {
+    let dir = tempfile::tempdir().unwrap();
+    demos_with_a_bad_take(dir.path());
+    let out_dir = dir.path().join("out");
+    let out = primos(&[
+        "experiment",
+        dir.path().to_str().unwrap(),
+        "--basis",
+        "8",
+        "--cpca-basis",
+        "3",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("1 demonstration(s) flagged") && err.contains("--exclude bad_take"),
+        "{err}"
+    );
+    let v = json(&std::fs::read_to_string(out_dir.join("experiment.json")).unwrap());
+    assert_eq!(v["per_demo"][0]["name"], "bad_take");
+    assert_eq!(v["per_demo"][0]["outlier"], true);
+}

@@ -3,7 +3,9 @@
 use clap::Args;
 
 use super::{CliError, DataArgs};
-use crate::math::evaluation::{EvalRequest, evaluate};
+use serde::Serialize;
+
+use crate::math::evaluation::{EvalRequest, Evaluation, PerDemoReport, evaluate, per_demo_report};
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
@@ -32,6 +34,21 @@ pub struct EvalArgs {
         requires = "cpca_latent"
     )]
     cpca_basis: Option<Vec<usize>>,
+    /// Add the demonstration inspector's table: per demonstration its training and held-out
+    /// error, outlier score and flag, Mahalanobis distance and α (see the README).
+    #[arg(long)]
+    per_demo: bool,
+    /// Principal movements n_c of the --per-demo table (capped at the rank).
+    #[arg(long, value_name = "K", default_value_t = crate::math::inspect::DEFAULT_COMPONENTS, requires = "per_demo")]
+    per_demo_components: usize,
+}
+
+#[derive(Serialize)]
+struct EvalDoc<'a> {
+    #[serde(flatten)]
+    evaluation: &'a Evaluation,
+    #[serde(flatten)]
+    per_demo: Option<PerDemoReport>,
 }
 
 pub fn run(a: &EvalArgs) -> Result<(), CliError> {
@@ -43,6 +60,14 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         cpca: a.cpca_latent.clone().zip(a.cpca_basis.clone()),
     };
     let report = evaluate(&dataset, &params, &request)?;
-    println!("{}", crate::io::to_json("evaluation", &report, true)?);
+    let per_demo = match a.per_demo {
+        true => Some(per_demo_report(&dataset, &params, a.per_demo_components)?),
+        false => None,
+    };
+    let doc = EvalDoc {
+        evaluation: &report,
+        per_demo,
+    };
+    println!("{}", crate::io::to_json("evaluation", &doc, true)?);
     Ok(())
 }

@@ -10,7 +10,10 @@ use serde::Serialize;
 use super::plot::{self, Curve};
 use super::{CliError, DataArgs};
 use crate::io::files::write_text;
-use crate::math::evaluation::{CpcaRow, EvalRequest, Evaluation, cpca_rows, evaluate};
+use crate::math::evaluation::{
+    CpcaRow, EvalRequest, Evaluation, PerDemoReport, PerDemoRow, cpca_rows, evaluate,
+    per_demo_report,
+};
 
 pub use crate::math::analysis::DEFAULT_CPCA_BASES;
 
@@ -33,6 +36,9 @@ pub struct ExperimentArgs {
     /// Skip the leave-one-out curve.
     #[arg(long)]
     no_loo: bool,
+    /// Principal movements n_c of the per-demonstration table (capped at the rank).
+    #[arg(long, value_name = "K", default_value_t = crate::math::inspect::DEFAULT_COMPONENTS)]
+    per_demo_components: usize,
 }
 
 /// One point of a Pareto front: the fewest parameters reaching an NRMSE.
@@ -47,6 +53,9 @@ struct ExperimentDoc<'a> {
     evaluation: &'a Evaluation,
     /// CPCA points that no other grid point beats with as few parameters.
     cpca_front: Vec<FrontPoint>,
+    /// The demonstration inspector's table.
+    #[serde(flatten)]
+    per_demo: &'a PerDemoReport,
 }
 
 /// The Pareto front of [`crate::math::analysis::front`], as serialized points.
@@ -91,6 +100,8 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         cpca.extend(cpca_rows(&dataset, &latents, &[n], params.ridge())?);
         bar.inc(1);
     }
+    bar.set_message("per-demonstration errors");
+    let per_demo = per_demo_report(&dataset, &params, a.per_demo_components)?;
     bar.finish_and_clear();
     cpca.sort_by_key(|r| (r.latent, r.basis));
     report.cpca = cpca;
@@ -103,6 +114,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     let doc = ExperimentDoc {
         evaluation: &report,
         cpca_front: cpca_front.clone(),
+        per_demo: &per_demo,
     };
     write_text(
         &a.out.join("experiment.json"),
@@ -166,5 +178,32 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         "primos: wrote experiment.json, fig3.svg/.png and components.svg/.png to {}",
         a.out.display()
     );
+    eprintln!("primos: {}", outlier_summary(&per_demo));
     Ok(())
+}
+
+/// The report's line on flagged demonstrations.
+fn outlier_summary(report: &PerDemoReport) -> String {
+    let flagged: Vec<&PerDemoRow> = report.per_demo.iter().filter(|r| r.outlier).collect();
+    if let Some(note) = &report.per_demo_note {
+        return format!("no outlier scores: {note}");
+    }
+    if flagged.is_empty() {
+        return format!(
+            "no demonstration stands out (held-out errors with {} principal movements)",
+            report.per_demo_components
+        );
+    }
+    let list: Vec<String> = flagged
+        .iter()
+        .map(|r| format!("{} (score {:.1})", r.name, r.score.unwrap_or(f64::NAN)))
+        .collect();
+    let names: Vec<&str> = flagged.iter().map(|r| r.name.as_str()).collect();
+    format!(
+        "{} demonstration(s) flagged as outliers, their held-out error far above the others': {}; \
+         see per_demo in experiment.json, leave them out with --exclude {}",
+        flagged.len(),
+        list.join(", "),
+        names.join(",")
+    )
 }

@@ -98,6 +98,10 @@ pub struct DataArgs {
     /// Keep only these DoF columns, in this order (comma-separated names).
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     columns: Option<Vec<String>>,
+    /// Leave out these demonstrations (comma-separated names: a CSV file's stem, a JSON
+    /// demonstration's name).
+    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    exclude: Option<Vec<String>>,
 }
 
 impl DataArgs {
@@ -108,10 +112,11 @@ impl DataArgs {
     }
 
     fn load(&self) -> Result<crate::math::Dataset, CliError> {
-        Ok(crate::io::files::load_dataset(
-            &self.data,
-            self.columns.as_deref(),
-        )?)
+        let dataset = crate::io::files::load_dataset(&self.data, self.columns.as_deref())?;
+        Ok(match &self.exclude {
+            Some(names) => dataset.excluding(names)?,
+            None => dataset,
+        })
     }
 }
 

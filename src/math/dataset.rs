@@ -152,6 +152,37 @@ impl Dataset {
         self.value_std
     }
 
+    /// The dataset without the demonstrations named in `names`, each of which must name one
+    /// (an unknown name is an error that lists the names there are).
+    pub fn excluding(self, names: &[String]) -> Result<Self> {
+        if let Some(name) = names
+            .iter()
+            .find(|n| !self.demos.iter().any(|d| &d.name == *n))
+        {
+            const LISTED: usize = 40;
+            let mut available: Vec<&str> = self
+                .demos
+                .iter()
+                .take(LISTED)
+                .map(|d| d.name.as_str())
+                .collect();
+            let more = format!("… ({} in all)", self.demos.len());
+            if self.demos.len() > LISTED {
+                available.push(&more);
+            }
+            return Err(MathError::UnknownDemonstration {
+                name: name.clone(),
+                available: available.join(", "),
+            });
+        }
+        let demos = self
+            .demos
+            .into_iter()
+            .filter(|d| !names.contains(&d.name))
+            .collect();
+        Self::new(self.dofs, demos)
+    }
+
     /// First value of the dataset (used to report a constant dataset).
     pub(crate) fn first_value(&self) -> f64 {
         self.demos[0].q[(0, 0)]
@@ -194,6 +225,35 @@ mod tests {
         assert!(matches!(
             Demonstration::new("a", vec![0.0, 1.0], nan),
             Err(MathError::NotFinite { frame: 1, .. })
+        ));
+    }
+
+    #[test]
+    fn excluding_by_name() {
+        let demo = |name: &str| {
+            Demonstration::new(
+                name,
+                vec![0.0, 1.0],
+                DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+            )
+            .unwrap()
+        };
+        let ds = Dataset::new(vec!["x".into()], vec![demo("a"), demo("b"), demo("c")]).unwrap();
+        let kept = ds.clone().excluding(&["b".into()]).unwrap();
+        let names: Vec<&str> = kept.demos().iter().map(|d| d.name()).collect();
+        assert_eq!(names, ["a", "c"]);
+        let e = ds
+            .clone()
+            .excluding(&["a".into(), "zz".into()])
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "no demonstration is named 'zz'; the demonstrations are: a, b, c"
+        );
+        let all = ["a", "b", "c"].map(String::from);
+        assert!(matches!(
+            ds.excluding(&all),
+            Err(MathError::NoDemonstrations)
         ));
     }
 

@@ -17,6 +17,8 @@ pub enum MathError {
     BadNoise(f64),
     #[error("the dataset has no demonstrations")]
     NoDemonstrations,
+    #[error("no demonstration is named '{name}'; the demonstrations are: {available}")]
+    UnknownDemonstration { name: String, available: String },
     #[error("the dataset has no degrees of freedom")]
     NoDofs,
     #[error("demonstration '{name}' has {frames} frame(s); at least 2 are needed")]

@@ -6,6 +6,7 @@ use serde::Serialize;
 use super::cpca::Cpca;
 use super::dataset::Dataset;
 use super::error::{MathError, Result};
+use super::inspect::Inspection;
 use super::loo::loo_nrmse;
 use super::nrmse::{primos_nrmse, promp_nrmse};
 use super::params::FitParams;
@@ -53,6 +54,60 @@ pub struct Evaluation {
     pub promp: PrompRow,
     pub primos: Vec<PrimosRow>,
     pub cpca: Vec<CpcaRow>,
+}
+
+/// The demonstration inspector's table (`eval --per-demo`, `experiment`), in the field order
+/// of the README.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PerDemoReport {
+    /// n_c of the table (the one asked for, capped at the rank).
+    pub per_demo_components: usize,
+    /// Why the scores are `null`, when they are.
+    pub per_demo_note: Option<String>,
+    pub per_demo: Vec<PerDemoRow>,
+}
+
+/// One demonstration of [`PerDemoReport`] (definitions in [`super::inspect`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PerDemoRow {
+    pub name: String,
+    pub frames: usize,
+    pub duration: f64,
+    pub nrmse: f64,
+    pub loo_nrmse: Option<f64>,
+    pub score: Option<f64>,
+    pub outlier: bool,
+    pub mahalanobis: f64,
+    pub alpha: Vec<f64>,
+}
+
+/// Runs the inspector to the end (every held-out error) with `components` principal movements.
+pub fn per_demo_report(
+    dataset: &Dataset,
+    params: &FitParams,
+    components: usize,
+) -> Result<PerDemoReport> {
+    let mut job = Inspection::new(dataset.clone(), params, components)?;
+    job.run_to_end()?;
+    Ok(PerDemoReport {
+        per_demo_components: job.components(),
+        per_demo_note: job.scores().err().map(|why| why.to_string()),
+        per_demo: job
+            .rows()
+            .iter()
+            .map(|r| PerDemoRow {
+                name: r.name.clone(),
+                frames: r.frames,
+                duration: r.duration,
+                nrmse: r.nrmse,
+                loo_nrmse: r.loo_nrmse,
+                score: r.score,
+                outlier: r.outlier,
+                mahalanobis: r.mahalanobis,
+                alpha: r.alpha.iter().copied().collect(),
+            })
+            .collect(),
+    })
 }
 
 /// What to evaluate.

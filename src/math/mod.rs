@@ -11,6 +11,7 @@ pub mod downdate;
 pub mod error;
 pub mod evaluation;
 pub mod gaussian;
+pub mod inspect;
 pub mod linalg;
 pub mod loo;
 pub mod nrmse;

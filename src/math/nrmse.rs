@@ -7,7 +7,7 @@ use super::basis::phases;
 use super::dataset::{Dataset, Demonstration};
 use super::error::{MathError, Result};
 use super::parallel;
-use super::primos::{NormalEquations, PrincipalMovements};
+use super::primos::{NormalEquations, PrincipalMovements, grid_equations};
 use super::promp::ProMp;
 use super::ridge::DemoFit;
 
@@ -222,27 +222,28 @@ pub fn primos_nrmse(
     pm: &PrincipalMovements,
     components: &[usize],
 ) -> Result<Vec<f64>> {
+    let per_demo = primos_squared_errors(dataset, promp, pm, components)?;
+    pooled_nrmse(&per_demo, components.len(), dataset)
+}
+
+/// The squared errors of every demonstration's PriMos reconstruction for each n_c in
+/// `components` (a row per demonstration, in dataset order).
+pub fn primos_squared_errors(
+    dataset: &Dataset,
+    promp: &ProMp,
+    pm: &PrincipalMovements,
+    components: &[usize],
+) -> Result<Vec<Vec<SquaredError>>> {
     let omega = pm.components(components.iter().copied().max().unwrap_or(1))?;
-    // one left side of Eq. 7 per time grid (the first demonstration on it has its ΦᵀΦ)
-    let grids = promp.grid_of().iter().copied().max().map_or(0, |g| g + 1);
-    let mut first = vec![usize::MAX; grids];
-    for (i, &g) in promp.grid_of().iter().enumerate() {
-        if first[g] == usize::MAX {
-            first[g] = i;
-        }
-    }
-    let equations = parallel::map(&first, |&i| {
-        NormalEquations::new(&omega, &promp.fits()[i].gram, pm.mean_weights())
-    });
+    let equations = grid_equations(promp, &omega, pm.mean_weights());
     let indices: Vec<usize> = (0..dataset.len()).collect();
-    let per_demo = parallel::map(&indices, |&i| {
+    parallel::map(&indices, |&i| {
         let (demo, fit) = (&dataset.demos()[i], &promp.fits()[i]);
         let eq = &equations[promp.grid_of()[i]];
         primos_errors(promp, demo, fit, pm.mean_weights(), &omega, components, eq)
     })
     .into_iter()
-    .collect::<Result<Vec<_>>>()?;
-    pooled_nrmse(&per_demo, components.len(), dataset)
+    .collect()
 }
 
 /// NRMSE of column c of per-demonstration errors (one row per demonstration), pooled over all

@@ -284,6 +284,44 @@ impl NormalEquations {
     }
 }
 
+/// Eq. 7's equations for Ω and ω̄ on every time grid of a ProMP fit, indexed like
+/// [`ProMp::grid_of`] (the first demonstration on a grid gives its ΦᵀΦ).
+pub fn grid_equations(
+    promp: &ProMp,
+    omega: &DMatrix<f64>,
+    mean: &DVector<f64>,
+) -> Vec<NormalEquations> {
+    let grids = promp.grid_of().iter().copied().max().map_or(0, |g| g + 1);
+    let mut first = vec![usize::MAX; grids];
+    for (i, &g) in promp.grid_of().iter().enumerate() {
+        if first[g] == usize::MAX {
+            first[g] = i;
+        }
+    }
+    super::parallel::map(&first, |&i| {
+        NormalEquations::new(omega, &promp.fits()[i].gram, mean)
+    })
+}
+
+/// α of every demonstration of a ProMP fit (Eq. 7) for Ω and ω̄, in dataset order.
+pub fn alphas_of(
+    promp: &ProMp,
+    omega: &DMatrix<f64>,
+    mean: &DVector<f64>,
+) -> Result<Vec<DVector<f64>>> {
+    let equations = grid_equations(promp, omega, mean);
+    let ridge = promp.params().ridge();
+    let k = [omega.ncols()];
+    let indices: Vec<usize> = (0..promp.fits().len()).collect();
+    super::parallel::map(&indices, |&i| {
+        let eq = &equations[promp.grid_of()[i]];
+        let mut a = eq.alphas(&promp.fits()[i], ridge, &k)?;
+        Ok(a.pop().unwrap_or_else(|| DVector::zeros(omega.ncols())))
+    })
+    .into_iter()
+    .collect()
+}
+
 /// Solves a symmetric positive definite system, falling back to LU; `None` if singular.
 pub(crate) fn solve_spd(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
     let x = match a.clone().cholesky() {

@@ -9,7 +9,7 @@ use super::dataset::Dataset;
 use super::error::{MathError, Result};
 use super::gaussian::Gaussian;
 use super::params::FitParams;
-use super::primos::{PrincipalMovements, alpha, weights_of};
+use super::primos::{PrincipalMovements, alphas_of, weights_of};
 use super::promp::ProMp;
 use super::rng::Rng;
 use super::trajectory::Synthesizer;
@@ -64,12 +64,7 @@ impl ProPrimos {
         nc: usize,
     ) -> Result<Self> {
         let omega = pm.components(nc)?;
-        let ridge = promp.params().ridge();
-        let alphas = promp
-            .fits()
-            .iter()
-            .map(|f| alpha(&omega, pm.mean_weights(), f, ridge))
-            .collect::<Result<Vec<_>>>()?;
+        let alphas = alphas_of(promp, &omega, pm.mean_weights())?;
         let alpha = alpha_gaussian(&alphas, nc)?;
         let eigenvalues = (0..nc)
             .map(|c| pm.eigenvalues().get(c).copied().unwrap_or(0.0))
@@ -315,6 +310,7 @@ pub fn condition_weights(
 mod tests {
     use super::*;
     use crate::math::basis::phases;
+    use crate::math::primos::alpha;
     use crate::math::synthetic::wave_dataset;
     use crate::math::trajectory::TimeGrid;
 
