@@ -58,6 +58,14 @@ pub const SAMPLE: Rgba = ORANGE.with_alpha(120);
 pub const SAMPLE_PATH: Rgba = ORANGE.with_alpha(153);
 /// Via-points.
 pub const VIA: Rgba = RED;
+/// The demonstration selected in the inspector: its curve and its reconstruction.
+pub const SELECTED: Rgba = GREEN;
+/// Demonstrations flagged as outliers (their marker in the α map, their flag in the table).
+pub const OUTLIER: Rgba = RED;
+/// The α map's colour scale of held-out errors, lowest to highest, and points not (yet) scored.
+pub const ERROR_LOW: Rgba = BLUE;
+pub const ERROR_HIGH: Rgba = ORANGE;
+pub const UNSCORED: Rgba = LIGHT_GREY;
 /// ω̄ ± Ω_i of a shown principal movement.
 pub const PRINCIPAL: Rgba = PURPLE;
 /// The playback phase line.

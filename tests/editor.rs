@@ -741,3 +741,99 @@ fn many_demonstrations_are_drawn_as_their_spread() {
         40
     );
 }
+
+/// Clicks at `pos` (move, press, release).
+fn click_at(h: &mut Harness<'_, PrimosApp>, pos: egui::Pos2) {
+    pointer(h, pos, None);
+    h.run();
+    pointer(h, pos, Some(true));
+    h.run();
+    pointer(h, pos, Some(false));
+    h.run();
+}
+
+#[test]
+fn unticking_a_demonstration_refits_without_it() {
+    let mut h = harness();
+    h.get_by_label("Demonstrations").click();
+    h.run_steps(3);
+    let mean_before = h.state().editor().band().0.clone();
+    h.get_by_label("use pour_04").click();
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.editor().model().demo_count(), 15, "{:?}", app.message());
+    assert!(!app.editor().used()[4]);
+    let mean_after = &app.editor().band().0;
+    assert!(
+        (mean_after - &mean_before).abs().max() > 1e-6,
+        "the plotted mean follows"
+    );
+    // the held-out errors start again for the 15, a step per frame
+    let job = app.editor().inspection().unwrap();
+    assert_eq!(job.total_steps(), 15);
+    assert!(job.done_steps() < 15);
+    h.get_by_label("use pour_04").click();
+    h.run_steps(3);
+    assert_eq!(h.state().editor().model().demo_count(), 16);
+}
+
+#[test]
+fn held_out_errors_fill_in_over_frames_and_clicking_the_alpha_map_selects() {
+    let mut h = harness();
+    assert_eq!(
+        h.state().editor().inspection().unwrap().done_steps(),
+        0,
+        "nothing runs while the tab is closed"
+    );
+    h.get_by_label("Demonstrations").click();
+    h.run_steps(2);
+    let job = h.state().editor().inspection().unwrap();
+    assert!(
+        job.done_steps() < job.total_steps(),
+        "one held-out step per frame"
+    );
+    h.get_by_label_contains("held-out errors");
+    h.run_steps(20);
+    assert!(h.state().editor().inspection().unwrap().is_done());
+    h.run();
+    h.get_by_label("No demonstration stands out.");
+
+    // the point of pour_07 in the α map (α1, α2)
+    let a = h.state().editor().demo_alphas()[7].clone();
+    let tr = h
+        .state()
+        .state()
+        .demos
+        .map_transform
+        .expect("the map is drawn");
+    let pos = tr.position_from_point(&egui_plot::PlotPoint::new(a[0], a[1]));
+    click_at(&mut h, pos);
+    assert_eq!(
+        h.state().editor().selected_demo(),
+        Some(7),
+        "{:?}",
+        h.state().message()
+    );
+    h.get_by_label("Selected: pour_07");
+
+    // the joint plots draw it (and its reconstruction) in every plot
+    h.get_by_label("Joint plots").click();
+    h.run();
+    let drawn = h.state().state().plots.selection_drawn().to_vec();
+    assert_eq!(drawn.len(), h.state().state().plots.frames().len());
+    assert!(!drawn.is_empty());
+
+    // set the sliders to its α: the current trajectory is its reconstruction
+    h.get_by_label("Demonstrations").click();
+    h.run();
+    h.get_by_label("Set sliders to its α").click();
+    h.run();
+    let e = h.state().editor();
+    let rec = e.selected_reconstruction().unwrap();
+    assert!((e.current() - rec).abs().max() < 1e-8);
+    // play it on the arm
+    h.get_by_label("Play on the arm").click();
+    h.step();
+    assert_eq!(h.state().editor().replaying(), Some(7));
+    assert!(h.state().playing());
+}

@@ -103,6 +103,17 @@ pub enum Action {
     Export(ExportKind),
     StartAnalysis,
     StopAnalysis,
+    /// Use demonstration `demo` in the fit or leave it out (refits).
+    SetUsed {
+        demo: usize,
+        used: bool,
+    },
+    /// Select a demonstration in the inspector (or none).
+    SelectDemo(Option<usize>),
+    /// The sliders to a demonstration's α.
+    SlidersToDemo(usize),
+    /// Play a demonstration's recorded joints on the arm.
+    ReplayDemo(usize),
     ShowTab(Tab),
     DismissMessage,
 }
@@ -133,6 +144,8 @@ pub enum AppError {
     Download { file: String, reason: String },
     #[error("the analysis needs demonstrations: load some first")]
     AnalysisNeedsData,
+    #[error("could not refit without {name}: {source}")]
+    LeaveOut { name: String, source: MathError },
 }
 
 /// What a successful action does to the message bar.
@@ -190,6 +203,17 @@ impl PrimosApp {
     }
 
     /// The message bar's one writer.
+    /// The name of demonstration `i` for messages.
+    fn demo_name(&self, i: usize) -> String {
+        self.editor
+            .dataset()
+            .and_then(|d| d.demos().get(i))
+            .map_or_else(
+                || format!("demonstration {}", i + 1),
+                |d| d.name().to_string(),
+            )
+    }
+
     pub(super) fn report(&mut self, outcome: Outcome) {
         match outcome {
             Ok(Feedback::Quiet) => {}
@@ -285,6 +309,45 @@ impl PrimosApp {
                 value,
             } => quiet(self.editor.move_via(index, phase, value)),
             Action::RemoveVia(i) => quiet(self.editor.remove_via(i)),
+            Action::SetUsed { demo, used } => {
+                let name = self.demo_name(demo);
+                self.editor
+                    .set_used(demo, used)
+                    .map(|()| Feedback::Quiet)
+                    .map_err(|source| match used {
+                        true => AppError::Fit(source),
+                        false => AppError::LeaveOut { name, source },
+                    })
+            }
+            Action::SelectDemo(demo) => {
+                self.editor.select(demo);
+                Ok(Feedback::Quiet)
+            }
+            Action::SlidersToDemo(demo) => {
+                self.clocks.stop_sweep();
+                let missed = self.editor.sliders_to_demo(demo)?;
+                let scale = 1.0
+                    + self
+                        .editor
+                        .demo_alphas()
+                        .get(demo)
+                        .map_or(0.0, |a| a.norm());
+                Ok(if missed > 1e-6 * scale {
+                    Feedback::Notice(format!(
+                        "the via-points keep the sliders from reaching the α of {}: they are as close as the via-points allow",
+                        self.demo_name(demo)
+                    ))
+                } else {
+                    Feedback::Quiet
+                })
+            }
+            Action::ReplayDemo(demo) => {
+                self.editor.replay(demo);
+                if !self.clocks.playing() {
+                    self.clocks.toggle_play();
+                }
+                Ok(Feedback::Quiet)
+            }
             Action::TogglePlay => {
                 self.clocks.toggle_play();
 

@@ -123,6 +123,14 @@ impl PrimosApp {
                 self.report(Err(e.into()));
             }
         }
+        // the inspector's held-out errors: one per frame, like the analysis, while its tab is
+        // open (nobody waits for them otherwise; an idle editor stays idle)
+        if self.tab == super::Tab::Demonstrations && self.editor.inspection_pending() {
+            if let Err(e) = self.editor.step_inspection() {
+                self.report(Err(e.into()));
+            }
+            ctx.request_repaint();
+        }
         if let Some(run) = self.analysis.as_mut()
             && run.running()
         {

@@ -30,6 +30,7 @@ use panels::alpha::AlphaPanel;
 use panels::analysis::{AnalysisPanel, AnalysisRun};
 use panels::arm::ArmPanel;
 use panels::data::DataPanel;
+use panels::demos::DemosPanel;
 use panels::export::ExportPanel;
 use panels::fit::FitPanel;
 use panels::menu::MenuPanel;
@@ -53,6 +54,7 @@ pub struct State {
     pub export: ExportPanel,
     pub robot: RobotPanel,
     pub arm: ArmPanel,
+    pub demos: DemosPanel,
     #[serde(skip)]
     pub menu: MenuPanel,
     #[serde(skip)]
@@ -71,6 +73,7 @@ pub struct State {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Tab {
     Plots,
+    Demonstrations,
     Analysis,
 }
 
@@ -239,7 +242,11 @@ impl PrimosApp {
             });
         egui::CentralPanel::default().show(ui, |ui| {
             ui.horizontal(|ui| {
-                for (t, label) in [(Tab::Plots, "Joint plots"), (Tab::Analysis, "Analysis")] {
+                for (t, label) in [
+                    (Tab::Plots, "Joint plots"),
+                    (Tab::Demonstrations, "Demonstrations"),
+                    (Tab::Analysis, "Analysis"),
+                ] {
                     if ui.selectable_label(*tab == t, label).clicked() {
                         a.push(Action::ShowTab(t));
                     }
@@ -249,6 +256,7 @@ impl PrimosApp {
             ui.separator();
             match tab {
                 Tab::Plots => state.plots.ui(ui, editor, &state.plot, a),
+                Tab::Demonstrations => state.demos.ui(ui, editor, a),
                 Tab::Analysis => state.analysis.ui(ui, editor, analysis.as_ref(), a),
             }
         });

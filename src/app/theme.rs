@@ -20,6 +20,21 @@ pub const SPREAD_OUTER: Color32 = color(theme::SPREAD_OUTER);
 pub const SPREAD_INNER: Color32 = color(theme::SPREAD_INNER);
 pub const SPREAD_MEDIAN: Color32 = color(theme::SPREAD_MEDIAN);
 pub const VIA: Color32 = color(theme::VIA);
+pub const SELECTED: Color32 = color(theme::SELECTED);
+pub const OUTLIER: Color32 = color(theme::OUTLIER);
+pub const UNSCORED: Color32 = color(theme::UNSCORED);
+
+/// The α map's colour of a held-out error at `t` ∈ [0, 1] of the shown range (low to high).
+pub fn error_scale(t: f64) -> Color32 {
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * t).round() as u8;
+    let (lo, hi) = (theme::ERROR_LOW, theme::ERROR_HIGH);
+    Color32::from_rgb(mix(lo.r, hi.r), mix(lo.g, hi.g), mix(lo.b, hi.b))
+}
 pub const PRINCIPAL: Color32 = color(theme::PRINCIPAL);
 pub const PLAYBACK: Color32 = color(theme::PLAYBACK);
 pub const LEAVE_ONE_OUT: Color32 = color(theme::LEAVE_ONE_OUT);

@@ -185,6 +185,11 @@ impl Inspection {
         })
     }
 
+    /// The demonstrations inspected (those of the fit).
+    pub fn dataset(&self) -> &Dataset {
+        &self.dataset
+    }
+
     /// The n_c used.
     pub fn components(&self) -> usize {
         self.components

@@ -74,6 +74,43 @@ impl ProMp {
         })
     }
 
+    /// The fit of the demonstrations `keep` (indices into this fit, in the order given) alone:
+    /// each demonstration's weights do not depend on the others, so nothing is refitted; the
+    /// mean is theirs. `None` when `keep` is empty or names a demonstration this fit lacks.
+    pub fn subset(&self, keep: &[usize]) -> Option<Self> {
+        if keep.is_empty() || keep.iter().any(|&i| i >= self.fits.len()) {
+            return None;
+        }
+        let fits: Vec<DemoFit> = keep.iter().map(|&i| self.fits[i].clone()).collect();
+        let mut mean = DVector::zeros(self.weight_dim());
+        for f in &fits {
+            mean += &f.weights;
+        }
+        mean /= fits.len() as f64;
+        // grid indices renumbered densely, in order of first use
+        let mut renumber = vec![usize::MAX; self.grid_of.iter().max().map_or(0, |g| g + 1)];
+        let mut next = 0;
+        let grid_of = keep
+            .iter()
+            .map(|&i| {
+                let g = &mut renumber[self.grid_of[i]];
+                if *g == usize::MAX {
+                    *g = next;
+                    next += 1;
+                }
+                *g
+            })
+            .collect();
+        Some(Self {
+            params: self.params,
+            basis: self.basis.clone(),
+            dofs: self.dofs,
+            fits,
+            mean,
+            grid_of,
+        })
+    }
+
     /// Fit parameters.
     pub fn params(&self) -> &FitParams {
         &self.params
@@ -126,6 +163,25 @@ impl ProMp {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_subset_equals_fitting_those_demonstrations_alone() {
+        let ds = crate::math::synthetic::wave_dataset(7, 2, 30).unwrap();
+        let params = FitParams::new(6, None, 1e-6).unwrap();
+        let full = ProMp::fit(&ds, &params).unwrap();
+        let keep = [5, 1, 2];
+        let sub = full.subset(&keep).unwrap();
+        let alone = Dataset::new(
+            ds.dofs().to_vec(),
+            keep.iter().map(|&i| ds.demos()[i].clone()).collect(),
+        )
+        .unwrap();
+        let direct = ProMp::fit(&alone, &params).unwrap();
+        assert_eq!(sub.fits(), direct.fits());
+        assert!((sub.mean() - direct.mean()).abs().max() < 1e-14);
+        assert_eq!(sub.grid_of(), direct.grid_of());
+        assert!(full.subset(&[]).is_none() && full.subset(&[7]).is_none());
+    }
 
     #[test]
     fn shared_time_grids_give_the_fits_of_one_demonstration_at_a_time() {

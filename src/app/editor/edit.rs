@@ -36,7 +36,8 @@ impl Editor {
     }
 
     /// Only Ψ(ω̄ + Ωα): what a slider move costs.
-    fn update_trajectory(&mut self) -> Result<(), MathError> {
+    pub(super) fn update_trajectory(&mut self) -> Result<(), MathError> {
+        self.end_replay();
         let w = self.model.weights(&self.alpha())?;
         self.synth
             .trajectory_into(w.as_slice(), &mut self.current)?;
@@ -204,7 +205,9 @@ impl Editor {
 
     /// Joint values of the robot at the playback phase.
     pub fn robot_pose(&self) -> Vec<f64> {
-        pose_from_frame(&self.robot, &self.mapping, &self.frame_at(self.phase))
+        self.replay_pose().unwrap_or_else(|| {
+            pose_from_frame(&self.robot, &self.mapping, &self.frame_at(self.phase))
+        })
     }
 
     /// Path of the robot's end effector along a trajectory (world positions, every other step).

@@ -4,6 +4,7 @@
 //! trajectory, the band, the samples, the end-effector paths), so they never disagree. Testable
 //! without a UI (`tests.rs`).
 
+mod demos;
 mod edit;
 mod export;
 #[cfg(test)]
@@ -15,6 +16,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::math::conditioning::ViaPoint;
+use crate::math::inspect::Inspection;
 use crate::math::synthetic::{POURING_DEMOS, pouring_dataset};
 use crate::math::trajectory::{Synthesizer, TimeGrid};
 use crate::math::{Dataset, FitParams, Gaussian, MathError, ProMp, ProPrimos};
@@ -113,6 +115,18 @@ pub struct Editor {
     ee_current: Vec<[f32; 3]>,
     /// The principal movement drawn in the plots: component c and Ψ(ω̄ ± Ω_c).
     principal: Option<(usize, Band)>,
+    /// Which demonstrations the fit uses (the others are shown, not fitted).
+    used: Vec<bool>,
+    /// α (Eq. 7, the model's n_c) of every demonstration, used or not.
+    demo_alphas: Vec<DVector<f64>>,
+    /// The per-demonstration errors of the used ones, a held-out step at a time.
+    inspection: Option<Inspection>,
+    /// Why the held-out errors stopped, when one failed.
+    inspection_error: Option<String>,
+    /// The demonstration picked in the table or the α map, and its reconstruction on the grid.
+    selected: Option<(usize, DMatrix<f64>)>,
+    /// The demonstration whose recorded joints the arm plays instead of the sliders' trajectory.
+    replay: Option<usize>,
 }
 
 impl Editor {
@@ -129,14 +143,29 @@ impl Editor {
         robot: Arc<Robot>,
         settings: FitSettings,
     ) -> Result<Self, MathError> {
-        let (model, explained, promp_factor, promp_mean) = fit(&dataset, &settings)?;
+        let used = vec![true; dataset.len()];
+        Self::fitted(dataset, used, dataset_name, robot, settings)
+    }
+
+    /// Fits the demonstrations marked in `used`.
+    fn fitted(
+        dataset: Dataset,
+        used: Vec<bool>,
+        dataset_name: String,
+        robot: Arc<Robot>,
+        settings: FitSettings,
+    ) -> Result<Self, MathError> {
+        let f = fit(&dataset, &used, &settings)?;
         let visible = vec![true; dataset.len()];
         let duration = dataset.mean_duration();
-        let mut editor = Self::assemble(model, explained, Some(dataset), dataset_name, robot)?;
+        let mut editor = Self::assemble(f.model, f.explained, Some(dataset), dataset_name, robot)?;
         editor.settings = settings;
         editor.visible = visible;
         editor.duration = duration;
-        editor.promp_band = Some(editor.synth.band(&promp_mean, &promp_factor, 0.0)?);
+        editor.used = used;
+        editor.demo_alphas = f.demo_alphas;
+        editor.inspection = Some(f.inspection);
+        editor.promp_band = Some(editor.synth.band(&f.promp_mean, &f.promp_factor, 0.0)?);
         Ok(editor)
     }
 
@@ -207,6 +236,12 @@ impl Editor {
             mapping,
             ee_current: Vec::new(),
             principal: None,
+            used: Vec::new(),
+            demo_alphas: Vec::new(),
+            inspection: None,
+            inspection_error: None,
+            selected: None,
+            replay: None,
         };
         editor.update_distribution()?;
         Ok(editor)
@@ -216,11 +251,17 @@ impl Editor {
     /// components that remain, the via-points, playback, visibility, mapping and samples. On
     /// failure `self` is unchanged.
     pub fn refit(&mut self, settings: FitSettings) -> Result<(), MathError> {
+        self.refit_with(settings, self.used.clone())
+    }
+
+    /// [`Self::refit`] on the demonstrations marked in `used`.
+    fn refit_with(&mut self, settings: FitSettings, used: Vec<bool>) -> Result<(), MathError> {
         let Some(dataset) = &self.dataset else {
             return Err(MathError::NoDemonstrations);
         };
-        let mut next = Self::new(
+        let mut next = Self::fitted(
             dataset.clone(),
+            used,
             self.dataset_name.clone(),
             self.robot.clone(),
             settings,
@@ -244,6 +285,7 @@ impl Editor {
         if let Some((c, _)) = self.principal {
             next.show_principal(Some(c));
         }
+        next.select(self.selected_demo());
         *self = next;
         Ok(())
     }
@@ -395,18 +437,46 @@ impl Editor {
     }
 }
 
-type Fit = (ProPrimos, Vec<f64>, DMatrix<f64>, DVector<f64>);
+/// A fit of the used demonstrations and what the editor shows of it.
+struct Fit {
+    model: ProPrimos,
+    explained: Vec<f64>,
+    /// The full ProMP's mean and covariance factor (centred weights / √m).
+    promp_mean: DVector<f64>,
+    promp_factor: DMatrix<f64>,
+    demo_alphas: Vec<DVector<f64>>,
+    inspection: Inspection,
+}
 
-fn fit(dataset: &Dataset, settings: &FitSettings) -> Result<Fit, MathError> {
+fn fit(dataset: &Dataset, used: &[bool], settings: &FitSettings) -> Result<Fit, MathError> {
     let params = FitParams::new(settings.basis, settings.width, settings.ridge)?;
-    let promp = ProMp::fit(dataset, &params)?;
+    // every demonstration's weights (they do not depend on the others), then the used ones'
+    let all = ProMp::fit(dataset, &params)?;
+    let keep: Vec<usize> = (0..dataset.len())
+        .filter(|&i| used.get(i).copied().unwrap_or(true))
+        .collect();
+    let promp = all.subset(&keep).ok_or(MathError::NoDemonstrations)?;
+    let fitted = Dataset::new(
+        dataset.dofs().to_vec(),
+        keep.iter().map(|&i| dataset.demos()[i].clone()).collect(),
+    )?;
     let pm = crate::math::PrincipalMovements::fit(&promp);
     let nc = settings.components.clamp(1, promp.weight_dim());
-    let model = ProPrimos::from_fits(dataset, &promp, &pm, nc)?;
+    let model = ProPrimos::from_fits(&fitted, &promp, &pm, nc)?;
     let explained = (1..=nc)
         .map(|k| pm.explained_variance(k) - pm.explained_variance(k - 1))
         .collect();
-    // factor of the full ProMP covariance: centred weights / √m
-    let factor = promp.centred_weights() / (dataset.len() as f64).sqrt();
-    Ok((model, explained, factor, promp.mean().clone()))
+    let demo_alphas =
+        crate::math::primos::alphas_of(&all, model.components(), model.mean_weights())?;
+    let promp_factor = promp.centred_weights() / (keep.len() as f64).sqrt();
+    let promp_mean = promp.mean().clone();
+    let inspection = Inspection::from_fit(fitted, promp, &pm, nc)?;
+    Ok(Fit {
+        model,
+        explained,
+        promp_mean,
+        promp_factor,
+        demo_alphas,
+        inspection,
+    })
 }

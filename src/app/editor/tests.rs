@@ -200,3 +200,105 @@ fn the_principal_movement_shown_is_the_mean_plus_and_minus_its_column() {
     e.show_principal(Some(99));
     assert_eq!(e.shown_principal(), None);
 }
+
+#[test]
+fn leaving_a_demonstration_out_refits_on_the_others_and_keeps_its_alpha_shown() {
+    let mut e = editor();
+    let before = e.model().mean_weights().clone();
+    e.set_used(3, false).unwrap();
+    assert_eq!(e.model().demo_count(), 15);
+    assert_eq!(e.used().iter().filter(|u| !**u).count(), 1);
+    assert_eq!(e.fitted_dataset().unwrap().len(), 15);
+    // the model is the one of the other 15, fitted from scratch
+    let ds = e.dataset().unwrap();
+    let others = crate::math::Dataset::new(
+        ds.dofs().to_vec(),
+        (0..16)
+            .filter(|&i| i != 3)
+            .map(|i| ds.demos()[i].clone())
+            .collect(),
+    )
+    .unwrap();
+    let s = FitSettings::default();
+    let params = crate::math::FitParams::new(s.basis, s.width, s.ridge).unwrap();
+    let direct = crate::math::ProPrimos::fit(&others, &params, s.components).unwrap();
+    assert!(
+        (e.model().mean_weights() - direct.mean_weights())
+            .abs()
+            .max()
+            < 1e-9
+    );
+    assert!((e.model().mean_weights() - &before).abs().max() > 1e-6);
+    // every demonstration keeps an α under the model, the left-out one too
+    assert_eq!(e.demo_alphas().len(), 16);
+    assert!(e.inspection_row(3).is_none() && e.inspection_row(4).is_some());
+    // the last demonstration cannot be left out; the editor stays as it was
+    let mut one = editor();
+    for i in 0..15 {
+        one.set_used(i, false).unwrap();
+    }
+    assert!(one.set_used(15, false).is_err());
+    assert_eq!(one.model().demo_count(), 1);
+}
+
+#[test]
+fn a_selected_demonstration_is_reconstructed_and_the_sliders_reach_its_alpha() {
+    let mut e = editor();
+    e.select(Some(5));
+    let alpha = e.demo_alphas()[5].clone();
+    // its α is Eq. 7's for its own fit
+    let fit = crate::math::ridge::fit_demo(
+        e.model().basis(),
+        e.model().params().ridge(),
+        &e.dataset().unwrap().demos()[5],
+    )
+    .unwrap();
+    let m = e.model();
+    let direct =
+        crate::math::primos::alpha(m.components(), m.mean_weights(), &fit, m.params().ridge())
+            .unwrap();
+    assert!((&alpha - &direct).abs().max() < 1e-9);
+    let rec = e.selected_reconstruction().unwrap().clone();
+    assert!((&rec - trajectory_of(&e, &alpha)).abs().max() < 1e-9);
+    let missed = e.sliders_to_demo(5).unwrap();
+    assert!(missed < 1e-9, "{missed}");
+    assert!((e.current() - &rec).abs().max() < 1e-8);
+    assert_eq!(e.selected_demo(), Some(5));
+}
+
+#[test]
+fn replay_plays_the_recorded_joints_over_the_demonstrations_duration() {
+    let mut e = editor();
+    let demo = e.dataset().unwrap().demos()[2].clone();
+    e.replay(2);
+    assert_eq!(e.replaying(), Some(2));
+    assert_eq!(e.duration(), demo.duration());
+    // at phase 1 the arm is at the last recorded frame
+    e.set_phase(1.0);
+    let last: Vec<f64> = demo.q().row(demo.frames() - 1).iter().copied().collect();
+    let want = crate::robot::mapping::pose_from_frame(e.robot(), e.mapping(), &last);
+    assert!(
+        e.robot_pose()
+            .iter()
+            .zip(&want)
+            .all(|(a, b)| (a - b).abs() < 1e-12)
+    );
+    // a slider move hands the arm back to the sliders' trajectory
+    e.set_slider(0, 1.0).unwrap();
+    assert_eq!(e.replaying(), None);
+}
+
+#[test]
+fn held_out_errors_come_one_step_at_a_time() {
+    let mut e = editor();
+    assert!(e.inspection_pending());
+    let total = e.inspection().unwrap().total_steps();
+    assert_eq!(total, 16);
+    e.step_inspection().unwrap();
+    assert_eq!(e.inspection().unwrap().done_steps(), 1);
+    for _ in 1..total {
+        e.step_inspection().unwrap();
+    }
+    assert!(!e.inspection_pending());
+    assert!(e.inspection_row(0).unwrap().loo_nrmse.is_some());
+}

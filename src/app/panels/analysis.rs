@@ -27,7 +27,8 @@ impl AnalysisRun {
     /// The analysis of the editor's demonstrations with its fit settings; `None` without
     /// demonstrations.
     pub fn start(editor: &Editor) -> Option<Result<Self, MathError>> {
-        let dataset = editor.dataset()?;
+        // the demonstrations the fit uses: leaving one out in the inspector changes these too
+        let dataset = editor.fitted_dataset()?;
         let s = editor.settings();
         let params = match FitParams::new(s.basis, s.width, s.ridge) {
             Ok(p) => p,

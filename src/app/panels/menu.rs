@@ -65,6 +65,12 @@ impl MenuPanel {
             ui.menu_button("View", |ui| {
                 item(ui, "Reset 3D view", Action::FrameCamera, actions);
                 item(ui, "Joint plots", Action::ShowTab(Tab::Plots), actions);
+                item(
+                    ui,
+                    "Demonstrations",
+                    Action::ShowTab(Tab::Demonstrations),
+                    actions,
+                );
                 item(ui, "Analysis", Action::ShowTab(Tab::Analysis), actions);
             });
         });

@@ -6,6 +6,7 @@ pub mod alpha;
 pub mod analysis;
 pub mod arm;
 pub mod data;
+pub mod demos;
 pub mod export;
 pub mod fit;
 pub mod menu;

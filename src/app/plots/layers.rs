@@ -33,7 +33,8 @@ impl<'a> Layers<'a> {
         m.column(self.dof).iter().copied().collect()
     }
 
-    pub fn draw<'p>(&self, pu: &mut PlotUi<'p>)
+    /// Draws every layer; `true` when the selected demonstration was among them.
+    pub fn draw<'p>(&self, pu: &mut PlotUi<'p>) -> bool
     where
         'a: 'p,
     {
@@ -49,6 +50,7 @@ impl<'a> Layers<'a> {
                 )),
             }
         }
+        let selection_drawn = self.draw_selected(pu);
         if self.options.show_promp_band
             && let Some((mean, sd)) = e.promp_band()
         {
@@ -107,6 +109,7 @@ impl<'a> Layers<'a> {
                     .color(theme::VIA),
             );
         }
+        selection_drawn
     }
 }
 
@@ -154,6 +157,53 @@ pub fn demo_lines(editor: &Editor, dof: usize) -> Vec<Vec<PlotPoint>> {
                 .map(|k| PlotPoint::new((t[k] - t[0]) / span * duration, column[k]))
                 .collect()
         })
+        .collect()
+}
+
+impl Layers<'_> {
+    /// The demonstration selected in the inspector, every frame of it, and its reconstruction
+    /// Ψ(ω̄ + Ωα_i) (dashed), over the faint layers.
+    fn draw_selected(&self, pu: &mut PlotUi<'_>) -> bool {
+        let e = self.editor;
+        let Some(i) = e.selected_demo() else {
+            return false;
+        };
+        let Some(demo) = e.dataset().and_then(|d| d.demos().get(i)) else {
+            return false;
+        };
+        pu.line(
+            Line::new(
+                format!("{} (selected)", demo.name()),
+                egui_plot::PlotPoints::Owned(selected_line(e, i, self.dof)),
+            )
+            .color(theme::SELECTED)
+            .width(CURRENT_WIDTH),
+        );
+        if let Some(rec) = e.selected_reconstruction() {
+            pu.line(
+                Line::new(
+                    format!("{} reconstructed", demo.name()),
+                    series(self.xs, self.column(rec)),
+                )
+                .color(theme::SELECTED)
+                .style(egui_plot::LineStyle::dashed_dense()),
+            );
+        }
+        true
+    }
+}
+
+/// Every frame of demonstration `i` for DoF `dof`, on the shown duration (as the faint lines).
+pub fn selected_line(editor: &Editor, i: usize, dof: usize) -> Vec<PlotPoint> {
+    let Some(demo) = editor.dataset().and_then(|d| d.demos().get(i)) else {
+        return Vec::new();
+    };
+    let t = demo.t();
+    let span = (t[t.len() - 1] - t[0]).max(1e-12);
+    let duration = editor.duration();
+    t.iter()
+        .zip(demo.q().column(dof).iter())
+        .map(|(tk, v)| PlotPoint::new((tk - t[0]) / span * duration, *v))
         .collect()
 }
 

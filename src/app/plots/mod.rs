@@ -66,6 +66,8 @@ pub struct JointPlots {
     drag_pos: Option<egui::Pos2>,
     /// Screen transform of each joint plot drawn in the last frame (DoF, transform).
     frames: Vec<(usize, PlotTransform)>,
+    /// The DoFs whose plot drew the selected demonstration in the last frame.
+    selection_drawn: Vec<usize>,
     /// Counts loads of data: a new count gives the plots fresh bounds.
     generation: u64,
     /// Per DoF, the prepared demonstrations and samples.
@@ -95,12 +97,19 @@ struct PlotInput {
     drag_started: bool,
     dragged: bool,
     drag_stopped: bool,
+    /// The selected demonstration was drawn.
+    selection_drawn: bool,
 }
 
 impl JointPlots {
     /// Where each plot was drawn last frame: lets tests and tools click at a (time, value).
     pub fn frames(&self) -> &[(usize, PlotTransform)] {
         &self.frames
+    }
+
+    /// The DoFs whose plot drew the selected demonstration (and its reconstruction) last frame.
+    pub fn selection_drawn(&self) -> &[usize] {
+        &self.selection_drawn
     }
 
     /// New data: plots start with fresh bounds, no via is being dragged.
@@ -130,6 +139,7 @@ impl JointPlots {
             return;
         }
         let previous = std::mem::take(&mut self.frames);
+        self.selection_drawn.clear();
         let height = (ui.available_height() / shown.len() as f32 - 6.0).max(60.0);
         let t = editor.times();
         let scale = editor.duration() / t.last().copied().unwrap_or(1.0).max(1e-9);
@@ -193,8 +203,9 @@ impl JointPlots {
                     .link_cursor(egui::Id::unique("joint plots"), [true, false])
                     .allow_drag(self.dragging_via.is_none() && !press_on_via)
                     .show(ui, |pu| {
-                        layers.draw(pu);
+                        let selection_drawn = layers.draw(pu);
                         PlotInput {
+                            selection_drawn,
                             transform: *pu.transform(),
                             pointer: pu.pointer_coordinate(),
                             clicked: pu.response().clicked(),
@@ -206,6 +217,9 @@ impl JointPlots {
                     .inner;
                 self.interact(ui, editor, dof, &input, actions);
                 self.frames.push((dof, input.transform));
+                if input.selection_drawn {
+                    self.selection_drawn.push(dof);
+                }
             }
         });
         self.faint = faint;
