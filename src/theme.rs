@@ -64,6 +64,7 @@ pub const SELECTED: Rgba = GREEN;
 pub const OUTLIER: Rgba = RED;
 /// The α map's colour scale of held-out errors, lowest to highest, and points not (yet) scored.
 pub const ERROR_LOW: Rgba = BLUE;
+pub const ERROR_MID: Rgba = Rgba::rgb(188, 189, 34);
 pub const ERROR_HIGH: Rgba = ORANGE;
 pub const UNSCORED: Rgba = LIGHT_GREY;
 /// ω̄ ± Ω_i of a shown principal movement.

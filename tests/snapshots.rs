@@ -53,6 +53,30 @@ fn editor_layout_matches_its_snapshot() {
     );
 }
 
+/// The Demonstrations tab once every held-out error is known, one demonstration selected.
+#[test]
+fn demonstrations_tab_matches_its_snapshot() {
+    if adapter().is_none() {
+        return;
+    }
+    let mut app = editor();
+    app.apply(Action::ShowTab(primos::app::Tab::Demonstrations));
+    app.apply(Action::SelectDemo(Some(7)));
+    let mut h = Harness::builder()
+        .with_size([1400.0, 860.0])
+        .wgpu()
+        .build_ui_state(|ui, app: &mut PrimosApp| app.show(ui), app);
+    h.run_steps(20);
+    assert!(h.state().editor().inspection().unwrap().is_done());
+    h.run();
+    h.snapshot_options(
+        "demonstrations",
+        &SnapshotOptions::new()
+            .threshold(2.0)
+            .max_failed_pixels(2000),
+    );
+}
+
 fn snapshot_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots")
 }

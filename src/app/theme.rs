@@ -31,8 +31,13 @@ pub fn error_scale(t: f64) -> Color32 {
     } else {
         0.0
     };
-    let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * t).round() as u8;
-    let (lo, hi) = (theme::ERROR_LOW, theme::ERROR_HIGH);
+    // two segments, low → mid → high, so the middle is not a grey mix of the ends
+    let (lo, hi, f) = if t < 0.5 {
+        (theme::ERROR_LOW, theme::ERROR_MID, 2.0 * t)
+    } else {
+        (theme::ERROR_MID, theme::ERROR_HIGH, 2.0 * t - 1.0)
+    };
+    let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * f).round() as u8;
     Color32::from_rgb(mix(lo.r, hi.r), mix(lo.g, hi.g), mix(lo.b, hi.b))
 }
 pub const PRINCIPAL: Color32 = color(theme::PRINCIPAL);

@@ -64,12 +64,13 @@ impl DemosPanel {
         selection_ui(ui, editor, actions);
         ui.separator();
         let rows: Vec<Option<&DemoRow>> = (0..m).map(|i| editor.inspection_row(i)).collect();
-        ui.columns(2, |cols| {
-            egui::ScrollArea::vertical()
-                .id_salt("demonstration table")
-                .show(&mut cols[0], |ui| self.table_ui(ui, editor, &rows, actions));
-            self.map_ui(&mut cols[1], editor, &rows, actions);
-        });
+        // the table above (scrolling past 45 % of the height), the α map below
+        egui::ScrollArea::both()
+            .id_salt("demonstration table")
+            .max_height(0.45 * ui.available_height())
+            .show(ui, |ui| self.table_ui(ui, editor, &rows, actions));
+        ui.separator();
+        self.map_ui(ui, editor, &rows, actions);
     }
 
     fn order(&self, editor: &Editor, rows: &[Option<&DemoRow>]) -> Vec<usize> {
@@ -237,6 +238,13 @@ impl DemosPanel {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &e| {
                 (l.min(e), h.max(e))
             });
+        if lo.is_finite() {
+            ui.weak(format!(
+                "Colour: held-out error from {lo:.4} (blue) to {hi:.4} (orange); ringed red: \
+                 outlier; ringed green: selected; diamond: the sliders' α; crosses: samples. \
+                 Click a point to select it."
+            ));
+        }
         let current = at(&editor.alpha());
         let samples: Vec<[f64; 2]> = editor.sample_alphas().iter().map(at).collect();
         let selected = editor.selected_demo();
