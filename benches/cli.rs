@@ -1,5 +1,6 @@
 //! The command line as a user runs it, whole process (start-up, reading, the math, the JSON):
-//! - `primos eval mocap_walk` (defaults; a synthetic set of the same shape without `../shared`);
+//! - `primos eval mocap_walk` (defaults; a synthetic set of the same shape without `../shared`),
+//!   and with `--per-demo --loo` (the demonstration inspector);
 //! - `primos eval` on 10 000 demonstrations × 8 DoF of ~40 frames, one CSV file each;
 //! - `primos eval --loo` on the same 10 000.
 //!
@@ -64,6 +65,10 @@ fn cli(c: &mut Criterion) {
     let mut group = c.benchmark_group("cli");
     group.sample_size(10);
     group.bench_function("eval mocap_walk", |b| b.iter(|| primos(&[eval, &walk])));
+    let (per_demo, loo) = (Path::new("--per-demo"), Path::new("--loo"));
+    group.bench_function("eval mocap_walk --per-demo --loo", |b| {
+        b.iter(|| primos(&[eval, &walk, per_demo, loo]))
+    });
 
     let many = tempfile::tempdir().unwrap();
     write_many(many.path(), 10_000);

@@ -3,7 +3,9 @@
 //! - the built-in pouring set, 7 plots, 10 samples;
 //! - the mocap walks (18 × ~600 × 62), 6 plots, 50 samples, the meshed Panda playing;
 //! - 200 demonstrations × 8 DoF (the `panda_reach_target` set), all 8 plots, 10 samples, the
-//!   meshed Panda; and the same with a slider moved every frame.
+//!   meshed Panda; and the same with a slider moved every frame;
+//! - the Demonstrations tab on the mocap walks while its held-out errors are computed (a frame
+//!   and one held-out step; restarted, untimed, when all are known).
 //!
 //! Without `../shared` the data sets are synthetic ones of the same shape (and the Panda the
 //! built-in one). Run: `cargo bench --bench editor`.
@@ -163,5 +165,33 @@ fn editor_frames(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, editor_frames);
+/// Frames of the Demonstrations tab, each computing one held-out error; when all are known the
+/// inspection starts again (a refit, not timed).
+fn inspector_frames(c: &mut Criterion) {
+    let mut app = app("mocap_walk", (18, 62, 600), 6, 50);
+    app.apply(Action::ShowTab(primos::app::Tab::Demonstrations));
+    let ctx = egui::Context::default();
+    let mut t = 0.0;
+    c.bench_function(
+        "editor/frame: Demonstrations tab, mocap, one held-out error per frame",
+        |b| {
+            b.iter_custom(|iters| {
+                let mut spent = std::time::Duration::ZERO;
+                for _ in 0..iters {
+                    if !app.editor().inspection_pending() {
+                        let settings = app.editor().settings().clone();
+                        app.editor_mut().refit(settings).expect("refits");
+                    }
+                    t += 1.0 / 60.0;
+                    let start = std::time::Instant::now();
+                    black_box(frame(&ctx, &mut app, t));
+                    spent += start.elapsed();
+                }
+                spent
+            })
+        },
+    );
+}
+
+criterion_group!(benches, editor_frames, inspector_frames);
 criterion_main!(benches);
