@@ -66,14 +66,25 @@ fn set_status(text: &str, failed: bool) {
 
 /// With `?selftest` in the URL: the built-in set fitted and sampled here, in wasm, written into
 /// `<pre id="selftest-model">` and `<pre id="selftest-samples">` so that a test can feed the
-/// model to the native `primos sample` and compare the bits.
+/// model to the native `primos sample` and compare the bits; and the set itself with its
+/// demonstration inspector's table (`selftest-demos`, `selftest-per-demo`), for the native
+/// `primos eval --per-demo` to be compared with.
 fn selftest() -> Result<(), String> {
-    use crate::io::{model_to_json, sample_trajectories, trajectories_to_json};
+    use crate::io::{
+        demos_to_json, model_to_json, sample_trajectories, to_json, trajectories_to_json,
+    };
+    use crate::math::evaluation::per_demo_report;
     use crate::math::synthetic::{POURING_DEMOS, pouring_dataset};
     use crate::math::{FitParams, ProPrimos};
     let dataset = pouring_dataset(POURING_DEMOS).map_err(|e| e.to_string())?;
     let model = ProPrimos::fit(&dataset, &FitParams::default(), 5).map_err(|e| e.to_string())?;
     let samples = sample_trajectories(&model, &SELFTEST_REQUEST).map_err(|e| e.to_string())?;
+    let per_demo = per_demo_report(
+        &dataset,
+        &FitParams::default(),
+        crate::math::inspect::DEFAULT_COMPONENTS,
+    )
+    .map_err(|e| e.to_string())?;
     let document = web_sys::window()
         .and_then(|w| w.document())
         .ok_or("no document")?;
@@ -86,6 +97,14 @@ fn selftest() -> Result<(), String> {
         (
             "selftest-samples",
             trajectories_to_json(&samples).map_err(|e| e.to_string())?,
+        ),
+        (
+            "selftest-demos",
+            demos_to_json(&dataset).map_err(|e| e.to_string())?,
+        ),
+        (
+            "selftest-per-demo",
+            to_json("per-demonstration table", &per_demo, false).map_err(|e| e.to_string())?,
         ),
     ] {
         let pre = document

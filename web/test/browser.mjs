@@ -223,6 +223,23 @@ try {
     const native = readFileSync(join(out, "samples_native.json"), "utf8");
     check(native.trim() === wasmSamples.trim(), "native and wasm sample identical trajectories");
   }
+  // the demonstration inspector in wasm against the native primos eval --per-demo
+  const demos = await page.textContent("#selftest-demos");
+  const perDemo = await page.textContent("#selftest-per-demo");
+  check(Boolean(demos && perDemo), "the page wrote its per-demonstration table");
+  if (demos && perDemo) {
+    writeFileSync(join(out, "demos.json"), demos);
+    const native = JSON.parse(execFileSync(primos, ["eval", join(out, "demos.json"), "--per-demo"], { encoding: "utf8" }));
+    const wasm = JSON.parse(perDemo);
+    const close = (a, b) => (a === null && b === null) || Math.abs(a - b) <= 1e-9 * Math.max(1, Math.abs(b));
+    const rows = wasm.per_demo ?? [];
+    const same = rows.length === native.per_demo.length && rows.length > 0 && rows.every((r, i) => {
+      const n = native.per_demo[i];
+      return r.name === n.name && r.outlier === n.outlier &&
+        ["nrmse", "loo_nrmse", "score", "mahalanobis"].every((k) => close(r[k], n[k]));
+    });
+    check(same, `wasm and native per-demonstration errors agree (${rows.length} demonstrations)`);
+  }
   check(problems.length === 0, `no panic or error in the console${problems.length ? ":\n  " + problems.join("\n  ") : ""}`);
 } catch (e) {
   console.error(e);
