@@ -202,7 +202,6 @@ impl PrimosApp {
         self.report(outcome);
     }
 
-    /// The message bar's one writer.
     /// The name of demonstration `i` for messages.
     fn demo_name(&self, i: usize) -> String {
         self.editor
@@ -214,6 +213,7 @@ impl PrimosApp {
             )
     }
 
+    /// The message bar's one writer.
     pub(super) fn report(&mut self, outcome: Outcome) {
         match outcome {
             Ok(Feedback::Quiet) => {}

@@ -95,19 +95,29 @@ pub fn outlier_scores(errors: &[f64]) -> std::result::Result<Vec<f64>, NoScores>
 /// √(xᵀ Σ⁺ x) for x = a − μ under N(μ, Σ), the pseudo-inverse taken on the eigenvalues above
 /// 1e-12 of the largest.
 pub fn mahalanobis(gaussian: &Gaussian, a: &DVector<f64>) -> f64 {
+    mahalanobis_all(gaussian, std::slice::from_ref(a))[0]
+}
+
+/// [`mahalanobis`] of each of `alphas` (one eigen-decomposition of Σ for all).
+pub fn mahalanobis_all(gaussian: &Gaussian, alphas: &[DVector<f64>]) -> Vec<f64> {
     let (values, vectors) = jacobi_eigen(&gaussian.cov);
     let top = values.first().copied().unwrap_or(0.0);
-    let x = a - &gaussian.mean;
-    values
+    let kept: Vec<usize> = (0..values.len())
+        .filter(|&j| values[j] > 0.0 && values[j] > 1e-12 * top)
+        .collect();
+    alphas
         .iter()
-        .enumerate()
-        .filter(|&(_, &l)| l > 0.0 && l > 1e-12 * top)
-        .map(|(j, &l)| {
-            let p = vectors.column(j).dot(&x);
-            p * p / l
+        .map(|a| {
+            let x = a - &gaussian.mean;
+            kept.iter()
+                .map(|&j| {
+                    let p = vectors.column(j).dot(&x);
+                    p * p / values[j]
+                })
+                .sum::<f64>()
+                .sqrt()
         })
-        .sum::<f64>()
-        .sqrt()
+        .collect()
 }
 
 /// The inspector as a resumable job: the fit (training errors, α, Mahalanobis distances) at
@@ -146,13 +156,14 @@ impl Inspection {
         let alphas = alphas_of(&promp, &omega, pm.mean_weights())?;
         let alpha = alpha_gaussian(&alphas, k)?;
         let errors = primos_squared_errors(&dataset, &promp, pm, &[k])?;
+        let distances = mahalanobis_all(&alpha, &alphas);
         let std = dataset.value_std();
         let rows = dataset
             .demos()
             .iter()
             .zip(alphas)
-            .zip(&errors)
-            .map(|((demo, a), e)| {
+            .zip(errors.iter().zip(distances))
+            .map(|((demo, a), (e, mahalanobis))| {
                 Ok(DemoRow {
                     name: demo.name().to_string(),
                     frames: demo.frames(),
@@ -161,7 +172,7 @@ impl Inspection {
                     loo_nrmse: None,
                     score: None,
                     outlier: false,
-                    mahalanobis: mahalanobis(&alpha, &a),
+                    mahalanobis,
                     alpha: a,
                 })
             })
