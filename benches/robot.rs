@@ -1,10 +1,13 @@
-//! Robot benchmarks: forward kinematics, loading the meshed Panda, an offscreen frame.
+//! Robot benchmarks: forward kinematics, the end-effector Jacobian, the limit check of 100
+//! samples × 200 steps × 7 joints, one task-space conditioning (Panda, n_c = 10), loading the
+//! meshed Panda, an offscreen frame.
 //! Run: `cargo bench --bench robot` (the meshed cases need `../shared/robots`).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use primos::render::OrbitCamera;
 use primos::render::geometry::robot_bounds;
 use primos::render::offscreen::Offscreen;
+use primos::robot::limits::check_limits;
 use primos::robot::panda::builtin_panda;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -23,6 +26,81 @@ fn fk(c: &mut Criterion) {
             robot.forward_into(black_box(&q), &mut poses);
             black_box(&poses);
         })
+    });
+}
+
+fn jacobian_and_limits(c: &mut Criterion) {
+    let (robot, _) = builtin_panda().unwrap();
+    let q: Vec<f64> = (0..robot.joints.len()).map(|i| 0.1 * i as f64).collect();
+    let ee = robot.end_effector();
+    c.bench_function("position jacobian panda end effector", |b| {
+        b.iter(|| black_box(robot.position_jacobian(black_box(&q), ee)))
+    });
+    // 100 trajectories of 200 steps over 4 s on the 7 arm joints, some leaving their ranges
+    let mapping: Vec<Option<usize>> = (1..=7)
+        .map(|k| robot.joint(&format!("panda_joint{k}")))
+        .collect();
+    let times: Vec<f64> = (0..200).map(|k| 4.0 * k as f64 / 199.0).collect();
+    let samples: Vec<nalgebra::DMatrix<f64>> = (0..100)
+        .map(|s| {
+            nalgebra::DMatrix::from_fn(200, 7, |k, d| {
+                (1.0 + 0.02 * s as f64) * (k as f64 / 30.0 + d as f64).sin() * 2.5
+            })
+        })
+        .collect();
+    c.bench_function("limit check 100 samples x 200 steps x 7 joints", |b| {
+        b.iter(|| {
+            for q in &samples {
+                black_box(check_limits(&robot, &mapping, &times, q));
+            }
+        })
+    });
+}
+
+fn task_space(c: &mut Criterion) {
+    use primos::math::synthetic::{POURING_DEMOS, pouring_dataset};
+    use primos::math::{FitParams, ProPrimos};
+    use primos::robot::task::{DEFAULT_TASK_VARIANCE, LatentModel, TaskVia, condition_task};
+    let (robot, _) = builtin_panda().unwrap();
+    let ds = pouring_dataset(POURING_DEMOS).unwrap();
+    let model = ProPrimos::fit(&ds, &FitParams::default(), 10).unwrap();
+    let mapping = primos::robot::mapping::map_dofs(model.dofs(), &robot);
+    let latent = LatentModel {
+        basis: model.basis(),
+        dofs: model.dofs().len(),
+        offset: model.mean_weights(),
+        map: model.components(),
+    };
+    let prior = model.alpha_distribution();
+    let ee = robot.end_effector();
+    // 3 cm from where the mean puts the end effector at 0.6
+    let q = primos::robot::mapping::pose_from_frame(
+        &robot,
+        &mapping,
+        &model
+            .synthesizer(&[0.6])
+            .trajectory(&model.weights(&prior.mean).unwrap())
+            .unwrap()
+            .row(0)
+            .iter()
+            .copied()
+            .collect::<Vec<_>>(),
+    );
+    let x = robot.forward(&q)[ee].translation.vector;
+    let via = TaskVia {
+        phase: 0.6,
+        link: ee,
+        target: x + nalgebra::Vector3::new(0.02, -0.01, 0.02),
+        variance: DEFAULT_TASK_VARIANCE,
+    };
+    let vias = [via];
+    let out = condition_task(&latent, prior, &[], &vias, &robot, &mapping).unwrap();
+    eprintln!(
+        "task-space conditioning: {} iteration(s), {:.2e} m from the target",
+        out.iterations, out.distances[0]
+    );
+    c.bench_function("task-space via on the Panda end effector, n_c = 10", |b| {
+        b.iter(|| black_box(condition_task(&latent, prior, &[], &vias, &robot, &mapping).unwrap()))
     });
 }
 
@@ -58,5 +136,11 @@ fn load_and_render(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, fk, load_and_render);
+criterion_group!(
+    benches,
+    fk,
+    jacobian_and_limits,
+    task_space,
+    load_and_render
+);
 criterion_main!(benches);

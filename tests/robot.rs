@@ -314,3 +314,68 @@ fn dof_names_map_to_joints() {
     assert_eq!(q[robot.joint("panda_joint4").unwrap()], -0.0698);
     assert_eq!(q[robot.joint("panda_finger_joint2").unwrap()], 0.04);
 }
+
+/// A UR5-like arm: six revolute joints, offsets along every axis, a tool frame.
+const UR_LIKE: &str = r#"<robot name="ur_like">
+  <link name="base_link"/><link name="shoulder"/><link name="upper_arm"/><link name="forearm"/>
+  <link name="wrist_1"/><link name="wrist_2"/><link name="wrist_3"/><link name="tool0"/>
+  <joint name="shoulder_pan" type="revolute"><parent link="base_link"/><child link="shoulder"/>
+    <origin xyz="0 0 0.089" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-6.28" upper="6.28" effort="150" velocity="3.15"/></joint>
+  <joint name="shoulder_lift" type="revolute"><parent link="shoulder"/><child link="upper_arm"/>
+    <origin xyz="0 0.136 0" rpy="0 1.5708 0"/><axis xyz="0 1 0"/><limit lower="-6.28" upper="6.28" effort="150" velocity="3.15"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper_arm"/><child link="forearm"/>
+    <origin xyz="0 -0.120 0.425" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-3.14" upper="3.14" effort="150" velocity="3.15"/></joint>
+  <joint name="wrist_1_joint" type="revolute"><parent link="forearm"/><child link="wrist_1"/>
+    <origin xyz="0 0 0.392" rpy="0 1.5708 0"/><axis xyz="0 1 0"/><limit lower="-6.28" upper="6.28" effort="28" velocity="3.2"/></joint>
+  <joint name="wrist_2_joint" type="revolute"><parent link="wrist_1"/><child link="wrist_2"/>
+    <origin xyz="0 0.093 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-6.28" upper="6.28" effort="28" velocity="3.2"/></joint>
+  <joint name="wrist_3_joint" type="revolute"><parent link="wrist_2"/><child link="wrist_3"/>
+    <origin xyz="0 0 0.095" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-6.28" upper="6.28" effort="28" velocity="3.2"/></joint>
+  <joint name="tool" type="fixed"><parent link="wrist_3"/><child link="tool0"/>
+    <origin xyz="0 0.082 0" rpy="-1.5708 0 0"/></joint>
+</robot>"#;
+
+/// ∂x/∂q by central differences (mimic joints following their targets).
+fn numeric_jacobian(robot: &Robot, q: &[f64], link: usize) -> nalgebra::Matrix3xX<f64> {
+    let h = 1e-6;
+    let mut jac = nalgebra::Matrix3xX::zeros(robot.joints.len());
+    for j in 0..robot.joints.len() {
+        if !robot.joints[j].kind.is_movable() || robot.joints[j].mimic.is_some() {
+            continue;
+        }
+        let at = |delta: f64| {
+            let mut qq = q.to_vec();
+            qq[j] += delta;
+            robot.apply_mimics(&mut qq);
+            robot.forward(&qq)[link].translation.vector
+        };
+        jac.set_column(j, &((at(h) - at(-h)) / (2.0 * h)));
+    }
+    jac
+}
+
+#[test]
+fn jacobians_equal_finite_differences_on_random_configurations() {
+    let (ur, _) = Robot::from_urdf("ur_like.urdf", UR_LIKE, &NoMeshes).unwrap();
+    let (panda, _) = builtin_panda().unwrap();
+    let mut rng = Rng::new(11);
+    for robot in [&ur, &panda] {
+        let ee = robot.end_effector();
+        for _ in 0..25 {
+            let mut q: Vec<f64> = (0..robot.joints.len())
+                .map(|_| 1.5 * rng.normal())
+                .collect();
+            robot.apply_mimics(&mut q);
+            let (x, jac) = robot.position_jacobian(&q, ee);
+            assert!((x - robot.forward(&q)[ee].translation.vector).norm() < 1e-12);
+            let fd = numeric_jacobian(robot, &q, ee);
+            assert!(
+                (&jac - &fd).abs().max() < 1e-7,
+                "{}: {jac} vs {fd}",
+                robot.name
+            );
+        }
+    }
+    assert_eq!(ur.links[ur.end_effector()].name, "tool0");
+    assert_eq!(ur.joints[1].velocity, Some(3.15));
+}

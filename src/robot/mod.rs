@@ -3,10 +3,13 @@
 
 pub mod error;
 pub mod fk;
+pub mod jacobian;
+pub mod limits;
 pub mod mapping;
 pub mod mesh;
 pub mod model;
 pub mod panda;
+pub mod task;
 
 pub use error::{RobotError, Warning};
 pub use mesh::{FileMeshes, MemoryMeshes, MeshSource, NoMeshes, TriMesh};

@@ -45,6 +45,8 @@ pub struct Joint {
     pub axis: Unit<Vector3<f64>>,
     /// (lower, upper) for revolute and prismatic joints.
     pub limits: Option<(f64, f64)>,
+    /// The URDF `<limit velocity>` (rad/s or m/s) where it is given, finite and positive.
+    pub velocity: Option<f64>,
     pub mimic: Option<Mimic>,
 }
 
@@ -221,6 +223,9 @@ impl Robot {
             let limits = matches!(kind, JointKind::Revolute | JointKind::Prismatic)
                 .then_some((j.limit.lower, j.limit.upper))
                 .filter(|(lo, hi)| lo.is_finite() && hi.is_finite() && lo <= hi);
+            let velocity =
+                (kind.is_movable() && j.limit.velocity.is_finite() && j.limit.velocity > 0.0)
+                    .then_some(j.limit.velocity);
             robot.joints.push(Joint {
                 name: j.name.clone(),
                 kind,
@@ -229,6 +234,7 @@ impl Robot {
                 parent_from_joint: pose(j.origin.xyz.0, j.origin.rpy.0),
                 axis,
                 limits,
+                velocity,
                 mimic: None,
             });
         }

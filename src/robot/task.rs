@@ -1,0 +1,481 @@
+//! Task-space via-points: "at phase z, the origin of link L is at x* (world) with variance σ²·I".
+//! The joints are linear in the model's latent x — q_d(x) = Φ(z)ᵀ(o_d + B_d x), with o = ω̄ and
+//! B = Ω for Pro-PriMos (x = α), o = 0 and B = I for the full ProMP (x = ω) — but the link's
+//! position is not: it goes through the forward kinematics. So the observation is linearised at the
+//! current mean μ_i, x_L(q(x)) ≈ x_L(q(μ_i)) + A_i (x − μ_i) with A_i = J_L(q(μ_i)) · ∂q/∂x (J from
+//! the joint axes, [`Robot::position_jacobian_at`]), and the prior is conditioned with A_i (SPEC §5's
+//! update, joint via-points stacked in as the linear rows they are). Each iteration relinearises at
+//! the new mean and conditions the *prior* again (iterated, Gauss–Newton form; a step that would
+//! take the targets further away is halved), until every target's achieved distance is within
+//! [`TOLERANCE`], stops improving, or [`MAX_ITERATIONS`] pass. Joints
+//! follow the model unclamped (limits are checked separately, [`super::limits`]).
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use super::model::Robot;
+use crate::math::basis::RbfBasis;
+use crate::math::conditioning::{ViaPoint, observe};
+use crate::math::{Gaussian, MathError};
+
+/// Default variance of a task-space via-point: 1e-6 m² (σ = 1 mm per axis).
+pub const DEFAULT_TASK_VARIANCE: f64 = 1e-6;
+/// A target counts as reached when the conditioned mean's link is this close, metres.
+pub const TOLERANCE: f64 = 1e-4;
+/// Relinearisations at most.
+pub const MAX_ITERATIONS: usize = 20;
+/// Halvings of a step that overshoots, at most.
+const BACKTRACKS: usize = 12;
+
+/// One task-space via-point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskVia {
+    pub phase: f64,
+    /// The link whose origin is placed.
+    pub link: usize,
+    /// World position, metres.
+    pub target: Vector3<f64>,
+    /// Isotropic variance σ², m².
+    pub variance: f64,
+}
+
+/// Why task-space conditioning could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum TaskError {
+    #[error("no DoF drives a joint that moves {link}: map a DoF to one of its joints")]
+    NotDriven { link: String },
+    #[error("the task-space via-point at phase {0} is outside 0…1")]
+    BadPhase(f64),
+    #[error("the task-space via-point's variance must be a finite number ≥ 0 (got {0})")]
+    BadVariance(f64),
+    #[error("unknown link {index}")]
+    UnknownLink { index: usize },
+    #[error(transparent)]
+    Math(#[from] MathError),
+}
+
+/// The model a task-space via-point conditions: ω = offset + B x over `dofs` DoFs on `basis`.
+pub struct LatentModel<'a> {
+    pub basis: &'a RbfBasis,
+    pub dofs: usize,
+    pub offset: &'a DVector<f64>,
+    pub map: &'a DMatrix<f64>,
+}
+
+/// The conditioned distribution and how close its mean comes to each target.
+#[derive(Debug, Clone)]
+pub struct TaskConditioning {
+    pub distribution: Gaussian,
+    /// Per task via-point, ‖x_L(q(μ)) − x*‖ of the conditioned mean, metres.
+    pub distances: Vec<f64>,
+    pub iterations: usize,
+}
+
+impl TaskConditioning {
+    /// Whether every target is within [`TOLERANCE`].
+    pub fn reached(&self) -> bool {
+        self.distances.iter().all(|&d| d <= TOLERANCE)
+    }
+}
+
+impl LatentModel<'_> {
+    /// The joint values (one per robot joint, mimics applied, unclamped) at phase z for latent x.
+    fn joints(
+        &self,
+        robot: &Robot,
+        mapping: &[Option<usize>],
+        phi: &[f64],
+        x: &DVector<f64>,
+    ) -> Vec<f64> {
+        let w = self.offset + self.map * x;
+        let n = phi.len();
+        let mut q = vec![0.0; robot.joints.len()];
+        for (d, j) in mapping.iter().enumerate().take(self.dofs) {
+            if let Some(j) = j.filter(|&j| j < q.len()) {
+                q[j] = (0..n).map(|i| phi[i] * w[d * n + i]).sum();
+            }
+        }
+        robot.apply_mimics(&mut q);
+        q
+    }
+
+    /// ∂q_d/∂x = Φ(z)ᵀ B_d for each DoF d (a row each, d × k).
+    fn joint_rows(&self, phi: &[f64]) -> DMatrix<f64> {
+        let n = phi.len();
+        DMatrix::from_fn(self.dofs, self.map.ncols(), |d, c| {
+            (0..n).map(|i| phi[i] * self.map[(d * n + i, c)]).sum()
+        })
+    }
+}
+
+/// Conditions `prior` (over the latent x of `model`) on joint via-points and task-space ones.
+pub fn condition_task(
+    model: &LatentModel<'_>,
+    prior: &Gaussian,
+    joint_vias: &[ViaPoint],
+    task_vias: &[TaskVia],
+    robot: &Robot,
+    mapping: &[Option<usize>],
+) -> Result<TaskConditioning, TaskError> {
+    for v in task_vias {
+        if !(0.0..=1.0).contains(&v.phase) {
+            return Err(TaskError::BadPhase(v.phase));
+        }
+        if !(v.variance.is_finite() && v.variance >= 0.0) {
+            return Err(TaskError::BadVariance(v.variance));
+        }
+        if v.link >= robot.links.len() {
+            return Err(TaskError::UnknownLink { index: v.link });
+        }
+    }
+    // the joint rows are linear: the same every iteration
+    let joint_obs = observe(model.basis, model.dofs, joint_vias)?;
+    let joint_a = &joint_obs.psi * model.map;
+    let joint_offset = &joint_obs.psi * model.offset;
+    let phis: Vec<Vec<f64>> = task_vias
+        .iter()
+        .map(|v| model.basis.eval(v.phase))
+        .collect();
+    let rows: Vec<DMatrix<f64>> = phis.iter().map(|p| model.joint_rows(p)).collect();
+    let (jr, tr) = (joint_a.nrows(), 3 * task_vias.len());
+    let k = prior.dim();
+    let mut poses = Vec::new();
+    // the link position and its linearisation at x, for every task via
+    let linearise = |x: &DVector<f64>, poses: &mut Vec<_>| {
+        let mut lin = Vec::with_capacity(task_vias.len());
+        for ((v, phi), dq) in task_vias.iter().zip(&phis).zip(&rows) {
+            let q = model.joints(robot, mapping, phi, x);
+            robot.forward_into(&q, poses);
+            let (pos, jac) = robot.position_jacobian_at(poses, v.link);
+            // A = Σ_d J[:, j_d] ∂q_d/∂x
+            let mut a = DMatrix::zeros(3, k);
+            for (d, j) in mapping.iter().enumerate().take(model.dofs) {
+                if let Some(j) = j.filter(|&j| j < jac.ncols()) {
+                    for r in 0..3 {
+                        for c in 0..k {
+                            a[(r, c)] += jac[(r, j)] * dq[(d, c)];
+                        }
+                    }
+                }
+            }
+            lin.push((pos, a));
+        }
+        lin
+    };
+    let mut estimate = prior.condition(&joint_a, &joint_offset, &joint_obs.y, &joint_obs.noise)?;
+    let mut lin = linearise(&estimate.mean, &mut poses);
+    for (v, (_, a)) in task_vias.iter().zip(&lin) {
+        if a.iter().all(|&x| x == 0.0) {
+            return Err(TaskError::NotDriven {
+                link: robot.links[v.link].name.clone(),
+            });
+        }
+    }
+    let distances = |lin: &[(Vector3<f64>, DMatrix<f64>)]| -> Vec<f64> {
+        lin.iter()
+            .zip(task_vias)
+            .map(|((p, _), v)| (p - v.target).norm())
+            .collect()
+    };
+    let mut best = distances(&lin);
+    let mut iterations = 0;
+    if task_vias.is_empty() {
+        return Ok(TaskConditioning {
+            distribution: estimate,
+            distances: best,
+            iterations,
+        });
+    }
+    while iterations < MAX_ITERATIONS && best.iter().any(|&d| d > TOLERANCE) {
+        // stacked observation: joint rows, then x* = pos + A(x − μ) per task via
+        let mut a = DMatrix::zeros(jr + tr, k);
+        let mut offset = DVector::zeros(jr + tr);
+        let mut y = DVector::zeros(jr + tr);
+        let mut noise = DMatrix::zeros(jr + tr, jr + tr);
+        a.rows_mut(0, jr).copy_from(&joint_a);
+        offset.rows_mut(0, jr).copy_from(&joint_offset);
+        y.rows_mut(0, jr).copy_from(&joint_obs.y);
+        noise.view_mut((0, 0), (jr, jr)).copy_from(&joint_obs.noise);
+        for (t, (v, (pos, at))) in task_vias.iter().zip(&lin).enumerate() {
+            let r = jr + 3 * t;
+            a.rows_mut(r, 3).copy_from(at);
+            let o = pos - at * &estimate.mean;
+            for i in 0..3 {
+                offset[r + i] = o[i];
+                y[r + i] = v.target[i];
+                noise[(r + i, r + i)] = v.variance;
+            }
+        }
+        let next = prior.condition(&a, &offset, &y, &noise)?;
+        iterations += 1;
+        // far from the linearisation the full step can overshoot: halve it until the targets
+        // come closer; none of the steps helping means no longer improving
+        let total = |d: &[f64]| d.iter().map(|x| x * x).sum::<f64>();
+        let mut step = 1.0;
+        let mut improved = false;
+        for _ in 0..BACKTRACKS {
+            let mean = &estimate.mean + (&next.mean - &estimate.mean) * step;
+            let next_lin = linearise(&mean, &mut poses);
+            let next_d = distances(&next_lin);
+            if total(&next_d) < total(&best) {
+                estimate = Gaussian::new(mean, next.cov.clone())?;
+                lin = next_lin;
+                best = next_d;
+                improved = true;
+                break;
+            }
+            step *= 0.5;
+        }
+        if !improved {
+            break;
+        }
+    }
+    Ok(TaskConditioning {
+        distribution: estimate,
+        distances: best,
+        iterations,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::synthetic::{POURING_DEMOS, pouring_dataset};
+    use crate::math::{FitParams, ProPrimos};
+    use crate::robot::mapping::map_dofs;
+    use crate::robot::panda::builtin_panda;
+
+    struct Setup {
+        robot: Robot,
+        model: ProPrimos,
+        mapping: Vec<Option<usize>>,
+        ee: usize,
+    }
+
+    fn setup(basis: usize, nc: usize) -> Setup {
+        let (robot, _) = builtin_panda().unwrap();
+        let ds = pouring_dataset(POURING_DEMOS).unwrap();
+        let params = FitParams::new(basis, None, 1e-6).unwrap();
+        let model = ProPrimos::fit(&ds, &params, nc).unwrap();
+        let mapping = map_dofs(model.dofs(), &robot);
+        let ee = robot.end_effector();
+        Setup {
+            robot,
+            model,
+            mapping,
+            ee,
+        }
+    }
+
+    impl Setup {
+        fn latent(&self) -> LatentModel<'_> {
+            LatentModel {
+                basis: self.model.basis(),
+                dofs: self.model.dofs().len(),
+                offset: self.model.mean_weights(),
+                map: self.model.components(),
+            }
+        }
+
+        /// The link position of the mean of `g` at `phase`.
+        fn position(&self, g: &Gaussian, phase: f64, link: usize) -> Vector3<f64> {
+            let m = self.latent();
+            let q = m.joints(
+                &self.robot,
+                &self.mapping,
+                &self.model.basis().eval(phase),
+                &g.mean,
+            );
+            self.robot.forward(&q)[link].translation.vector
+        }
+
+        fn via(&self, phase: f64, shift: Vector3<f64>) -> TaskVia {
+            let prior = self.model.alpha_distribution();
+            TaskVia {
+                phase,
+                link: self.ee,
+                target: self.position(prior, phase, self.ee) + shift,
+                variance: DEFAULT_TASK_VARIANCE,
+            }
+        }
+    }
+
+    #[test]
+    fn a_reachable_target_is_met_within_a_millimetre_and_its_spread_shrinks() {
+        let s = setup(20, 5);
+        let prior = s.model.alpha_distribution();
+        let via = s.via(0.6, Vector3::new(0.05, -0.03, 0.04));
+        let out = condition_task(
+            &s.latent(),
+            prior,
+            &[],
+            std::slice::from_ref(&via),
+            &s.robot,
+            &s.mapping,
+        )
+        .unwrap();
+        assert!(out.reached(), "{:?}", out.distances);
+        let got = s.position(&out.distribution, 0.6, s.ee);
+        assert!(
+            (got - via.target).norm() < 1e-3,
+            "{}",
+            (got - via.target).norm()
+        );
+        assert!((out.distances[0] - (got - via.target).norm()).abs() < 1e-12);
+        assert!(out.iterations >= 1 && out.iterations <= MAX_ITERATIONS);
+        // the position's spread at the via, through the linearisation there, shrinks
+        let spread = |g: &Gaussian| {
+            let m = s.latent();
+            let phi = s.model.basis().eval(0.6);
+            let q = m.joints(&s.robot, &s.mapping, &phi, &g.mean);
+            let (_, jac) = s.robot.position_jacobian(&q, s.ee);
+            let dq = m.joint_rows(&phi);
+            let mut a = DMatrix::zeros(3, g.dim());
+            for (d, j) in s.mapping.iter().enumerate() {
+                if let Some(j) = j {
+                    for r in 0..3 {
+                        for c in 0..g.dim() {
+                            a[(r, c)] += jac[(r, *j)] * dq[(d, c)];
+                        }
+                    }
+                }
+            }
+            (&a * &g.cov * a.transpose()).trace()
+        };
+        assert!(spread(&out.distribution) < 0.01 * spread(prior));
+    }
+
+    #[test]
+    fn two_targets_and_a_joint_via_together() {
+        // seven observed values: more principal movements than that
+        let s = setup(20, 12);
+        let prior = s.model.alpha_distribution();
+        // targets a movement of the model can meet: a sample's end effector at 0.3 and 0.8 and
+        // its joint 4 at 0.5
+        let mut rng = crate::math::rng::Rng::new(3);
+        let sample = Gaussian::new(prior.sample(&mut rng, 1).remove(0), prior.cov.clone()).unwrap();
+        let m = s.latent();
+        let vias = [0.3, 0.8].map(|phase| TaskVia {
+            phase,
+            link: s.ee,
+            target: s.position(&sample, phase, s.ee),
+            variance: DEFAULT_TASK_VARIANCE,
+        });
+        let j4 = s.mapping[3].unwrap();
+        let q4 = m.joints(
+            &s.robot,
+            &s.mapping,
+            &s.model.basis().eval(0.5),
+            &sample.mean,
+        )[j4];
+        let joint = ViaPoint::new(0.5, vec![(3, q4)], 1e-6).unwrap();
+        let before: Vec<f64> = vias
+            .iter()
+            .map(|v| (s.position(prior, v.phase, s.ee) - v.target).norm())
+            .collect();
+        assert!(
+            before.iter().all(|&d| d > 5e-3),
+            "the targets are away from the mean: {before:?}"
+        );
+        let out = condition_task(
+            &m,
+            prior,
+            std::slice::from_ref(&joint),
+            &vias,
+            &s.robot,
+            &s.mapping,
+        )
+        .unwrap();
+        assert!(out.reached(), "{:?} (from {before:?})", out.distances);
+        for v in &vias {
+            assert!((s.position(&out.distribution, v.phase, s.ee) - v.target).norm() < 1e-3);
+        }
+        let q = m.joints(
+            &s.robot,
+            &s.mapping,
+            &s.model.basis().eval(0.5),
+            &out.distribution.mean,
+        );
+        assert!((q[j4] - q4).abs() < 2e-3, "{} vs {q4}", q[j4]);
+    }
+
+    #[test]
+    fn an_unreachable_target_ends_at_the_closest_point_found() {
+        let s = setup(20, 5);
+        let prior = s.model.alpha_distribution();
+        let via = s.via(0.5, Vector3::new(5.0, 0.0, 0.0));
+        let before = (s.position(prior, 0.5, s.ee) - via.target).norm();
+        let out = condition_task(
+            &s.latent(),
+            prior,
+            &[],
+            std::slice::from_ref(&via),
+            &s.robot,
+            &s.mapping,
+        )
+        .unwrap();
+        assert!(!out.reached());
+        let d = out.distances[0];
+        assert!(
+            d.is_finite() && d < before && d > 1.0,
+            "{d} (from {before})"
+        );
+        assert!(out.distribution.mean.iter().all(|v| v.is_finite()));
+    }
+
+    #[test]
+    fn a_link_no_dof_moves_is_an_error() {
+        let s = setup(20, 5);
+        let mut via = s.via(0.5, Vector3::zeros());
+        via.link = s.robot.root;
+        let e = condition_task(
+            &s.latent(),
+            s.model.alpha_distribution(),
+            &[],
+            &[via],
+            &s.robot,
+            &s.mapping,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("no DoF drives a joint"), "{e}");
+    }
+
+    /// With Ω of full rank the α-space and ω-space conditionings are the same Gaussian.
+    #[test]
+    fn alpha_space_and_weight_space_agree_on_a_full_rank_case() {
+        // n = 2 basis functions × 7 DoFs = 14 < 16 demonstrations: Ω spans ω space
+        let s = setup(2, 14);
+        let prior = s.model.alpha_distribution();
+        let omega_prior = s.model.to_promp(prior).unwrap();
+        let via = s.via(0.6, Vector3::new(0.02, 0.01, -0.02));
+        let a = condition_task(
+            &s.latent(),
+            prior,
+            &[],
+            std::slice::from_ref(&via),
+            &s.robot,
+            &s.mapping,
+        )
+        .unwrap();
+        let zero = DVector::zeros(omega_prior.dim());
+        let identity = DMatrix::identity(omega_prior.dim(), omega_prior.dim());
+        let w_model = LatentModel {
+            basis: s.model.basis(),
+            dofs: s.model.dofs().len(),
+            offset: &zero,
+            map: &identity,
+        };
+        let w = condition_task(
+            &w_model,
+            &omega_prior,
+            &[],
+            std::slice::from_ref(&via),
+            &s.robot,
+            &s.mapping,
+        )
+        .unwrap();
+        let from_alpha = s.model.weights(&a.distribution.mean).unwrap();
+        let scale = w.distribution.mean.abs().max();
+        assert!((from_alpha - &w.distribution.mean).abs().max() < 1e-6 * scale);
+        assert!((a.distances[0] - w.distances[0]).abs() < 1e-6);
+    }
+}
