@@ -80,7 +80,8 @@ pub fn check_limits(
         let Some(joint) = joint.and_then(|j| robot.joints.get(j)) else {
             continue;
         };
-        let column = q.column(dof);
+        // column-major storage: the DoF's values are contiguous
+        let column = &q.as_slice()[dof * q.nrows()..dof * q.nrows() + steps];
         if let Some((lo, hi)) = joint.limits {
             let excess = (0..steps).map(|k| (lo - column[k]).max(column[k] - hi));
             runs(
