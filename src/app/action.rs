@@ -430,26 +430,6 @@ impl PrimosApp {
             None => Feedback::Clear,
         }
     }
-
-    fn export(&mut self, kind: ExportKind) -> Outcome {
-        let (steps, duration) = (self.state.export.steps, self.editor.duration());
-        let (file, text) = match kind {
-            ExportKind::Trajectories => (
-                "trajectories.json",
-                crate::io::trajectories_to_json(
-                    &self.editor.export_trajectories(steps, duration)?,
-                )?,
-            ),
-            ExportKind::EndEffector => (
-                "end_effector.json",
-                crate::io::end_effector_to_json(
-                    &self.editor.export_end_effector(steps, duration)?,
-                )?,
-            ),
-            ExportKind::Model => ("model.json", crate::io::model_to_json(self.editor.model())?),
-        };
-        self.save_text(file, text)
-    }
 }
 
 /// The mesh warnings of a robot as one message (`None` when there are none).

@@ -7,7 +7,7 @@
 use std::sync::{Arc, Mutex};
 
 use super::PrimosApp;
-use super::action::{AppError, Feedback, FileKind, Outcome};
+use super::action::{AppError, ExportKind, Feedback, FileKind, Outcome};
 use super::editor::Editor;
 use crate::io::Source;
 use crate::io::model::MODEL_FORMAT;
@@ -246,5 +246,28 @@ pub(super) fn deliver(inbox: &Inbox, ctx: Option<&eframe::egui::Context>, files:
     }
     if let Some(ctx) = ctx {
         ctx.request_repaint();
+    }
+}
+
+impl PrimosApp {
+    /// Writes one export (SPEC §9) where the user picks.
+    pub(super) fn export(&mut self, kind: ExportKind) -> Outcome {
+        let (steps, duration) = (self.state.export.steps, self.editor.duration());
+        let (file, text) = match kind {
+            ExportKind::Trajectories => (
+                "trajectories.json",
+                crate::io::trajectories_to_json(
+                    &self.editor.export_trajectories(steps, duration)?,
+                )?,
+            ),
+            ExportKind::EndEffector => (
+                "end_effector.json",
+                crate::io::end_effector_to_json(
+                    &self.editor.export_end_effector(steps, duration)?,
+                )?,
+            ),
+            ExportKind::Model => ("model.json", crate::io::model_to_json(self.editor.model())?),
+        };
+        self.save_text(file, text)
     }
 }

@@ -11,8 +11,7 @@ use super::plot::{self, Curve};
 use super::{CliError, DataArgs};
 use crate::io::files::write_text;
 use crate::math::evaluation::{
-    CpcaRow, EvalRequest, Evaluation, PerDemoReport, PerDemoRow, cpca_rows, evaluate,
-    per_demo_report,
+    CpcaRow, EvalRequest, Evaluation, PerDemoReport, cpca_rows, evaluate, per_demo_report,
 };
 
 pub use crate::math::analysis::DEFAULT_CPCA_BASES;
@@ -184,7 +183,8 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
 
 /// The report's line on flagged demonstrations.
 fn outlier_summary(report: &PerDemoReport) -> String {
-    let flagged: Vec<&PerDemoRow> = report.per_demo.iter().filter(|r| r.outlier).collect();
+    let flagged: Vec<&crate::math::inspect::DemoRow> =
+        report.per_demo.iter().filter(|r| r.outlier).collect();
     if let Some(note) = &report.per_demo_note {
         return format!("no outlier scores: {note}");
     }

@@ -6,7 +6,7 @@ use serde::Serialize;
 use super::cpca::Cpca;
 use super::dataset::Dataset;
 use super::error::{MathError, Result};
-use super::inspect::Inspection;
+use super::inspect::{DemoRow, Inspection};
 use super::loo::loo_nrmse;
 use super::nrmse::{primos_nrmse, promp_nrmse};
 use super::params::FitParams;
@@ -64,21 +64,7 @@ pub struct PerDemoReport {
     pub per_demo_components: usize,
     /// Why the scores are `null`, when they are.
     pub per_demo_note: Option<String>,
-    pub per_demo: Vec<PerDemoRow>,
-}
-
-/// One demonstration of [`PerDemoReport`] (definitions in [`super::inspect`]).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PerDemoRow {
-    pub name: String,
-    pub frames: usize,
-    pub duration: f64,
-    pub nrmse: f64,
-    pub loo_nrmse: Option<f64>,
-    pub score: Option<f64>,
-    pub outlier: bool,
-    pub mahalanobis: f64,
-    pub alpha: Vec<f64>,
+    pub per_demo: Vec<DemoRow>,
 }
 
 /// Runs the inspector to the end (every held-out error) with `components` principal movements.
@@ -92,21 +78,7 @@ pub fn per_demo_report(
     Ok(PerDemoReport {
         per_demo_components: job.components(),
         per_demo_note: job.scores().err().map(|why| why.to_string()),
-        per_demo: job
-            .rows()
-            .iter()
-            .map(|r| PerDemoRow {
-                name: r.name.clone(),
-                frames: r.frames,
-                duration: r.duration,
-                nrmse: r.nrmse,
-                loo_nrmse: r.loo_nrmse,
-                score: r.score,
-                outlier: r.outlier,
-                mahalanobis: r.mahalanobis,
-                alpha: r.alpha.iter().copied().collect(),
-            })
-            .collect(),
+        per_demo: job.rows().to_vec(),
     })
 }
 

@@ -34,8 +34,8 @@ pub const MAD_SCALE: f64 = 1.4826;
 /// Scores above this are flagged.
 pub const OUTLIER_SCORE: f64 = 3.5;
 
-/// What the inspector says about one demonstration.
-#[derive(Debug, Clone, PartialEq)]
+/// What the inspector says about one demonstration (also the `per_demo` rows of `eval`'s JSON).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DemoRow {
     pub name: String,
     pub frames: usize,
@@ -50,7 +50,13 @@ pub struct DemoRow {
     /// √((α_i − μ_α)ᵀ Σ_α⁺ (α_i − μ_α)).
     pub mahalanobis: f64,
     /// α_i (Eq. 7), n_c entries.
+    #[serde(serialize_with = "entries")]
     pub alpha: DVector<f64>,
+}
+
+/// A vector as a JSON list of its entries.
+fn entries<S: serde::Serializer>(v: &DVector<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.collect_seq(v.iter())
 }
 
 /// Why a set of held-out errors has no outlier scores.
@@ -178,7 +184,7 @@ impl Inspection {
             })
             .collect::<Result<Vec<_>>>()?;
         let m = dataset.len();
-        let folds = (m >= 2).then(|| LeaveOneOut::new(&promp));
+        let folds = (m >= 2).then(|| LeaveOneOut::from_pca(pm, m));
         let scores = if m < MIN_SCORED {
             Err(NoScores::TooFew(m))
         } else {

@@ -34,8 +34,12 @@ pub struct LeaveOneOut {
 impl LeaveOneOut {
     /// The full PCA of a ProMP's weights, once for every fold.
     pub fn new(promp: &ProMp) -> Self {
-        let pm = PrincipalMovements::fit(promp);
-        let m = promp.fits().len() as f64;
+        Self::from_pca(&PrincipalMovements::fit(promp), promp.fits().len())
+    }
+
+    /// The same from the PCA `pm` of the `m` demonstrations' weights, already computed.
+    pub fn from_pca(pm: &PrincipalMovements, m: usize) -> Self {
+        let m = m as f64;
         Self {
             mean: pm.mean_weights().clone(),
             directions: pm.directions().clone(),

@@ -107,6 +107,21 @@ impl LatentModel<'_> {
     }
 }
 
+/// ∂x_L/∂x = Σ_d J[:, j_d] ∂q_d/∂x: the link Jacobian through the DoF → joint mapping (3 × k).
+fn chain(
+    jac: &nalgebra::Matrix3xX<f64>,
+    dq: &DMatrix<f64>,
+    mapping: &[Option<usize>],
+) -> DMatrix<f64> {
+    let mut a = DMatrix::zeros(3, dq.ncols());
+    for (d, j) in mapping.iter().enumerate().take(dq.nrows()) {
+        if let Some(j) = j.filter(|&j| j < jac.ncols()) {
+            a += jac.column(j) * dq.row(d);
+        }
+    }
+    a
+}
+
 /// Conditions `prior` (over the latent x of `model`) on joint via-points and task-space ones.
 pub fn condition_task(
     model: &LatentModel<'_>,
@@ -146,18 +161,7 @@ pub fn condition_task(
             let q = model.joints(robot, mapping, phi, x);
             robot.forward_into(&q, poses);
             let (pos, jac) = robot.position_jacobian_at(poses, v.link);
-            // A = Σ_d J[:, j_d] ∂q_d/∂x
-            let mut a = DMatrix::zeros(3, k);
-            for (d, j) in mapping.iter().enumerate().take(model.dofs) {
-                if let Some(j) = j.filter(|&j| j < jac.ncols()) {
-                    for r in 0..3 {
-                        for c in 0..k {
-                            a[(r, c)] += jac[(r, j)] * dq[(d, c)];
-                        }
-                    }
-                }
-            }
-            lin.push((pos, a));
+            lin.push((pos, chain(&jac, dq, mapping)));
         }
         lin
     };
@@ -328,17 +332,7 @@ mod tests {
             let phi = s.model.basis().eval(0.6);
             let q = m.joints(&s.robot, &s.mapping, &phi, &g.mean);
             let (_, jac) = s.robot.position_jacobian(&q, s.ee);
-            let dq = m.joint_rows(&phi);
-            let mut a = DMatrix::zeros(3, g.dim());
-            for (d, j) in s.mapping.iter().enumerate() {
-                if let Some(j) = j {
-                    for r in 0..3 {
-                        for c in 0..g.dim() {
-                            a[(r, c)] += jac[(r, *j)] * dq[(d, c)];
-                        }
-                    }
-                }
-            }
+            let a = chain(&jac, &m.joint_rows(&phi), &s.mapping);
             (&a * &g.cov * a.transpose()).trace()
         };
         assert!(spread(&out.distribution) < 0.01 * spread(prior));

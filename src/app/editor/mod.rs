@@ -7,6 +7,7 @@
 mod demos;
 mod edit;
 mod export;
+mod fit;
 #[cfg(test)]
 mod tests;
 
@@ -19,9 +20,10 @@ use crate::math::conditioning::ViaPoint;
 use crate::math::inspect::Inspection;
 use crate::math::synthetic::{POURING_DEMOS, pouring_dataset};
 use crate::math::trajectory::{Synthesizer, TimeGrid};
-use crate::math::{Dataset, FitParams, Gaussian, MathError, ProMp, ProPrimos};
+use crate::math::{Dataset, Gaussian, MathError, ProPrimos};
 use crate::robot::Robot;
 use crate::robot::mapping::map_dofs;
+use fit::fit;
 
 pub use export::MAX_EXPORT_VALUES;
 
@@ -435,48 +437,4 @@ impl Editor {
     pub fn ee_samples(&self) -> &[Vec<[f32; 3]>] {
         &self.samples.paths
     }
-}
-
-/// A fit of the used demonstrations and what the editor shows of it.
-struct Fit {
-    model: ProPrimos,
-    explained: Vec<f64>,
-    /// The full ProMP's mean and covariance factor (centred weights / √m).
-    promp_mean: DVector<f64>,
-    promp_factor: DMatrix<f64>,
-    demo_alphas: Vec<DVector<f64>>,
-    inspection: Inspection,
-}
-
-fn fit(dataset: &Dataset, used: &[bool], settings: &FitSettings) -> Result<Fit, MathError> {
-    let params = FitParams::new(settings.basis, settings.width, settings.ridge)?;
-    // every demonstration's weights (they do not depend on the others), then the used ones'
-    let all = ProMp::fit(dataset, &params)?;
-    let keep: Vec<usize> = (0..dataset.len())
-        .filter(|&i| used.get(i).copied().unwrap_or(true))
-        .collect();
-    let promp = all.subset(&keep).ok_or(MathError::NoDemonstrations)?;
-    let fitted = Dataset::new(
-        dataset.dofs().to_vec(),
-        keep.iter().map(|&i| dataset.demos()[i].clone()).collect(),
-    )?;
-    let pm = crate::math::PrincipalMovements::fit(&promp);
-    let nc = settings.components.clamp(1, promp.weight_dim());
-    let model = ProPrimos::from_fits(&fitted, &promp, &pm, nc)?;
-    let explained = (1..=nc)
-        .map(|k| pm.explained_variance(k) - pm.explained_variance(k - 1))
-        .collect();
-    let demo_alphas =
-        crate::math::primos::alphas_of(&all, model.components(), model.mean_weights())?;
-    let promp_factor = promp.centred_weights() / (keep.len() as f64).sqrt();
-    let promp_mean = promp.mean().clone();
-    let inspection = Inspection::from_fit(fitted, promp, &pm, nc)?;
-    Ok(Fit {
-        model,
-        explained,
-        promp_mean,
-        promp_factor,
-        demo_alphas,
-        inspection,
-    })
 }

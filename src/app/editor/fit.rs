@@ -1,0 +1,56 @@
+//! The fit the editor shows: the used demonstrations' ProMP, PCA and Pro-PriMos model, every
+//! demonstration's α under it, and the inspector of the used ones.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::FitSettings;
+use crate::math::inspect::Inspection;
+use crate::math::{Dataset, FitParams, MathError, ProMp, ProPrimos};
+
+/// A fit of the used demonstrations and what the editor shows of it.
+pub(super) struct Fit {
+    pub model: ProPrimos,
+    pub explained: Vec<f64>,
+    /// The full ProMP's mean and covariance factor (centred weights / √m).
+    pub promp_mean: DVector<f64>,
+    pub promp_factor: DMatrix<f64>,
+    pub demo_alphas: Vec<DVector<f64>>,
+    pub inspection: Inspection,
+}
+
+pub(super) fn fit(
+    dataset: &Dataset,
+    used: &[bool],
+    settings: &FitSettings,
+) -> Result<Fit, MathError> {
+    let params = FitParams::new(settings.basis, settings.width, settings.ridge)?;
+    // every demonstration's weights (they do not depend on the others), then the used ones'
+    let all = ProMp::fit(dataset, &params)?;
+    let keep: Vec<usize> = (0..dataset.len())
+        .filter(|&i| used.get(i).copied().unwrap_or(true))
+        .collect();
+    let promp = all.subset(&keep).ok_or(MathError::NoDemonstrations)?;
+    let fitted = Dataset::new(
+        dataset.dofs().to_vec(),
+        keep.iter().map(|&i| dataset.demos()[i].clone()).collect(),
+    )?;
+    let pm = crate::math::PrincipalMovements::fit(&promp);
+    let nc = settings.components.clamp(1, promp.weight_dim());
+    let model = ProPrimos::from_fits(&fitted, &promp, &pm, nc)?;
+    let explained = (1..=nc)
+        .map(|k| pm.explained_variance(k) - pm.explained_variance(k - 1))
+        .collect();
+    let demo_alphas =
+        crate::math::primos::alphas_of(&all, model.components(), model.mean_weights())?;
+    let promp_factor = promp.centred_weights() / (keep.len() as f64).sqrt();
+    let promp_mean = promp.mean().clone();
+    let inspection = Inspection::from_fit(fitted, promp, &pm, nc)?;
+    Ok(Fit {
+        model,
+        explained,
+        promp_mean,
+        promp_factor,
+        demo_alphas,
+        inspection,
+    })
+}
