@@ -58,7 +58,9 @@ proptest! {
                 name: "x".into(),
                 alpha: Some(DVector::from_vec(alpha)),
                 q: nalgebra::DMatrix::from_row_slice(3, 2, &values),
+                limits: None,
             }],
+            ..Trajectories::default()
         };
         let back = parse_trajectories("t.json", trajectories_to_json(&t).unwrap().as_bytes()).unwrap();
         let bits = |t: &Trajectories| t.trajectories[0].q.iter().chain(t.trajectories[0].alpha.as_ref().unwrap().iter()).map(|v| v.to_bits()).collect::<Vec<_>>();

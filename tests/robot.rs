@@ -379,3 +379,25 @@ fn jacobians_equal_finite_differences_on_random_configurations() {
     assert_eq!(ur.links[ur.end_effector()].name, "tool0");
     assert_eq!(ur.joints[1].velocity, Some(3.15));
 }
+
+#[test]
+fn the_end_effector_is_a_tcp_then_a_hand_then_the_deepest_link() {
+    let (panda, _) = builtin_panda().unwrap();
+    assert_eq!(panda.links[panda.end_effector()].name, "panda_hand_tcp");
+    // a hand with fingers below it: the hand, not a finger
+    let gripper = r#"<robot name="g">
+      <link name="base"/><link name="arm"/><link name="Gripper_Hand"/><link name="finger"/><link name="tip"/>
+      <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="j2" type="fixed"><parent link="arm"/><child link="Gripper_Hand"/></joint>
+      <joint name="j3" type="prismatic"><parent link="Gripper_Hand"/><child link="finger"/><axis xyz="1 0 0"/>
+        <limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+      <joint name="j4" type="fixed"><parent link="finger"/><child link="tip"/></joint>
+    </robot>"#;
+    let (g, _) = Robot::from_urdf("g.urdf", gripper, &NoMeshes).unwrap();
+    assert_eq!(g.links[g.end_effector()].name, "Gripper_Hand");
+    // no such frame: the deepest link
+    let plain = gripper.replace("Gripper_Hand", "wrist");
+    let (p, _) = Robot::from_urdf("p.urdf", &plain, &NoMeshes).unwrap();
+    assert_eq!(p.links[p.end_effector()].name, "tip");
+}

@@ -1,7 +1,12 @@
-//! Parsers for the command line's small languages: `--via "z=0.5,DOF=VALUE,…[,var=V]"` and
+//! Parsers for the command line's small languages: `--via "z=0.5,DOF=VALUE,…[,var=V]"`,
+//! `--via-ee "phase=0.7,x=…,y=…,z=…[,link=NAME][,var=V]"`, `--map "DOF=JOINT,…"` and
 //! `--size WIDTHxHEIGHT`.
 
+use nalgebra::Vector3;
+
 use crate::math::conditioning::{DEFAULT_VIA_VARIANCE, ViaPoint};
+use crate::robot::Robot;
+use crate::robot::task::{DEFAULT_TASK_VARIANCE, TaskVia};
 
 use super::CliError;
 
@@ -51,6 +56,125 @@ pub fn parse_via(spec: &str, dofs: &[String]) -> Result<ViaPoint, CliError> {
     Ok(ViaPoint::new(phase, values, variance)?)
 }
 
+/// A list of names, shortened after a dozen.
+fn some_names<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    let all: Vec<&str> = names.collect();
+    if all.len() > 12 {
+        format!("{}, … ({} in all)", all[..12].join(", "), all.len())
+    } else {
+        all.join(", ")
+    }
+}
+
+/// Parses one `--via-ee` specification against the robot: the link's position at the phase.
+pub fn parse_via_ee(spec: &str, robot: &Robot) -> Result<TaskVia, CliError> {
+    let usage = |what: String| {
+        CliError::Usage(format!(
+            "--via-ee \"{spec}\": {what} (expected \"phase=PHASE,x=X,y=Y,z=Z[,link=NAME][,var=V]\", \
+             metres in the robot's world frame)"
+        ))
+    };
+    let (mut phase, mut variance, mut link) = (None, DEFAULT_TASK_VARIANCE, None);
+    let mut xyz = [None; 3];
+    let mut seen: Vec<&str> = Vec::new();
+    for part in spec.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let Some((key, value)) = part.split_once('=') else {
+            return Err(usage(format!("'{part}' is not KEY=VALUE")));
+        };
+        let (key, value) = (key.trim(), value.trim());
+        if seen.contains(&key) {
+            return Err(usage(format!("'{key}' is given twice")));
+        }
+        seen.push(key);
+        if key == "link" {
+            let Some(i) = robot.link(value) else {
+                return Err(usage(format!(
+                    "the robot has no link '{value}' (links: {})",
+                    some_names(robot.links.iter().map(|l| l.name.as_str()))
+                )));
+            };
+            link = Some(i);
+            continue;
+        }
+        let number: f64 = value
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite())
+            .ok_or_else(|| usage(format!("'{value}' is not a finite number")))?;
+        match key {
+            "phase" => phase = Some(number),
+            "var" => variance = number,
+            "x" => xyz[0] = Some(number),
+            "y" => xyz[1] = Some(number),
+            "z" => xyz[2] = Some(number),
+            other => {
+                return Err(usage(format!(
+                    "'{other}' is not one of phase, x, y, z, link, var"
+                )));
+            }
+        }
+    }
+    let Some(phase) = phase else {
+        return Err(usage("the phase is missing".into()));
+    };
+    if !(0.0..=1.0).contains(&phase) {
+        return Err(usage(format!("the phase {phase} is outside 0…1")));
+    }
+    if variance <= 0.0 {
+        return Err(usage(format!("the variance {variance} must be above 0")));
+    }
+    let mut target = Vector3::zeros();
+    for (i, (axis, v)) in ["x", "y", "z"].iter().zip(xyz).enumerate() {
+        target[i] = v.ok_or_else(|| usage(format!("the coordinate {axis} is missing")))?;
+    }
+    Ok(TaskVia {
+        phase,
+        link: link.unwrap_or_else(|| robot.end_effector()),
+        target,
+        variance,
+    })
+}
+
+/// Applies `--map "DOF=JOINT,…"` over a mapping: a movable joint of the robot, or `none` to leave
+/// the DoF unmapped.
+pub fn apply_map(
+    spec: &str,
+    dofs: &[String],
+    robot: &Robot,
+    mapping: &mut [Option<usize>],
+) -> Result<(), CliError> {
+    let usage = |what: String| {
+        CliError::Usage(format!(
+            "--map \"{spec}\": {what} (expected \"DOF=JOINT,…\", JOINT a movable joint or none)"
+        ))
+    };
+    for part in spec.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let Some((dof, joint)) = part.split_once('=') else {
+            return Err(usage(format!("'{part}' is not DOF=JOINT")));
+        };
+        let (dof, joint) = (dof.trim(), joint.trim());
+        let Some(d) = dofs.iter().position(|n| n == dof) else {
+            return Err(usage(format!(
+                "'{dof}' is not a DoF of the model (DoFs: {})",
+                some_names(dofs.iter().map(String::as_str))
+            )));
+        };
+        mapping[d] = if joint == "none" {
+            None
+        } else {
+            let active = robot.active_joints();
+            let Some(j) = robot.joint(joint).filter(|j| active.contains(j)) else {
+                return Err(usage(format!(
+                    "'{joint}' is not a movable joint of the robot (movable joints: {})",
+                    some_names(active.iter().map(|&j| robot.joints[j].name.as_str()))
+                )));
+            };
+            Some(j)
+        };
+    }
+    Ok(())
+}
+
 /// Parses `--size WIDTHxHEIGHT` (pixels, each between 16 and 8192): of images and windows.
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
@@ -69,6 +193,49 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::robot::panda::builtin_panda;
+
+    #[test]
+    fn task_vias_parse_and_bad_ones_say_why() {
+        let (robot, _) = builtin_panda().unwrap();
+        let v = parse_via_ee("phase=0.7, x=0.5, y=0, z=0.4", &robot).unwrap();
+        assert_eq!(v.phase, 0.7);
+        assert_eq!(v.target, Vector3::new(0.5, 0.0, 0.4));
+        assert_eq!(v.variance, DEFAULT_TASK_VARIANCE);
+        assert_eq!(robot.links[v.link].name, "panda_hand_tcp");
+        let v = parse_via_ee("phase=0,x=1,y=2,z=3,link=panda_link4,var=0.01", &robot).unwrap();
+        assert_eq!(
+            (robot.links[v.link].name.as_str(), v.variance),
+            ("panda_link4", 0.01)
+        );
+        let err = |s: &str| parse_via_ee(s, &robot).unwrap_err().to_string();
+        assert!(err("phase=0.5,x=1,y=2").contains("coordinate z is missing"));
+        assert!(err("x=1,y=2,z=3").contains("phase is missing"));
+        assert!(err("phase=1.5,x=1,y=2,z=3").contains("outside 0…1"));
+        assert!(err("phase=0.5,x=1,y=2,z=3,link=gripper").contains("no link 'gripper'"));
+        assert!(err("phase=0.5,x=1,y=2,z=3,link=gripper").contains("panda_link0"));
+        assert!(err("phase=0.5,x=1,x=2,y=2,z=3").contains("twice"));
+        assert!(err("phase=0.5,x=nan,y=2,z=3").contains("finite"));
+        assert!(err("phase=0.5,x=1,y=2,z=3,w=1").contains("'w' is not one of"));
+        assert!(err("phase=0.5,x=1,y=2,z=3,var=0").contains("above 0"));
+    }
+
+    #[test]
+    fn maps_override_and_bad_ones_say_why() {
+        let (robot, _) = builtin_panda().unwrap();
+        let dofs: Vec<String> = ["a", "b"].map(String::from).to_vec();
+        let mut map = vec![None, None];
+        apply_map("a=panda_joint3, b=none", &dofs, &robot, &mut map).unwrap();
+        assert_eq!(map, vec![robot.joint("panda_joint3"), None]);
+        let mut err = |s: &str| {
+            apply_map(s, &dofs, &robot, &mut map)
+                .unwrap_err()
+                .to_string()
+        };
+        assert!(err("c=panda_joint1").contains("'c' is not a DoF"));
+        assert!(err("a=panda_joint8").contains("not a movable joint"));
+        assert!(err("a").contains("not DOF=JOINT"));
+    }
 
     #[test]
     fn sizes_parse_and_bad_ones_say_why() {

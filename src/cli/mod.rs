@@ -29,6 +29,8 @@ pub enum CliError {
     Math(#[from] MathError),
     #[error(transparent)]
     Robot(#[from] crate::robot::RobotError),
+    #[error(transparent)]
+    Sample(#[from] crate::robot::sample::SampleError),
     #[cfg(feature = "render")]
     #[error(transparent)]
     Render(#[from] crate::render::offscreen::RenderError),

@@ -1,14 +1,18 @@
 //! `primos sample`: trajectories from a model — the mean, a given α or seeded samples, through
-//! via-points, on any time grid.
+//! via-points, on any time grid; with `--urdf`, through task-space via-points too, every
+//! trajectory checked against the robot's limits, and optionally only samples within them.
 
 use std::path::PathBuf;
 
 use clap::Args;
 
 use super::CliError;
-use super::args::parse_via;
+use super::args::{apply_map, parse_via, parse_via_ee};
 use crate::io::files::write_text;
 use crate::io::{SampleRequest, parse_model, sample_trajectories, trajectories_to_json};
+use crate::robot::load_urdf_kinematics;
+use crate::robot::mapping::map_dofs;
+use crate::robot::sample::{OnRobot, default_attempts, sample_on_robot};
 
 /// Default number of time steps of `sample`.
 pub const DEFAULT_STEPS: usize = 100;
@@ -33,6 +37,37 @@ pub struct SampleArgs {
     /// and the variance V (default 1e-6). Repeat for several via-points.
     #[arg(long, value_name = "SPEC", conflicts_with = "alpha")]
     via: Vec<String>,
+    /// The robot the movement is for (URDF): every trajectory gets its limit report, and
+    /// --via-ee and --within-limits become available.
+    #[arg(long, value_name = "URDF")]
+    urdf: Option<PathBuf>,
+    /// Accepted so that fk, render and sample take the same robot options; sample reads only
+    /// the URDF's kinematics and limits, no mesh, so it needs no package folder.
+    #[arg(long = "package-path", value_name = "DIR", requires = "urdf")]
+    _package_paths: Vec<PathBuf>,
+    /// Which joint each DoF drives, over the automatic mapping (exact name, then any case,
+    /// then joint order): "DOF=JOINT,…", JOINT `none` to leave a DoF unmapped.
+    #[arg(long, value_name = "LIST", requires = "urdf")]
+    map: Option<String>,
+    /// Condition on a task-space via-point: "phase=PHASE,x=X,y=Y,z=Z[,link=NAME][,var=V]", the
+    /// link's origin at (x, y, z) metres in the world frame at that phase, with variance V m²
+    /// (default 1e-6); the link defaults to the end effector. Repeat for several; combines with
+    /// --via.
+    #[arg(
+        long = "via-ee",
+        value_name = "SPEC",
+        requires = "urdf",
+        conflicts_with = "alpha",
+        allow_hyphen_values = true
+    )]
+    via_ee: Vec<String>,
+    /// Keep only samples within every position and velocity limit of the robot, drawing until
+    /// --count are found or --max-attempts draws.
+    #[arg(long, requires_all = ["urdf", "count"])]
+    within_limits: bool,
+    /// The most draws --within-limits makes. Default: 100 per sample asked for, at least 1000.
+    #[arg(long, value_name = "N", requires = "within_limits")]
+    max_attempts: Option<usize>,
     /// Number of time steps T of the output grid.
     #[arg(long, value_name = "T", default_value_t = DEFAULT_STEPS)]
     steps: usize,
@@ -55,17 +90,51 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
         .iter()
         .map(|s| parse_via(s, model.dofs()))
         .collect::<Result<Vec<_>, _>>()?;
-    let out = sample_trajectories(
-        &model,
-        &SampleRequest {
-            steps: a.steps,
-            duration: a.duration,
-            vias,
-            alpha: a.alpha.clone(),
-            count: a.count,
-            seed: a.seed,
-        },
-    )?;
+    let request = SampleRequest {
+        steps: a.steps,
+        duration: a.duration,
+        vias,
+        alpha: a.alpha.clone(),
+        count: a.count,
+        seed: a.seed,
+    };
+    let out = match &a.urdf {
+        None => sample_trajectories(&model, &request)?,
+        Some(urdf) => {
+            let robot = load_urdf_kinematics(urdf)?;
+            let mut mapping = map_dofs(model.dofs(), &robot);
+            if let Some(spec) = &a.map {
+                apply_map(spec, model.dofs(), &robot, &mut mapping)?;
+            }
+            let task_vias = a
+                .via_ee
+                .iter()
+                .map(|s| parse_via_ee(s, &robot))
+                .collect::<Result<Vec<_>, _>>()?;
+            let on = OnRobot {
+                robot: &robot,
+                mapping: &mapping,
+                task_vias: &task_vias,
+                within_limits: a.within_limits.then(|| {
+                    a.max_attempts
+                        .unwrap_or_else(|| default_attempts(a.count.unwrap_or(1)))
+                }),
+            };
+            let sampled = sample_on_robot(&model, &request, &on)?;
+            for w in &sampled.warnings {
+                eprintln!("primos: warning: {w}");
+            }
+            if let Some(s) = &sampled.trajectories.sampling {
+                eprintln!(
+                    "primos: {} of {} draws within the limits (acceptance rate {:.3})",
+                    s.accepted,
+                    s.attempts,
+                    s.acceptance_rate()
+                );
+            }
+            sampled.trajectories
+        }
+    };
     write_text(&a.output, &trajectories_to_json(&out)?)?;
     Ok(())
 }

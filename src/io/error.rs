@@ -106,6 +106,8 @@ pub enum Problem {
         expected: usize,
         got: usize,
     },
+    #[error("'{name}' is not one of the file's DoFs ({available})")]
+    UnknownDof { name: String, available: String },
     #[error("the folder has no .csv or .json demonstrations")]
     EmptyFolder,
     #[error("{0}")]

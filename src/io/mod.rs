@@ -1,6 +1,7 @@
 //! Files in and out (SPEC §1 and §9): CSV and JSON demonstrations, model and trajectory JSON.
 //! Parsing works on bytes (the browser has no filesystem); `files` adds paths and folders.
 
+pub mod checks;
 pub mod csv;
 pub mod demos;
 pub mod end_effector;

@@ -74,6 +74,13 @@ impl<'a> Node<'a> {
         }
     }
 
+    pub fn boolean(&self, field: &str) -> Result<bool> {
+        match self.json.value {
+            Value::Bool(b) => Ok(b),
+            _ => Err(self.wrong(field, "true or false")),
+        }
+    }
+
     pub fn string(&self, field: &str) -> Result<&'a str> {
         match &self.json.value {
             Value::String(s) => Ok(s),

@@ -4,8 +4,13 @@
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
+use super::checks::{
+    LimitsDoc, RobotDoc, RobotInfo, SamplingDoc, SamplingReport, TaskViaReport, parse_limits,
+    parse_robot, parse_sampling, parse_task_vias,
+};
 use super::error::{Problem, Result};
 use super::schema::{Node, document, text};
+use crate::math::limits::LimitReport;
 
 pub const TRAJECTORIES_FORMAT: &str = "primos.trajectories";
 pub const TRAJECTORIES_VERSION: u32 = 1;
@@ -16,14 +21,33 @@ pub struct NamedTrajectory {
     pub name: String,
     pub alpha: Option<DVector<f64>>,
     pub q: DMatrix<f64>,
+    /// Where it leaves the robot's limits, when it was checked against a robot.
+    pub limits: Option<LimitReport>,
 }
 
 /// Everything a trajectories file holds.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trajectories {
     pub dofs: Vec<String>,
     pub t: Vec<f64>,
     pub trajectories: Vec<NamedTrajectory>,
+    /// The robot the trajectories were made for (limits, task-space via-points).
+    pub robot: Option<RobotInfo>,
+    /// Task-space via-points the distribution was conditioned on.
+    pub via_ee: Vec<TaskViaReport>,
+    /// How samples within the limits were drawn.
+    pub sampling: Option<SamplingReport>,
+}
+
+impl Trajectories {
+    /// The names of the trajectories that leave a limit.
+    pub fn outside_limits(&self) -> Vec<&str> {
+        self.trajectories
+            .iter()
+            .filter(|t| t.limits.as_ref().is_some_and(|l| !l.within()))
+            .map(|t| t.name.as_str())
+            .collect()
+    }
 }
 
 #[derive(Serialize)]
@@ -32,6 +56,12 @@ struct Doc<'a> {
     version: u32,
     dofs: &'a [String],
     t: &'a [f64],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    robot: Option<RobotDoc<'a>>,
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    via_ee: &'a [TaskViaReport],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sampling: Option<SamplingDoc>,
     trajectories: Vec<TrajDoc<'a>>,
 }
 
@@ -39,6 +69,8 @@ struct Doc<'a> {
 struct TrajDoc<'a> {
     name: &'a str,
     alpha: Option<&'a [f64]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    limits: Option<LimitsDoc<'a>>,
     q: Vec<Vec<f64>>,
 }
 
@@ -49,12 +81,16 @@ pub fn trajectories_to_json(t: &Trajectories) -> Result<String> {
         version: TRAJECTORIES_VERSION,
         dofs: &t.dofs,
         t: &t.t,
+        robot: t.robot.as_ref().map(RobotDoc::from),
+        via_ee: &t.via_ee,
+        sampling: t.sampling.as_ref().map(SamplingDoc::from),
         trajectories: t
             .trajectories
             .iter()
             .map(|tr| TrajDoc {
                 name: &tr.name,
                 alpha: tr.alpha.as_ref().map(|a| a.as_slice()),
+                limits: tr.limits.as_ref().map(|l| LimitsDoc::new(l, &t.dofs)),
                 q: super::rows(&tr.q),
             })
             .collect(),
@@ -90,16 +126,34 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
         for row in rows {
             values.extend(row.numbers_of_len("q row", dofs.len())?);
         }
+        let limits = node
+            .optional("limits")
+            .map(|l| parse_limits(l, &dofs))
+            .transpose()?;
         trajectories.push(NamedTrajectory {
             name,
             alpha,
             q: DMatrix::from_row_slice(t.len(), dofs.len(), &values),
+            limits,
         });
     }
+    let robot = root
+        .optional("robot")
+        .map(|r| parse_robot(r, &dofs))
+        .transpose()?;
+    let via_ee = root
+        .optional("via_ee")
+        .map(parse_task_vias)
+        .transpose()?
+        .unwrap_or_default();
+    let sampling = root.optional("sampling").map(parse_sampling).transpose()?;
     Ok(Trajectories {
         dofs,
         t,
         trajectories,
+        robot,
+        via_ee,
+        sampling,
     })
 }
 
@@ -121,25 +175,60 @@ pub fn sample_trajectories(
     model: &crate::math::ProPrimos,
     request: &SampleRequest,
 ) -> std::result::Result<Trajectories, crate::math::MathError> {
-    use crate::math::rng::Rng;
-    use crate::math::trajectory::TimeGrid;
-    let grid = TimeGrid::uniform(request.duration.unwrap_or(model.duration()), request.steps)?;
     let dist = if request.vias.is_empty() {
         model.alpha_distribution().clone()
     } else {
         model.condition(model.alpha_distribution(), &request.vias)?
     };
+    let grid = request.grid(model)?;
+    let alphas = request.alphas(model, &dist);
+    named_trajectories(model, &grid, alphas)
+}
+
+impl SampleRequest {
+    /// The output grid: `steps` over the duration (the model's by default).
+    pub fn grid(
+        &self,
+        model: &crate::math::ProPrimos,
+    ) -> std::result::Result<crate::math::trajectory::TimeGrid, crate::math::MathError> {
+        crate::math::trajectory::TimeGrid::uniform(
+            self.duration.unwrap_or(model.duration()),
+            self.steps,
+        )
+    }
+
+    /// The named α's asked for, from `dist`: the given α, seeded samples, or the mean.
+    pub fn alphas(
+        &self,
+        model: &crate::math::ProPrimos,
+        dist: &crate::math::Gaussian,
+    ) -> Vec<(String, DVector<f64>)> {
+        use crate::math::rng::Rng;
+        match (&self.alpha, self.count) {
+            (Some(alpha), _) => vec![("alpha".into(), DVector::from_vec(alpha.clone()))],
+            (None, Some(n)) => model
+                .sample(dist, &mut Rng::new(self.seed), n)
+                .into_iter()
+                .enumerate()
+                .map(|(i, al)| (sample_name(i), al))
+                .collect(),
+            (None, None) => vec![("mean".into(), dist.mean.clone())],
+        }
+    }
+}
+
+/// The name of the i-th sample in a trajectories file.
+pub fn sample_name(i: usize) -> String {
+    format!("sample_{i}")
+}
+
+/// The trajectories of named α's on `grid`.
+pub fn named_trajectories(
+    model: &crate::math::ProPrimos,
+    grid: &crate::math::trajectory::TimeGrid,
+    alphas: Vec<(String, DVector<f64>)>,
+) -> std::result::Result<Trajectories, crate::math::MathError> {
     let synth = model.synthesizer(grid.phases());
-    let alphas: Vec<(String, DVector<f64>)> = match (&request.alpha, request.count) {
-        (Some(alpha), _) => vec![("alpha".into(), DVector::from_vec(alpha.clone()))],
-        (None, Some(n)) => model
-            .sample(&dist, &mut Rng::new(request.seed), n)
-            .into_iter()
-            .enumerate()
-            .map(|(i, al)| (format!("sample_{i}"), al))
-            .collect(),
-        (None, None) => vec![("mean".into(), dist.mean.clone())],
-    };
     let trajectories = alphas
         .into_iter()
         .map(|(name, alpha)| {
@@ -148,6 +237,7 @@ pub fn sample_trajectories(
                 name,
                 alpha: Some(alpha),
                 q,
+                limits: None,
             })
         })
         .collect::<std::result::Result<Vec<_>, crate::math::MathError>>()?;
@@ -155,6 +245,7 @@ pub fn sample_trajectories(
         dofs: model.dofs().to_vec(),
         t: grid.t().to_vec(),
         trajectories,
+        ..Trajectories::default()
     })
 }
 
@@ -172,16 +263,75 @@ mod tests {
                     name: "mean".into(),
                     alpha: None,
                     q: DMatrix::from_fn(3, 2, |r, c| (r as f64 + 0.1) / (c as f64 + 3.0)),
+                    limits: None,
                 },
                 NamedTrajectory {
                     name: "sample_0".into(),
                     alpha: Some(DVector::from_vec(vec![0.1, -2.0 / 3.0])),
                     q: DMatrix::from_fn(3, 2, |r, c| (r * c) as f64 * 1e-17),
+                    limits: None,
                 },
             ],
+            ..Trajectories::default()
         };
         let text = trajectories_to_json(&t).unwrap();
         assert!(text.contains("\"alpha\":null"));
         assert_eq!(parse_trajectories("t.json", text.as_bytes()).unwrap(), t);
+    }
+
+    #[test]
+    fn robot_checks_round_trip() {
+        use crate::io::checks::{RobotInfo, SamplingReport, TaskViaReport};
+        use crate::math::limits::{Excursion, LimitReport};
+        let excursion = |dof, t| Excursion {
+            dof,
+            t,
+            excess: 0.1 / 3.0,
+            limit: -2.8973,
+        };
+        let t = Trajectories {
+            dofs: vec!["a".into(), "b".into()],
+            t: vec![0.0, 0.5],
+            trajectories: vec![NamedTrajectory {
+                name: "sample_0".into(),
+                alpha: Some(DVector::from_vec(vec![0.25])),
+                q: DMatrix::from_fn(2, 2, |r, c| (r + 2 * c) as f64 / 7.0),
+                limits: Some(LimitReport {
+                    position: vec![excursion(1, 0.5)],
+                    velocity: vec![excursion(0, 0.25)],
+                }),
+            }],
+            robot: Some(RobotInfo {
+                name: "arm".into(),
+                joints: vec![Some("j1".into()), None],
+            }),
+            via_ee: vec![TaskViaReport {
+                phase: 0.7,
+                link: "tcp".into(),
+                target: [0.5, 0.0, 0.4],
+                variance: 1e-6,
+                position: [0.5 + 1e-5, -1e-6, 0.4],
+                distance: 1.0049875621120891e-5,
+                reached: true,
+            }],
+            sampling: Some(SamplingReport {
+                requested: 3,
+                accepted: 3,
+                attempts: 7,
+            }),
+        };
+        let text = trajectories_to_json(&t).unwrap();
+        assert!(text.contains(r#""dof":"b""#), "DoFs by name: {text}");
+        assert!(text.contains(r#""acceptance_rate":0.42857142857142855"#));
+        assert_eq!(parse_trajectories("t.json", text.as_bytes()).unwrap(), t);
+        assert_eq!(t.outside_limits(), vec!["sample_0"]);
+        // an excursion naming a DoF the file does not have is an error that says so
+        let bad = text.replace(r#""dof":"b""#, r#""dof":"knee""#);
+        let err = parse_trajectories("t.json", bad.as_bytes()).unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("'knee' is not one of the file's DoFs"),
+            "{err}"
+        );
     }
 }

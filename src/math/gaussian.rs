@@ -15,7 +15,40 @@ pub struct Gaussian {
     pub cov: DMatrix<f64>,
 }
 
+/// The metric of a Gaussian: ‖x − μ‖²_Σ⁺ = xᵀ Σ⁺ x with the pseudo-inverse taken on the
+/// eigenvalues above 1e-12 of the largest (one eigen-decomposition, any number of points).
+#[derive(Debug, Clone)]
+pub struct Whitening {
+    mean: DVector<f64>,
+    /// Rows v_jᵀ/√λ_j of the kept eigenpairs.
+    rows: DMatrix<f64>,
+}
+
+impl Whitening {
+    /// (x − μ)ᵀ Σ⁺ (x − μ).
+    pub fn squared(&self, x: &DVector<f64>) -> f64 {
+        let c = x - &self.mean;
+        (&self.rows * c).norm_squared()
+    }
+}
+
 impl Gaussian {
+    /// Its [`Whitening`].
+    pub fn whitening(&self) -> Whitening {
+        let (values, vectors) = jacobi_eigen(&self.cov);
+        let top = values.first().copied().unwrap_or(0.0);
+        let kept: Vec<usize> = (0..values.len())
+            .filter(|&j| values[j] > 0.0 && values[j] > 1e-12 * top)
+            .collect();
+        let rows = DMatrix::from_fn(kept.len(), self.dim(), |r, c| {
+            vectors[(c, kept[r])] / values[kept[r]].sqrt()
+        });
+        Whitening {
+            mean: self.mean.clone(),
+            rows,
+        }
+    }
+
     /// Checks that the shapes agree and every entry is finite.
     pub fn new(mean: DVector<f64>, cov: DMatrix<f64>) -> Result<Self> {
         let n = mean.len();
@@ -98,12 +131,14 @@ impl Gaussian {
     /// i·dim … (i+1)·dim − 1 of the stream.
     pub fn sample(&self, rng: &mut Rng, count: usize) -> Vec<DVector<f64>> {
         let l = self.sampling_factor();
-        (0..count)
-            .map(|_| {
-                let eps = DVector::from_fn(self.dim(), |_, _| rng.normal());
-                &self.mean + matvec(&l, &eps)
-            })
-            .collect()
+        (0..count).map(|_| self.draw(&l, rng)).collect()
+    }
+
+    /// One sample μ + Lε with `factor` = [`Self::sampling_factor`] and ε ~ N(0, I) from `rng`:
+    /// successive draws are the successive samples of [`Self::sample`].
+    pub fn draw(&self, factor: &DMatrix<f64>, rng: &mut Rng) -> DVector<f64> {
+        let eps = DVector::from_fn(self.dim(), |_, _| rng.normal());
+        &self.mean + matvec(factor, &eps)
     }
 }
 

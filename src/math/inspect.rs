@@ -17,7 +17,6 @@ use nalgebra::DVector;
 use super::dataset::Dataset;
 use super::error::Result;
 use super::gaussian::Gaussian;
-use super::linalg::jacobi_eigen;
 use super::loo::{LeaveOneOut, held_out_errors};
 use super::nrmse::{SquaredError, primos_squared_errors};
 use super::params::FitParams;
@@ -106,24 +105,8 @@ pub fn mahalanobis(gaussian: &Gaussian, a: &DVector<f64>) -> f64 {
 
 /// [`mahalanobis`] of each of `alphas` (one eigen-decomposition of Σ for all).
 pub fn mahalanobis_all(gaussian: &Gaussian, alphas: &[DVector<f64>]) -> Vec<f64> {
-    let (values, vectors) = jacobi_eigen(&gaussian.cov);
-    let top = values.first().copied().unwrap_or(0.0);
-    let kept: Vec<usize> = (0..values.len())
-        .filter(|&j| values[j] > 0.0 && values[j] > 1e-12 * top)
-        .collect();
-    alphas
-        .iter()
-        .map(|a| {
-            let x = a - &gaussian.mean;
-            kept.iter()
-                .map(|&j| {
-                    let p = vectors.column(j).dot(&x);
-                    p * p / values[j]
-                })
-                .sum::<f64>()
-                .sqrt()
-        })
-        .collect()
+    let metric = gaussian.whitening();
+    alphas.iter().map(|a| metric.squared(a).sqrt()).collect()
 }
 
 /// The inspector as a resumable job: the fit (training errors, α, Mahalanobis distances) at

@@ -26,7 +26,7 @@ pub fn jacobi_eigen(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
     let mut v = DMatrix::<f64>::identity(n, n);
     let scale: f64 = m.iter().map(|x| x * x).sum::<f64>().sqrt();
     if n > 1 && scale > 0.0 && scale.is_finite() {
-        for _sweep in 0..100 {
+        for sweep in 0..100 {
             let off: f64 = (0..n)
                 .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
                 .map(|(i, j)| m[(i, j)] * m[(i, j)])
@@ -35,6 +35,7 @@ pub fn jacobi_eigen(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
             if off <= f64::EPSILON * 1e-3 * scale {
                 break;
             }
+            let mut rotated = false;
             for p in 0..n {
                 for q in (p + 1)..n {
                     let apq = m[(p, q)];
@@ -43,6 +44,17 @@ pub fn jacobi_eigen(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
                     }
                     let app = m[(p, p)];
                     let aqq = m[(q, q)];
+                    // after a few sweeps, an entry below the rounding of both diagonal entries
+                    // is zero: rotating by it changes nothing but costs a sweep each time
+                    // (Rutishauser's rule)
+                    let tiny = 100.0 * apq.abs();
+                    if sweep >= 4 && app.abs() + tiny == app.abs() && aqq.abs() + tiny == aqq.abs()
+                    {
+                        m[(p, q)] = 0.0;
+                        m[(q, p)] = 0.0;
+                        continue;
+                    }
+                    rotated = true;
                     let theta = (aqq - app) / (2.0 * apq);
                     let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
                     let t = if theta == 0.0 { 1.0 } else { t };
@@ -67,6 +79,9 @@ pub fn jacobi_eigen(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
                         v[(k, q)] = s * vkp + c * vkq;
                     }
                 }
+            }
+            if !rotated {
+                break;
             }
         }
     }

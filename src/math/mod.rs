@@ -12,6 +12,7 @@ pub mod error;
 pub mod evaluation;
 pub mod gaussian;
 pub mod inspect;
+pub mod limits;
 pub mod linalg;
 pub mod loo;
 pub mod nrmse;

@@ -93,22 +93,29 @@ impl Robot {
             .collect()
     }
 
-    /// The end effector: the deepest link of the tree along the first child at every step
-    /// (for an arm, its last link).
+    /// The end effector: the deepest link whose name contains `tcp`, else `hand` (any case),
+    /// else the deepest link of the tree (for an arm, its last link); ties: the first in the URDF.
     pub fn end_effector(&self) -> usize {
-        // pick the link with the longest chain of joints to the root; ties: the first
         let mut depth = vec![0usize; self.links.len()];
         for &ji in &self.order {
             let j = &self.joints[ji];
             depth[j.child] = depth[j.parent] + 1;
         }
-        let mut best = self.root;
-        for (i, &d) in depth.iter().enumerate() {
-            if d > depth[best] {
-                best = i;
+        let deepest = |named: &dyn Fn(&str) -> bool| {
+            let mut best: Option<usize> = None;
+            for (i, link) in self.links.iter().enumerate() {
+                if named(&link.name.to_ascii_lowercase())
+                    && best.is_none_or(|b| depth[i] > depth[b])
+                {
+                    best = Some(i);
+                }
             }
-        }
-        best
+            best
+        };
+        deepest(&|n| n.contains("tcp"))
+            .or_else(|| deepest(&|n| n.contains("hand")))
+            .or_else(|| deepest(&|_| true))
+            .unwrap_or(self.root)
     }
 }
 

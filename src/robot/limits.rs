@@ -1,69 +1,24 @@
-//! A trajectory against the robot's limits (URDF `<limit lower upper velocity>`): where, and by
-//! how much, each DoF that drives a joint leaves the joint's position range, and where its
-//! finite-difference velocity (q_{k+1} − q_k)/(t_{k+1} − t_k) exceeds the joint's velocity limit —
-//! which scales with 1/duration, so time modulation matters.
+//! A trajectory against the robot's limits (URDF `<limit lower upper velocity>`): each DoF that
+//! drives a joint is checked against the joint's range and velocity limit
+//! ([`crate::math::limits`] does the check).
 
 use nalgebra::DMatrix;
-use serde::Serialize;
 
 use super::model::Robot;
+pub use crate::math::limits::{DofBounds, Excursion, LimitReport};
 
-/// One excursion past a limit: a maximal run of consecutive steps (position) or intervals
-/// (velocity) outside it, reported at its worst point.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Excursion {
-    /// The trajectory's DoF (column).
-    pub dof: usize,
-    /// When the excess is largest (for a velocity: the middle of its interval), seconds.
-    pub t: f64,
-    /// How far past the limit, in the joint's units (rad, m; rad/s, m/s for a velocity).
-    pub excess: f64,
-}
-
-/// Every excursion of one trajectory, position and velocity, by DoF then time.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct LimitReport {
-    pub position: Vec<Excursion>,
-    pub velocity: Vec<Excursion>,
-}
-
-impl LimitReport {
-    /// Whether the trajectory stays within every limit.
-    pub fn within(&self) -> bool {
-        self.position.is_empty() && self.velocity.is_empty()
-    }
-
-    /// The largest excess of each kind (0 where none).
-    pub fn worst(&self) -> (f64, f64) {
-        let max = |v: &[Excursion]| v.iter().map(|e| e.excess).fold(0.0, f64::max);
-        (max(&self.position), max(&self.velocity))
-    }
-}
-
-/// The excursions of `values` (one per step, at `times`) above 0: each maximal run of positive
-/// values once, at its largest.
-fn runs(
-    dof: usize,
-    times: impl Iterator<Item = f64>,
-    values: impl Iterator<Item = f64>,
-    out: &mut Vec<Excursion>,
-) {
-    let mut current: Option<Excursion> = None;
-    for (t, v) in times.zip(values) {
-        if v > 0.0 {
-            match current.as_mut() {
-                Some(e) if v > e.excess => {
-                    e.excess = v;
-                    e.t = t;
-                }
-                Some(_) => {}
-                None => current = Some(Excursion { dof, t, excess: v }),
-            }
-        } else if let Some(e) = current.take() {
-            out.push(e);
-        }
-    }
-    out.extend(current);
+/// The bounds of each DoF: those of the joint it drives (`None` in the mapping: unbounded).
+pub fn dof_bounds(robot: &Robot, mapping: &[Option<usize>]) -> Vec<DofBounds> {
+    mapping
+        .iter()
+        .map(|j| match j.and_then(|j| robot.joints.get(j)) {
+            Some(joint) => DofBounds {
+                range: joint.limits,
+                velocity: joint.velocity,
+            },
+            None => DofBounds::default(),
+        })
+        .collect()
 }
 
 /// Checks a trajectory `q` (T×d, rows at `times`) whose DoF `i` drives joint `mapping[i]`.
@@ -74,35 +29,7 @@ pub fn check_limits(
     times: &[f64],
     q: &DMatrix<f64>,
 ) -> LimitReport {
-    let mut report = LimitReport::default();
-    let steps = q.nrows().min(times.len());
-    for (dof, joint) in mapping.iter().enumerate().take(q.ncols()) {
-        let Some(joint) = joint.and_then(|j| robot.joints.get(j)) else {
-            continue;
-        };
-        // column-major storage: the DoF's values are contiguous
-        let column = &q.as_slice()[dof * q.nrows()..dof * q.nrows() + steps];
-        if let Some((lo, hi)) = joint.limits {
-            let excess = (0..steps).map(|k| (lo - column[k]).max(column[k] - hi));
-            runs(
-                dof,
-                times[..steps].iter().copied(),
-                excess,
-                &mut report.position,
-            );
-        }
-        if let Some(vmax) = joint.velocity
-            && steps >= 2
-        {
-            let mid = (0..steps - 1).map(|k| 0.5 * (times[k] + times[k + 1]));
-            let excess = (0..steps - 1).map(|k| {
-                let dt = times[k + 1] - times[k];
-                ((column[k + 1] - column[k]) / dt).abs() - vmax
-            });
-            runs(dof, mid, excess, &mut report.velocity);
-        }
-    }
-    report
+    crate::math::limits::check(&dof_bounds(robot, mapping), times, q)
 }
 
 #[cfg(test)]

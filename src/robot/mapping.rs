@@ -48,3 +48,14 @@ pub fn pose_from_frame(robot: &Robot, map: &[Option<usize>], frame: &[f64]) -> V
     robot.apply_mimics(&mut q);
     q
 }
+
+/// The robot's name and the joint each DoF drives, as a trajectories file records them.
+pub fn robot_info(robot: &Robot, map: &[Option<usize>]) -> crate::io::checks::RobotInfo {
+    crate::io::checks::RobotInfo {
+        name: robot.name.clone(),
+        joints: map
+            .iter()
+            .map(|j| j.and_then(|j| robot.joints.get(j)).map(|j| j.name.clone()))
+            .collect(),
+    }
+}

@@ -5,9 +5,10 @@
 //! current mean μ_i, x_L(q(x)) ≈ x_L(q(μ_i)) + A_i (x − μ_i) with A_i = J_L(q(μ_i)) · ∂q/∂x (J from
 //! the joint axes, [`Robot::position_jacobian_at`]), and the prior is conditioned with A_i (SPEC §5's
 //! update, joint via-points stacked in as the linear rows they are). Each iteration relinearises at
-//! the new mean and conditions the *prior* again (iterated, Gauss–Newton form; a step that would
-//! take the targets further away is halved), until every target's achieved distance is within
-//! [`TOLERANCE`], stops improving, or [`MAX_ITERATIONS`] pass. Joints
+//! the new mean and conditions the *prior* again — the iterated-linearisation (Gauss–Newton) step
+//! on the MAP objective ‖x − μ₀‖²_Σ₀⁺ + Σ‖residual‖²/variance; a step that does not lower the
+//! objective is halved — until every target's achieved distance is within [`TOLERANCE`], the
+//! objective stops falling, or [`MAX_ITERATIONS`] pass. Joints
 //! follow the model unclamped (limits are checked separately, [`super::limits`]).
 
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -19,12 +20,14 @@ use crate::math::{Gaussian, MathError};
 
 /// Default variance of a task-space via-point: 1e-6 m² (σ = 1 mm per axis).
 pub const DEFAULT_TASK_VARIANCE: f64 = 1e-6;
-/// A target counts as reached when the conditioned mean's link is this close, metres.
+/// The iteration stops once the conditioned mean's link is this close to every target, metres.
 pub const TOLERANCE: f64 = 1e-4;
 /// Relinearisations at most.
 pub const MAX_ITERATIONS: usize = 20;
 /// Halvings of a step that overshoots, at most.
 const BACKTRACKS: usize = 12;
+/// A variance of 0 (an exact via-point) weighs as this in the objective the steps must lower.
+const MIN_VARIANCE: f64 = 1e-18;
 
 /// One task-space via-point.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,6 +39,15 @@ pub struct TaskVia {
     pub target: Vector3<f64>,
     /// Isotropic variance σ², m².
     pub variance: f64,
+}
+
+impl TaskVia {
+    /// A target counts as reached when the conditioned mean's link is within 2σ of it (the
+    /// conditioning trades the target against the prior at the via's own precision), or within
+    /// [`TOLERANCE`] for a very precise via.
+    pub fn tolerance(&self) -> f64 {
+        (2.0 * self.variance.sqrt()).max(TOLERANCE)
+    }
 }
 
 /// Why task-space conditioning could not run.
@@ -53,6 +65,35 @@ pub enum TaskError {
     Math(#[from] MathError),
 }
 
+/// ‖x − μ₀‖² in the prior's metric, (x − μ₀)ᵀ(Σ₀ + δI)⁻¹(x − μ₀) with δ = 1e-12 of Σ₀'s largest
+/// diagonal entry: every iterate lies in μ₀ + range(Σ₀), where this is the pseudo-inverse's
+/// metric to round-off, at the cost of a Cholesky factorisation (not an eigen-decomposition).
+struct PriorMetric {
+    mean: DVector<f64>,
+    factor: nalgebra::Cholesky<f64, nalgebra::Dyn>,
+}
+
+impl PriorMetric {
+    fn new(prior: &Gaussian) -> Result<Self, MathError> {
+        let top = prior.cov.diagonal().max().max(f64::MIN_POSITIVE);
+        let regular = &prior.cov + DMatrix::identity(prior.dim(), prior.dim()) * (1e-12 * top);
+        let factor = regular.cholesky().ok_or(MathError::Singular {
+            what: "the prior covariance of a task-space via-point",
+        })?;
+        Ok(Self {
+            mean: prior.mean.clone(),
+            factor,
+        })
+    }
+
+    fn squared(&self, x: &DVector<f64>) -> f64 {
+        let c = x - &self.mean;
+        let mut w = c.clone();
+        self.factor.l_dirty().solve_lower_triangular_mut(&mut w);
+        w.norm_squared()
+    }
+}
+
 /// The model a task-space via-point conditions: ω = offset + B x over `dofs` DoFs on `basis`.
 pub struct LatentModel<'a> {
     pub basis: &'a RbfBasis,
@@ -67,13 +108,17 @@ pub struct TaskConditioning {
     pub distribution: Gaussian,
     /// Per task via-point, ‖x_L(q(μ)) − x*‖ of the conditioned mean, metres.
     pub distances: Vec<f64>,
+    /// Per task via-point, x_L(q(μ)): where the conditioned mean puts the link, world.
+    pub positions: Vec<Vector3<f64>>,
+    /// Per task via-point, whether the distance is within [`TaskVia::tolerance`].
+    pub reached: Vec<bool>,
     pub iterations: usize,
 }
 
 impl TaskConditioning {
-    /// Whether every target is within [`TOLERANCE`].
-    pub fn reached(&self) -> bool {
-        self.distances.iter().all(|&d| d <= TOLERANCE)
+    /// Whether every target is reached.
+    pub fn all_reached(&self) -> bool {
+        self.reached.iter().all(|&r| r)
     }
 }
 
@@ -180,12 +225,31 @@ pub fn condition_task(
             .map(|((p, _), v)| (p - v.target).norm())
             .collect()
     };
+    // the MAP objective: the prior's metric, the joint vias' and the targets' squared
+    // residuals over their variances
+    let metric = PriorMetric::new(prior)?;
+    let weight = |variance: f64| 1.0 / variance.max(MIN_VARIANCE);
+    let objective = |x: &DVector<f64>, lin: &[(Vector3<f64>, DMatrix<f64>)]| -> f64 {
+        let joints = &joint_a * x + &joint_offset - &joint_obs.y;
+        let joint_cost: f64 = (0..jr)
+            .map(|r| joints[r] * joints[r] * weight(joint_obs.noise[(r, r)]))
+            .sum();
+        let task_cost: f64 = lin
+            .iter()
+            .zip(task_vias)
+            .map(|((p, _), v)| (p - v.target).norm_squared() * weight(v.variance))
+            .sum();
+        metric.squared(x) + joint_cost + task_cost
+    };
     let mut best = distances(&lin);
+    let mut cost = objective(&estimate.mean, &lin);
     let mut iterations = 0;
     if task_vias.is_empty() {
         return Ok(TaskConditioning {
             distribution: estimate,
             distances: best,
+            positions: Vec::new(),
+            reached: Vec::new(),
             iterations,
         });
     }
@@ -211,20 +275,22 @@ pub fn condition_task(
         }
         let next = prior.condition(&a, &offset, &y, &noise)?;
         iterations += 1;
-        // far from the linearisation the full step can overshoot: halve it until the targets
-        // come closer; none of the steps helping means no longer improving
-        let total = |d: &[f64]| d.iter().map(|x| x * x).sum::<f64>();
+        // next.mean is the Gauss–Newton step on the MAP objective; far from the linearisation
+        // the full step can overshoot: halve it until the objective falls; none of the steps
+        // helping means no longer improving
         let mut step = 1.0;
         let mut improved = false;
         for _ in 0..BACKTRACKS {
             let mean = &estimate.mean + (&next.mean - &estimate.mean) * step;
             let next_lin = linearise(&mean, &mut poses);
-            let next_d = distances(&next_lin);
-            if total(&next_d) < total(&best) {
+            let next_cost = objective(&mean, &next_lin);
+            if next_cost < cost {
+                let relative = (cost - next_cost) / cost.max(f64::MIN_POSITIVE);
                 estimate = Gaussian::new(mean, next.cov.clone())?;
+                best = distances(&next_lin);
                 lin = next_lin;
-                best = next_d;
-                improved = true;
+                cost = next_cost;
+                improved = relative > 1e-12;
                 break;
             }
             step *= 0.5;
@@ -235,7 +301,13 @@ pub fn condition_task(
     }
     Ok(TaskConditioning {
         distribution: estimate,
+        reached: best
+            .iter()
+            .zip(task_vias)
+            .map(|(&d, v)| d <= v.tolerance())
+            .collect(),
         distances: best,
+        positions: lin.into_iter().map(|(p, _)| p).collect(),
         iterations,
     })
 }
@@ -317,7 +389,7 @@ mod tests {
             &s.mapping,
         )
         .unwrap();
-        assert!(out.reached(), "{:?}", out.distances);
+        assert!(out.all_reached(), "{:?}", out.distances);
         let got = s.position(&out.distribution, 0.6, s.ee);
         assert!(
             (got - via.target).norm() < 1e-3,
@@ -325,6 +397,7 @@ mod tests {
             (got - via.target).norm()
         );
         assert!((out.distances[0] - (got - via.target).norm()).abs() < 1e-12);
+        assert!((out.positions[0] - got).norm() < 1e-12);
         assert!(out.iterations >= 1 && out.iterations <= MAX_ITERATIONS);
         // the position's spread at the via, through the linearisation there, shrinks
         let spread = |g: &Gaussian| {
@@ -379,7 +452,7 @@ mod tests {
             &s.mapping,
         )
         .unwrap();
-        assert!(out.reached(), "{:?} (from {before:?})", out.distances);
+        assert!(out.all_reached(), "{:?} (from {before:?})", out.distances);
         for v in &vias {
             assert!((s.position(&out.distribution, v.phase, s.ee) - v.target).norm() < 1e-3);
         }
@@ -407,7 +480,7 @@ mod tests {
             &s.mapping,
         )
         .unwrap();
-        assert!(!out.reached());
+        assert!(!out.all_reached());
         let d = out.distances[0];
         assert!(
             d.is_finite() && d < before && d > 1.0,

@@ -8,6 +8,8 @@ use super::Editor;
 use crate::io::{EndEffectorPaths, NamedTrajectory, Trajectories};
 use crate::math::MathError;
 use crate::math::trajectory::TimeGrid;
+use crate::robot::limits::check_limits;
+use crate::robot::mapping::robot_info;
 
 /// The most numbers one export holds (about 200 MB of JSON): a browser tab has a few hundred MB.
 pub const MAX_EXPORT_VALUES: usize = 10_000_000;
@@ -58,10 +60,12 @@ impl Editor {
             .into_iter()
             .map(|(name, alpha)| {
                 let q = synth.trajectory(&self.model.weights(&alpha)?)?;
+                let limits = Some(check_limits(&self.robot, &self.mapping, grid.t(), &q));
                 Ok(NamedTrajectory {
                     name,
                     alpha: Some(alpha),
                     q,
+                    limits,
                 })
             })
             .collect::<Result<Vec<_>, MathError>>()?;
@@ -79,6 +83,8 @@ impl Editor {
             dofs: self.dofs.clone(),
             t: grid.t().to_vec(),
             trajectories,
+            robot: Some(robot_info(&self.robot, &self.mapping)),
+            ..Trajectories::default()
         })
     }
 

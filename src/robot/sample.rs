@@ -1,0 +1,221 @@
+//! `primos sample --urdf` (and the editor's *Sample within limits*): trajectories of a model made
+//! for a robot — conditioned on task-space via-points through its kinematics ([`super::task`]),
+//! each checked against its limits ([`super::limits`]), and optionally only the samples that stay
+//! within them.
+
+use super::limits::{DofBounds, LimitReport, dof_bounds};
+use super::model::Robot;
+use super::task::{LatentModel, TaskError, TaskVia, condition_task};
+use crate::io::checks::{SamplingReport, TaskViaReport};
+use crate::io::trajectories::{SampleRequest, Trajectories, named_trajectories, sample_name};
+use crate::math::limits::{check, draw_within};
+use crate::math::rng::Rng;
+use crate::math::{MathError, ProPrimos};
+
+/// Draws at most this many samples per sample asked for with `within_limits` (and at least
+/// [`MIN_ATTEMPTS`]) unless told otherwise.
+pub const ATTEMPTS_PER_SAMPLE: usize = 100;
+/// The least number of draws `within_limits` makes before it gives up.
+pub const MIN_ATTEMPTS: usize = 1000;
+
+/// The default cap on draws for `count` samples within limits.
+pub fn default_attempts(count: usize) -> usize {
+    count.saturating_mul(ATTEMPTS_PER_SAMPLE).max(MIN_ATTEMPTS)
+}
+
+/// The robot side of a request.
+pub struct OnRobot<'a> {
+    pub robot: &'a Robot,
+    /// For each DoF of the model, the joint it drives.
+    pub mapping: &'a [Option<usize>],
+    pub task_vias: &'a [TaskVia],
+    /// `Some(cap)`: keep only samples within every limit, drawing at most `cap`.
+    pub within_limits: Option<usize>,
+}
+
+/// The trajectories and what the user should be told about them.
+#[derive(Debug, Clone)]
+pub struct Sampled {
+    pub trajectories: Trajectories,
+    /// Plain-words warnings: targets not reached, fewer feasible samples than asked for,
+    /// trajectories that leave a limit.
+    pub warnings: Vec<String>,
+}
+
+/// Why robot-aware sampling failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SampleError {
+    #[error(transparent)]
+    Task(#[from] TaskError),
+    #[error(transparent)]
+    Math(#[from] MathError),
+    #[error(
+        "none of {attempts} samples stays within the robot's limits; the closest one {closest}. \
+         Try a longer --duration (velocities scale with 1/duration), fewer or looser via-points, \
+         or more attempts"
+    )]
+    NoneWithinLimits { attempts: usize, closest: String },
+}
+
+/// A report in words: "leaves the range of d3 by 0.12 at t = 1.2 s; moves d4 at 1.4× its
+/// velocity limit at t = 0.8 s".
+pub fn describe(report: &LimitReport, dofs: &[String]) -> String {
+    let name = |d: usize| dofs.get(d).map_or("?", String::as_str);
+    let mut parts = Vec::new();
+    if let Some(e) = report
+        .position
+        .iter()
+        .max_by(|a, b| a.excess.total_cmp(&b.excess))
+    {
+        parts.push(format!(
+            "leaves the range of {} by {:.3} at t = {:.2} s",
+            name(e.dof),
+            e.excess,
+            e.t
+        ));
+    }
+    if let Some(e) = report.fastest() {
+        parts.push(format!(
+            "moves {} at {:.2}× its velocity limit at t = {:.2} s",
+            name(e.dof),
+            e.ratio(),
+            e.t
+        ));
+    }
+    if parts.is_empty() {
+        "stays within every limit".into()
+    } else {
+        parts.join("; ")
+    }
+}
+
+/// The trajectories of `request` for `on.robot`: joint and task-space via-points condition the
+/// distribution, each trajectory carries its limit report.
+pub fn sample_on_robot(
+    model: &ProPrimos,
+    request: &SampleRequest,
+    on: &OnRobot<'_>,
+) -> Result<Sampled, SampleError> {
+    let latent = LatentModel {
+        basis: model.basis(),
+        dofs: model.dofs().len(),
+        offset: model.mean_weights(),
+        map: model.components(),
+    };
+    let mut warnings = Vec::new();
+    let conditioned = condition_task(
+        &latent,
+        model.alpha_distribution(),
+        &request.vias,
+        on.task_vias,
+        on.robot,
+        on.mapping,
+    )?;
+    let via_ee: Vec<TaskViaReport> = on
+        .task_vias
+        .iter()
+        .zip(&conditioned.positions)
+        .zip(&conditioned.distances)
+        .zip(&conditioned.reached)
+        .map(|(((v, p), &distance), &reached)| TaskViaReport {
+            phase: v.phase,
+            link: on.robot.links[v.link].name.clone(),
+            target: v.target.into(),
+            variance: v.variance,
+            position: (*p).into(),
+            distance,
+            reached,
+        })
+        .collect();
+    for v in via_ee.iter().filter(|v| !v.reached) {
+        warnings.push(format!(
+            "the target ({:.3}, {:.3}, {:.3}) for {} at phase {} is not reached: the conditioned \
+             mean comes within {:.4} m, at ({:.3}, {:.3}, {:.3}). The model's movements do not \
+             vary that way (the demonstrations never go there), or the robot cannot reach it",
+            v.target[0],
+            v.target[1],
+            v.target[2],
+            v.link,
+            v.phase,
+            v.distance,
+            v.position[0],
+            v.position[1],
+            v.position[2]
+        ));
+    }
+    let dist = conditioned.distribution;
+    let grid = request.grid(model)?;
+    let bounds: Vec<DofBounds> = dof_bounds(on.robot, on.mapping);
+    let (mut out, sampling) = match (on.within_limits, request.count, &request.alpha) {
+        (Some(cap), Some(count), None) => {
+            let synth = model.synthesizer(grid.phases());
+            let draws = draw_within(
+                &dist,
+                &mut Rng::new(request.seed),
+                count,
+                cap,
+                &bounds,
+                grid.t(),
+                |x| synth.trajectory(&model.weights(x)?),
+            )?;
+            if draws.accepted.is_empty() {
+                return Err(SampleError::NoneWithinLimits {
+                    attempts: draws.attempts,
+                    closest: draws
+                        .closest
+                        .map_or("was not drawn".into(), |r| describe(&r, model.dofs())),
+                });
+            }
+            if draws.accepted.len() < count {
+                warnings.push(format!(
+                    "only {} of the {count} samples asked for stay within the limits after {} \
+                     draws (acceptance rate {:.3}); the file holds those",
+                    draws.accepted.len(),
+                    draws.attempts,
+                    draws.acceptance_rate()
+                ));
+            }
+            let sampling = SamplingReport {
+                requested: count,
+                accepted: draws.accepted.len(),
+                attempts: draws.attempts,
+            };
+            let alphas = draws
+                .accepted
+                .into_iter()
+                .enumerate()
+                .map(|(i, (x, _))| (sample_name(i), x))
+                .collect();
+            (named_trajectories(model, &grid, alphas)?, Some(sampling))
+        }
+        _ => (
+            named_trajectories(model, &grid, request.alphas(model, &dist))?,
+            None,
+        ),
+    };
+    for tr in &mut out.trajectories {
+        tr.limits = Some(check(&bounds, grid.t(), &tr.q));
+    }
+    let outside = out.outside_limits();
+    if !outside.is_empty() {
+        let worst = out
+            .trajectories
+            .iter()
+            .filter_map(|t| t.limits.as_ref())
+            .max_by(|a, b| a.severity(&bounds).total_cmp(&b.severity(&bounds)))
+            .map(|r| describe(r, model.dofs()))
+            .unwrap_or_default();
+        warnings.push(format!(
+            "{} of {} trajectories leave a joint limit (the worst {worst}); see \"limits\" in the file",
+            outside.len(),
+            out.trajectories.len()
+        ));
+    }
+    out.robot = Some(super::mapping::robot_info(on.robot, on.mapping));
+    out.via_ee = via_ee;
+    out.sampling = sampling;
+    Ok(Sampled {
+        trajectories: out,
+        warnings,
+    })
+}
