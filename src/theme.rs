@@ -58,6 +58,12 @@ pub const SAMPLE: Rgba = ORANGE.with_alpha(120);
 pub const SAMPLE_PATH: Rgba = ORANGE.with_alpha(153);
 /// Via-points.
 pub const VIA: Rgba = RED;
+/// What leaves a robot limit: the words, the markers, the shading outside a joint's range.
+pub const LIMIT: Rgba = Rgba::rgb(200, 30, 30);
+pub const LIMIT_SHADE: Rgba = Rgba::rgb(200, 30, 30).with_alpha(28);
+/// An end-effector via-point's target in the 3D view, and the handle that places one.
+pub const TASK_TARGET: Rgba = PURPLE;
+pub const HANDLE: Rgba = Rgba::rgb(255, 200, 0);
 /// The demonstration selected in the inspector: its curve and its reconstruction.
 pub const SELECTED: Rgba = GREEN;
 /// Demonstrations flagged as outliers (their marker in the α map, their flag in the table).

@@ -330,7 +330,7 @@ fn joint_mapping_can_be_edited_and_says_what_is_unmapped() {
         .click();
     h.run();
     h.state_mut().apply(Action::SetPhase(0.5));
-    h.state_mut().editor_mut().set_mapping(0, None);
+    h.state_mut().editor_mut().set_mapping(0, None).unwrap();
     h.run();
     h.get_by_label("Joint mapping (6 of 7 DoFs drive a joint)");
     let note = h.get_by_label_contains("joints no DoF drives stay at 0: ");

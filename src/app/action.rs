@@ -4,16 +4,12 @@
 
 use std::sync::Arc;
 
-use thiserror::Error;
-
 use super::editor::{Editor, FitSettings};
 use super::files::Picked;
 use super::panels::analysis::AnalysisRun;
 use super::{PrimosApp, Tab};
-use crate::io::IoError;
-use crate::math::MathError;
 use crate::math::conditioning::{DEFAULT_VIA_VARIANCE, ViaPoint};
-use crate::robot::{Robot, RobotError};
+use crate::robot::Robot;
 
 /// What a dialog asks the user for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -90,6 +86,20 @@ pub enum Action {
         value: f64,
     },
     RemoveVia(usize),
+    /// The end effector at `target` (world, metres) at `phase`: moves the task-space via-point
+    /// at that phase or adds one (the 3D view's handle).
+    PlaceTaskVia {
+        phase: f64,
+        target: [f64; 3],
+    },
+    /// Typed coordinates of task-space via-point `index`.
+    SetTaskTarget {
+        index: usize,
+        target: [f64; 3],
+    },
+    RemoveTaskVia(usize),
+    /// *Sample* and *Draw* keep only movements within the robot's limits (or all).
+    SetWithinLimits(bool),
     TogglePlay,
     SetPhase(f64),
     SetDuration(f64),
@@ -118,53 +128,8 @@ pub enum Action {
     DismissMessage,
 }
 
-/// Why an action failed, in the words the message bar shows.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum AppError {
-    #[error(transparent)]
-    Io(#[from] IoError),
-    #[error(transparent)]
-    Robot(#[from] RobotError),
-    #[error(transparent)]
-    Math(#[from] MathError),
-    #[error("could not fit with these settings: {0}")]
-    Settings(MathError),
-    #[error("the demonstrations could not be fitted: {0}")]
-    Fit(MathError),
-    #[error("{file}: {source}")]
-    Model { file: String, source: MathError },
-    #[error("via-point on {dof}: {source}")]
-    Via { dof: String, source: MathError },
-    #[error("{file}: a mesh alone cannot be loaded; pick it together with its .urdf file")]
-    LoneMesh { file: String },
-    #[error("{file}: not a text file (UTF-8 expected)")]
-    NotText { file: String },
-    #[error("could not download {file}: {reason}")]
-    Download { file: String, reason: String },
-    #[error("the analysis needs demonstrations: load some first")]
-    AnalysisNeedsData,
-    #[error("could not refit without {name}: {source}")]
-    LeaveOut { name: String, source: MathError },
-}
-
-/// What a successful action does to the message bar.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Feedback {
-    /// Leaves it as it is.
-    Quiet,
-    /// Clears it (new data or a new robot loaded cleanly).
-    Clear,
-    /// Says something that is not a failure (meshes that were not found).
-    Notice(String),
-}
-
-/// A change's outcome.
-pub type Outcome = Result<Feedback, AppError>;
-
-fn quiet<E: Into<AppError>>(r: Result<(), E>) -> Outcome {
-    r.map(|()| Feedback::Quiet).map_err(Into::into)
-}
+use super::error::quiet;
+pub use super::error::{AppError, Feedback, Outcome};
 
 impl PrimosApp {
     /// Carries out an action; a failure is shown in the message bar and changes nothing else.
@@ -268,7 +233,27 @@ impl PrimosApp {
                 self.clocks.stop_sweep();
                 quiet(self.editor.reset_sliders())
             }
-            Action::SampleSliders => quiet(self.editor.sample_sliders(&mut self.rng)),
+            Action::SampleSliders => {
+                if self.editor.sample_sliders(&mut self.rng)? {
+                    Ok(Feedback::Quiet)
+                } else {
+                    Ok(Feedback::Notice(format!(
+                        "none of {} draws of the sliders stays within the robot's limits: \
+                         the sliders are unchanged (try a longer duration)",
+                        crate::robot::sample::MIN_ATTEMPTS
+                    )))
+                }
+            }
+            Action::SetWithinLimits(on) => quiet(self.editor.set_samples_within_limits(on)),
+            Action::PlaceTaskVia { phase, target } => quiet(
+                self.editor
+                    .place_task_via(phase, nalgebra::Vector3::from(target)),
+            ),
+            Action::SetTaskTarget { index, target } => quiet(
+                self.editor
+                    .set_task_target(index, nalgebra::Vector3::from(target)),
+            ),
+            Action::RemoveTaskVia(i) => quiet(self.editor.remove_task_via(i)),
             Action::DrawSamples { count, seed } => {
                 let seed = seed.unwrap_or_else(|| self.rng.next_u64());
                 quiet(self.editor.draw_samples(count, seed))
@@ -363,16 +348,8 @@ impl PrimosApp {
 
                 Ok(Feedback::Quiet)
             }
-            Action::SetMapping { dof, joint } => {
-                self.editor.set_mapping(dof, joint);
-
-                Ok(Feedback::Quiet)
-            }
-            Action::AutoMapping => {
-                self.editor.auto_mapping();
-
-                Ok(Feedback::Quiet)
-            }
+            Action::SetMapping { dof, joint } => quiet(self.editor.set_mapping(dof, joint)),
+            Action::AutoMapping => quiet(self.editor.auto_mapping()),
             Action::FrameCamera => {
                 self.state.arm.frame(&self.editor);
 
@@ -423,11 +400,19 @@ impl PrimosApp {
         robot: Robot,
         warnings: &[crate::robot::Warning],
     ) -> Feedback {
-        self.editor.set_robot(Arc::new(robot));
+        let conditioned = self.editor.set_robot(Arc::new(robot));
         self.state.arm.frame(&self.editor);
-        match warnings_message(warnings) {
-            Some(text) => Feedback::Notice(text),
-            None => Feedback::Clear,
+        let mut said: Vec<String> = warnings_message(warnings).into_iter().collect();
+        if let Err(e) = conditioned {
+            said.push(AppError::from(e).to_string());
+        }
+        if let Some(note) = self.editor.task_note() {
+            said.push(note.to_string());
+        }
+        if said.is_empty() {
+            Feedback::Clear
+        } else {
+            Feedback::Notice(said.join("\n"))
         }
     }
 }

@@ -250,16 +250,20 @@ pub(super) fn deliver(inbox: &Inbox, ctx: Option<&eframe::egui::Context>, files:
 }
 
 impl PrimosApp {
-    /// Writes one export (SPEC §9) where the user picks.
+    /// Writes one export (SPEC §9) where the user picks; warns (does not refuse) when exported
+    /// trajectories leave the robot's limits.
     pub(super) fn export(&mut self, kind: ExportKind) -> Outcome {
         let (steps, duration) = (self.state.export.steps, self.editor.duration());
+        let mut warning = None;
         let (file, text) = match kind {
-            ExportKind::Trajectories => (
-                "trajectories.json",
-                crate::io::trajectories_to_json(
-                    &self.editor.export_trajectories(steps, duration)?,
-                )?,
-            ),
+            ExportKind::Trajectories => {
+                let trajectories = self.editor.export_trajectories(steps, duration)?;
+                warning = limits_warning(&trajectories);
+                (
+                    "trajectories.json",
+                    crate::io::trajectories_to_json(&trajectories)?,
+                )
+            }
             ExportKind::EndEffector => (
                 "end_effector.json",
                 crate::io::end_effector_to_json(
@@ -268,6 +272,21 @@ impl PrimosApp {
             ),
             ExportKind::Model => ("model.json", crate::io::model_to_json(self.editor.model())?),
         };
-        self.save_text(file, text)
+        let saved = self.save_text(file, text)?;
+        Ok(warning.map_or(saved, Feedback::Notice))
     }
+}
+
+/// What an export of `t` should tell the user about the robot's limits (`None`: all within).
+pub fn limits_warning(t: &crate::io::Trajectories) -> Option<String> {
+    let outside = t.outside_limits();
+    (!outside.is_empty()).then(|| {
+        format!(
+            "{} of {} trajectories of this export leave a joint limit of the robot ({}): the \
+             file's \"limits\" say where",
+            outside.len(),
+            t.trajectories.len(),
+            outside.join(", ")
+        )
+    })
 }

@@ -8,6 +8,7 @@
 
 pub mod action;
 pub mod editor;
+pub mod error;
 pub mod files;
 mod logic;
 #[cfg(not(target_arch = "wasm32"))]
@@ -238,7 +239,7 @@ impl PrimosApp {
             .show(ui, |ui| {
                 state.arm.header_ui(ui, editor, a);
                 state.robot.ui(ui, editor, a);
-                state.arm.view_ui(ui, editor);
+                state.arm.view_ui(ui, editor, a);
             });
         egui::CentralPanel::default().show(ui, |ui| {
             ui.horizontal(|ui| {

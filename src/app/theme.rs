@@ -20,6 +20,9 @@ pub const SPREAD_OUTER: Color32 = color(theme::SPREAD_OUTER);
 pub const SPREAD_INNER: Color32 = color(theme::SPREAD_INNER);
 pub const SPREAD_MEDIAN: Color32 = color(theme::SPREAD_MEDIAN);
 pub const VIA: Color32 = color(theme::VIA);
+pub const LIMIT: Color32 = color(theme::LIMIT);
+pub const LIMIT_SHADE: Color32 = color(theme::LIMIT_SHADE);
+pub const HANDLE: Color32 = color(theme::HANDLE);
 pub const SELECTED: Color32 = color(theme::SELECTED);
 pub const OUTLIER: Color32 = color(theme::OUTLIER);
 pub const UNSCORED: Color32 = color(theme::UNSCORED);
@@ -57,4 +60,9 @@ pub fn current_path() -> [f32; 4] {
 /// The samples' end-effector paths in the 3D view.
 pub fn sample_path() -> [f32; 4] {
     theme::SAMPLE_PATH.to_f32()
+}
+
+/// Task-space targets (markers and tolerance) in the 3D view.
+pub fn task_target() -> [f32; 4] {
+    theme::TASK_TARGET.to_f32()
 }

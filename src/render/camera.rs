@@ -111,10 +111,46 @@ impl OrbitCamera {
     }
 }
 
+/// A world point in normalized device coordinates (x, y ∈ [−1, 1] on screen, y up; z the
+/// depth, 0…1), or `None` behind the eye. In f64: depth near the far plane needs the digits.
+pub fn project(view_proj: &Matrix4<f32>, p: [f64; 3]) -> Option<[f64; 3]> {
+    let clip = view_proj.cast::<f64>() * nalgebra::Vector4::new(p[0], p[1], p[2], 1.0);
+    (clip.w > 1e-12).then(|| [clip.x / clip.w, clip.y / clip.w, clip.z / clip.w])
+}
+
+/// The world point at normalized device coordinates `ndc` (the inverse of [`project`]); at a
+/// fixed depth z, a plane facing the camera.
+pub fn unproject(view_proj: &Matrix4<f32>, ndc: [f64; 3]) -> Option<[f64; 3]> {
+    let inverse = view_proj.cast::<f64>().try_inverse()?;
+    let w = inverse * nalgebra::Vector4::new(ndc[0], ndc[1], ndc[2], 1.0);
+    (w.w.abs() > 1e-15).then(|| [w.x / w.w, w.y / w.w, w.z / w.w])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::Vector4;
+
+    #[test]
+    fn unproject_inverts_project() {
+        let cam = OrbitCamera::framing([-0.5, -0.5, 0.0], [0.5, 0.5, 1.0]);
+        let vp = cam.view_proj(1.3);
+        for p in [[0.1, -0.2, 0.4], [0.4, 0.3, 0.9], [-0.3, 0.0, 0.1]] {
+            let ndc = project(&vp, p).unwrap();
+            let back = unproject(&vp, ndc).unwrap();
+            for k in 0..3 {
+                assert!((back[k] - p[k]).abs() < 1e-9, "{back:?} vs {p:?}");
+            }
+        }
+        // behind the eye: nothing on screen
+        let eye = cam.eye();
+        let behind = [
+            2.0 * eye[0] as f64 - cam.target[0] as f64,
+            2.0 * eye[1] as f64 - cam.target[1] as f64,
+            2.0 * eye[2] as f64 - cam.target[2] as f64,
+        ];
+        assert!(project(&vp, behind).is_none());
+    }
 
     #[test]
     fn target_projects_to_the_centre_inside_depth_range() {

@@ -57,6 +57,28 @@ pub enum SampleError {
     NoneWithinLimits { attempts: usize, closest: String },
 }
 
+/// What a trajectories file says of a task-space via-point and where the mean put its link.
+pub fn task_via_report(
+    robot: &Robot,
+    v: &TaskVia,
+    position: nalgebra::Vector3<f64>,
+    distance: f64,
+    reached: bool,
+) -> TaskViaReport {
+    TaskViaReport {
+        phase: v.phase,
+        link: robot
+            .links
+            .get(v.link)
+            .map_or_else(|| "?".into(), |l| l.name.clone()),
+        target: v.target.into(),
+        variance: v.variance,
+        position: position.into(),
+        distance,
+        reached,
+    }
+}
+
 /// A report in words: "leaves the range of d3 by 0.12 at t = 1.2 s; moves d4 at 1.4× its
 /// velocity limit at t = 0.8 s".
 pub fn describe(report: &LimitReport, dofs: &[String]) -> String {
@@ -117,15 +139,7 @@ pub fn sample_on_robot(
         .zip(&conditioned.positions)
         .zip(&conditioned.distances)
         .zip(&conditioned.reached)
-        .map(|(((v, p), &distance), &reached)| TaskViaReport {
-            phase: v.phase,
-            link: on.robot.links[v.link].name.clone(),
-            target: v.target.into(),
-            variance: v.variance,
-            position: (*p).into(),
-            distance,
-            reached,
-        })
+        .map(|(((v, p), &distance), &reached)| task_via_report(on.robot, v, *p, distance, reached))
         .collect();
     for v in via_ee.iter().filter(|v| !v.reached) {
         warnings.push(format!(

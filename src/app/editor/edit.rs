@@ -6,21 +6,23 @@ use std::sync::Arc;
 use nalgebra::{DMatrix, DVector};
 
 use super::{Band, Editor, Samples};
-use crate::math::MathError;
 use crate::math::conditioning::ViaPoint;
 use crate::math::rng::Rng;
+use crate::math::{Gaussian, MathError};
 use crate::robot::Robot;
 use crate::robot::mapping::{map_dofs, pose_from_frame};
 
 impl Editor {
-    /// Recomputes the distribution (via-points), its band, the samples and the current trajectory.
+    /// Recomputes the distribution (joint and task-space via-points), its band, the samples
+    /// and the current trajectory.
     pub(super) fn update_distribution(&mut self) -> Result<(), MathError> {
-        self.distribution = if self.vias.is_empty() {
-            self.model.alpha_distribution().clone()
-        } else {
-            self.model
-                .condition(self.model.alpha_distribution(), &self.vias)?
-        };
+        let dist = self.lenient_condition()?;
+        self.refresh_distribution(dist)
+    }
+
+    /// Makes `dist` the active distribution: its factor, band, samples, current trajectory.
+    pub(super) fn refresh_distribution(&mut self, dist: Gaussian) -> Result<(), MathError> {
+        self.distribution = dist;
         self.factor = self.distribution.sampling_factor();
         self.band = self.model.band(&self.distribution, &self.synth)?;
         if let Some((count, seed)) = self.samples.drawn {
@@ -42,6 +44,7 @@ impl Editor {
         self.synth
             .trajectory_into(w.as_slice(), &mut self.current)?;
         self.ee_current = self.end_effector_path(&self.current);
+        self.check_current_limits();
         Ok(())
     }
 
@@ -60,22 +63,43 @@ impl Editor {
         self.update_trajectory()
     }
 
-    /// Draws the sliders from N(0, I), i.e. α from the active distribution.
-    pub fn sample_sliders(&mut self, rng: &mut Rng) -> Result<(), MathError> {
-        self.sliders
-            .iter_mut()
-            .for_each(|s| *s = rng.normal().clamp(-3.0, 3.0));
-        self.update_trajectory()
+    /// Draws the sliders from N(0, I), i.e. α from the active distribution — within the limits
+    /// when [`Self::samples_within_limits`]; `false` (sliders unchanged) when no draw was.
+    pub fn sample_sliders(&mut self, rng: &mut Rng) -> Result<bool, MathError> {
+        let drawn = if self.samples.within_limits {
+            self.sliders_within_limits(rng)?
+        } else {
+            Some(
+                (0..self.sliders.len())
+                    .map(|_| rng.normal().clamp(-3.0, 3.0))
+                    .collect(),
+            )
+        };
+        let Some(s) = drawn else {
+            return Ok(false);
+        };
+        self.sliders = s;
+        self.update_trajectory()?;
+        Ok(true)
     }
 
-    /// `count` samples of the active distribution (seeded).
+    /// `count` samples of the active distribution (seeded), within the limits when
+    /// [`Self::samples_within_limits`].
     pub fn draw_samples(&mut self, count: usize, seed: u64) -> Result<(), MathError> {
-        let mut rng = Rng::new(seed);
-        let alphas = self.model.sample(&self.distribution, &mut rng, count);
-        let trajectories = alphas
-            .iter()
-            .map(|a| self.synth.trajectory(&self.model.weights(a)?))
-            .collect::<Result<Vec<_>, _>>()?;
+        let within_limits = self.samples.within_limits;
+        let (alphas, trajectories, attempts) = if within_limits {
+            let (a, t, attempts) = self.draw_within_limits(count, seed)?;
+            (a, t, Some(attempts))
+        } else {
+            let alphas = self
+                .model
+                .sample(&self.distribution, &mut Rng::new(seed), count);
+            let trajectories = alphas
+                .iter()
+                .map(|a| self.synth.trajectory(&self.model.weights(a)?))
+                .collect::<Result<Vec<_>, _>>()?;
+            (alphas, trajectories, None)
+        };
         let paths = trajectories
             .iter()
             .map(|s| self.end_effector_path(s))
@@ -86,7 +110,10 @@ impl Editor {
             trajectories,
             paths,
             revision: super::fresh_revision(),
+            within_limits,
+            attempts: attempts.filter(|_| count > 0),
         };
+        self.check_sample_limits();
         Ok(())
     }
 
@@ -94,8 +121,10 @@ impl Editor {
     pub fn clear_samples(&mut self) {
         self.samples = Samples {
             revision: super::fresh_revision(),
+            within_limits: self.samples.within_limits,
             ..Samples::default()
         };
+        self.check_sample_limits();
     }
 
     fn refresh_paths(&mut self) {
@@ -109,17 +138,29 @@ impl Editor {
     }
 
     /// Points DoF `dof` at a robot joint (`None`: unmapped); out-of-range indices are ignored.
-    pub fn set_mapping(&mut self, dof: usize, joint: Option<usize>) {
+    pub fn set_mapping(&mut self, dof: usize, joint: Option<usize>) -> Result<(), MathError> {
         if dof < self.mapping.len() && joint.is_none_or(|j| j < self.robot.joints.len()) {
             self.mapping[dof] = joint;
-            self.refresh_paths();
+            self.mapping_changed()?;
         }
+        Ok(())
     }
 
     /// The automatic mapping again (SPEC §10).
-    pub fn auto_mapping(&mut self) {
+    pub fn auto_mapping(&mut self) -> Result<(), MathError> {
         self.mapping = map_dofs(&self.dofs, &self.robot);
-        self.refresh_paths();
+        self.mapping_changed()
+    }
+
+    /// What depends on the mapping: the paths, the limits, the task-space conditioning.
+    fn mapping_changed(&mut self) -> Result<(), MathError> {
+        self.refresh_limits();
+        if self.task.vias.is_empty() {
+            self.refresh_paths();
+            Ok(())
+        } else {
+            self.update_distribution()
+        }
     }
 
     /// Draws principal movement c in the plots as Ψ(ω̄ + Ω_c) and Ψ(ω̄ − Ω_c), or none.
@@ -242,10 +283,12 @@ impl Editor {
             .collect()
     }
 
-    /// Replaces the robot (keeps the data; the mapping is rebuilt).
-    pub fn set_robot(&mut self, robot: Arc<Robot>) {
+    /// Replaces the robot (keeps the data and the task-space via-points of links it also has;
+    /// the mapping is rebuilt).
+    pub fn set_robot(&mut self, robot: Arc<Robot>) -> Result<(), MathError> {
         self.mapping = map_dofs(&self.dofs, &robot);
-        self.robot = robot;
-        self.refresh_paths();
+        let old = std::mem::replace(&mut self.robot, robot);
+        self.carry_task_vias(&old);
+        self.mapping_changed()
     }
 }

@@ -10,6 +10,7 @@ use crate::math::MathError;
 use crate::math::trajectory::TimeGrid;
 use crate::robot::limits::check_limits;
 use crate::robot::mapping::robot_info;
+use crate::robot::sample::task_via_report;
 
 /// The most numbers one export holds (about 200 MB of JSON): a browser tab has a few hundred MB.
 pub const MAX_EXPORT_VALUES: usize = 10_000_000;
@@ -17,7 +18,7 @@ pub const MAX_EXPORT_VALUES: usize = 10_000_000;
 impl Editor {
     /// The movements an export writes: the (conditioned) mean, the current α, the samples.
     fn named_alphas(&self) -> Vec<(String, DVector<f64>)> {
-        let mean_name = if self.vias.is_empty() {
+        let mean_name = if self.vias.is_empty() && self.task.vias.is_empty() {
             "mean"
         } else {
             "conditioned_mean"
@@ -84,7 +85,14 @@ impl Editor {
             t: grid.t().to_vec(),
             trajectories,
             robot: Some(robot_info(&self.robot, &self.mapping)),
-            ..Trajectories::default()
+            via_ee: self
+                .task
+                .vias
+                .iter()
+                .zip(&self.task.outcomes)
+                .map(|(v, o)| task_via_report(&self.robot, v, o.position, o.distance, o.reached))
+                .collect(),
+            sampling: None,
         })
     }
 

@@ -3,7 +3,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::FitSettings;
+use super::{Editor, FitSettings};
 use crate::math::inspect::Inspection;
 use crate::math::{Dataset, FitParams, MathError, ProMp, ProPrimos};
 
@@ -53,4 +53,56 @@ pub(super) fn fit(
         demo_alphas,
         inspection,
     })
+}
+
+impl Editor {
+    /// The same data fitted with other settings, keeping what the user chose: the sliders of the
+    /// components that remain, the via-points, playback, visibility, mapping and samples. On
+    /// failure `self` is unchanged.
+    pub fn refit(&mut self, settings: FitSettings) -> Result<(), MathError> {
+        self.refit_with(settings, self.used.clone())
+    }
+
+    /// [`Self::refit`] on the demonstrations marked in `used`.
+    pub(super) fn refit_with(
+        &mut self,
+        settings: FitSettings,
+        used: Vec<bool>,
+    ) -> Result<(), MathError> {
+        let Some(dataset) = &self.dataset else {
+            return Err(MathError::NoDemonstrations);
+        };
+        let mut next = Self::fitted(
+            dataset.clone(),
+            used,
+            self.dataset_name.clone(),
+            self.robot.clone(),
+            settings,
+        )?;
+        for (s, o) in next.sliders.iter_mut().zip(&self.sliders) {
+            *s = *o;
+        }
+        next.vias = self
+            .vias
+            .iter()
+            .filter(|v| v.values.iter().all(|(d, _)| *d < next.dofs()))
+            .cloned()
+            .collect();
+        next.phase = self.phase;
+        next.duration = self.duration;
+        next.visible = self.visible.clone();
+        next.demos_revision = self.demos_revision;
+        next.mapping = self.mapping.clone();
+        next.task.vias = self.task.vias.clone();
+        next.samples.drawn = self.samples.drawn;
+        next.samples.within_limits = self.samples.within_limits;
+        next.refresh_limits();
+        next.update_distribution()?;
+        if let Some((c, _)) = self.principal {
+            next.show_principal(Some(c));
+        }
+        next.select(self.selected_demo());
+        *self = next;
+        Ok(())
+    }
 }

@@ -8,8 +8,12 @@ mod demos;
 mod edit;
 mod export;
 mod fit;
+mod limits;
+mod task;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_robot;
 
 use std::sync::Arc;
 
@@ -24,6 +28,10 @@ use crate::math::{Dataset, Gaussian, MathError, ProPrimos};
 use crate::robot::Robot;
 use crate::robot::mapping::map_dofs;
 use fit::fit;
+use limits::LimitState;
+use task::TaskState;
+
+pub use task::{SAME_PHASE, TaskOutcome};
 
 pub use export::MAX_EXPORT_VALUES;
 
@@ -76,6 +84,10 @@ struct Samples {
     paths: Vec<Vec<[f32; 3]>>,
     /// Changes with every draw (see [`fresh_revision`]).
     revision: u64,
+    /// Only movements within the robot's limits (kept across draws).
+    within_limits: bool,
+    /// Draws made for the samples within the limits.
+    attempts: Option<usize>,
 }
 
 /// Everything the editor shows, derived from the data, the settings, the sliders and the vias.
@@ -95,6 +107,8 @@ pub struct Editor {
     /// Slider values: α = μ + L·s with LLᵀ = Σ of the active distribution (standardized).
     sliders: Vec<f64>,
     vias: Vec<ViaPoint>,
+    task: TaskState,
+    limits: LimitState,
     /// N(μ_α, Σ_α), conditioned on the via-points when there are any, and its factor L.
     distribution: Gaussian,
     factor: DMatrix<f64>,
@@ -223,6 +237,8 @@ impl Editor {
             explained,
             sliders: vec![0.0; nc],
             vias: Vec::new(),
+            task: TaskState::default(),
+            limits: LimitState::default(),
             duration,
             current: DMatrix::zeros(0, 0),
             band: (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0)),
@@ -245,51 +261,9 @@ impl Editor {
             selected: None,
             replay: None,
         };
+        editor.limits.bounds = crate::robot::limits::dof_bounds(&editor.robot, &editor.mapping);
         editor.update_distribution()?;
         Ok(editor)
-    }
-
-    /// The same data fitted with other settings, keeping what the user chose: the sliders of the
-    /// components that remain, the via-points, playback, visibility, mapping and samples. On
-    /// failure `self` is unchanged.
-    pub fn refit(&mut self, settings: FitSettings) -> Result<(), MathError> {
-        self.refit_with(settings, self.used.clone())
-    }
-
-    /// [`Self::refit`] on the demonstrations marked in `used`.
-    fn refit_with(&mut self, settings: FitSettings, used: Vec<bool>) -> Result<(), MathError> {
-        let Some(dataset) = &self.dataset else {
-            return Err(MathError::NoDemonstrations);
-        };
-        let mut next = Self::fitted(
-            dataset.clone(),
-            used,
-            self.dataset_name.clone(),
-            self.robot.clone(),
-            settings,
-        )?;
-        for (s, o) in next.sliders.iter_mut().zip(&self.sliders) {
-            *s = *o;
-        }
-        next.vias = self
-            .vias
-            .iter()
-            .filter(|v| v.values.iter().all(|(d, _)| *d < next.dofs()))
-            .cloned()
-            .collect();
-        next.phase = self.phase;
-        next.duration = self.duration;
-        next.visible = self.visible.clone();
-        next.demos_revision = self.demos_revision;
-        next.mapping = self.mapping.clone();
-        next.samples.drawn = self.samples.drawn;
-        next.update_distribution()?;
-        if let Some((c, _)) = self.principal {
-            next.show_principal(Some(c));
-        }
-        next.select(self.selected_demo());
-        *self = next;
-        Ok(())
     }
 
     /// Number of DoFs.
@@ -374,6 +348,9 @@ impl Editor {
     pub fn set_duration(&mut self, seconds: f64) {
         if seconds.is_finite() {
             self.duration = seconds.clamp(*DURATION_RANGE.start(), *DURATION_RANGE.end());
+            // velocities scale with 1/duration
+            self.check_current_limits();
+            self.check_sample_limits();
         }
     }
 

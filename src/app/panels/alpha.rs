@@ -95,6 +95,17 @@ impl AlphaPanel {
             if ui.button("Clear").clicked() {
                 actions.push(Action::ClearSamples);
             }
+            let mut within = editor.samples_within_limits();
+            if ui
+                .checkbox(&mut within, "within limits")
+                .on_hover_text(
+                    "Sample and Draw keep only movements inside every joint range and velocity \
+                     limit of the robot, at this duration",
+                )
+                .changed()
+            {
+                actions.push(Action::SetWithinLimits(within));
+            }
         });
         ui.horizontal(|ui| {
             ui.checkbox(&mut plot.show_band, "±2σ band");

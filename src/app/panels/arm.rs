@@ -1,6 +1,6 @@
 //! The arm: the robot at the playback phase with the end-effector paths of the current trajectory
-//! and of the samples, in an orbit view (drag to turn, right- or middle-drag to pan, scroll to
-//! zoom).
+//! and of the samples and the task-space targets, in an orbit view (drag to turn, right- or
+//! middle-drag to pan, scroll to zoom; drag the ring at the gripper to place a task-space via).
 
 use eframe::egui;
 use serde::{Deserialize, Serialize};
@@ -11,6 +11,8 @@ use crate::app::theme;
 use crate::app::view3d::RobotPaint;
 use crate::render::geometry::robot_bounds;
 use crate::render::{OrbitCamera, Polyline};
+
+use super::handle::{HandleDrag, ViewFrame, paint_handle, target_lines};
 
 /// Sample paths drawn in 3D (more would hide the arm).
 const SHOWN_SAMPLE_PATHS: usize = 20;
@@ -24,6 +26,12 @@ pub struct ArmPanel {
     /// Bounds to frame on the next frame, once the view's aspect ratio is known.
     #[serde(skip)]
     frame_request: Option<([f64; 3], [f64; 3])>,
+    /// Where the view was drawn last frame.
+    #[serde(skip)]
+    view: Option<ViewFrame>,
+    /// The end-effector handle being dragged.
+    #[serde(skip)]
+    drag: Option<HandleDrag>,
 }
 
 impl ArmPanel {
@@ -47,14 +55,25 @@ impl ArmPanel {
                 color: theme::sample_path(),
             });
         }
+        paths.extend(target_lines(editor));
         paths
+    }
+
+    /// Where the view was drawn last frame (maps world points to the screen).
+    pub fn view(&self) -> Option<&ViewFrame> {
+        self.view.as_ref()
+    }
+
+    /// Whether the end-effector handle is being dragged.
+    pub fn dragging_handle(&self) -> bool {
+        self.drag.is_some()
     }
 
     /// The robot's name, how to steer the view, and *reset view*.
     pub fn header_ui(&mut self, ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
         ui.horizontal(|ui| {
             ui.strong(&editor.robot().name);
-            ui.weak("drag: turn · right-drag: pan · scroll: zoom");
+            ui.weak("drag: turn · right-drag: pan · scroll: zoom · drag the ring: place the gripper (Shift: depth)");
             if ui.small_button("reset view").clicked() {
                 actions.push(Action::FrameCamera);
             }
@@ -62,7 +81,12 @@ impl ArmPanel {
     }
 
     /// The 3D view in the space left.
-    pub fn view_ui(&mut self, ui: &mut egui::Ui, editor: &Editor) -> egui::Response {
+    pub fn view_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        editor: &Editor,
+        actions: &mut Vec<Action>,
+    ) -> egui::Response {
         let size = ui.available_size().max(egui::vec2(50.0, 50.0));
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         let aspect = rect.width() / rect.height();
@@ -70,7 +94,25 @@ impl ArmPanel {
         if let Some((lo, hi)) = self.frame_request.take() {
             camera.frame_for_aspect(lo, hi, aspect);
         }
-        if response.dragged_by(egui::PointerButton::Primary) {
+        let view = ViewFrame {
+            rect,
+            view_proj: camera.view_proj(aspect),
+        };
+        if response.drag_started_by(egui::PointerButton::Primary) {
+            self.drag = ui
+                .input(|i| i.pointer.press_origin())
+                .and_then(|press| HandleDrag::start(&view, editor, press));
+        }
+        if response.drag_stopped() {
+            self.drag = None;
+        }
+        let eye = nalgebra::Vector3::from(camera.eye()).map(f64::from);
+        if let Some(drag) = self.drag.as_mut() {
+            if let Some(pos) = ui.input(|i| i.pointer.latest_pos()) {
+                let depth = ui.input(|i| i.modifiers.shift);
+                drag.follow(&view, eye, pos, depth, actions);
+            }
+        } else if response.dragged_by(egui::PointerButton::Primary) {
             let d = response.drag_delta();
             camera.orbit(-d.x * 0.01, d.y * 0.01);
         }
@@ -90,12 +132,14 @@ impl ArmPanel {
         let robot = editor.robot().clone();
         let poses = robot.forward(&editor.robot_pose());
         RobotPaint {
-            view_proj: camera.view_proj(aspect),
+            view_proj: view.view_proj,
             robot,
             poses,
             paths: Self::paths(editor),
         }
         .paint(ui, rect);
+        paint_handle(ui, &view, editor, self.drag.is_some());
+        self.view = Some(view);
         response
     }
 }

@@ -109,6 +109,7 @@ impl<'a> Layers<'a> {
                     .color(theme::VIA),
             );
         }
+        super::limits::draw_markers(pu, e, self.dof);
         selection_drawn
     }
 }

@@ -4,6 +4,7 @@
 
 pub mod faint;
 pub mod layers;
+pub mod limits;
 pub mod series;
 pub mod spread;
 
@@ -68,6 +69,8 @@ pub struct JointPlots {
     frames: Vec<(usize, PlotTransform)>,
     /// The DoFs whose plot drew the selected demonstration in the last frame.
     selection_drawn: Vec<usize>,
+    /// The DoFs whose plot shaded values outside the joint's range in the last frame.
+    shaded: Vec<usize>,
     /// Counts loads of data: a new count gives the plots fresh bounds.
     generation: u64,
     /// Per DoF, the prepared demonstrations and samples.
@@ -112,6 +115,11 @@ impl JointPlots {
         &self.selection_drawn
     }
 
+    /// The DoFs whose plot shaded values outside the joint's range last frame.
+    pub fn shaded(&self) -> &[usize] {
+        &self.shaded
+    }
+
     /// New data: plots start with fresh bounds, no via is being dragged.
     pub fn data_loaded(&mut self) {
         self.generation += 1;
@@ -140,6 +148,7 @@ impl JointPlots {
         }
         let previous = std::mem::take(&mut self.frames);
         self.selection_drawn.clear();
+        self.shaded.clear();
         let height = (ui.available_height() / shown.len() as f32 - 6.0).max(60.0);
         let t = editor.times();
         let scale = editor.duration() / t.last().copied().unwrap_or(1.0).max(1e-9);
@@ -216,6 +225,9 @@ impl JointPlots {
                     })
                     .inner;
                 self.interact(ui, editor, dof, &input, actions);
+                if limits::shade_outside_range(ui, editor, dof, &input.transform) > 0 {
+                    self.shaded.push(dof);
+                }
                 self.frames.push((dof, input.transform));
                 if input.selection_drawn {
                     self.selection_drawn.push(dof);

@@ -1,0 +1,196 @@
+//! The editor's task-space via-points and limit reports, against forward kinematics and limit
+//! checks computed here from the model, the robot and its URDF limits.
+
+use std::sync::Arc;
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use super::{Editor, FitSettings};
+use crate::math::limits::{DofBounds, check};
+use crate::math::rng::Rng;
+use crate::robot::mapping::pose_from_frame;
+use crate::robot::panda::builtin_panda;
+
+fn editor() -> Editor {
+    let (robot, _) = builtin_panda().unwrap();
+    Editor::builtin(Arc::new(robot), FitSettings::default()).unwrap()
+}
+
+/// The end effector of α's movement at `phase`, from the model and FK alone.
+fn end_effector(e: &Editor, alpha: &DVector<f64>, phase: f64) -> Vector3<f64> {
+    let m = e.model();
+    let q = m
+        .synthesizer(&[phase])
+        .trajectory(&m.weights(alpha).unwrap())
+        .unwrap();
+    let frame: Vec<f64> = q.row(0).iter().copied().collect();
+    let pose = pose_from_frame(e.robot(), e.mapping(), &frame);
+    e.robot().forward(&pose)[e.robot().end_effector()]
+        .translation
+        .vector
+}
+
+#[test]
+fn placing_the_end_effector_conditions_the_mean_through_the_kinematics() {
+    let mut e = editor();
+    // a target a movement of the model meets: a sample's end effector at 0.6
+    let sample = e
+        .model()
+        .sample(e.distribution(), &mut Rng::new(8), 1)
+        .remove(0);
+    let target = end_effector(&e, &sample, 0.6);
+    let before = end_effector(&e, &e.distribution().mean.clone(), 0.6);
+    assert!((before - target).norm() > 5e-3);
+    e.place_task_via(0.6, target).unwrap();
+    assert_eq!(e.task_vias().len(), 1);
+    let mean = e.distribution().mean.clone();
+    let got = end_effector(&e, &mean, 0.6);
+    assert!((got - target).norm() < 1e-3, "{} m", (got - target).norm());
+    let o = e.task_outcomes()[0];
+    assert!(o.reached && (o.position - got).norm() < 1e-9);
+    // the sliders at 0 are that mean: the current trajectory goes there too
+    assert!((e.handle_position().is_some()));
+    // placing again at the same phase moves the via, it does not add one
+    let other = end_effector(&e, &sample, 0.6) + Vector3::new(0.0, 0.0, 0.01);
+    e.place_task_via(0.6 + 0.5 * super::SAME_PHASE, other)
+        .unwrap();
+    assert_eq!(e.task_vias().len(), 1);
+    assert_eq!(e.task_vias()[0].target, other);
+    // typed coordinates, then delete
+    e.set_task_target(0, target).unwrap();
+    assert!((end_effector(&e, &e.distribution().mean.clone(), 0.6) - target).norm() < 1e-3);
+    // a refit keeps it
+    let mut settings = e.settings().clone();
+    settings.components = 6;
+    e.refit(settings).unwrap();
+    assert_eq!(e.task_vias().len(), 1);
+    assert!((end_effector(&e, &e.distribution().mean.clone(), 0.6) - target).norm() < 1e-3);
+    e.remove_task_via(0).unwrap();
+    assert!(e.task_vias().is_empty() && e.task_outcomes().is_empty());
+    assert_eq!(e.distribution(), e.model().alpha_distribution());
+}
+
+#[test]
+fn task_vias_that_cannot_apply_say_why_and_leave_the_joint_vias() {
+    let mut e = editor();
+    let target = e.handle_position().unwrap() + Vector3::new(0.02, 0.0, 0.0);
+    e.place_task_via(0.5, target).unwrap();
+    for d in 0..e.dofs() {
+        e.set_mapping(d, None).unwrap();
+    }
+    assert!(e.task_note().unwrap().contains("no DoF drives a joint"));
+    assert_eq!(e.distribution(), e.model().alpha_distribution());
+    // adding one now is refused and changes nothing
+    let err = e.place_task_via(0.2, target).unwrap_err();
+    assert!(err.to_string().contains("no DoF drives"));
+    assert_eq!(e.task_vias().len(), 1);
+    e.auto_mapping().unwrap();
+    assert!(e.task_note().is_none());
+    assert!(e.task_outcomes()[0].reached);
+}
+
+/// The bounds of each DoF from the URDF's joints by name (the pouring set's DoFs are named
+/// after the Panda's joints).
+fn bounds_by_name(e: &Editor) -> Vec<DofBounds> {
+    e.dof_names()
+        .iter()
+        .map(|name| {
+            let j = &e.robot().joints[e.robot().joint(name).unwrap()];
+            DofBounds {
+                range: j.limits,
+                velocity: j.velocity,
+            }
+        })
+        .collect()
+}
+
+fn times(e: &Editor) -> Vec<f64> {
+    let n = e.times().len();
+    (0..n)
+        .map(|k| e.duration() * k as f64 / (n - 1) as f64)
+        .collect()
+}
+
+#[test]
+fn every_trajectory_on_show_is_checked_at_the_editor_duration() {
+    let mut e = editor();
+    e.set_duration(5.0);
+    e.draw_samples(30, 4).unwrap();
+    let bounds = bounds_by_name(&e);
+    let check_all = |e: &Editor| -> (bool, Vec<bool>) {
+        let t = times(e);
+        (
+            check(&bounds, &t, e.current()).within(),
+            e.samples()
+                .iter()
+                .map(|q: &DMatrix<f64>| check(&bounds, &t, q).within())
+                .collect(),
+        )
+    };
+    let (current, samples) = check_all(&e);
+    assert_eq!(e.current_limits().within(), current);
+    let reported: Vec<bool> = e.sample_limits().iter().map(|r| r.within()).collect();
+    assert_eq!(reported, samples);
+    let outside = samples.iter().filter(|w| !**w).count();
+    assert!(
+        outside > 0 && outside < 30,
+        "{outside} of 30 outside at 5 s"
+    );
+    let summary = e.limits_summary();
+    assert!(
+        summary[0].starts_with(&format!(
+            "{outside} of 30 samples leave a joint limit; max velocity"
+        )),
+        "{summary:?}"
+    );
+    assert!(summary[0].contains("at this duration"));
+    // slower: velocities scale with 1/duration, fewer leave
+    e.set_duration(12.0);
+    let fewer = e.sample_limits().iter().filter(|r| !r.within()).count();
+    assert!(fewer < outside, "{fewer} vs {outside}");
+    assert_eq!(
+        e.sample_limits()
+            .iter()
+            .map(|r| r.within())
+            .collect::<Vec<_>>(),
+        check_all(&e).1
+    );
+    // within limits: the same draws, the others skipped
+    e.set_duration(5.0);
+    let all = e.sample_alphas().to_vec();
+    e.set_samples_within_limits(true).unwrap();
+    assert_eq!(e.samples().len(), 30);
+    assert!(e.sample_limits().iter().all(|r| r.within()));
+    assert!(check_all(&e).1.iter().all(|w| *w));
+    let kept: Vec<_> = all
+        .iter()
+        .zip(&samples)
+        .filter(|(_, w)| **w)
+        .map(|(a, _)| a.clone())
+        .collect();
+    assert_eq!(e.sample_alphas()[..kept.len()], kept[..]);
+    assert!(e.limits_summary()[0].contains("30 samples within the limits"));
+    // the sliders too
+    assert!(e.sample_sliders(&mut Rng::new(2)).unwrap());
+    assert!(e.current_limits().within());
+    // an export says which trajectories leave a limit
+    e.set_samples_within_limits(false).unwrap();
+    let exported = e.export_trajectories(200, e.duration()).unwrap();
+    let names = exported.outside_limits();
+    let mean = e
+        .model()
+        .synthesizer(&crate::math::basis::uniform_phases(super::STEPS))
+        .trajectory(&e.model().weights(&e.distribution().mean).unwrap())
+        .unwrap();
+    let mean_out = !check(&bounds, &times(&e), &mean).within();
+    let current_out = !e.current_limits().within();
+    assert_eq!(
+        names.len(),
+        outside + usize::from(mean_out) + usize::from(current_out)
+    );
+    let warning = crate::app::files::limits_warning(&exported).unwrap();
+    assert!(
+        warning.contains(&format!("{} of 32 trajectories", names.len())),
+        "{warning}"
+    );
+}

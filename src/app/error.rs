@@ -1,0 +1,58 @@
+//! Why an action failed, and what a successful one says: the words the message bar shows.
+
+use thiserror::Error;
+
+use crate::io::IoError;
+use crate::math::MathError;
+use crate::robot::RobotError;
+use crate::robot::task::TaskError;
+
+/// Why an action failed, in the words the message bar shows.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum AppError {
+    #[error(transparent)]
+    Io(#[from] IoError),
+    #[error(transparent)]
+    Robot(#[from] RobotError),
+    #[error(transparent)]
+    Math(#[from] MathError),
+    #[error("could not fit with these settings: {0}")]
+    Settings(MathError),
+    #[error("the demonstrations could not be fitted: {0}")]
+    Fit(MathError),
+    #[error("{file}: {source}")]
+    Model { file: String, source: MathError },
+    #[error("via-point on {dof}: {source}")]
+    Via { dof: String, source: MathError },
+    #[error("{file}: a mesh alone cannot be loaded; pick it together with its .urdf file")]
+    LoneMesh { file: String },
+    #[error("{file}: not a text file (UTF-8 expected)")]
+    NotText { file: String },
+    #[error("could not download {file}: {reason}")]
+    Download { file: String, reason: String },
+    #[error("the analysis needs demonstrations: load some first")]
+    AnalysisNeedsData,
+    #[error("could not refit without {name}: {source}")]
+    LeaveOut { name: String, source: MathError },
+    #[error("end-effector via-point: {0}")]
+    Task(#[from] TaskError),
+}
+
+/// What a successful action does to the message bar.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Feedback {
+    /// Leaves it as it is.
+    Quiet,
+    /// Clears it (new data or a new robot loaded cleanly).
+    Clear,
+    /// Says something that is not a failure (meshes that were not found).
+    Notice(String),
+}
+
+/// A change's outcome.
+pub type Outcome = Result<Feedback, AppError>;
+
+pub(super) fn quiet<E: Into<AppError>>(r: Result<(), E>) -> Outcome {
+    r.map(|()| Feedback::Quiet).map_err(Into::into)
+}
