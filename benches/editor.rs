@@ -4,6 +4,8 @@
 //! - the mocap walks (18 × ~600 × 62), 6 plots, 50 samples, the meshed Panda playing;
 //! - 200 demonstrations × 8 DoF (the `panda_reach_target` set), all 8 plots, 10 samples, the
 //!   meshed Panda; and the same with a slider moved every frame;
+//! - the built-in set with 10 samples while the end-effector handle is dragged: a task-space
+//!   via-point moved every frame (conditioning through the kinematics, band, samples, limits);
 //! - the Demonstrations tab on the mocap walks while its held-out errors are computed (a frame
 //!   and one held-out step; restarted, untimed, when all are known).
 //!
@@ -128,6 +130,30 @@ fn editor_frames(c: &mut Criterion) {
         "editor/frame: built-in pouring set, 7 plots, 10 samples",
         builtin,
         |_| {},
+    );
+
+    let mut dragged = PrimosApp::new(State::default()).unwrap();
+    dragged.apply(Action::DrawSamples {
+        count: 10,
+        seed: Some(1),
+    });
+    dragged.apply(Action::SetPhase(0.6));
+    let start = dragged.editor().handle_position().unwrap();
+    let mut k = 0u32;
+    bench_frames(
+        c,
+        "editor/handle drag + frame: built-in set, 10 samples",
+        dragged,
+        move |app: &mut PrimosApp| {
+            // circles of 2 cm around where the gripper was
+            k += 1;
+            let a = f64::from(k) * 0.1;
+            let target = start + nalgebra::Vector3::new(0.02 * a.cos(), 0.02 * a.sin(), 0.0);
+            app.apply(Action::PlaceTaskVia {
+                phase: 0.6,
+                target: target.into(),
+            });
+        },
     );
 
     let mut mocap = app("mocap_walk", (18, 62, 600), 6, 50);

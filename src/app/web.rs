@@ -68,7 +68,9 @@ fn set_status(text: &str, failed: bool) {
 /// `<pre id="selftest-model">` and `<pre id="selftest-samples">` so that a test can feed the
 /// model to the native `primos sample` and compare the bits; and the set itself with its
 /// demonstration inspector's table (`selftest-demos`, `selftest-per-demo`), for the native
-/// `primos eval --per-demo` to be compared with.
+/// `primos eval --per-demo` to be compared with; and 5 samples within the built-in Panda's
+/// limits through an end-effector via-point (`selftest-task`), for the native
+/// `primos sample --urdf … --via-ee … --within-limits` ([`SELFTEST_TASK`]).
 fn selftest() -> Result<(), String> {
     use crate::io::{
         demos_to_json, model_to_json, sample_trajectories, to_json, trajectories_to_json,
@@ -79,6 +81,7 @@ fn selftest() -> Result<(), String> {
     let dataset = pouring_dataset(POURING_DEMOS).map_err(|e| e.to_string())?;
     let model = ProPrimos::fit(&dataset, &FitParams::default(), 5).map_err(|e| e.to_string())?;
     let samples = sample_trajectories(&model, &SELFTEST_REQUEST).map_err(|e| e.to_string())?;
+    let task = selftest_task(&model)?;
     let per_demo = per_demo_report(
         &dataset,
         &FitParams::default(),
@@ -102,6 +105,7 @@ fn selftest() -> Result<(), String> {
             "selftest-demos",
             demos_to_json(&dataset).map_err(|e| e.to_string())?,
         ),
+        ("selftest-task", task),
         (
             "selftest-per-demo",
             to_json("per-demonstration table", &per_demo, false).map_err(|e| e.to_string())?,
@@ -128,6 +132,42 @@ const SELFTEST_REQUEST: crate::io::SampleRequest = crate::io::SampleRequest {
     count: Some(5),
     seed: 7,
 };
+
+/// The task-space self-test: `primos sample MODEL --urdf assets/panda_primitive.urdf
+/// --via-ee "phase=0.6,x=0.57,y=0,z=0.37" --count 5 --seed 7 --steps 100 --duration 5
+/// --within-limits`.
+pub const SELFTEST_TASK: ([f64; 3], f64, f64) = ([0.57, 0.0, 0.37], 0.6, 5.0);
+
+fn selftest_task(model: &crate::math::ProPrimos) -> Result<String, String> {
+    use crate::robot::mapping::map_dofs;
+    use crate::robot::sample::{OnRobot, default_attempts, sample_on_robot};
+    use crate::robot::task::{DEFAULT_TASK_VARIANCE, TaskVia};
+    let (target, phase, duration) = SELFTEST_TASK;
+    let (robot, _) = crate::robot::panda::builtin_panda().map_err(|e| e.to_string())?;
+    let mapping = map_dofs(model.dofs(), &robot);
+    let via = TaskVia {
+        phase,
+        link: robot.end_effector(),
+        target: target.into(),
+        variance: DEFAULT_TASK_VARIANCE,
+    };
+    let request = crate::io::SampleRequest {
+        duration: Some(duration),
+        ..SELFTEST_REQUEST
+    };
+    let sampled = sample_on_robot(
+        model,
+        &request,
+        &OnRobot {
+            robot: &robot,
+            mapping: &mapping,
+            task_vias: std::slice::from_ref(&via),
+            within_limits: Some(default_attempts(5)),
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    crate::io::trajectories_to_json(&sampled.trajectories).map_err(|e| e.to_string())
+}
 
 /// Starts the editor in the page's `<canvas id="primos">` (the wasm binary's `main`).
 pub fn start() {

@@ -223,6 +223,32 @@ try {
     const native = readFileSync(join(out, "samples_native.json"), "utf8");
     check(native.trim() === wasmSamples.trim(), "native and wasm sample identical trajectories");
   }
+  // end-effector via-points and limits in wasm against the native primos sample --urdf: the
+  // forward kinematics use the platform's sin/cos, so numbers agree closely, not bit for bit
+  const task = await page.textContent("#selftest-task");
+  check(Boolean(task), "the page wrote its task-space self-test");
+  if (task && model) {
+    execFileSync(primos, [
+      "sample", join(out, "model.json"),
+      "--urdf", resolve("assets/panda_primitive.urdf"),
+      "--via-ee", "phase=0.6,x=0.57,y=0,z=0.37",
+      "--count", "5", "--seed", "7", "--steps", "100", "--duration", "5", "--within-limits",
+      "-o", join(out, "task_native.json"),
+    ]);
+    writeFileSync(join(out, "task_wasm.json"), task);
+    const native = JSON.parse(readFileSync(join(out, "task_native.json"), "utf8"));
+    const wasm = JSON.parse(task);
+    const near = (a, b) => Math.abs(a - b) <= 1e-9 * Math.max(1, Math.abs(b));
+    const via = wasm.via_ee?.[0];
+    const sameVia = via && near(via.distance, native.via_ee[0].distance) &&
+      via.position.every((x, i) => near(x, native.via_ee[0].position[i]));
+    const sameQ = wasm.trajectories.length === native.trajectories.length &&
+      wasm.trajectories.every((t, i) => t.name === native.trajectories[i].name &&
+        t.q.every((row, k) => row.every((x, d) => near(x, native.trajectories[i].q[k][d]))));
+    check(Boolean(sameVia && sameQ && wasm.sampling.attempts === native.sampling.attempts),
+      `wasm and native condition on an end-effector target alike (${via ? (1000 * via.distance).toFixed(3) : "?"} mm from it, ` +
+      `${wasm.sampling?.accepted} of ${wasm.sampling?.attempts} draws within the limits)`);
+  }
   // the demonstration inspector in wasm against the native primos eval --per-demo
   const demos = await page.textContent("#selftest-demos");
   const perDemo = await page.textContent("#selftest-per-demo");
