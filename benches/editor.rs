@@ -6,6 +6,7 @@
 //!   meshed Panda; and the same with a slider moved every frame;
 //! - the built-in set with 10 samples while the end-effector handle is dragged: a task-space
 //!   via-point moved every frame (conditioning through the kinematics, band, samples, limits);
+//! - undo and redo of a slider move with the mocap walks loaded (no frame);
 //! - the Demonstrations tab on the mocap walks while its held-out errors are computed (a frame
 //!   and one held-out step; restarted, untimed, when all are known).
 //!
@@ -219,5 +220,24 @@ fn inspector_frames(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, editor_frames, inspector_frames);
+/// One undo and one redo of a slider move, the mocap walks loaded (no frame drawn).
+fn undo_redo(c: &mut Criterion) {
+    let mut app = app("mocap_walk", (18, 62, 600), 6, 50);
+    app.apply(Action::SetSlider {
+        component: 0,
+        value: 1.0,
+    });
+    c.bench_function(
+        "editor/undo + redo of a slider move, mocap, 50 samples",
+        |b| {
+            b.iter(|| {
+                app.apply(Action::Undo);
+                app.apply(Action::Redo);
+                black_box(app.editor().current()[(0, 0)])
+            })
+        },
+    );
+}
+
+criterion_group!(benches, editor_frames, undo_redo, inspector_frames);
 criterion_main!(benches);

@@ -1,22 +1,17 @@
 //! The editor driven headless with egui_kittest, by labels: the built-in set, sliders, via-points,
 //! export, bad files and refits.
 
+mod common;
+
+use common::editor::{harness, pointer};
+
 use eframe::egui;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use primos::app::files::Picked;
-use primos::app::{Action, ExportKind, PrimosApp, State};
+use primos::app::{Action, ExportKind, PrimosApp};
 use primos::io::{end_effector_to_json, parse_trajectories, trajectories_to_json};
 use primos::math::conditioning::ViaPoint;
-
-fn harness() -> Harness<'static, PrimosApp> {
-    let app = PrimosApp::new(State::default()).unwrap();
-    let mut h = Harness::builder()
-        .with_size([1400.0, 900.0])
-        .build_ui_state(|ui, app: &mut PrimosApp| app.show(ui), app);
-    h.run();
-    h
-}
 
 #[test]
 fn builtin_set_loads_and_fits() {
@@ -187,19 +182,6 @@ fn plot_pos(app: &PrimosApp, dof: usize, time: f64, value: f64) -> egui::Pos2 {
         .find(|(d, _)| *d == dof)
         .expect("the joint's plot is drawn");
     tr.position_from_point(&egui_plot::PlotPoint::new(time, value))
-}
-
-/// Moves the pointer to `pos` (`None`), or presses or releases the primary button there.
-fn pointer(h: &Harness<'_, PrimosApp>, pos: egui::Pos2, pressed: Option<bool>) {
-    match pressed {
-        None => h.event(egui::Event::PointerMoved(pos)),
-        Some(pressed) => h.event(egui::Event::PointerButton {
-            pos,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: egui::Modifiers::NONE,
-        }),
-    }
 }
 
 #[test]

@@ -2,21 +2,15 @@
 //! in the 3D view places a task-space via-point, the via list types its coordinates, and the
 //! robot's limits are reported, shaded and marked.
 
+mod common;
+
+use common::editor::{harness, pointer};
+
 use eframe::egui;
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use nalgebra::Vector3;
-use primos::app::{Action, PrimosApp, State};
+use primos::app::{Action, PrimosApp};
 use primos::robot::mapping::pose_from_frame;
-
-fn harness() -> Harness<'static, PrimosApp> {
-    let app = PrimosApp::new(State::default()).unwrap();
-    let mut h = Harness::builder()
-        .with_size([1400.0, 900.0])
-        .build_ui_state(|ui, app: &mut PrimosApp| app.show(ui), app);
-    h.run();
-    h
-}
 
 /// The end effector of the conditioned mean at `phase`: the model's mean α through FK.
 fn conditioned_end_effector(app: &PrimosApp, phase: f64) -> Vector3<f64> {
@@ -31,18 +25,6 @@ fn conditioned_end_effector(app: &PrimosApp, phase: f64) -> Vector3<f64> {
     e.robot().forward(&pose)[e.robot().end_effector()]
         .translation
         .vector
-}
-
-fn pointer(h: &Harness<'_, PrimosApp>, pos: egui::Pos2, pressed: Option<bool>) {
-    match pressed {
-        None => h.event(egui::Event::PointerMoved(pos)),
-        Some(pressed) => h.event(egui::Event::PointerButton {
-            pos,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: egui::Modifiers::NONE,
-        }),
-    }
 }
 
 #[test]

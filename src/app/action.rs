@@ -125,6 +125,9 @@ pub enum Action {
     /// Play a demonstration's recorded joints on the arm.
     ReplayDemo(usize),
     ShowTab(Tab),
+    /// Back to the state before the last edit (a drag is one), or forward again.
+    Undo,
+    Redo,
     DismissMessage,
 }
 
@@ -134,7 +137,7 @@ pub use super::error::{AppError, Feedback, Outcome};
 impl PrimosApp {
     /// Carries out an action; a failure is shown in the message bar and changes nothing else.
     pub fn apply(&mut self, action: Action) {
-        let outcome = self.run(action);
+        let outcome = self.run_recorded(action);
         self.report(outcome);
         if let Some(ctx) = &self.ctx {
             // the frame that asked was laid out before the change: draw it
@@ -188,7 +191,7 @@ impl PrimosApp {
         }
     }
 
-    fn run(&mut self, action: Action) -> Outcome {
+    pub(super) fn run(&mut self, action: Action) -> Outcome {
         match action {
             Action::OpenFiles(files) => self.open_files(files),
             #[cfg(not(target_arch = "wasm32"))]
@@ -369,6 +372,8 @@ impl PrimosApp {
                 self.tab = tab;
                 Ok(Feedback::Quiet)
             }
+            Action::Undo => self.undo(),
+            Action::Redo => self.redo(),
             Action::DismissMessage => Ok(Feedback::Clear),
         }
     }
@@ -388,6 +393,7 @@ impl PrimosApp {
     pub(super) fn install_editor(&mut self, editor: Editor) {
         self.state.settings = self.fit_settings();
         self.editor = editor;
+        self.history.clear();
         self.analysis = None;
         self.clocks.stop_sweep();
         self.state.plots.data_loaded();
@@ -401,6 +407,7 @@ impl PrimosApp {
         warnings: &[crate::robot::Warning],
     ) -> Feedback {
         let conditioned = self.editor.set_robot(Arc::new(robot));
+        self.history.clear();
         self.state.arm.frame(&self.editor);
         let mut said: Vec<String> = warnings_message(warnings).into_iter().collect();
         if let Err(e) = conditioned {

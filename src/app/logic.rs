@@ -14,6 +14,16 @@ use crate::math::MathError;
 pub const EXPORT_SHORTCUT: egui::KeyboardShortcut =
     egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::E);
 
+/// Undo and redo (Ctrl+Y redoes too).
+pub const UNDO_SHORTCUT: egui::KeyboardShortcut =
+    egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Z);
+pub const REDO_SHORTCUT: egui::KeyboardShortcut = egui::KeyboardShortcut::new(
+    egui::Modifiers::COMMAND.plus(egui::Modifiers::SHIFT),
+    egui::Key::Z,
+);
+const REDO_Y_SHORTCUT: egui::KeyboardShortcut =
+    egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Y);
+
 /// Seconds of one sweep of an animated component (−3 → 3 → −3).
 const SWEEP_PERIOD: f64 = 4.0;
 
@@ -110,6 +120,9 @@ impl PrimosApp {
         if self.ctx.is_none() {
             self.ctx = Some(ctx.clone());
         }
+        if !ctx.input(|i| i.pointer.any_down()) {
+            self.history.end_gesture();
+        }
         self.take_dropped_files(ctx);
         self.take_inbox();
         self.shortcuts(ctx);
@@ -151,6 +164,17 @@ impl PrimosApp {
         }
         if ctx.input_mut(|i| i.consume_shortcut(&EXPORT_SHORTCUT)) {
             self.apply(Action::Export(ExportKind::Trajectories));
+        }
+        // text fields undo their own typing
+        if !ctx.egui_wants_keyboard_input() {
+            // the longer shortcut first: Ctrl+Shift+Z also matches Ctrl+Z logically
+            if ctx.input_mut(|i| {
+                i.consume_shortcut(&REDO_SHORTCUT) || i.consume_shortcut(&REDO_Y_SHORTCUT)
+            }) {
+                self.apply(Action::Redo);
+            } else if ctx.input_mut(|i| i.consume_shortcut(&UNDO_SHORTCUT)) {
+                self.apply(Action::Undo);
+            }
         }
     }
 

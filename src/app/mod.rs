@@ -10,6 +10,7 @@ pub mod action;
 pub mod editor;
 pub mod error;
 pub mod files;
+pub mod history;
 mod logic;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod native;
@@ -96,6 +97,8 @@ pub struct PrimosApp {
     title: String,
     /// The egui context of the last frame: async work and applied actions wake the UI with it.
     ctx: Option<egui::Context>,
+    /// Undo and redo.
+    history: history::History,
 }
 
 impl PrimosApp {
@@ -130,6 +133,7 @@ impl PrimosApp {
             tab: Tab::Plots,
             title: String::new(),
             ctx: None,
+            history: history::History::default(),
         })
     }
 
@@ -205,10 +209,12 @@ impl PrimosApp {
             analysis,
             message,
             tab,
+            history,
             ..
         } = self;
         let a = &mut actions;
-        egui::Panel::top("menu").show(ui, |ui| state.menu.ui(ui, a));
+        let undo_redo = (history.can_undo(), history.can_redo());
+        egui::Panel::top("menu").show(ui, |ui| state.menu.ui(ui, undo_redo, a));
         if let Some(msg) = message.as_deref() {
             egui::Panel::top("message").show(ui, |ui| panels::menu::message_ui(ui, msg, a));
         }

@@ -2,6 +2,9 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
+
+#[cfg(feature = "editor")]
+pub mod editor;
 use std::process::{Command, Output};
 
 /// The folder of real datasets (`../shared/datasets` next to the checkout, or

@@ -9,6 +9,7 @@ mod edit;
 mod export;
 mod fit;
 mod limits;
+mod state;
 mod task;
 #[cfg(test)]
 mod tests;
@@ -31,6 +32,7 @@ use fit::fit;
 use limits::LimitState;
 use task::TaskState;
 
+pub use state::{EditState, EndEffectorVia, JointVia};
 pub use task::{SAME_PHASE, TaskOutcome};
 
 pub use export::MAX_EXPORT_VALUES;

@@ -194,3 +194,41 @@ fn every_trajectory_on_show_is_checked_at_the_editor_duration() {
         "{warning}"
     );
 }
+
+#[test]
+fn the_edit_state_restores_every_edit_bit_for_bit() {
+    let mut e = editor();
+    let start = e.edit_state();
+    let start_q = e.current().clone();
+    // edit everything there is
+    e.set_slider(1, 0.8).unwrap();
+    e.add_via(crate::math::conditioning::ViaPoint::new(0.3, vec![(2, 0.1)], 1e-6).unwrap())
+        .unwrap();
+    let target = e.handle_position().unwrap() + Vector3::new(0.01, 0.0, 0.0);
+    e.place_task_via(0.5, target).unwrap();
+    e.set_samples_within_limits(true).unwrap();
+    e.draw_samples(5, 9).unwrap();
+    e.set_duration(7.0);
+    e.set_mapping(6, None).unwrap();
+    let mut used = vec![true; 16];
+    used[3] = false;
+    e.set_used(3, false).unwrap();
+    let mut settings = e.settings().clone();
+    settings.components = 4;
+    e.refit(settings).unwrap();
+    let edited = e.edit_state();
+    let (edited_q, edited_samples) = (e.current().clone(), e.samples().to_vec());
+    assert_eq!(edited.used, used);
+    assert_eq!(edited.task_vias[0].link, "panda_hand_tcp");
+    assert_eq!(edited.mapping[6], None);
+    // back to the start: the same state and trajectory
+    e.restore(&start).unwrap();
+    assert_eq!(e.edit_state(), start);
+    assert_eq!(e.current(), &start_q);
+    assert!(e.samples().is_empty() && e.task_vias().is_empty());
+    // and forward again: the same bits, samples included
+    e.restore(&edited).unwrap();
+    assert_eq!(e.edit_state(), edited);
+    assert_eq!(e.current(), &edited_q);
+    assert_eq!(e.samples(), &edited_samples[..]);
+}

@@ -3,7 +3,7 @@
 use eframe::egui;
 
 use crate::app::action::{Action, ExportKind, FileKind};
-use crate::app::logic::EXPORT_SHORTCUT;
+use crate::app::logic::{EXPORT_SHORTCUT, REDO_SHORTCUT, UNDO_SHORTCUT};
 use crate::app::{Tab, theme};
 
 /// The menu bar: no state of its own.
@@ -11,7 +11,13 @@ use crate::app::{Tab, theme};
 pub struct MenuPanel;
 
 impl MenuPanel {
-    pub fn ui(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+    /// `(can_undo, can_redo)`: whether the Edit menu's entries are enabled.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        (can_undo, can_redo): (bool, bool),
+        actions: &mut Vec<Action>,
+    ) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
                 item(ui, "Built-in pouring set", Action::LoadBuiltinSet, actions);
@@ -61,6 +67,19 @@ impl MenuPanel {
                     Action::Export(ExportKind::Model),
                     actions,
                 );
+            });
+            ui.menu_button("Edit", |ui| {
+                for (label, shortcut, enabled, action) in [
+                    ("Undo", UNDO_SHORTCUT, can_undo, Action::Undo),
+                    ("Redo", REDO_SHORTCUT, can_redo, Action::Redo),
+                ] {
+                    let button =
+                        egui::Button::new(label).shortcut_text(ui.ctx().format_shortcut(&shortcut));
+                    if ui.add_enabled(enabled, button).clicked() {
+                        ui.close();
+                        actions.push(action);
+                    }
+                }
             });
             ui.menu_button("View", |ui| {
                 item(ui, "Reset 3D view", Action::FrameCamera, actions);
