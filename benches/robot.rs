@@ -1,6 +1,6 @@
 //! Robot benchmarks: forward kinematics, the end-effector Jacobian, the limit check of 100
 //! samples × 200 steps × 7 joints, one task-space conditioning (Panda, n_c = 10), loading the
-//! meshed Panda, an offscreen frame.
+//! meshed Panda, an offscreen frame, a 3 s 30 fps 640×480 recording as a GIF.
 //! Run: `cargo bench --bench robot` (the meshed cases need `../shared/robots`).
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -131,6 +131,30 @@ fn load_and_render(c: &mut Criterion) {
         let cam = OrbitCamera::framing(lo, hi);
         group.bench_function("offscreen frame 1280x720 with readback", |b| {
             b.iter(|| black_box(off.render(1280, 720, &cam, &poses, &[]).unwrap()))
+        });
+        // a recording: 3 s at 30 fps, 640×480, rendered and encoded as a GIF
+        let moves: Vec<Vec<f64>> = (0..91)
+            .map(|k| {
+                (0..robot.joints.len())
+                    .map(|j| 0.3 + 0.5 * (k as f64 / 30.0 + j as f64).sin())
+                    .collect()
+            })
+            .collect();
+        let cam = primos::render::recording::framing(&robot, &moves);
+        group.bench_function("recording 91 frames 640x480 + GIF", |b| {
+            b.iter(|| {
+                let frames = primos::render::recording::record(
+                    &mut off,
+                    &robot,
+                    &moves,
+                    &cam,
+                    (640, 480),
+                    &[],
+                    |_, _| {},
+                )
+                .unwrap();
+                black_box(primos::render::recording::encode_gif(&frames, 30.0).unwrap())
+            })
         });
     }
     group.finish();

@@ -1,6 +1,7 @@
 //! `primos sample --urdf` (issue 12): task-space via-points through the robot's kinematics, the
 //! limit report of every trajectory, and `--within-limits` — run as a user would, checked against
-//! forward kinematics and finite differences computed here.
+//! forward kinematics and finite differences computed here; and `primos render --trajectory`,
+//! the recordings of a movement.
 
 mod common;
 
@@ -280,4 +281,65 @@ fn every_trajectory_carries_its_limits_and_within_limits_keeps_feasible_ones() {
     assert!(err.contains("none of 50 samples"), "{err}");
     assert!(err.contains("velocity limit"), "{err}");
     assert!(file.is_none());
+}
+
+/// The frames of a GIF, RGBA.
+fn gif_frames(bytes: &[u8]) -> (u16, u16, Vec<Vec<u8>>) {
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut dec = options.read_info(bytes).unwrap();
+    let (w, h) = (dec.width(), dec.height());
+    let mut frames = Vec::new();
+    while let Some(f) = dec.read_next_frame().unwrap() {
+        frames.push(f.buffer.to_vec());
+    }
+    (w, h, frames)
+}
+
+#[test]
+fn a_recording_plays_the_trajectory_as_a_gif_or_pngs() {
+    if common::offscreen().is_none() {
+        return;
+    }
+    let c = Case::new();
+    let (out, _) = c.sample(&["--steps", "21", "--duration", "2"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let (t, gif, dir) = (c.path("t.json"), c.path("m.gif"), c.path("frames"));
+    let render = |extra: &[&str]| primos(&[&["render", URDF, "--trajectory", &t], extra].concat());
+    let out = render(&["--gif", &gif, "--fps", "5", "--size", "96x72", "--path"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    // 2 s at 5 fps: 11 frames, the first and the middle one differ (the arm moved)
+    let (w, h, frames) = gif_frames(&std::fs::read(&gif).unwrap());
+    assert_eq!((w, h, frames.len()), (96, 72, 11));
+    assert_ne!(frames[0], frames[5]);
+    let out = render(&["--name", "robot-less", "--frames", &dir]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("no trajectory named 'robot-less' (it has: mean)"));
+    let out = render(&[
+        "--name", "mean", "--frames", &dir, "--fps", "5", "--size", "64x48",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let mut pngs: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    pngs.sort();
+    assert_eq!(pngs.len(), 11);
+    assert!(pngs[10].ends_with("frame_0010.png"));
+    let decode = |p: &std::path::Path| {
+        let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(p).unwrap()));
+        let mut reader = dec.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        ((info.width, info.height), buf)
+    };
+    let (size, first) = decode(&pngs[0]);
+    let (_, middle) = decode(&pngs[5]);
+    assert_eq!(size, (64, 48));
+    assert_ne!(first, middle);
+    // a recording needs somewhere to go, and a sane rate
+    assert_eq!(render(&[]).status.code(), Some(2));
+    let out = render(&["--gif", &gif, "--fps", "500"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("1 to 100 frames per second"));
 }

@@ -8,6 +8,8 @@ mod eval;
 mod experiment;
 mod fit;
 mod plot;
+#[cfg(feature = "render")]
+mod record;
 mod robot;
 mod sample;
 
@@ -72,7 +74,8 @@ enum Command {
     Experiment(experiment::ExperimentArgs),
     /// Forward kinematics of a URDF: the world position of every link, as JSON.
     Fk(robot::FkArgs),
-    /// Draw a URDF robot headless (software rendering works) and write a PNG image.
+    /// Draw a URDF robot headless (software rendering works) and write a PNG image, or record it
+    /// playing a trajectory as an animated GIF or numbered PNGs.
     #[cfg(feature = "render")]
     Render(robot::RenderArgs),
     /// Open the editor (what `primos` alone does), optionally on files, a robot, or to write a

@@ -89,21 +89,89 @@ pub struct RenderArgs {
     /// Image size in pixels, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
     size: (u32, u32),
-    /// Where to write the PNG image.
-    #[arg(short, long, value_name = "OUT.png")]
-    output: PathBuf,
+    /// Where to write the PNG image of the pose.
+    #[arg(
+        short,
+        long,
+        value_name = "OUT.png",
+        required_unless_present = "trajectory",
+        conflicts_with = "trajectory"
+    )]
+    output: Option<PathBuf>,
+    /// Record the robot playing a trajectories file (primos.trajectories) instead of one pose.
+    #[arg(long, value_name = "TRAJ.json", requires = "recording")]
+    trajectory: Option<PathBuf>,
+    /// Which trajectory of the file (default: the first).
+    #[arg(long, value_name = "NAME", requires = "trajectory")]
+    name: Option<String>,
+    /// Write the recording as an animated GIF (looping).
+    #[arg(
+        long,
+        value_name = "OUT.gif",
+        group = "recording",
+        requires = "trajectory"
+    )]
+    gif: Option<PathBuf>,
+    /// Write the recording as numbered PNGs (frame_0000.png, …) in this folder.
+    #[arg(long, value_name = "DIR", group = "recording", requires = "trajectory")]
+    frames: Option<PathBuf>,
+    /// Frames per second of the recording (1 to 100), at the trajectory's own time stamps.
+    #[arg(long, value_name = "FPS", default_value_t = 30.0)]
+    fps: f64,
+    /// Draw the end effector's path along the whole movement.
+    #[arg(long)]
+    path: bool,
 }
 
-/// Draws the posed robot headless and writes a PNG.
+/// Draws the posed robot headless and writes a PNG, or records it playing a trajectory.
 #[cfg(feature = "render")]
 pub fn render(a: &RenderArgs) -> Result<(), CliError> {
+    if let Some(trajectory) = &a.trajectory {
+        return super::record::record(a, trajectory);
+    }
     let (robot, q) = a.robot.load()?;
     let (w, h) = a.size;
     let image = crate::render::offscreen::render_robot(&robot, &q, w, h)?;
     let png = image.to_png()?;
-    std::fs::write(&a.output, png).map_err(|e| crate::render::offscreen::RenderError::Write {
-        file: a.output.display().to_string(),
-        reason: e.to_string(),
+    let output = a.output.as_ref().ok_or_else(|| {
+        CliError::Usage(
+            "render: name the image with -o OUT.png (or --trajectory with --gif)".into(),
+        )
     })?;
-    Ok(())
+    write_bytes(output, &png)
+}
+
+/// Writes a file; a failure names it.
+#[cfg(feature = "render")]
+pub(super) fn write_bytes(file: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
+    std::fs::write(file, bytes).map_err(|e| {
+        crate::render::offscreen::RenderError::Write {
+            file: file.display().to_string(),
+            reason: e.to_string(),
+        }
+        .into()
+    })
+}
+
+#[cfg(feature = "render")]
+impl RenderArgs {
+    pub(super) fn robot(&self) -> &RobotArgs {
+        &self.robot
+    }
+    pub(super) fn recording(&self) -> (Option<&PathBuf>, Option<&PathBuf>, Option<&str>) {
+        (
+            self.gif.as_ref(),
+            self.frames.as_ref(),
+            self.name.as_deref(),
+        )
+    }
+    pub(super) fn size(&self) -> (u32, u32) {
+        self.size
+    }
+    pub(super) fn fps(&self) -> f64 {
+        self.fps
+    }
+    pub(super) fn draws_path(&self) -> bool {
+        self.path
+    }
 }

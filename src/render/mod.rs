@@ -5,6 +5,8 @@ pub mod camera;
 pub mod geometry;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod offscreen;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod recording;
 pub mod renderer;
 
 pub use camera::OrbitCamera;

@@ -25,6 +25,8 @@ pub enum RenderError {
     Readback(String),
     #[error("cannot write {file}: {reason}")]
     Write { file: String, reason: String },
+    #[error("cannot encode the image: {0}")]
+    Encode(String),
 }
 
 /// An RGBA8 image, rows top to bottom.

@@ -1,0 +1,113 @@
+//! `primos render URDF --trajectory TRAJ.json --gif OUT.gif | --frames DIR`: the robot playing a
+//! trajectory, rendered offscreen at `--fps` over the trajectory's own time stamps, with a
+//! progress bar.
+
+use std::path::Path;
+
+use super::CliError;
+use super::robot::{RenderArgs, write_bytes};
+use crate::io::files::read_source;
+use crate::io::parse_trajectories;
+use crate::render::Polyline;
+use crate::render::offscreen::Offscreen;
+use crate::render::recording::{encode_gif, frame_times, framing, pose_at, record as render_all};
+use crate::robot::mapping::map_dofs;
+
+/// Records `a`'s robot playing the trajectory in `file`.
+pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
+    let fps = a.fps();
+    if !(fps.is_finite() && (1.0..=100.0).contains(&fps)) {
+        return Err(CliError::Usage(format!(
+            "--fps {fps}: a recording has 1 to 100 frames per second"
+        )));
+    }
+    let (robot, _) = a.robot().load()?;
+    let src = read_source(file)?;
+    let trajectories = parse_trajectories(&src.file, &src.bytes)?;
+    let (gif, frames_dir, name) = a.recording();
+    let chosen = match name {
+        Some(n) => trajectories.trajectories.iter().find(|t| t.name == n),
+        None => trajectories.trajectories.first(),
+    }
+    .ok_or_else(|| {
+        let names: Vec<&str> = trajectories
+            .trajectories
+            .iter()
+            .map(|t| t.name.as_str())
+            .collect();
+        CliError::Usage(format!(
+            "{}: no trajectory {} (it has: {})",
+            src.file,
+            name.map_or("at all".to_string(), |n| format!("named '{n}'")),
+            if names.is_empty() {
+                "none".to_string()
+            } else {
+                names.join(", ")
+            }
+        ))
+    })?;
+    let t = &trajectories.t;
+    let (t0, t1) = (
+        t.first().copied().unwrap_or(0.0),
+        t.last().copied().unwrap_or(0.0),
+    );
+    let mapping = map_dofs(&trajectories.dofs, &robot);
+    let poses: Vec<Vec<f64>> = frame_times(t0, t1, fps)
+        .into_iter()
+        .map(|time| pose_at(&robot, &mapping, t, &chosen.q, time))
+        .collect();
+    let paths = if a.draws_path() {
+        let ee = robot.end_effector();
+        let points = (0..chosen.q.nrows())
+            .map(|k| {
+                let q = pose_at(&robot, &mapping, t, &chosen.q, t[k.min(t.len() - 1)]);
+                robot.forward(&q)[ee]
+                    .translation
+                    .vector
+                    .map(|x| x as f32)
+                    .into()
+            })
+            .collect();
+        vec![Polyline {
+            points,
+            color: crate::theme::CURRENT.to_f32(),
+        }]
+    } else {
+        Vec::new()
+    };
+    let camera = framing(&robot, &poses);
+    let mut off = Offscreen::new()?;
+    let bar = indicatif::ProgressBar::new(poses.len() as u64).with_style(
+        indicatif::ProgressStyle::with_template("rendering {bar:30} {pos}/{len} frames {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let images = render_all(
+        &mut off,
+        &robot,
+        &poses,
+        &camera,
+        a.size(),
+        &paths,
+        |done, _| bar.set_position(done as u64),
+    )?;
+    bar.finish_and_clear();
+    if let Some(gif) = gif {
+        write_bytes(gif, &encode_gif(&images, fps)?)?;
+    }
+    if let Some(dir) = frames_dir {
+        std::fs::create_dir_all(dir).map_err(|e| crate::render::offscreen::RenderError::Write {
+            file: dir.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        for (k, image) in images.iter().enumerate() {
+            write_bytes(&dir.join(format!("frame_{k:04}.png")), &image.to_png()?)?;
+        }
+    }
+    eprintln!(
+        "primos: {} frames at {fps} fps ({:.2} s of '{}')",
+        images.len(),
+        t1 - t0,
+        chosen.name
+    );
+    Ok(())
+}
