@@ -80,7 +80,12 @@ fn dragging_the_end_effector_handle_places_a_task_space_via() {
         "the conditioned end effector {got} comes toward {dragged} (from {handle})"
     );
     // the via list shows it with its coordinates and how close the mean came
-    h.get_by_label_contains("panda_hand_tcp at z = 0.60");
+    h.get_by_label_contains("at z = 0.60");
+    assert!(
+        h.query_all_by_label("link").count() >= 1,
+        "the via's link picker"
+    );
+    assert_eq!(app.editor().robot().links[via.link].name, "panda_hand_tcp");
     h.get_by_label_contains("reached within");
     // a press elsewhere turns the view and places nothing
     let elsewhere = view.rect.center() + egui::vec2(0.0, view.rect.height() * 0.4);

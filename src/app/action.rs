@@ -97,6 +97,11 @@ pub enum Action {
         index: usize,
         target: [f64; 3],
     },
+    /// Task-space via-point `index` on link `link` (an index into the robot's links).
+    SetTaskLink {
+        index: usize,
+        link: usize,
+    },
     RemoveTaskVia(usize),
     /// *Sample* and *Draw* keep only movements within the robot's limits (or all).
     SetWithinLimits(bool),
@@ -256,6 +261,7 @@ impl PrimosApp {
                 self.editor
                     .set_task_target(index, nalgebra::Vector3::from(target)),
             ),
+            Action::SetTaskLink { index, link } => quiet(self.editor.set_task_link(index, link)),
             Action::RemoveTaskVia(i) => quiet(self.editor.remove_task_via(i)),
             Action::DrawSamples { count, seed } => {
                 let seed = seed.unwrap_or_else(|| self.rng.next_u64());

@@ -41,6 +41,7 @@ impl Gesture {
             | Action::AddVia { .. }
             | Action::RemoveVia(_)
             | Action::RemoveTaskVia(_)
+            | Action::SetTaskLink { .. }
             | Action::SetWithinLimits(_)
             | Action::SetMapping { .. }
             | Action::AutoMapping

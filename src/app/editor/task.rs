@@ -143,6 +143,14 @@ impl Editor {
         self.change_task(|vias| vias[index].target = target)
     }
 
+    /// Puts task-space via-point `index` on another link (its target stays).
+    pub fn set_task_link(&mut self, index: usize, link: usize) -> Result<(), TaskError> {
+        if index >= self.task.vias.len() || link >= self.robot.links.len() {
+            return Ok(());
+        }
+        self.change_task(|vias| vias[index].link = link)
+    }
+
     /// Removes task-space via-point `index`.
     pub fn remove_task_via(&mut self, index: usize) -> Result<(), TaskError> {
         if index >= self.task.vias.len() {

@@ -16,8 +16,8 @@ fn editor() -> Editor {
     Editor::builtin(Arc::new(robot), FitSettings::default()).unwrap()
 }
 
-/// The end effector of α's movement at `phase`, from the model and FK alone.
-fn end_effector(e: &Editor, alpha: &DVector<f64>, phase: f64) -> Vector3<f64> {
+/// Where α's movement puts `link` at `phase`, from the model and FK alone.
+fn link_position(e: &Editor, alpha: &DVector<f64>, phase: f64, link: usize) -> Vector3<f64> {
     let m = e.model();
     let q = m
         .synthesizer(&[phase])
@@ -25,9 +25,12 @@ fn end_effector(e: &Editor, alpha: &DVector<f64>, phase: f64) -> Vector3<f64> {
         .unwrap();
     let frame: Vec<f64> = q.row(0).iter().copied().collect();
     let pose = pose_from_frame(e.robot(), e.mapping(), &frame);
-    e.robot().forward(&pose)[e.robot().end_effector()]
-        .translation
-        .vector
+    e.robot().forward(&pose)[link].translation.vector
+}
+
+/// The end effector of α's movement at `phase`.
+fn end_effector(e: &Editor, alpha: &DVector<f64>, phase: f64) -> Vector3<f64> {
+    link_position(e, alpha, phase, e.robot().end_effector())
 }
 
 #[test]
@@ -68,6 +71,23 @@ fn placing_the_end_effector_conditions_the_mean_through_the_kinematics() {
     e.remove_task_via(0).unwrap();
     assert!(e.task_vias().is_empty() && e.task_outcomes().is_empty());
     assert_eq!(e.distribution(), e.model().alpha_distribution());
+}
+
+#[test]
+fn a_task_space_via_can_place_another_link() {
+    let mut e = editor();
+    let link7 = e.robot().link("panda_link7").unwrap();
+    let sample = e
+        .model()
+        .sample(e.distribution(), &mut Rng::new(5), 1)
+        .remove(0);
+    let target = link_position(&e, &sample, 0.4, link7);
+    e.place_task_via(0.4, target).unwrap();
+    e.set_task_link(0, link7).unwrap();
+    assert_eq!(e.task_vias()[0].link, link7);
+    let got = link_position(&e, &e.distribution().mean.clone(), 0.4, link7);
+    assert!((got - target).norm() < 1e-3, "{} m", (got - target).norm());
+    assert_eq!(e.edit_state().task_vias[0].link, "panda_link7");
 }
 
 #[test]

@@ -49,7 +49,24 @@ impl ViasPanel {
                 .get(v.link)
                 .map_or("?", |l| l.name.as_str());
             ui.horizontal(|ui| {
-                ui.label(format!("{link} at z = {:.2}", v.phase));
+                let mut chosen = v.link;
+                let l = ui.label("link");
+                egui::ComboBox::from_id_salt(("task via link", i))
+                    .selected_text(link)
+                    .show_ui(ui, |ui| {
+                        for (k, l) in editor.robot().links.iter().enumerate() {
+                            ui.selectable_value(&mut chosen, k, &l.name);
+                        }
+                    })
+                    .response
+                    .labelled_by(l.id);
+                if chosen != v.link {
+                    actions.push(Action::SetTaskLink {
+                        index: i,
+                        link: chosen,
+                    });
+                }
+                ui.label(format!("at z = {:.2}", v.phase));
                 if ui.small_button("delete").clicked() {
                     actions.push(Action::RemoveTaskVia(i));
                 }
