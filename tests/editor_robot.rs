@@ -137,3 +137,45 @@ fn samples_outside_a_limit_are_reported_shaded_and_marked() {
     assert!(app.editor().sample_limits().iter().all(|r| r.within()));
     h.get_by_label_contains("20 samples within the limits");
 }
+
+#[test]
+fn a_recording_renders_a_frame_per_ui_frame_and_encodes_the_movement() {
+    if common::offscreen().is_none() {
+        return;
+    }
+    let mut h = harness();
+    // 0.5 s at 30 fps: 16 frames
+    h.state_mut().apply(Action::SetDuration(0.5));
+    h.state_mut().apply(Action::RecordGif);
+    assert_eq!(h.state().message(), None);
+    assert_eq!(h.state().recording_progress(), Some((0, 16)));
+    for k in 1..=3 {
+        h.step();
+        assert_eq!(h.state().recording_progress(), Some((k, 16)));
+    }
+    h.step();
+    h.get_by_label_contains("recording");
+    h.get_by_label("cancel").click();
+    h.step();
+    h.step();
+    assert_eq!(h.state().recording_progress(), None, "cancelled");
+
+    // the job itself, to the end: a GIF of the movement through the view's camera
+    let app = h.state();
+    let (camera, _) = app.state().arm.camera_and_aspect();
+    let mut job =
+        primos::app::recording::RecordingJob::start(app.editor(), camera, 4.0 / 3.0).unwrap();
+    while !job.step().unwrap() {}
+    assert_eq!(job.size(), (640, 480));
+    let gif = job.finish().unwrap();
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut dec = options.read_info(gif.as_slice()).unwrap();
+    assert_eq!((dec.width(), dec.height()), (640, 480));
+    let mut frames = Vec::new();
+    while let Some(f) = dec.read_next_frame().unwrap() {
+        frames.push(f.buffer.to_vec());
+    }
+    assert_eq!(frames.len(), 16);
+    assert_ne!(frames[0], frames[8], "the arm moves");
+}

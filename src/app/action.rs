@@ -116,6 +116,10 @@ pub enum Action {
     /// Frame the robot in the 3D view.
     FrameCamera,
     Export(ExportKind),
+    /// Record the arm playing the current trajectory through the 3D view's camera, as a GIF.
+    #[cfg(not(target_arch = "wasm32"))]
+    RecordGif,
+    CancelRecording,
     StartAnalysis,
     StopAnalysis,
     /// Use demonstration `demo` in the fit or leave it out (refits).
@@ -365,6 +369,20 @@ impl PrimosApp {
                 Ok(Feedback::Quiet)
             }
             Action::Export(kind) => self.export(kind),
+            #[cfg(not(target_arch = "wasm32"))]
+            Action::RecordGif => {
+                let (camera, aspect) = self.state.arm.camera_and_aspect();
+                let job = super::recording::RecordingJob::start(&self.editor, camera, aspect)?;
+                self.recording = Some(job);
+                Ok(Feedback::Quiet)
+            }
+            Action::CancelRecording => {
+                #[cfg(not(target_arch = "wasm32"))]
+                {
+                    self.recording = None;
+                }
+                Ok(Feedback::Quiet)
+            }
             Action::StartAnalysis => {
                 let run = AnalysisRun::start(&self.editor).ok_or(AppError::AnalysisNeedsData)??;
                 self.analysis = Some(run);

@@ -17,6 +17,9 @@ pub enum AppError {
     Robot(#[from] RobotError),
     #[error(transparent)]
     Math(#[from] MathError),
+    #[cfg(not(target_arch = "wasm32"))]
+    #[error("recording: {0}")]
+    Render(#[from] crate::render::offscreen::RenderError),
     #[error("could not fit with these settings: {0}")]
     Settings(MathError),
     #[error("the demonstrations could not be fitted: {0}")]

@@ -215,6 +215,21 @@ impl PrimosApp {
         }
     }
 
+    /// Saves a binary export natively (a save dialog).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(super) fn save_bytes(&mut self, default_name: &str, bytes: &[u8]) -> Outcome {
+        if let Some(path) = rfd::FileDialog::new()
+            .set_file_name(default_name)
+            .save_file()
+        {
+            std::fs::write(&path, bytes).map_err(|source| crate::io::IoError::Write {
+                file: path.display().to_string(),
+                source,
+            })?;
+        }
+        Ok(Feedback::Quiet)
+    }
+
     /// Saves a text export: a save dialog natively, a download in the browser.
     pub(super) fn save_text(&mut self, default_name: &str, text: String) -> Outcome {
         #[cfg(not(target_arch = "wasm32"))]

@@ -150,7 +150,34 @@ impl PrimosApp {
             run.step();
             ctx.request_repaint();
         }
+        #[cfg(not(target_arch = "wasm32"))]
+        self.step_recording(ctx);
         self.update_title(ctx);
+    }
+
+    /// One frame of a recording in progress; the GIF is saved when the last one is there.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn step_recording(&mut self, ctx: &egui::Context) {
+        let Some(job) = self.recording.as_mut() else {
+            return;
+        };
+        ctx.request_repaint();
+        match job.step() {
+            Ok(false) => {}
+            Ok(true) => {
+                if let Some(job) = self.recording.take() {
+                    let outcome = job
+                        .finish()
+                        .map_err(Into::into)
+                        .and_then(|gif| self.save_bytes("recording.gif", &gif));
+                    self.report(outcome);
+                }
+            }
+            Err(e) => {
+                self.recording = None;
+                self.report(Err(e.into()));
+            }
+        }
     }
 
     fn shortcuts(&mut self, ctx: &egui::Context) {

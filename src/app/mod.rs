@@ -16,6 +16,8 @@ mod logic;
 pub mod native;
 pub mod panels;
 pub mod plots;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod recording;
 pub mod theme;
 pub mod view3d;
 #[cfg(target_arch = "wasm32")]
@@ -99,6 +101,9 @@ pub struct PrimosApp {
     ctx: Option<egui::Context>,
     /// Undo and redo.
     history: history::History,
+    /// A recording of the arm being rendered, a frame per UI frame.
+    #[cfg(not(target_arch = "wasm32"))]
+    recording: Option<recording::RecordingJob>,
 }
 
 impl PrimosApp {
@@ -134,6 +139,8 @@ impl PrimosApp {
             title: String::new(),
             ctx: None,
             history: history::History::default(),
+            #[cfg(not(target_arch = "wasm32"))]
+            recording: None,
         })
     }
 
@@ -187,6 +194,18 @@ impl PrimosApp {
         self.analysis.as_ref()
     }
 
+    /// Frames rendered and in all of a recording in progress.
+    pub fn recording_progress(&self) -> Option<(usize, usize)> {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            self.recording.as_ref().map(|r| r.progress())
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            None
+        }
+    }
+
     /// One frame of the whole editor (also what the UI tests drive): the logic, the layout,
     /// then the actions the panels asked for.
     pub fn show(&mut self, ui: &mut egui::Ui) {
@@ -214,6 +233,10 @@ impl PrimosApp {
         } = self;
         let a = &mut actions;
         let undo_redo = (history.can_undo(), history.can_redo());
+        #[cfg(not(target_arch = "wasm32"))]
+        let recording = self.recording.as_ref().map(|r| r.progress());
+        #[cfg(target_arch = "wasm32")]
+        let recording = None;
         egui::Panel::top("menu").show(ui, |ui| state.menu.ui(ui, undo_redo, a));
         if let Some(msg) = message.as_deref() {
             egui::Panel::top("message").show(ui, |ui| panels::menu::message_ui(ui, msg, a));
@@ -243,7 +266,7 @@ impl PrimosApp {
         egui::Panel::right("arm")
             .default_size(420.0)
             .show(ui, |ui| {
-                state.arm.header_ui(ui, editor, a);
+                state.arm.header_ui(ui, editor, recording, a);
                 state.robot.ui(ui, editor, a);
                 state.arm.view_ui(ui, editor, a);
             });

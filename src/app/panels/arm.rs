@@ -70,7 +70,14 @@ impl ArmPanel {
     }
 
     /// The robot's name, how to steer the view, and *reset view*.
-    pub fn header_ui(&mut self, ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
+    /// `recording`: frames done and in all of a recording in progress.
+    pub fn header_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        editor: &Editor,
+        recording: Option<(usize, usize)>,
+        actions: &mut Vec<Action>,
+    ) {
         ui.horizontal(|ui| {
             ui.strong(&editor.robot().name);
             ui.weak("drag: turn · right-drag: pan · scroll: zoom · drag the ring: place the gripper (Shift: depth)");
@@ -78,6 +85,26 @@ impl ArmPanel {
                 actions.push(Action::FrameCamera);
             }
         });
+        if let Some((done, total)) = recording {
+            ui.horizontal(|ui| {
+                ui.add(
+                    egui::ProgressBar::new(done as f32 / total.max(1) as f32)
+                        .text(format!("recording {done}/{total} frames"))
+                        .desired_width(220.0),
+                );
+                if ui.small_button("cancel").clicked() {
+                    actions.push(Action::CancelRecording);
+                }
+            });
+        }
+    }
+
+    /// The camera and aspect ratio (width / height) of the view as last drawn.
+    pub fn camera_and_aspect(&self) -> (OrbitCamera, f32) {
+        let aspect = self
+            .view
+            .map_or(4.0 / 3.0, |v| v.rect.width() / v.rect.height().max(1.0));
+        (self.camera.unwrap_or_default(), aspect)
     }
 
     /// The 3D view in the space left.
