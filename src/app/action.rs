@@ -16,6 +16,8 @@ use crate::robot::Robot;
 pub enum FileKind {
     Demonstrations,
     Model,
+    /// A session file.
+    Session,
     /// A URDF with its meshes.
     Robot,
 }
@@ -116,6 +118,8 @@ pub enum Action {
     /// Frame the robot in the 3D view.
     FrameCamera,
     Export(ExportKind),
+    /// Write the session (state, data, robot, view) to a file the editor reopens.
+    SaveSession,
     /// Record the arm playing the current trajectory through the 3D view's camera, as a GIF.
     #[cfg(not(target_arch = "wasm32"))]
     RecordGif,
@@ -211,7 +215,14 @@ impl PrimosApp {
                 package_paths,
             } => {
                 let (robot, warnings) = crate::robot::load_urdf_file(&urdf, &package_paths)?;
-                Ok(self.install_robot(robot, &warnings))
+                let source = super::session::RobotRef::Urdf {
+                    urdf: urdf.display().to_string(),
+                    package_paths: package_paths
+                        .iter()
+                        .map(|p| p.display().to_string())
+                        .collect(),
+                };
+                Ok(self.install_robot(robot, &warnings, source))
             }
             Action::PickFiles(kind) => self.pick_files(kind),
             #[cfg(not(target_arch = "wasm32"))]
@@ -224,7 +235,7 @@ impl PrimosApp {
             }
             Action::LoadBuiltinRobot => {
                 let (robot, warnings) = crate::robot::panda::builtin_panda()?;
-                Ok(self.install_robot(robot, &warnings))
+                Ok(self.install_robot(robot, &warnings, super::session::RobotRef::Builtin))
             }
             Action::ApplySettings(settings) => {
                 self.editor.refit(settings).map_err(AppError::Settings)?;
@@ -369,6 +380,10 @@ impl PrimosApp {
                 Ok(Feedback::Quiet)
             }
             Action::Export(kind) => self.export(kind),
+            Action::SaveSession => {
+                let text = self.session_text()?;
+                self.save_text("session.json", text)
+            }
             #[cfg(not(target_arch = "wasm32"))]
             Action::RecordGif => {
                 let (camera, aspect) = self.state.arm.camera_and_aspect();
@@ -429,7 +444,9 @@ impl PrimosApp {
         &mut self,
         robot: Robot,
         warnings: &[crate::robot::Warning],
+        source: super::session::RobotRef,
     ) -> Feedback {
+        self.robot_source = source;
         let conditioned = self.editor.set_robot(Arc::new(robot));
         self.history.clear();
         self.state.arm.frame(&self.editor);

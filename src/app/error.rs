@@ -38,6 +38,8 @@ pub enum AppError {
     AnalysisNeedsData,
     #[error("could not refit without {name}: {source}")]
     LeaveOut { name: String, source: MathError },
+    #[error("{file}: not a session primos can open: {reason}")]
+    Session { file: String, reason: String },
     #[error("end-effector via-point: {0}")]
     Task(#[from] TaskError),
 }

@@ -66,6 +66,7 @@ impl FileKind {
         match self {
             Self::Demonstrations => ("demonstrations (CSV, JSON)", &["csv", "json", "txt", "tsv"]),
             Self::Model => ("primos model (JSON)", &["json"]),
+            Self::Session => ("primos session (JSON)", &["json"]),
             Self::Robot => ("URDF and meshes", &["urdf", "stl", "dae", "obj"]),
         }
     }
@@ -80,6 +81,10 @@ impl PrimosApp {
         }
         if let Some(urdf) = files.iter().position(|f| f.extension() == "urdf") {
             return self.open_robot(&files, urdf);
+        }
+        // a session embeds a model or demonstrations: recognise it first
+        if files.len() == 1 && super::session::is_session(&files[0].bytes) {
+            return self.open_session(&files[0].name, &files[0].bytes);
         }
         if files.len() == 1 && files[0].is_model() {
             return self.load_model(&files[0].name, &files[0].bytes);
@@ -129,7 +134,8 @@ impl PrimosApp {
             let (robot, warnings) = crate::robot::load_urdf_file(path, &package_paths)?;
             // meshes missing on disk may be among the files picked together
             if warnings.is_empty() || files.len() == 1 {
-                return Ok(self.install_robot(robot, &warnings));
+                let source = super::session::RobotRef::urdf(path, &package_paths);
+                return Ok(self.install_robot(robot, &warnings, source));
             }
         }
         let text = std::str::from_utf8(&file.bytes).map_err(|_| AppError::NotText {
@@ -142,7 +148,10 @@ impl PrimosApp {
                 .insert(f.file_name().to_string(), f.bytes.clone());
         }
         let (robot, warnings) = crate::robot::Robot::from_urdf(&file.name, text, &meshes)?;
-        Ok(self.install_robot(robot, &warnings))
+        let source = super::session::RobotRef::Picked {
+            name: file.name.clone(),
+        };
+        Ok(self.install_robot(robot, &warnings, source))
     }
 
     /// Replaces the session by a saved model (SPEC model file); keeps it when the file is bad.

@@ -18,6 +18,7 @@ pub mod panels;
 pub mod plots;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod recording;
+pub mod session;
 pub mod theme;
 pub mod view3d;
 #[cfg(target_arch = "wasm32")]
@@ -101,6 +102,8 @@ pub struct PrimosApp {
     ctx: Option<egui::Context>,
     /// Undo and redo.
     history: history::History,
+    /// Where the robot on show came from (what a session file records).
+    robot_source: session::RobotRef,
     /// A recording of the arm being rendered, a frame per UI frame.
     #[cfg(not(target_arch = "wasm32"))]
     recording: Option<recording::RecordingJob>,
@@ -139,6 +142,7 @@ impl PrimosApp {
             title: String::new(),
             ctx: None,
             history: history::History::default(),
+            robot_source: session::RobotRef::Builtin,
             #[cfg(not(target_arch = "wasm32"))]
             recording: None,
         })

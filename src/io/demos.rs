@@ -45,7 +45,15 @@ fn is_json(file: &str) -> bool {
 pub fn parse_demos_json(file: &str, bytes: &[u8]) -> Result<(Vec<String>, Vec<Demonstration>)> {
     let text = text(file, bytes)?;
     let json = document(file, text, DEMOS_FORMAT, DEMOS_VERSION)?;
-    let root = Node::new(file, &json);
+    demos_from_node(file, Node::new(file, &json))
+}
+
+/// The DoF names and demonstrations of a `primos.demonstrations` document node (its header
+/// already checked).
+pub(super) fn demos_from_node(
+    file: &str,
+    root: Node<'_>,
+) -> Result<(Vec<String>, Vec<Demonstration>)> {
     let dofs_node = root.field("dofs")?;
     let dofs = dofs_node.strings("dofs")?;
     if dofs.is_empty() {

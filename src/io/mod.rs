@@ -10,6 +10,7 @@ pub mod files;
 pub mod json;
 pub mod model;
 mod schema;
+pub mod session;
 pub mod trajectories;
 
 pub use demos::{Source, dataset_from_sources, demos_to_json, parse_demos_json};

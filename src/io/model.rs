@@ -70,7 +70,11 @@ pub fn model_to_json(model: &ProPrimos) -> Result<String> {
 pub fn parse_model(file: &str, bytes: &[u8]) -> Result<ProPrimos> {
     let text = text(file, bytes)?;
     let json = document(file, text, MODEL_FORMAT, MODEL_VERSION)?;
-    let root = Node::new(file, &json);
+    model_from_node(Node::new(file, &json))
+}
+
+/// The model of a `primos.model` document node (its header already checked).
+pub(super) fn model_from_node(root: Node<'_>) -> Result<ProPrimos> {
     let dofs = root.field("dofs")?.strings("dofs")?;
     let basis = root.field("basis")?;
     let n = basis.field("n")?.count("basis.n")?;

@@ -135,7 +135,13 @@ pub fn document(file: &str, text: &str, format: &'static str, supported: u32) ->
             Problem::Syntax(e.problem),
         )
     })?;
-    let root = Node::new(file, &json);
+    check_header(Node::new(file, &json), format, supported)?;
+    Ok(json)
+}
+
+/// Checks a document node's `"format"` and `"version"` (1 ≤ version ≤ `supported`): a file's
+/// root, or a document embedded in another (a session's demonstrations or model).
+pub fn check_header(root: Node<'_>, format: &'static str, supported: u32) -> Result<()> {
     let found = root.field("format")?.string("format")?;
     if found != format {
         return Err(root.field("format")?.error(Problem::WrongFormat {
@@ -164,7 +170,7 @@ pub fn document(file: &str, text: &str, format: &'static str, supported: u32) ->
             supported,
         }));
     }
-    Ok(json)
+    Ok(())
 }
 
 /// Reads bytes as UTF-8 text or reports the file.

@@ -165,14 +165,19 @@ impl Editor {
         Self::fitted(dataset, used, dataset_name, robot, settings)
     }
 
-    /// Fits the demonstrations marked in `used`.
-    fn fitted(
+    /// Fits the demonstrations marked in `used` (all when `used` does not match them).
+    pub(crate) fn fitted(
         dataset: Dataset,
         used: Vec<bool>,
         dataset_name: String,
         robot: Arc<Robot>,
         settings: FitSettings,
     ) -> Result<Self, MathError> {
+        let used = if used.len() == dataset.len() {
+            used
+        } else {
+            vec![true; dataset.len()]
+        };
         let f = fit(&dataset, &used, &settings)?;
         let visible = vec![true; dataset.len()];
         let duration = dataset.mean_duration();

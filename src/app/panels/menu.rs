@@ -40,6 +40,13 @@ impl MenuPanel {
                     Action::PickFiles(FileKind::Model),
                     actions,
                 );
+                item(
+                    ui,
+                    "Open session…",
+                    Action::PickFiles(FileKind::Session),
+                    actions,
+                );
+                item(ui, "Save session…", Action::SaveSession, actions);
                 ui.separator();
                 item(
                     ui,
