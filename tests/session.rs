@@ -125,3 +125,34 @@ fn newer_or_damaged_sessions_are_reported_and_the_session_stays() {
     assert!(msg.contains("cut.json") && msg.contains("line"), "{msg}");
     assert_eq!(other.state().editor().edit_state(), before);
 }
+
+#[test]
+fn the_command_line_takes_a_session_as_data_and_as_a_model() {
+    use common::{primos, stderr};
+    let mut h = harness();
+    edit(h.state_mut());
+    let dir = tempfile::tempdir().unwrap();
+    let session = dir.path().join("s.json");
+    std::fs::write(&session, h.state().session_text().unwrap()).unwrap();
+    let s = session.to_str().unwrap();
+    // as data: the demonstrations the session's fit used (one of the 16 was left out)
+    let out = primos(&["eval", s]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let eval: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(eval["demos"], 15);
+    // as a model: its data fitted with its settings — the editor's model
+    let t = dir.path().join("t.json");
+    let out = primos(&["sample", s, "--steps", "11", "-o", t.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let file = primos::io::parse_trajectories("t.json", &std::fs::read(&t).unwrap()).unwrap();
+    let m = h.state().editor().model();
+    let phases: Vec<f64> = (0..11).map(|k| k as f64 / 10.0).collect();
+    let mean = m.weights(&m.alpha_distribution().mean).unwrap();
+    let want = m.synthesizer(&phases).trajectory(&mean).unwrap();
+    let got = &file.trajectories[0].q;
+    assert!(
+        (got - &want).abs().max() < 1e-9,
+        "{}",
+        (got - &want).abs().max()
+    );
+}

@@ -56,11 +56,7 @@ struct Head {
     phase: f64,
 }
 
-/// Whether `bytes` look like a session file.
-pub fn is_session(bytes: &[u8]) -> bool {
-    let tag = format!("\"{SESSION_FORMAT}\"");
-    bytes.windows(tag.len()).any(|w| w == tag.as_bytes())
-}
+pub use crate::io::session::is_session;
 
 impl PrimosApp {
     /// The session as a file's text.

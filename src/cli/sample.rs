@@ -19,7 +19,8 @@ pub const DEFAULT_STEPS: usize = 100;
 
 #[derive(Args, Debug)]
 pub struct SampleArgs {
-    /// A model written by `primos fit`.
+    /// A model written by `primos fit`, or a session saved by the editor (its data fitted with
+    /// its settings; its via-points are not applied).
     #[arg(value_name = "MODEL.json")]
     model: PathBuf,
     /// Draw this many random trajectories from N(μ_α, Σ_α).
@@ -84,7 +85,12 @@ pub struct SampleArgs {
 
 pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let src = crate::io::files::read_source(&a.model)?;
-    let model = parse_model(&src.file, &src.bytes)?;
+    let model = if crate::io::session::is_session(&src.bytes) {
+        // a session stands for its fit: its data with its settings, or its model
+        crate::io::session::parse_session_data(&src.file, &src.bytes)?.fitted_model()?
+    } else {
+        parse_model(&src.file, &src.bytes)?
+    };
     let vias = a
         .via
         .iter()

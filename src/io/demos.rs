@@ -134,6 +134,22 @@ pub(super) fn demos_from_node(
 
 /// Parses one file (JSON by its extension, otherwise CSV).
 pub(crate) fn parse_file(file: &str, bytes: &[u8]) -> Result<FileDemos> {
+    if is_json(file) && super::session::is_session(bytes) {
+        // a session: the demonstrations its fit used
+        let session = super::session::parse_session_data(file, bytes)?;
+        let dataset = session.used_dataset().ok_or_else(|| {
+            super::IoError::content(
+                file,
+                Default::default(),
+                Problem::MissingField("demonstrations"),
+            )
+        })??;
+        return Ok(FileDemos {
+            file: file.to_string(),
+            dofs: dataset.dofs().to_vec(),
+            demos: dataset.demos().to_vec(),
+        });
+    }
     if is_json(file) {
         let (dofs, demos) = parse_demos_json(file, bytes)?;
         Ok(FileDemos {
