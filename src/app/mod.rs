@@ -11,6 +11,7 @@ pub mod editor;
 pub mod error;
 pub mod files;
 pub mod history;
+mod install;
 mod logic;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod native;

@@ -10,6 +10,11 @@ use crate::robot::task::{DEFAULT_TASK_VARIANCE, TaskVia};
 
 use super::CliError;
 
+/// A finite number, or `None`.
+fn finite(text: &str) -> Option<f64> {
+    text.parse().ok().filter(|v: &f64| v.is_finite())
+}
+
 /// Parses one `--via` specification against the model's DoF names.
 pub fn parse_via(spec: &str, dofs: &[String]) -> Result<ViaPoint, CliError> {
     let usage = |what: String| {
@@ -25,11 +30,8 @@ pub fn parse_via(spec: &str, dofs: &[String]) -> Result<ViaPoint, CliError> {
             return Err(usage(format!("'{part}' is not KEY=VALUE")));
         };
         let (key, value) = (key.trim(), value.trim());
-        let number: f64 = value
-            .parse()
-            .ok()
-            .filter(|v: &f64| v.is_finite())
-            .ok_or_else(|| usage(format!("'{value}' is not a finite number")))?;
+        let number =
+            finite(value).ok_or_else(|| usage(format!("'{value}' is not a finite number")))?;
         match key {
             "z" => phase = Some(number),
             "var" => variance = number,
@@ -96,11 +98,8 @@ pub fn parse_via_ee(spec: &str, robot: &Robot) -> Result<TaskVia, CliError> {
             link = Some(i);
             continue;
         }
-        let number: f64 = value
-            .parse()
-            .ok()
-            .filter(|v: &f64| v.is_finite())
-            .ok_or_else(|| usage(format!("'{value}' is not a finite number")))?;
+        let number =
+            finite(value).ok_or_else(|| usage(format!("'{value}' is not a finite number")))?;
         match key {
             "phase" => phase = Some(number),
             "var" => variance = number,
