@@ -103,6 +103,148 @@ fn a_model_session_and_a_robot_by_path_reopen() {
     assert_eq!(app.editor().current(), h.state().editor().current());
 }
 
+/// A binary STL of one triangle (not UTF-8: the embedding must carry bytes).
+fn binary_stl(size: f32) -> Vec<u8> {
+    let mut b = vec![0xFFu8; 80];
+    b.extend(1u32.to_le_bytes());
+    for v in [
+        0.0, 0.0, 1.0, 0.0, 0.0, 0.0, size, 0.0, 0.0, 0.0, size, 0.0f32,
+    ] {
+        b.extend(v.to_le_bytes());
+    }
+    b.extend([0, 0]);
+    b
+}
+
+const MESHED_ARM: &str = r#"<robot name="meshed"><link name="base">
+    <visual><geometry><mesh filename="package://arm/meshes/base.stl"/></geometry></visual></link>
+  <link name="tip"><visual><geometry><mesh filename="package://arm/meshes/tip.stl"/></geometry></visual></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="tip"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="2"/></joint>
+</robot>"#;
+
+#[test]
+fn a_robot_picked_as_files_is_embedded_and_reopens_anywhere() {
+    let mut h = harness();
+    let (base, tip) = (binary_stl(0.2), binary_stl(0.05));
+    h.state_mut().apply(Action::OpenFiles(vec![
+        Picked::from_bytes("arm.urdf", MESHED_ARM.as_bytes().to_vec()),
+        Picked::from_bytes("base.stl", base.clone()),
+        Picked::from_bytes("tip.stl", tip.clone()),
+        Picked::from_bytes("unused.stl", binary_stl(9.0)),
+    ]));
+    assert_eq!(h.state().message(), None);
+    assert_eq!(h.state().editor().robot().name, "meshed");
+    edit_sliders(h.state_mut());
+    let text = h.state().session_text().unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let embedded = &doc["robot"]["embedded"];
+    assert_eq!(embedded["name"], "arm.urdf");
+    assert_eq!(embedded["urdf"], MESHED_ARM);
+    // the meshes the URDF used, as base64 of their bytes (decoded here by hand)
+    let meshes = embedded["meshes"].as_object().unwrap();
+    assert_eq!(meshes.len(), 2, "{meshes:?}");
+    assert_eq!(decode_base64(meshes["base.stl"].as_str().unwrap()), base);
+    assert_eq!(decode_base64(meshes["tip.stl"].as_str().unwrap()), tip);
+    let mut other = harness();
+    open(&mut other, "session.json", &text);
+    let app = other.state();
+    assert_eq!(app.message(), None);
+    let (a, b) = (app.editor().robot(), h.state().editor().robot());
+    assert_eq!(a.name, "meshed");
+    for (la, lb) in a.links.iter().zip(&b.links) {
+        assert_eq!(bounds(la), bounds(lb));
+        assert!(bounds(la).is_some(), "{} has its mesh", la.name);
+    }
+    assert_eq!(app.editor().edit_state(), h.state().editor().edit_state());
+    assert_eq!(app.editor().current(), h.state().editor().current());
+    // a damaged embedding is an error naming the session, which stays
+    let bad = text.replacen(meshes["tip.stl"].as_str().unwrap(), "not*base64", 1);
+    open(&mut other, "bad.json", &bad);
+    let msg = other.state().message().unwrap().to_string();
+    assert!(msg.contains("bad.json") && msg.contains("base64"), "{msg}");
+    assert_eq!(other.state().editor().robot().name, "meshed");
+}
+
+fn edit_sliders(app: &mut PrimosApp) {
+    app.apply(Action::SetSlider {
+        component: 0,
+        value: 0.8,
+    });
+}
+
+fn bounds(link: &primos::robot::Link) -> Option<([f32; 3], [f32; 3])> {
+    link.visuals.iter().find_map(|v| match &v.shape {
+        primos::robot::Shape::Mesh { mesh: Some(m), .. } => m.bounds(),
+        _ => None,
+    })
+}
+
+/// RFC 4648 base64, decoded independently of the crate the editor uses.
+fn decode_base64(text: &str) -> Vec<u8> {
+    const ALPHABET: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = Vec::new();
+    let (mut acc, mut bits) = (0u32, 0);
+    for c in text.bytes().take_while(|&c| c != b'=') {
+        let v = ALPHABET.iter().position(|&a| a == c).unwrap() as u32;
+        acc = (acc << 6) | v;
+        bits += 6;
+        if bits >= 8 {
+            bits -= 8;
+            out.push((acc >> bits) as u8);
+            acc &= (1 << bits) - 1;
+        }
+    }
+    out
+}
+
+#[test]
+fn a_robot_by_path_is_saved_relative_to_the_session_and_moves_with_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let lab = tmp.path().join("lab");
+    std::fs::create_dir_all(lab.join("robots")).unwrap();
+    std::fs::create_dir_all(lab.join("sessions")).unwrap();
+    let urdf = lab.join("robots/arm.urdf");
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/assets/panda_primitive.urdf"),
+        &urdf,
+    )
+    .unwrap();
+    let mut h = harness();
+    h.state_mut().apply(Action::OpenPaths(vec![urdf.clone()]));
+    assert_eq!(h.state().message(), None);
+    edit_sliders(h.state_mut());
+    // as given when no folder is known; relative to the session's folder when saved there
+    let absolute = h.state().session_text().unwrap();
+    assert!(absolute.contains(&format!("{:?}", urdf.display().to_string())));
+    let text = h
+        .state()
+        .session_text_in(Some(&lab.join("sessions")))
+        .unwrap();
+    assert!(text.contains("\"urdf\": \"../robots/arm.urdf\""), "{text}");
+    std::fs::write(lab.join("sessions/s.json"), &text).unwrap();
+    // the lab moves: the session still finds its robot
+    let moved = tmp.path().join("moved");
+    std::fs::rename(&lab, &moved).unwrap();
+    let mut other = harness();
+    other
+        .state_mut()
+        .apply(Action::OpenPaths(vec![moved.join("sessions/s.json")]));
+    let app = other.state();
+    assert_eq!(app.message(), None);
+    assert_eq!(app.editor().robot().name, h.state().editor().robot().name);
+    assert_eq!(app.editor().current(), h.state().editor().current());
+    // opened from elsewhere (no folder), the relative path is not found: said, session stays
+    let mut third = harness();
+    open(&mut third, "s.json", &text);
+    let msg = third.state().message().unwrap().to_string();
+    assert!(msg.contains("arm.urdf"), "{msg}");
+    assert_eq!(
+        third.state().editor().dataset_name(),
+        "built-in pouring set"
+    );
+}
+
 #[test]
 fn newer_or_damaged_sessions_are_reported_and_the_session_stays() {
     let mut h = harness();

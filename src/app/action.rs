@@ -377,10 +377,7 @@ impl PrimosApp {
                 Ok(Feedback::Quiet)
             }
             Action::Export(kind) => self.export(kind),
-            Action::SaveSession => {
-                let text = self.session_text()?;
-                self.save_text("session.json", text)
-            }
+            Action::SaveSession => self.save_session(),
             #[cfg(not(target_arch = "wasm32"))]
             Action::RecordGif => {
                 let (camera, aspect) = self.state.arm.camera_and_aspect();

@@ -9,6 +9,7 @@ use std::sync::{Arc, Mutex};
 use super::PrimosApp;
 use super::action::{AppError, ExportKind, Feedback, FileKind, Outcome};
 use super::editor::Editor;
+use super::robot_ref::{EmbeddedRobot, RobotRef};
 use crate::io::Source;
 use crate::io::model::MODEL_FORMAT;
 use crate::robot::MemoryMeshes;
@@ -84,7 +85,8 @@ impl PrimosApp {
         }
         // a session embeds a model or demonstrations: recognise it first
         if files.len() == 1 && super::session::is_session(&files[0].bytes) {
-            return self.open_session(&files[0].name, &files[0].bytes);
+            let dir = files[0].path.as_deref().and_then(std::path::Path::parent);
+            return self.open_session(&files[0].name, &files[0].bytes, dir);
         }
         if files.len() == 1 && files[0].is_model() {
             return self.load_model(&files[0].name, &files[0].bytes);
@@ -134,7 +136,7 @@ impl PrimosApp {
             let (robot, warnings) = crate::robot::load_urdf_file(path, &package_paths)?;
             // meshes missing on disk may be among the files picked together
             if warnings.is_empty() || files.len() == 1 {
-                let source = super::session::RobotRef::urdf(path, &package_paths);
+                let source = RobotRef::urdf(path, &package_paths);
                 return Ok(self.install_robot(robot, &warnings, source));
             }
         }
@@ -147,11 +149,9 @@ impl PrimosApp {
                 .files
                 .insert(f.file_name().to_string(), f.bytes.clone());
         }
-        let (robot, warnings) = crate::robot::Robot::from_urdf(&file.name, text, &meshes)?;
-        let source = super::session::RobotRef::Picked {
-            name: file.name.clone(),
-        };
-        Ok(self.install_robot(robot, &warnings, source))
+        let (robot, warnings, mut embedded) = EmbeddedRobot::load(&file.name, text, &meshes)?;
+        embedded.name = file.file_name().to_string();
+        Ok(self.install_robot(robot, &warnings, RobotRef::Embedded(embedded)))
     }
 
     /// Replaces the session by a saved model (SPEC model file); keeps it when the file is bad.
@@ -237,6 +237,28 @@ impl PrimosApp {
             })?;
         }
         Ok(Feedback::Quiet)
+    }
+
+    /// Saves the session: natively where the user picks (URDF paths then relative to that
+    /// folder where they can be), a download in the browser.
+    pub(super) fn save_session(&mut self) -> Outcome {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            if let Some(path) = rfd::FileDialog::new()
+                .set_file_name("session.json")
+                .add_filter("primos session (JSON)", &["json"])
+                .save_file()
+            {
+                let text = self.session_text_in(path.parent())?;
+                crate::io::files::write_text(&path, &text)?;
+            }
+            Ok(Feedback::Quiet)
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let text = self.session_text()?;
+            self.save_text("session.json", text)
+        }
     }
 
     /// Saves a text export: a save dialog natively, a download in the browser.

@@ -19,6 +19,7 @@ pub mod panels;
 pub mod plots;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod recording;
+pub mod robot_ref;
 pub mod session;
 pub mod theme;
 pub mod view3d;

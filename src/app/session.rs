@@ -14,35 +14,7 @@ use super::editor::{EditState, Editor};
 use crate::io::session::{SESSION_FORMAT, SESSION_VERSION, parse_session_data};
 use crate::render::OrbitCamera;
 
-/// Where the session's robot came from.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RobotRef {
-    /// The built-in Panda.
-    #[default]
-    Builtin,
-    /// A URDF on disk, with the folders its `package://` meshes were found in.
-    Urdf {
-        urdf: String,
-        package_paths: Vec<String>,
-    },
-    /// Files picked or dropped (not reopened from the session: the built-in Panda stands in).
-    Picked { name: String },
-}
-
-impl RobotRef {
-    /// A URDF on disk and its package folders.
-    #[cfg(not(target_arch = "wasm32"))]
-    pub fn urdf(urdf: &std::path::Path, package_paths: &[std::path::PathBuf]) -> Self {
-        Self::Urdf {
-            urdf: urdf.display().to_string(),
-            package_paths: package_paths
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect(),
-        }
-    }
-}
+pub use super::robot_ref::RobotRef;
 
 /// The session file's members other than its data (which `io::session` reads).
 #[derive(Debug, Serialize, Deserialize)]
@@ -59,8 +31,14 @@ struct Head {
 pub use crate::io::session::is_session;
 
 impl PrimosApp {
-    /// The session as a file's text.
+    /// The session as a file's text (URDF paths as given).
     pub fn session_text(&self) -> Result<String, AppError> {
+        self.session_text_in(None)
+    }
+
+    /// The session as the text of a file in folder `dir`: URDF paths relative to it where they
+    /// can be (natively).
+    pub fn session_text_in(&self, dir: Option<&std::path::Path>) -> Result<String, AppError> {
         let json = |text: String| {
             serde_json::from_str::<serde_json::Value>(&text).map_err(|e| {
                 AppError::Io(crate::io::IoError::Serialize {
@@ -76,12 +54,22 @@ impl PrimosApp {
                 Some(json(crate::io::model_to_json(self.editor.model())?)?),
             ),
         };
+        #[cfg(not(target_arch = "wasm32"))]
+        let robot = match dir {
+            Some(dir) => self.robot_source.relative_to(dir),
+            None => self.robot_source.clone(),
+        };
+        #[cfg(target_arch = "wasm32")]
+        let robot = {
+            let _ = dir;
+            self.robot_source.clone()
+        };
         let doc = serde_json::json!({
             "format": SESSION_FORMAT,
             "version": SESSION_VERSION,
             "name": self.editor.dataset_name(),
             "state": self.editor.edit_state(),
-            "robot": self.robot_source,
+            "robot": robot,
             "camera": self.state.arm.camera,
             "phase": self.editor.phase(),
             "demonstrations": demonstrations,
@@ -95,44 +83,20 @@ impl PrimosApp {
         })
     }
 
-    /// Opens a session file's text; on any error the current session stays.
-    pub(super) fn open_session(&mut self, file: &str, bytes: &[u8]) -> Outcome {
+    /// Opens a session file's text, read in folder `dir` (where relative URDF paths start);
+    /// on any error the current session stays.
+    pub(super) fn open_session(
+        &mut self,
+        file: &str,
+        bytes: &[u8],
+        dir: Option<&std::path::Path>,
+    ) -> Outcome {
         let data = parse_session_data(file, bytes)?;
         let head: Head = serde_json::from_slice(bytes).map_err(|e| AppError::Session {
             file: file.to_string(),
             reason: e.to_string(),
         })?;
-        let mut notices = Vec::new();
-        let robot = match &head.robot {
-            RobotRef::Builtin => crate::robot::panda::builtin_panda()?.0,
-            #[cfg(not(target_arch = "wasm32"))]
-            RobotRef::Urdf {
-                urdf,
-                package_paths,
-            } => {
-                let paths: Vec<std::path::PathBuf> =
-                    package_paths.iter().map(std::path::PathBuf::from).collect();
-                let (robot, warnings) =
-                    crate::robot::load_urdf_file(std::path::Path::new(urdf), &paths)?;
-                notices.extend(warnings.into_iter().map(|w| w.0));
-                robot
-            }
-            #[cfg(target_arch = "wasm32")]
-            RobotRef::Urdf { urdf, .. } => {
-                notices.push(format!(
-                    "the session's robot {urdf} is a file path, which a browser cannot open: \
-                     showing the built-in Panda (open the URDF with its meshes)"
-                ));
-                crate::robot::panda::builtin_panda()?.0
-            }
-            RobotRef::Picked { name } => {
-                notices.push(format!(
-                    "the session's robot {name} was picked from files: showing the built-in \
-                     Panda (open the URDF with its meshes again)"
-                ));
-                crate::robot::panda::builtin_panda()?.0
-            }
-        };
+        let (robot, notices) = head.robot.load(dir)?;
         let robot = Arc::new(robot);
         let state = &head.state;
         let mut editor = match (data.dataset, data.model) {

@@ -1,0 +1,274 @@
+//! Where the robot on show came from, as a session file records it: built in, a URDF on disk
+//! (paths relative to the session file where they can be), or files the user picked — then the
+//! URDF and the meshes it used are embedded (base64), so the session reopens anywhere, a browser
+//! included.
+
+use std::cell::RefCell;
+use std::collections::{BTreeMap, BTreeSet};
+
+use base64::Engine as _;
+use base64::engine::general_purpose::STANDARD;
+use serde::{Deserialize, Serialize};
+
+use super::action::AppError;
+use crate::robot::{MemoryMeshes, MeshSource, Robot, Warning};
+
+/// Where the session's robot came from.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RobotRef {
+    /// The built-in Panda.
+    #[default]
+    Builtin,
+    /// A URDF on disk, with the folders its `package://` meshes were found in. In a saved
+    /// session the paths are relative to the session file's folder when they share more than
+    /// the root with it.
+    Urdf {
+        urdf: String,
+        package_paths: Vec<String>,
+    },
+    /// A URDF and meshes picked or dropped as files, carried whole.
+    Embedded(EmbeddedRobot),
+    /// What sessions before embedding wrote for picked files: the built-in Panda stands in.
+    Picked { name: String },
+}
+
+/// A URDF's text and the mesh files it used, by file name.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EmbeddedRobot {
+    /// The URDF's file name.
+    pub name: String,
+    pub urdf: String,
+    #[serde(default)]
+    pub meshes: BTreeMap<String, Base64>,
+}
+
+/// Bytes written as a base64 string (RFC 4648, padded).
+#[derive(Clone, PartialEq)]
+pub struct Base64(pub Vec<u8>);
+
+impl std::fmt::Debug for Base64 {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Base64({} bytes)", self.0.len())
+    }
+}
+
+impl Serialize for Base64 {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&STANDARD.encode(&self.0))
+    }
+}
+
+impl<'de> Deserialize<'de> for Base64 {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(d)?;
+        STANDARD
+            .decode(text.as_bytes())
+            .map(Base64)
+            .map_err(|e| serde::de::Error::custom(format!("an embedded file is not base64: {e}")))
+    }
+}
+
+/// A mesh source that notes which files a URDF read, so that only those are embedded.
+struct Noting<'a> {
+    inner: &'a MemoryMeshes,
+    read: RefCell<BTreeSet<String>>,
+}
+
+impl MeshSource for Noting<'_> {
+    fn read(&self, uri: &str) -> Result<(String, Vec<u8>), Warning> {
+        let (name, bytes) = self.inner.read(uri)?;
+        self.read.borrow_mut().insert(name.clone());
+        Ok((name, bytes))
+    }
+}
+
+impl EmbeddedRobot {
+    /// The robot of a URDF's text with its meshes among `meshes` (by file name); the embedding
+    /// keeps the URDF and the meshes it read.
+    pub fn load(
+        name: &str,
+        urdf: &str,
+        meshes: &MemoryMeshes,
+    ) -> Result<(Robot, Vec<Warning>, Self), AppError> {
+        let noting = Noting {
+            inner: meshes,
+            read: RefCell::default(),
+        };
+        let (robot, warnings) = Robot::from_urdf(name, urdf, &noting)?;
+        let meshes = noting
+            .read
+            .into_inner()
+            .into_iter()
+            .filter_map(|n| meshes.files.get(&n).map(|b| (n, Base64(b.clone()))))
+            .collect();
+        let embedded = Self {
+            name: name.to_string(),
+            urdf: urdf.to_string(),
+            meshes,
+        };
+        Ok((robot, warnings, embedded))
+    }
+
+    /// The robot again, from what is embedded.
+    fn robot(&self) -> Result<(Robot, Vec<Warning>), AppError> {
+        let meshes = MemoryMeshes {
+            files: self
+                .meshes
+                .iter()
+                .map(|(n, b)| (n.clone(), b.0.clone()))
+                .collect(),
+        };
+        Ok(Robot::from_urdf(&self.name, &self.urdf, &meshes)?)
+    }
+}
+
+impl RobotRef {
+    /// A URDF on disk and its package folders, as given.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn urdf(urdf: &std::path::Path, package_paths: &[std::path::PathBuf]) -> Self {
+        Self::Urdf {
+            urdf: urdf.display().to_string(),
+            package_paths: package_paths
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect(),
+        }
+    }
+
+    /// The reference as a session file in folder `dir` records it: paths relative to `dir`
+    /// where they can be.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn relative_to(&self, dir: &std::path::Path) -> Self {
+        let rel = |p: &String| {
+            relative_path(std::path::Path::new(p), dir)
+                .map_or_else(|| p.clone(), |r| r.display().to_string())
+        };
+        match self {
+            Self::Urdf {
+                urdf,
+                package_paths,
+            } => Self::Urdf {
+                urdf: rel(urdf),
+                package_paths: package_paths.iter().map(rel).collect(),
+            },
+            other => other.clone(),
+        }
+    }
+
+    /// The robot it names, with what the user should know (mesh warnings, a stand-in).
+    /// Relative paths are taken from `dir`, the session file's folder (natively).
+    pub fn load(&self, dir: Option<&std::path::Path>) -> Result<(Robot, Vec<String>), AppError> {
+        let builtin = || -> Result<Robot, AppError> { Ok(crate::robot::panda::builtin_panda()?.0) };
+        let said = |w: Vec<Warning>| w.into_iter().map(|w| w.0).collect();
+        match self {
+            Self::Builtin => Ok((builtin()?, Vec::new())),
+            Self::Embedded(e) => {
+                let (robot, warnings) = e.robot()?;
+                Ok((robot, said(warnings)))
+            }
+            Self::Picked { name } => Ok((
+                builtin()?,
+                vec![format!(
+                    "the session's robot {name} was picked from files but not saved with it: \
+                     showing the built-in Panda (open the URDF with its meshes again)"
+                )],
+            )),
+            #[cfg(not(target_arch = "wasm32"))]
+            Self::Urdf {
+                urdf,
+                package_paths,
+            } => {
+                let at = |p: &String| match dir {
+                    Some(d) => d.join(p),
+                    None => std::path::PathBuf::from(p),
+                };
+                let paths: Vec<_> = package_paths.iter().map(at).collect();
+                let (robot, warnings) = crate::robot::load_urdf_file(&at(urdf), &paths)?;
+                Ok((robot, said(warnings)))
+            }
+            #[cfg(target_arch = "wasm32")]
+            Self::Urdf { urdf, .. } => {
+                let _ = dir;
+                Ok((
+                    builtin()?,
+                    vec![format!(
+                        "the session's robot {urdf} is a file path, which a browser cannot \
+                         open: showing the built-in Panda (open the URDF with its meshes)"
+                    )],
+                ))
+            }
+        }
+    }
+}
+
+/// `path` relative to the folder `dir` (both made absolute from the working folder), when
+/// they share more than the root; `None` otherwise.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn relative_path(path: &std::path::Path, dir: &std::path::Path) -> Option<std::path::PathBuf> {
+    let path = std::path::absolute(path).ok()?;
+    let dir = std::path::absolute(dir).ok()?;
+    let p: Vec<_> = path.components().collect();
+    let d: Vec<_> = dir.components().collect();
+    let common = p.iter().zip(&d).take_while(|(a, b)| a == b).count();
+    if common < 2 {
+        return None;
+    }
+    let mut out = std::path::PathBuf::new();
+    for _ in common..d.len() {
+        out.push("..");
+    }
+    for c in &p[common..] {
+        out.push(c);
+    }
+    if out.as_os_str().is_empty() {
+        out.push(".");
+    }
+    Some(out)
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+    use std::path::{Path, PathBuf};
+
+    #[test]
+    fn paths_relative_to_a_folder() {
+        let r = |p: &str, d: &str| relative_path(Path::new(p), Path::new(d));
+        assert_eq!(
+            r("/lab/robots/panda.urdf", "/lab/sessions"),
+            Some(PathBuf::from("../robots/panda.urdf"))
+        );
+        assert_eq!(
+            r("/lab/s/panda.urdf", "/lab/s"),
+            Some(PathBuf::from("panda.urdf"))
+        );
+        assert_eq!(
+            r("/lab/a/b/c.urdf", "/lab/x/y/z"),
+            Some(PathBuf::from("../../../a/b/c.urdf"))
+        );
+        assert_eq!(r("/lab/s", "/lab/s"), Some(PathBuf::from(".")));
+        // only the root in common: kept as it is
+        assert_eq!(r("/opt/ros/panda.urdf", "/home/me"), None);
+    }
+
+    #[test]
+    fn embedded_bytes_round_trip_through_base64() {
+        let e = EmbeddedRobot {
+            name: "r.urdf".into(),
+            urdf: "<robot name=\"r\"/>".into(),
+            meshes: [("m.stl".to_string(), Base64((0..=255).collect()))].into(),
+        };
+        let text = serde_json::to_string(&RobotRef::Embedded(e.clone())).unwrap();
+        // the 256 bytes 0…255 in base64 start so (RFC 4648 alphabet)
+        assert!(
+            text.contains("\"AAECAwQFBgcICQoLDA0ODxAREhMUFRYXGBkaGxwdHh8g"),
+            "{text}"
+        );
+        let back: RobotRef = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, RobotRef::Embedded(e));
+        let bad = text.replace("AAEC", "A@EC");
+        let err = serde_json::from_str::<RobotRef>(&bad).unwrap_err();
+        assert!(err.to_string().contains("not base64"), "{err}");
+    }
+}
