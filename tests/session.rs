@@ -5,6 +5,8 @@
 mod common;
 
 use common::editor::harness;
+use eframe::egui;
+use egui_kittest::kittest::Queryable;
 use nalgebra::Vector3;
 use primos::app::files::Picked;
 use primos::app::{Action, PrimosApp};
@@ -297,4 +299,99 @@ fn the_command_line_takes_a_session_as_data_and_as_a_model() {
         "{}",
         (got - &want).abs().max()
     );
+}
+
+/// The example session `dist/` ships (`web/examples/`): the built-in pouring set with one
+/// via-point, as the editor saves it.
+fn example_session() -> String {
+    let mut h = harness();
+    let app = h.state_mut();
+    let q = app.editor().current();
+    let (dof, phase) = (1, 0.6);
+    let k = (phase * (q.nrows() - 1) as f64).round() as usize;
+    let value = ((q[(k, dof)] + 0.3) * 100.0).round() / 100.0;
+    app.apply(Action::AddVia { dof, phase, value });
+    app.apply(Action::SetPhase(phase));
+    assert_eq!(app.message(), None);
+    app.session_text().unwrap()
+}
+
+const EXAMPLE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/web/examples/pouring.session.json"
+);
+
+#[test]
+fn the_example_session_is_what_the_editor_saves() {
+    let text = example_session();
+    if std::env::var_os("PRIMOS_BLESS").is_some() {
+        std::fs::write(EXAMPLE, &text).unwrap();
+    }
+    let shipped = std::fs::read_to_string(EXAMPLE).unwrap();
+    assert!(
+        shipped == text,
+        "web/examples/pouring.session.json is not what the editor saves now: \
+         PRIMOS_BLESS=1 cargo test --test session rewrites it"
+    );
+}
+
+#[test]
+fn the_example_session_opens_from_the_menu() {
+    let mut h = harness();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label_contains("Example session").click();
+    h.run();
+    let app = h.state();
+    assert_eq!(app.message(), None);
+    assert_eq!(app.editor().dataset_name(), "built-in pouring set");
+    assert_eq!(app.editor().vias().len(), 1);
+    assert_eq!(app.editor().phase(), 0.6);
+    // natively it comes from the binary, not from a link
+    assert_eq!(app.link(), None);
+}
+
+#[test]
+fn a_session_from_a_link_keeps_the_link_and_a_failed_fetch_says_its_status() {
+    use primos::app::link::Fetched;
+    let mut h = harness();
+    let link = "http://lab.example/primos/index.html?open=runs%2Fs.json";
+    h.state_mut().apply(Action::OpenFetched(Fetched {
+        link: link.into(),
+        url: "http://lab.example/primos/runs/s.json".into(),
+        result: Ok(example_session().into_bytes()),
+    }));
+    assert_eq!(h.state().message(), None);
+    assert_eq!(h.state().editor().vias().len(), 1);
+    assert_eq!(h.state().link(), Some(link));
+    // File → Copy link puts it on the clipboard and says so
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Copy link").click();
+    h.step();
+    let copied = h.output().platform_output.commands.iter().any(
+        |c| matches!(c, egui::OutputCommand::CopyText(t) if t == link),
+    );
+    assert!(copied, "{:?}", h.output().platform_output.commands);
+    assert!(h.state().message().unwrap().contains(link));
+    h.run();
+    // a missing file: its URL and status, and the session stays
+    let before = h.state().editor().edit_state();
+    h.state_mut().apply(Action::OpenFetched(Fetched {
+        link: "http://lab.example/primos/index.html?open=gone.json".into(),
+        url: "http://lab.example/primos/gone.json".into(),
+        result: Err("HTTP 404 Not Found".into()),
+    }));
+    let msg = h.state().message().unwrap().to_string();
+    assert_eq!(
+        msg,
+        "could not open http://lab.example/primos/gone.json: HTTP 404 Not Found"
+    );
+    assert_eq!(h.state().editor().edit_state(), before);
+    assert_eq!(h.state().link(), Some(link));
+    // other data: no link any more, and Copy link says why
+    h.state_mut().apply(Action::LoadBuiltinSet);
+    assert_eq!(h.state().link(), None);
+    h.state_mut().apply(Action::CopyLink);
+    assert!(h.state().message().unwrap().contains("not opened from a link"));
 }

@@ -44,6 +44,12 @@ pub enum Action {
         urdf: std::path::PathBuf,
         package_paths: Vec<std::path::PathBuf>,
     },
+    /// A file fetched for a link (the page's `?open=`, the example session).
+    OpenFetched(super::link::Fetched),
+    /// The example session (the built-in pouring set with a via-point).
+    OpenExample,
+    /// The link that opens the current session, to the clipboard.
+    CopyLink,
     /// Ask for files with a dialog.
     PickFiles(FileKind),
     /// Ask for a folder of demonstrations.
@@ -204,6 +210,9 @@ impl PrimosApp {
     pub(super) fn run(&mut self, action: Action) -> Outcome {
         match action {
             Action::OpenFiles(files) => self.open_files(files),
+            Action::OpenFetched(fetched) => self.open_fetched(fetched),
+            Action::OpenExample => self.open_example(),
+            Action::CopyLink => self.copy_link(),
             #[cfg(not(target_arch = "wasm32"))]
             Action::OpenPaths(paths) => self.open_paths(&paths),
             #[cfg(not(target_arch = "wasm32"))]

@@ -34,6 +34,10 @@ pub enum AppError {
     NotText { file: String },
     #[error("could not download {file}: {reason}")]
     Download { file: String, reason: String },
+    #[error("could not open {url}: {reason}")]
+    Fetch { url: String, reason: String },
+    #[error("this session was not opened from a link (open it with ?open=FILE in the page's address)")]
+    NoLink,
     #[error("the analysis needs demonstrations: load some first")]
     AnalysisNeedsData,
     #[error("could not refit without {name}: {source}")]

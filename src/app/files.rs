@@ -55,8 +55,9 @@ impl Picked {
     }
 }
 
-/// Files that arrive later (an async dialog or a drop on the web), taken at the next frame.
-pub type Inbox = Arc<Mutex<Vec<Vec<Picked>>>>;
+/// What arrives later (an async dialog, a drop or a fetch on the web): actions applied at the
+/// next frame.
+pub type Inbox = Arc<Mutex<Vec<super::Action>>>;
 
 /// Mesh extensions a robot pick may carry.
 const MESH_EXTENSIONS: [&str; 3] = ["stl", "dae", "obj"];
@@ -208,7 +209,7 @@ impl PrimosApp {
                     for h in handles {
                         files.push(Picked::from_bytes(h.file_name(), h.read().await));
                     }
-                    deliver(&inbox, ctx.as_ref(), files);
+                    deliver(&inbox, ctx.as_ref(), super::Action::OpenFiles(files));
                 }
             });
             Ok(Feedback::Quiet)
@@ -284,11 +285,11 @@ impl PrimosApp {
     }
 }
 
-/// Puts files that arrived asynchronously into the inbox and wakes the UI.
+/// Puts what arrived asynchronously into the inbox and wakes the UI.
 #[cfg(target_arch = "wasm32")]
-pub(super) fn deliver(inbox: &Inbox, ctx: Option<&eframe::egui::Context>, files: Vec<Picked>) {
+pub(super) fn deliver(inbox: &Inbox, ctx: Option<&eframe::egui::Context>, action: super::Action) {
     if let Ok(mut q) = inbox.lock() {
-        q.push(files);
+        q.push(action);
     }
     if let Some(ctx) = ctx {
         ctx.request_repaint();

@@ -25,6 +25,7 @@ impl PrimosApp {
         self.state.settings = self.fit_settings();
         self.editor = editor;
         self.history.clear();
+        self.link = None;
         self.analysis = None;
         self.clocks.stop_sweep();
         self.state.plots.data_loaded();
@@ -39,6 +40,7 @@ impl PrimosApp {
         source: super::session::RobotRef,
     ) -> Feedback {
         self.robot_source = source;
+        self.link = None;
         let conditioned = self.editor.set_robot(Arc::new(robot));
         self.history.clear();
         self.state.arm.frame(&self.editor);

@@ -7,7 +7,6 @@ use eframe::egui;
 use super::PrimosApp;
 use super::action::{Action, ExportKind};
 use super::editor::Editor;
-use super::files::Picked;
 use crate::math::MathError;
 
 /// Exports the trajectories file.
@@ -228,22 +227,27 @@ impl PrimosApp {
                     let name = d.path().display().to_string();
                     // a file the browser cannot read arrives empty and fails to parse, by name
                     let bytes = d.bytes_async().await.unwrap_or_default();
-                    files.push(Picked::from_bytes(name, bytes));
+                    files.push(super::files::Picked::from_bytes(name, bytes));
                 }
-                super::files::deliver(&inbox, Some(&ctx), files);
+                super::files::deliver(&inbox, Some(&ctx), Action::OpenFiles(files));
             });
         }
     }
 
-    /// Files that arrived since the last frame (async dialogs, web drops).
+    /// What arrived since the last frame (async dialogs, web drops and fetches).
     fn take_inbox(&mut self) {
-        let batches: Vec<Vec<Picked>> = match self.inbox.lock() {
+        let arrived: Vec<Action> = match self.inbox.lock() {
             Ok(mut q) => std::mem::take(&mut *q),
             Err(_) => return,
         };
-        for files in batches {
-            self.apply(Action::OpenFiles(files));
+        if arrived.is_empty() {
+            return;
         }
+        for action in arrived {
+            self.apply(action);
+        }
+        #[cfg(target_arch = "wasm32")]
+        super::web::report_state(self);
     }
 
     /// The window (or browser tab) title names what is loaded.

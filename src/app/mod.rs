@@ -12,6 +12,7 @@ pub mod error;
 pub mod files;
 pub mod history;
 mod install;
+pub mod link;
 mod logic;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod native;
@@ -106,6 +107,8 @@ pub struct PrimosApp {
     history: history::History,
     /// Where the robot on show came from (what a session file records).
     robot_source: session::RobotRef,
+    /// The address that opens the current session again, when it came from a link.
+    link: Option<String>,
     /// A recording of the arm being rendered, a frame per UI frame.
     #[cfg(not(target_arch = "wasm32"))]
     recording: Option<recording::RecordingJob>,
@@ -145,6 +148,7 @@ impl PrimosApp {
             ctx: None,
             history: history::History::default(),
             robot_source: session::RobotRef::Builtin,
+            link: None,
             #[cfg(not(target_arch = "wasm32"))]
             recording: None,
         })
@@ -235,15 +239,20 @@ impl PrimosApp {
             message,
             tab,
             history,
+            link,
             ..
         } = self;
         let a = &mut actions;
-        let undo_redo = (history.can_undo(), history.can_redo());
+        let facts = panels::menu::MenuFacts {
+            can_undo: history.can_undo(),
+            can_redo: history.can_redo(),
+            link: link.as_deref(),
+        };
         #[cfg(not(target_arch = "wasm32"))]
         let recording = self.recording.as_ref().map(|r| r.progress());
         #[cfg(target_arch = "wasm32")]
         let recording = None;
-        egui::Panel::top("menu").show(ui, |ui| state.menu.ui(ui, undo_redo, a));
+        egui::Panel::top("menu").show(ui, |ui| state.menu.ui(ui, &facts, a));
         if let Some(msg) = message.as_deref() {
             egui::Panel::top("message").show(ui, |ui| panels::menu::message_ui(ui, msg, a));
         }

@@ -30,6 +30,16 @@ struct Head {
 
 pub use crate::io::session::is_session;
 
+/// A member's value, pretty-printed.
+fn pretty<T: Serialize + ?Sized>(value: &T) -> Result<String, AppError> {
+    serde_json::to_string_pretty(value).map_err(|e| {
+        AppError::Io(crate::io::IoError::Serialize {
+            what: "session",
+            reason: e.to_string(),
+        })
+    })
+}
+
 impl PrimosApp {
     /// The session as a file's text (URDF paths as given).
     pub fn session_text(&self) -> Result<String, AppError> {
@@ -39,19 +49,13 @@ impl PrimosApp {
     /// The session as the text of a file in folder `dir`: URDF paths relative to it where they
     /// can be (natively).
     pub fn session_text_in(&self, dir: Option<&std::path::Path>) -> Result<String, AppError> {
-        let json = |text: String| {
-            serde_json::from_str::<serde_json::Value>(&text).map_err(|e| {
-                AppError::Io(crate::io::IoError::Serialize {
-                    what: "session",
-                    reason: e.to_string(),
-                })
-            })
-        };
+        // the data as their own files write them (compact): a session stays a few times
+        // the size of its demonstrations
         let (demonstrations, model) = match self.editor.dataset() {
-            Some(d) => (Some(json(crate::io::demos_to_json(d)?)?), None),
+            Some(d) => (crate::io::demos_to_json(d)?, "null".to_string()),
             None => (
-                None,
-                Some(json(crate::io::model_to_json(self.editor.model())?)?),
+                "null".to_string(),
+                crate::io::model_to_json(self.editor.model())?,
             ),
         };
         #[cfg(not(target_arch = "wasm32"))]
@@ -64,23 +68,22 @@ impl PrimosApp {
             let _ = dir;
             self.robot_source.clone()
         };
-        let doc = serde_json::json!({
-            "format": SESSION_FORMAT,
-            "version": SESSION_VERSION,
-            "name": self.editor.dataset_name(),
-            "state": self.editor.edit_state(),
-            "robot": robot,
-            "camera": self.state.arm.camera,
-            "phase": self.editor.phase(),
-            "demonstrations": demonstrations,
-            "model": model,
-        });
-        serde_json::to_string_pretty(&doc).map_err(|e| {
-            AppError::Io(crate::io::IoError::Serialize {
-                what: "session",
-                reason: e.to_string(),
-            })
-        })
+        let members = [
+            ("format", pretty(&SESSION_FORMAT)?),
+            ("version", pretty(&SESSION_VERSION)?),
+            ("name", pretty(&self.editor.dataset_name())?),
+            ("state", pretty(&self.editor.edit_state())?),
+            ("robot", pretty(&robot)?),
+            ("camera", pretty(&self.state.arm.camera)?),
+            ("phase", pretty(&self.editor.phase())?),
+            ("demonstrations", demonstrations.trim_end().to_string()),
+            ("model", model.trim_end().to_string()),
+        ];
+        let body: Vec<String> = members
+            .iter()
+            .map(|(key, value)| format!("  \"{key}\": {}", value.replace('\n', "\n  ")))
+            .collect();
+        Ok(format!("{{\n{}\n}}\n", body.join(",\n")))
     }
 
     /// Opens a session file's text, read in folder `dir` (where relative URDF paths start);

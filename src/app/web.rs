@@ -88,10 +88,6 @@ fn selftest() -> Result<(), String> {
         crate::math::inspect::DEFAULT_COMPONENTS,
     )
     .map_err(|e| e.to_string())?;
-    let document = web_sys::window()
-        .and_then(|w| w.document())
-        .ok_or("no document")?;
-    let body = document.body().ok_or("no body")?;
     for (id, text) in [
         (
             "selftest-model",
@@ -111,14 +107,7 @@ fn selftest() -> Result<(), String> {
             to_json("per-demonstration table", &per_demo, false).map_err(|e| e.to_string())?,
         ),
     ] {
-        let pre = document
-            .create_element("pre")
-            .map_err(|e| format!("{e:?}"))?;
-        pre.set_id(id);
-        pre.set_attribute("hidden", "")
-            .map_err(|e| format!("{e:?}"))?;
-        pre.set_text_content(Some(&text));
-        body.append_child(&pre).map_err(|e| format!("{e:?}"))?;
+        write_pre(id, &text)?;
     }
     Ok(())
 }
@@ -169,15 +158,145 @@ fn selftest_task(model: &crate::math::ProPrimos) -> Result<String, String> {
     crate::io::trajectories_to_json(&sampled.trajectories).map_err(|e| e.to_string())
 }
 
+/// The value of `name` in the page's query (`?open=PATH`), decoded.
+fn query_param(name: &str) -> Option<String> {
+    let search = web_sys::window()?.location().search().ok()?;
+    web_sys::UrlSearchParams::new_with_str(&search)
+        .ok()?
+        .get(name)
+        .filter(|v| !v.is_empty())
+}
+
+/// `path` as an absolute URL (relative to the page), and the page's address that opens it.
+fn link_for(path: &str) -> (String, String) {
+    let href = web_sys::window()
+        .and_then(|w| w.location().href().ok())
+        .unwrap_or_default();
+    let url = web_sys::Url::new_with_base(path, &href)
+        .map(|u| u.href())
+        .unwrap_or_else(|_| path.to_string());
+    let link = match web_sys::Url::new(&href) {
+        Ok(page) => {
+            page.set_hash("");
+            page.set_search("");
+            page.search_params().set("open", path);
+            page.href()
+        }
+        Err(_) => format!("?open={}", js_sys::encode_uri_component(path)),
+    };
+    (url, link)
+}
+
+/// The bytes at `url`, or why not (the HTTP status, or the network error).
+async fn fetch(url: &str) -> Result<Vec<u8>, String> {
+    use wasm_bindgen_futures::JsFuture;
+    let js = |e: JsValue| e.as_string().unwrap_or_else(|| format!("{e:?}"));
+    let window = web_sys::window().ok_or("no window")?;
+    let response: web_sys::Response = JsFuture::from(window.fetch_with_str(url))
+        .await
+        .map_err(|e| format!("the request failed ({})", js(e)))?
+        .dyn_into()
+        .map_err(|_| "the answer is not an HTTP response".to_string())?;
+    if !response.ok() {
+        return Err(format!(
+            "HTTP {} {}",
+            response.status(),
+            response.status_text()
+        ));
+    }
+    let buffer = JsFuture::from(response.array_buffer().map_err(js)?)
+        .await
+        .map_err(js)?;
+    Ok(js_sys::Uint8Array::new(&buffer).to_vec())
+}
+
+/// Fetches `path` (relative to the page) and opens it at the next frame, through the inbox.
+pub(super) fn open_link(
+    path: &str,
+    inbox: &super::files::Inbox,
+    ctx: Option<&eframe::egui::Context>,
+) {
+    let (url, link) = link_for(path);
+    let (inbox, ctx) = (inbox.clone(), ctx.cloned());
+    wasm_bindgen_futures::spawn_local(async move {
+        let result = fetch(&url).await;
+        let fetched = super::link::Fetched { link, url, result };
+        super::files::deliver(
+            &inbox,
+            ctx.as_ref(),
+            super::Action::OpenFetched(fetched),
+        );
+    });
+}
+
+thread_local! {
+    static SELFTEST: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// With `?selftest`: what the editor shows after files arrived (a fetch, a pick, a drop),
+/// written into `<pre id="selftest-state">` as JSON — the title, the message, the via-point
+/// counts, the link and the trajectories an export would write (100 steps) — for a test to read.
+pub(super) fn report_state(app: &PrimosApp) {
+    if !SELFTEST.with(|s| s.get()) {
+        return;
+    }
+    let editor = &app.editor;
+    let trajectories = editor
+        .export_trajectories(100, editor.duration())
+        .map_err(|e| e.to_string())
+        .and_then(|t| crate::io::trajectories_to_json(&t).map_err(|e| e.to_string()));
+    let state = serde_json::json!({
+        "title": app.title,
+        "name": editor.dataset_name(),
+        "message": app.message,
+        "vias": editor.vias().len(),
+        "task_vias": editor.task_vias().len(),
+        "link": app.link,
+        "duration": editor.duration(),
+        "trajectories": trajectories.unwrap_or_else(|e| format!("error: {e}")),
+    });
+    if let Err(e) = write_pre("selftest-state", &state.to_string()) {
+        log::error!("primos self-test: {e}");
+    }
+}
+
+/// Writes `text` into the hidden `<pre id=ID>` (made when missing).
+fn write_pre(id: &str, text: &str) -> Result<(), String> {
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let pre = match document.get_element_by_id(id) {
+        Some(pre) => pre,
+        None => {
+            let pre = document
+                .create_element("pre")
+                .map_err(|e| format!("{e:?}"))?;
+            pre.set_id(id);
+            pre.set_attribute("hidden", "")
+                .map_err(|e| format!("{e:?}"))?;
+            document
+                .body()
+                .ok_or("no body")?
+                .append_child(&pre)
+                .map_err(|e| format!("{e:?}"))?;
+            pre
+        }
+    };
+    pre.set_text_content(Some(text));
+    Ok(())
+}
+
 /// Starts the editor in the page's `<canvas id="primos">` (the wasm binary's `main`).
 pub fn start() {
     eframe::WebLogger::init(log::LevelFilter::Warn).ok();
     let wants_selftest = web_sys::window()
         .and_then(|w| w.location().search().ok())
         .is_some_and(|q| q.contains("selftest"));
+    SELFTEST.with(|s| s.set(wants_selftest));
     if wants_selftest && let Err(e) = selftest() {
         log::error!("primos self-test failed: {e}");
     }
+    let open = query_param("open");
     wasm_bindgen_futures::spawn_local(async {
         let Some(canvas) = web_sys::window()
             .and_then(|w| w.document())
@@ -195,10 +314,12 @@ pub fn start() {
             .start(
                 canvas,
                 options,
-                Box::new(|cc| {
-                    PrimosApp::from_creation_context(cc, 1)
-                        .map(|a| Box::new(a) as Box<dyn eframe::App>)
-                        .map_err(|e| e.into())
+                Box::new(move |cc| {
+                    let app = PrimosApp::from_creation_context(cc, 1)?;
+                    if let Some(path) = &open {
+                        open_link(path, &app.inbox, Some(&cc.egui_ctx));
+                    }
+                    Ok(Box::new(app) as Box<dyn eframe::App>)
                 }),
             )
             .await;

@@ -1,7 +1,8 @@
 // The editor in a real headless Chromium: serves the trunk bundle on 127.0.0.1, opens it and
 // checks that the canvas draws the editor, that nothing panics or logs an error, that a key
 // press (space: play) changes what is drawn, and that the wasm build samples the same bits as
-// the native `primos sample` (the page's ?selftest output).
+// the native `primos sample` (the page's ?selftest output), and that ?open=PATH opens a session
+// served next to the page (the example dist/ ships, a lab's, a missing one).
 //
 // usage: node browser.mjs DIST_DIR PRIMOS_BINARY OUT_DIR
 // Screenshots and the compared files land in OUT_DIR.
@@ -31,11 +32,16 @@ const TYPES = {
   ".json": "application/json",
 };
 
+// dist/ at the root, and OUT_DIR/lab under /lab/: files a lab hosts next to the editor
+const labDir = join(out, "lab");
+mkdirSync(labDir, { recursive: true });
+
 function serve() {
   const server = createServer((req, res) => {
     const path = decodeURIComponent(new URL(req.url, "http://x").pathname);
-    let file = join(dist, path);
-    if (!file.startsWith(dist)) {
+    const root = path.startsWith("/lab/") ? out : dist;
+    let file = join(root, path);
+    if (!file.startsWith(root)) {
       res.writeHead(403).end();
       return;
     }
@@ -103,7 +109,8 @@ async function imageLab(browser) {
 }
 
 const server = await serve();
-const url = `http://127.0.0.1:${server.address().port}/?selftest`;
+const origin = `http://127.0.0.1:${server.address().port}`;
+const url = `${origin}/?selftest`;
 const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
   headless: true,
@@ -266,6 +273,60 @@ try {
     });
     check(same, `wasm and native per-demonstration errors agree (${rows.length} demonstrations)`);
   }
+  // sharing by link: index.html?open=PATH opens a file served next to the page
+  const openLink = async (path) => {
+    const p = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const errors = [];
+    p.on("pageerror", (e) => errors.push(e.message));
+    await p.goto(`${origin}/index.html?selftest&open=${encodeURIComponent(path)}`);
+    await p.waitForSelector("#selftest-state", { state: "attached", timeout: 120000 });
+    const state = JSON.parse(await p.textContent("#selftest-state"));
+    await p.waitForFunction((n) => document.title.includes(n), state.name, { timeout: 10000 })
+      .catch(() => {});
+    const title = await p.title();
+    await p.close();
+    return { state, title, errors };
+  };
+  const examplePath = join(dist, "examples/pouring.session.json");
+  check(existsSync(examplePath), "dist/ ships the example session");
+  const example = JSON.parse(readFileSync(examplePath, "utf8"));
+  const shipped = await openLink("examples/pouring.session.json");
+  check(shipped.state.message === null && shipped.state.vias === 1 && shipped.errors.length === 0,
+    `?open=examples/pouring.session.json opens the example (${shipped.state.vias} via-point, ` +
+    `message: ${shipped.state.message})`);
+  // a lab's session: the example with a slider moved and a name of its own
+  example.name = "lab pouring run";
+  example.state.sliders[0] = 0.8;
+  const sessionFile = join(labDir, "run.session.json");
+  writeFileSync(sessionFile, JSON.stringify(example, null, 1));
+  const shared = await openLink("lab/run.session.json");
+  check(shared.state.message === null && shared.state.name === "lab pouring run" &&
+    shared.title.includes("lab pouring run") && shared.state.vias === 1,
+    `?open=lab/run.session.json shows the session: title "${shared.title}", ${shared.state.vias} via-point`);
+  check(String(shared.state.link).endsWith("/index.html?open=lab%2Frun.session.json"),
+    `Copy link gives ${shared.state.link}`);
+  const page_t = JSON.parse(shared.state.trajectories);
+  writeFileSync(join(out, "link_wasm.json"), shared.state.trajectories);
+  const via = example.state.vias[0];
+  const spec = `z=${via.phase},` + via.values.map(([d, v]) => `${page_t.dofs[d]}=${v}`).join(",") +
+    `,var=${via.variance}`;
+  const grid = ["--steps", "100", "--duration", String(shared.state.duration)];
+  execFileSync(primos, ["sample", sessionFile, "--via", spec, ...grid, "-o", join(out, "link_mean.json")]);
+  const current = page_t.trajectories.find((t) => t.name === "current");
+  execFileSync(primos, ["sample", sessionFile, "--alpha", current.alpha.join(","), ...grid,
+    "-o", join(out, "link_current.json")]);
+  const nativeMean = JSON.parse(readFileSync(join(out, "link_mean.json"), "utf8")).trajectories[0];
+  const nativeCurrent = JSON.parse(readFileSync(join(out, "link_current.json"), "utf8")).trajectories[0];
+  const pageMean = page_t.trajectories.find((t) => t.name === "conditioned_mean");
+  const diff = (a, b) => Math.max(...a.q.flatMap((row, k) => row.map((x, d) => Math.abs(x - b.q[k][d]))));
+  const [dMean, dCurrent] = [diff(pageMean, nativeMean), diff(current, nativeCurrent)];
+  check(dMean <= 1e-9 && dCurrent <= 1e-9,
+    `the linked session's trajectories are native primos sample's on that session ` +
+    `(largest difference: conditioned mean ${dMean}, current ${dCurrent})`);
+  const missing = await openLink("lab/missing.json");
+  check(String(missing.state.message).includes(`${origin}/lab/missing.json: HTTP 404`) &&
+    missing.state.name === "built-in pouring set",
+    `a missing file is reported and the session stays: "${missing.state.message}"`);
   check(problems.length === 0, `no panic or error in the console${problems.length ? ":\n  " + problems.join("\n  ") : ""}`);
 } catch (e) {
   console.error(e);

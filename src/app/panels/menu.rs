@@ -10,14 +10,22 @@ use crate::app::{Tab, theme};
 #[derive(Debug, Default)]
 pub struct MenuPanel;
 
+/// What the menu shows as enabled.
+#[derive(Debug, Clone, Copy)]
+pub struct MenuFacts<'a> {
+    pub can_undo: bool,
+    pub can_redo: bool,
+    /// The link that opens the current session, when it was opened from one.
+    pub link: Option<&'a str>,
+}
+
 impl MenuPanel {
-    /// `(can_undo, can_redo)`: whether the Edit menu's entries are enabled.
-    pub fn ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        (can_undo, can_redo): (bool, bool),
-        actions: &mut Vec<Action>,
-    ) {
+    pub fn ui(&mut self, ui: &mut egui::Ui, facts: &MenuFacts<'_>, actions: &mut Vec<Action>) {
+        let MenuFacts {
+            can_undo,
+            can_redo,
+            link,
+        } = *facts;
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
                 item(ui, "Built-in pouring set", Action::LoadBuiltinSet, actions);
@@ -47,6 +55,23 @@ impl MenuPanel {
                     actions,
                 );
                 item(ui, "Save session…", Action::SaveSession, actions);
+                item(
+                    ui,
+                    "Example session (pouring, a via-point)",
+                    Action::OpenExample,
+                    actions,
+                );
+                let copy = ui
+                    .add_enabled(link.is_some(), egui::Button::new("Copy link"))
+                    .on_hover_text(link.unwrap_or_default())
+                    .on_disabled_hover_text(
+                        "the session was not opened from a link: host it next to the page and \
+                         open index.html?open=FILE",
+                    );
+                if copy.clicked() {
+                    ui.close();
+                    actions.push(Action::CopyLink);
+                }
                 ui.separator();
                 item(
                     ui,
