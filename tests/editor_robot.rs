@@ -163,8 +163,9 @@ fn a_recording_renders_a_frame_per_ui_frame_and_encodes_the_movement() {
     // the job itself, to the end: a GIF of the movement through the view's camera
     let app = h.state();
     let (camera, _) = app.state().arm.camera_and_aspect();
+    let off = primos::render::offscreen::Offscreen::new().unwrap();
     let mut job =
-        primos::app::recording::RecordingJob::start(app.editor(), camera, 4.0 / 3.0).unwrap();
+        primos::app::recording::RecordingJob::start(app.editor(), off, camera, 4.0 / 3.0).unwrap();
     while !job.step().unwrap() {}
     assert_eq!(job.size(), (640, 480));
     let gif = job.finish().unwrap();

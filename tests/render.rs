@@ -143,3 +143,29 @@ fn bad_sizes_are_errors() {
         .unwrap_err();
     assert!(e.to_string().contains("not supported"));
 }
+
+/// The browser's way: a frame's pixels come back by polling alone, at a later call, and equal
+/// those of a frame waited for.
+#[test]
+fn a_frame_read_back_by_polling_equals_one_waited_for() {
+    let Some(mut off) = offscreen() else { return };
+    let (robot, _) = builtin_panda().unwrap();
+    let q = vec![0.3; robot.joints.len()];
+    let waited = draw(&mut off, &robot, &q, &[]);
+    let poses = robot.forward(&q);
+    let (lo, hi) = robot_bounds(&robot, &poses);
+    let camera = OrbitCamera::framing(lo, hi);
+    let pending = off.start_frame(320, 240, &camera, &poses, &[]).unwrap();
+    let mut polls = 0;
+    let polled = loop {
+        polls += 1;
+        if let Some(image) = pending.try_take(off.device()) {
+            break image.unwrap();
+        }
+        assert!(polls < 1_000_000, "the frame never came back");
+        std::thread::yield_now();
+    };
+    assert_eq!(polled, waited);
+    // taken once: nothing more comes
+    assert!(pending.try_take(off.device()).is_none());
+}

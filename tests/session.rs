@@ -369,9 +369,12 @@ fn a_session_from_a_link_keeps_the_link_and_a_failed_fetch_says_its_status() {
     h.run();
     h.get_by_label("Copy link").click();
     h.step();
-    let copied = h.output().platform_output.commands.iter().any(
-        |c| matches!(c, egui::OutputCommand::CopyText(t) if t == link),
-    );
+    let copied = h
+        .output()
+        .platform_output
+        .commands
+        .iter()
+        .any(|c| matches!(c, egui::OutputCommand::CopyText(t) if t == link));
     assert!(copied, "{:?}", h.output().platform_output.commands);
     assert!(h.state().message().unwrap().contains(link));
     h.run();
@@ -393,5 +396,10 @@ fn a_session_from_a_link_keeps_the_link_and_a_failed_fetch_says_its_status() {
     h.state_mut().apply(Action::LoadBuiltinSet);
     assert_eq!(h.state().link(), None);
     h.state_mut().apply(Action::CopyLink);
-    assert!(h.state().message().unwrap().contains("not opened from a link"));
+    assert!(
+        h.state()
+            .message()
+            .unwrap()
+            .contains("not opened from a link")
+    );
 }

@@ -124,7 +124,6 @@ pub enum Action {
     /// Write the session (state, data, robot, view) to a file the editor reopens.
     SaveSession,
     /// Record the arm playing the current trajectory through the 3D view's camera, as a GIF.
-    #[cfg(not(target_arch = "wasm32"))]
     RecordGif,
     CancelRecording,
     StartAnalysis,
@@ -387,18 +386,29 @@ impl PrimosApp {
             }
             Action::Export(kind) => self.export(kind),
             Action::SaveSession => self.save_session(),
-            #[cfg(not(target_arch = "wasm32"))]
             Action::RecordGif => {
                 let (camera, aspect) = self.state.arm.camera_and_aspect();
-                let job = super::recording::RecordingJob::start(&self.editor, camera, aspect)?;
+                #[cfg(not(target_arch = "wasm32"))]
+                let off = crate::render::offscreen::Offscreen::new()?;
+                #[cfg(target_arch = "wasm32")]
+                let off = {
+                    let rs = self.render_state.as_ref().ok_or(AppError::Render(
+                        crate::render::offscreen::RenderError::Device(
+                            "the page draws without a GPU device".into(),
+                        ),
+                    ))?;
+                    crate::render::offscreen::Offscreen::with_device(
+                        &rs.adapter,
+                        rs.device.clone(),
+                        rs.queue.clone(),
+                    )
+                };
+                let job = super::recording::RecordingJob::start(&self.editor, off, camera, aspect)?;
                 self.recording = Some(job);
                 Ok(Feedback::Quiet)
             }
             Action::CancelRecording => {
-                #[cfg(not(target_arch = "wasm32"))]
-                {
-                    self.recording = None;
-                }
+                self.recording = None;
                 Ok(Feedback::Quiet)
             }
             Action::StartAnalysis => {

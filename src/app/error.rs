@@ -17,7 +17,6 @@ pub enum AppError {
     Robot(#[from] RobotError),
     #[error(transparent)]
     Math(#[from] MathError),
-    #[cfg(not(target_arch = "wasm32"))]
     #[error("recording: {0}")]
     Render(#[from] crate::render::offscreen::RenderError),
     #[error("could not fit with these settings: {0}")]
@@ -36,7 +35,9 @@ pub enum AppError {
     Download { file: String, reason: String },
     #[error("could not open {url}: {reason}")]
     Fetch { url: String, reason: String },
-    #[error("this session was not opened from a link (open it with ?open=FILE in the page's address)")]
+    #[error(
+        "this session was not opened from a link (open it with ?open=FILE in the page's address)"
+    )]
     NoLink,
     #[error("the analysis needs demonstrations: load some first")]
     AnalysisNeedsData,

@@ -225,19 +225,32 @@ impl PrimosApp {
         }
     }
 
-    /// Saves a binary export natively (a save dialog).
-    #[cfg(not(target_arch = "wasm32"))]
-    pub(super) fn save_bytes(&mut self, default_name: &str, bytes: &[u8]) -> Outcome {
-        if let Some(path) = rfd::FileDialog::new()
-            .set_file_name(default_name)
-            .save_file()
+    /// Saves a binary export: a save dialog natively, a download of type `mime` in a browser.
+    pub(super) fn save_bytes(&mut self, default_name: &str, bytes: &[u8], mime: &str) -> Outcome {
+        #[cfg(not(target_arch = "wasm32"))]
         {
-            std::fs::write(&path, bytes).map_err(|source| crate::io::IoError::Write {
-                file: path.display().to_string(),
-                source,
-            })?;
+            let _ = mime;
+            if let Some(path) = rfd::FileDialog::new()
+                .set_file_name(default_name)
+                .save_file()
+            {
+                std::fs::write(&path, bytes).map_err(|source| crate::io::IoError::Write {
+                    file: path.display().to_string(),
+                    source,
+                })?;
+            }
+            Ok(Feedback::Quiet)
         }
-        Ok(Feedback::Quiet)
+        #[cfg(target_arch = "wasm32")]
+        {
+            super::web::download(default_name, bytes, mime).map_err(|reason| {
+                AppError::Download {
+                    file: default_name.to_string(),
+                    reason,
+                }
+            })?;
+            Ok(Feedback::Quiet)
+        }
     }
 
     /// Saves the session: natively where the user picks (URDF paths then relative to that
@@ -276,11 +289,7 @@ impl PrimosApp {
         }
         #[cfg(target_arch = "wasm32")]
         {
-            super::web::download(default_name, &text).map_err(|reason| AppError::Download {
-                file: default_name.to_string(),
-                reason,
-            })?;
-            Ok(Feedback::Quiet)
+            self.save_bytes(default_name, text.as_bytes(), "application/json")
         }
     }
 }

@@ -76,7 +76,10 @@ impl PrimosApp {
         }
         #[cfg(not(target_arch = "wasm32"))]
         {
-            let name = EXAMPLE_SESSION.rsplit('/').next().unwrap_or(EXAMPLE_SESSION);
+            let name = EXAMPLE_SESSION
+                .rsplit('/')
+                .next()
+                .unwrap_or(EXAMPLE_SESSION);
             self.open_files(vec![Picked::from_bytes(
                 name,
                 EXAMPLE_SESSION_TEXT.as_bytes().to_vec(),

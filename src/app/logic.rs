@@ -149,13 +149,12 @@ impl PrimosApp {
             run.step();
             ctx.request_repaint();
         }
-        #[cfg(not(target_arch = "wasm32"))]
         self.step_recording(ctx);
         self.update_title(ctx);
     }
 
-    /// One frame of a recording in progress; the GIF is saved when the last one is there.
-    #[cfg(not(target_arch = "wasm32"))]
+    /// One frame of a recording in progress; the GIF is saved (a download in a browser) when
+    /// the last one is there.
     fn step_recording(&mut self, ctx: &egui::Context) {
         let Some(job) = self.recording.as_mut() else {
             return;
@@ -168,7 +167,7 @@ impl PrimosApp {
                     let outcome = job
                         .finish()
                         .map_err(Into::into)
-                        .and_then(|gif| self.save_bytes("recording.gif", &gif));
+                        .and_then(|gif| self.save_bytes("recording.gif", &gif, "image/gif"));
                     self.report(outcome);
                 }
             }

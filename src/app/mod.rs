@@ -18,7 +18,6 @@ mod logic;
 pub mod native;
 pub mod panels;
 pub mod plots;
-#[cfg(not(target_arch = "wasm32"))]
 pub mod recording;
 pub mod robot_ref;
 pub mod session;
@@ -110,8 +109,10 @@ pub struct PrimosApp {
     /// The address that opens the current session again, when it came from a link.
     link: Option<String>,
     /// A recording of the arm being rendered, a frame per UI frame.
-    #[cfg(not(target_arch = "wasm32"))]
     recording: Option<recording::RecordingJob>,
+    /// The page's GPU device (a browser has no other to record with).
+    #[cfg(target_arch = "wasm32")]
+    render_state: Option<eframe::egui_wgpu::RenderState>,
 }
 
 impl PrimosApp {
@@ -149,8 +150,9 @@ impl PrimosApp {
             history: history::History::default(),
             robot_source: session::RobotRef::Builtin,
             link: None,
-            #[cfg(not(target_arch = "wasm32"))]
             recording: None,
+            #[cfg(target_arch = "wasm32")]
+            render_state: None,
         })
     }
 
@@ -166,7 +168,13 @@ impl PrimosApp {
             .storage
             .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
             .unwrap_or_default();
-        Self::new(state)
+        let app = Self::new(state)?;
+        #[cfg(target_arch = "wasm32")]
+        let app = Self {
+            render_state: cc.wgpu_render_state.clone(),
+            ..app
+        };
+        Ok(app)
     }
 
     pub fn editor(&self) -> &Editor {
@@ -206,14 +214,7 @@ impl PrimosApp {
 
     /// Frames rendered and in all of a recording in progress.
     pub fn recording_progress(&self) -> Option<(usize, usize)> {
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            self.recording.as_ref().map(|r| r.progress())
-        }
-        #[cfg(target_arch = "wasm32")]
-        {
-            None
-        }
+        self.recording.as_ref().map(|r| r.progress())
     }
 
     /// One frame of the whole editor (also what the UI tests drive): the logic, the layout,
@@ -248,10 +249,7 @@ impl PrimosApp {
             can_redo: history.can_redo(),
             link: link.as_deref(),
         };
-        #[cfg(not(target_arch = "wasm32"))]
         let recording = self.recording.as_ref().map(|r| r.progress());
-        #[cfg(target_arch = "wasm32")]
-        let recording = None;
         egui::Panel::top("menu").show(ui, |ui| state.menu.ui(ui, &facts, a));
         if let Some(msg) = message.as_deref() {
             egui::Panel::top("message").show(ui, |ui| panels::menu::message_ui(ui, msg, a));

@@ -1,13 +1,15 @@
-//! The editor's recording export (native): the arm playing the current trajectory at 30 fps over
-//! the editor's duration, seen through the 3D view's camera with its paths and targets, rendered
+//! The editor's recording export: the arm playing the current trajectory at 30 fps over the
+//! editor's duration, seen through the 3D view's camera with its paths and targets, rendered
 //! offscreen one frame per UI frame (the editor stays responsive and shows how far it got), then
-//! encoded as a GIF and saved where the user picks.
+//! encoded as a GIF and saved where the user picks — natively on a device of its own, waiting for
+//! each frame; in a browser on the page's device, each frame's pixels read back at a later UI
+//! frame (nothing blocks there), then offered as a download.
 
 use std::sync::Arc;
 
 use super::editor::Editor;
 use super::panels::arm::ArmPanel;
-use crate::render::offscreen::{Image, Offscreen, RenderError};
+use crate::render::offscreen::{Image, Offscreen, PendingFrame, RenderError};
 use crate::render::recording::{encode_gif, frame_times, pose_at};
 use crate::render::{OrbitCamera, Polyline};
 use crate::robot::Robot;
@@ -26,13 +28,19 @@ pub struct RecordingJob {
     size: (u32, u32),
     paths: Vec<Polyline>,
     frames: Vec<Image>,
+    /// The frame whose pixels are on their way back.
+    pending: Option<PendingFrame>,
 }
 
 impl RecordingJob {
     /// Starts recording the editor's current trajectory through `camera`, `aspect` = width /
-    /// height of the picture.
-    pub fn start(editor: &Editor, camera: OrbitCamera, aspect: f32) -> Result<Self, RenderError> {
-        let mut off = Offscreen::new()?;
+    /// height of the picture, rendering with `off`.
+    pub fn start(
+        editor: &Editor,
+        mut off: Offscreen,
+        camera: OrbitCamera,
+        aspect: f32,
+    ) -> Result<Self, RenderError> {
         let robot = editor.robot().clone();
         off.set_robot(&robot);
         let steps = editor.current().nrows();
@@ -52,19 +60,41 @@ impl RecordingJob {
             size: (WIDTH, height),
             paths: ArmPanel::paths(editor),
             frames: Vec::new(),
+            pending: None,
         })
     }
 
-    /// Renders the next frame; `true` once every frame is there.
+    /// Takes the frame that came back and starts the next one; `true` once every frame is
+    /// there. Natively each step waits for its frame; in a browser a frame's pixels arrive
+    /// at a later step.
     pub fn step(&mut self) -> Result<bool, RenderError> {
-        if let Some(q) = self.poses.get(self.frames.len()) {
+        self.take_pending()?;
+        if self.pending.is_none()
+            && let Some(q) = self.poses.get(self.frames.len())
+        {
             let (w, h) = self.size;
-            let image = self
-                .off
-                .render(w, h, &self.camera, &self.robot.forward(q), &self.paths)?;
-            self.frames.push(image);
+            let poses = self.robot.forward(q);
+            self.pending = Some(
+                self.off
+                    .start_frame(w, h, &self.camera, &poses, &self.paths)?,
+            );
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                self.off.wait()?;
+                self.take_pending()?;
+            }
         }
         Ok(self.done())
+    }
+
+    fn take_pending(&mut self) -> Result<(), RenderError> {
+        if let Some(pending) = &self.pending
+            && let Some(image) = pending.try_take(self.off.device())
+        {
+            self.pending = None;
+            self.frames.push(image?);
+        }
+        Ok(())
     }
 
     pub fn done(&self) -> bool {

@@ -6,15 +6,16 @@ use eframe::wasm_bindgen::{JsCast, JsValue};
 
 use super::PrimosApp;
 
-/// Offers `text` as a file download named `name`.
-pub fn download(name: &str, text: &str) -> Result<(), String> {
+/// Offers `bytes` as a file download named `name`, of type `mime`.
+pub fn download(name: &str, bytes: &[u8], mime: &str) -> Result<(), String> {
     let js = |e: JsValue| format!("{e:?}");
     let window = web_sys::window().ok_or("no window")?;
     let document = window.document().ok_or("no document")?;
-    let parts = js_sys::Array::of1(&JsValue::from_str(text));
+    let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
     let options = web_sys::BlobPropertyBag::new();
-    options.set_type("application/json");
-    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options).map_err(js)?;
+    options.set_type(mime);
+    let blob =
+        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(js)?;
     let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js)?;
     let anchor: web_sys::HtmlAnchorElement = document
         .create_element("a")
@@ -221,11 +222,7 @@ pub(super) fn open_link(
     wasm_bindgen_futures::spawn_local(async move {
         let result = fetch(&url).await;
         let fetched = super::link::Fetched { link, url, result };
-        super::files::deliver(
-            &inbox,
-            ctx.as_ref(),
-            super::Action::OpenFetched(fetched),
-        );
+        super::files::deliver(&inbox, ctx.as_ref(), super::Action::OpenFetched(fetched));
     });
 }
 
@@ -258,6 +255,21 @@ pub(super) fn report_state(app: &PrimosApp) {
     if let Err(e) = write_pre("selftest-state", &state.to_string()) {
         log::error!("primos self-test: {e}");
     }
+}
+
+/// With `?selftest`: `window.primosRecord()` asks for *File → Export recording (GIF)…* (the
+/// test cannot find the menu entry on the canvas).
+fn expose_record_hook(inbox: &super::files::Inbox, ctx: &eframe::egui::Context) {
+    use eframe::wasm_bindgen::closure::Closure;
+    let (inbox, ctx) = (inbox.clone(), ctx.clone());
+    let hook = Closure::<dyn Fn()>::new(move || {
+        super::files::deliver(&inbox, Some(&ctx), super::Action::RecordGif);
+    });
+    if let Some(window) = web_sys::window() {
+        let _ = js_sys::Reflect::set(&window, &JsValue::from_str("primosRecord"), hook.as_ref());
+    }
+    // the page keeps the hook for its lifetime
+    hook.forget();
 }
 
 /// Writes `text` into the hidden `<pre id=ID>` (made when missing).
@@ -297,7 +309,7 @@ pub fn start() {
         log::error!("primos self-test failed: {e}");
     }
     let open = query_param("open");
-    wasm_bindgen_futures::spawn_local(async {
+    wasm_bindgen_futures::spawn_local(async move {
         let Some(canvas) = web_sys::window()
             .and_then(|w| w.document())
             .and_then(|d| d.get_element_by_id("primos"))
@@ -318,6 +330,9 @@ pub fn start() {
                     let app = PrimosApp::from_creation_context(cc, 1)?;
                     if let Some(path) = &open {
                         open_link(path, &app.inbox, Some(&cc.egui_ctx));
+                    }
+                    if wants_selftest {
+                        expose_record_hook(&app.inbox, &cc.egui_ctx);
                     }
                     Ok(Box::new(app) as Box<dyn eframe::App>)
                 }),

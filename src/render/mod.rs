@@ -3,9 +3,7 @@
 
 pub mod camera;
 pub mod geometry;
-#[cfg(not(target_arch = "wasm32"))]
 pub mod offscreen;
-#[cfg(not(target_arch = "wasm32"))]
 pub mod recording;
 pub mod renderer;
 

@@ -5,6 +5,7 @@ use nalgebra::Isometry3;
 use thiserror::Error;
 
 use super::camera::OrbitCamera;
+#[cfg(not(target_arch = "wasm32"))]
 use super::geometry::robot_bounds;
 use super::renderer::{DEPTH_FORMAT, Frame, Polyline, RobotRenderer};
 use crate::robot::Robot;
@@ -81,6 +82,7 @@ pub struct Offscreen {
 
 impl Offscreen {
     /// Opens the first adapter wgpu finds (honours `WGPU_BACKEND`), software ones included.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn new() -> Result<Self, RenderError> {
         // Vulkan first (lavapipe without a display), then whatever else exists, unless the user
         // chose with WGPU_BACKEND.
@@ -119,6 +121,11 @@ impl Offscreen {
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
+        Ok(Self::with_device(&adapter, device, queue))
+    }
+
+    /// Renders on a device that is already open (the editor's, in a browser).
+    pub fn with_device(adapter: &wgpu::Adapter, device: wgpu::Device, queue: wgpu::Queue) -> Self {
         let flags = adapter.get_texture_format_features(FORMAT).flags;
         let sample_count = if flags.sample_count_supported(4) {
             4
@@ -127,13 +134,13 @@ impl Offscreen {
         };
         let renderer = RobotRenderer::new(&device, FORMAT, sample_count);
         let info = adapter.get_info();
-        Ok(Self {
+        Self {
             device,
             queue,
             renderer,
             sample_count,
             adapter_name: format!("{} ({:?})", info.name, info.backend),
-        })
+        }
     }
 
     /// The adapter in words.
@@ -151,7 +158,8 @@ impl Offscreen {
         self.renderer.set_robot(&self.device, robot);
     }
 
-    /// Draws one frame of the current robot.
+    /// Draws one frame of the current robot and waits for its pixels.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn render(
         &mut self,
         width: u32,
@@ -160,6 +168,38 @@ impl Offscreen {
         world_from_link: &[Isometry3<f64>],
         paths: &[Polyline],
     ) -> Result<Image, RenderError> {
+        let pending = self.start_frame(width, height, camera, world_from_link, paths)?;
+        self.wait()?;
+        pending
+            .try_take(&self.device)
+            .unwrap_or_else(|| Err(RenderError::Readback("the frame never arrived".into())))
+    }
+
+    /// Blocks until the GPU has done all it was given (natively).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait(&self) -> Result<(), RenderError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| RenderError::Readback(e.to_string()))
+    }
+
+    /// The device it renders on.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// Draws one frame of the current robot and asks for its pixels, which arrive later
+    /// ([`PendingFrame::try_take`]): at once after [`Self::wait`] natively, at a later frame of
+    /// the page in a browser (nothing blocks there).
+    pub fn start_frame(
+        &mut self,
+        width: u32,
+        height: u32,
+        camera: &OrbitCamera,
+        world_from_link: &[Isometry3<f64>],
+        paths: &[Polyline],
+    ) -> Result<PendingFrame, RenderError> {
         let max = self.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::BadSize { width, height, max });
@@ -279,17 +319,50 @@ impl Offscreen {
             size,
         );
         self.queue.submit([encoder.finish()]);
-        let slice = readback.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
+        let arrived = std::sync::Arc::new(std::sync::Mutex::new(None));
+        let tell = arrived.clone();
+        readback.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            if let Ok(mut a) = tell.lock() {
+                *a = Some(r);
+            }
         });
-        self.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        rx.recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        Ok(PendingFrame {
+            buffer: readback,
+            width,
+            height,
+            padded,
+            arrived,
+        })
+    }
+}
+
+/// A frame on its way back from the GPU.
+pub struct PendingFrame {
+    buffer: wgpu::Buffer,
+    width: u32,
+    height: u32,
+    /// Bytes per row in the buffer (aligned for the copy).
+    padded: u32,
+    arrived: std::sync::Arc<std::sync::Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>,
+}
+
+impl PendingFrame {
+    /// The frame's pixels once they are back; `None` while they are not yet.
+    pub fn try_take(&self, device: &wgpu::Device) -> Option<Result<Image, RenderError>> {
+        // let the device finish what it can without blocking (a browser does it between frames)
+        let _ = device.poll(wgpu::PollType::Poll);
+        let mapped = self.arrived.lock().ok()?.take()?;
+        Some(
+            mapped
+                .map_err(|e| RenderError::Readback(e.to_string()))
+                .and_then(|()| self.read()),
+        )
+    }
+
+    fn read(&self) -> Result<Image, RenderError> {
+        let (width, height, padded) = (self.width, self.height, self.padded);
+        let row = width * 4;
+        let slice = self.buffer.slice(..);
         let data = slice
             .get_mapped_range()
             .map_err(|e| RenderError::Readback(e.to_string()))?;
@@ -299,7 +372,7 @@ impl Offscreen {
             rgba.extend_from_slice(&data[start..start + row as usize]);
         }
         drop(data);
-        readback.unmap();
+        self.buffer.unmap();
         Ok(Image {
             width,
             height,
@@ -309,6 +382,7 @@ impl Offscreen {
 }
 
 /// One frame of a robot at joint values `q`, camera framing the posed robot.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn render_robot(
     robot: &Robot,
     q: &[f64],

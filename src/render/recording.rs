@@ -9,7 +9,10 @@ use nalgebra::DMatrix;
 
 use super::camera::OrbitCamera;
 use super::geometry::robot_bounds;
-use super::offscreen::{Image, Offscreen, RenderError};
+#[cfg(not(target_arch = "wasm32"))]
+use super::offscreen::Offscreen;
+use super::offscreen::{Image, RenderError};
+#[cfg(not(target_arch = "wasm32"))]
 use super::renderer::Polyline;
 use crate::robot::Robot;
 use crate::robot::mapping::pose_from_frame;
@@ -74,6 +77,7 @@ pub fn framing(robot: &Robot, poses: &[Vec<f64>]) -> OrbitCamera {
 }
 
 /// Renders the robot at each pose (`progress(done, total)` after each frame).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn record(
     off: &mut Offscreen,
     robot: &Robot,

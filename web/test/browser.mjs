@@ -56,6 +56,30 @@ function serve() {
   return new Promise((ok) => server.listen(0, "127.0.0.1", () => ok(server)));
 }
 
+// A GIF's size and each frame's compressed image data (frames that differ in pixels differ
+// here too: one global palette, the same encoder), parsed by hand from the GIF89a layout.
+function readGif(b) {
+  if (b.toString("latin1", 0, 6) !== "GIF89a") return { width: 0, height: 0, frames: [] };
+  const width = b.readUInt16LE(6), height = b.readUInt16LE(8);
+  let i = 13 + (b[10] & 0x80 ? 3 << ((b[10] & 7) + 1) : 0);
+  const subBlocks = () => {
+    const parts = [];
+    while (b[i] !== 0) { parts.push(b.subarray(i + 1, i + 1 + b[i])); i += 1 + b[i]; }
+    i += 1;
+    return Buffer.concat(parts);
+  };
+  const frames = [];
+  while (i < b.length && b[i] !== 0x3b) {
+    if (b[i] === 0x21) { i += 2; subBlocks(); }
+    else if (b[i] === 0x2c) {
+      const flags = b[i + 9];
+      i += 10 + (flags & 0x80 ? 3 << ((flags & 7) + 1) : 0) + 1;
+      frames.push(subBlocks());
+    } else break;
+  }
+  return { width, height, frames };
+}
+
 const failures = [];
 function check(ok, what) {
   console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
@@ -273,6 +297,25 @@ try {
     });
     check(same, `wasm and native per-demonstration errors agree (${rows.length} demonstrations)`);
   }
+  // File → Export recording (GIF) in the browser: frames rendered on the page's device and read
+  // back at later frames, then a download (window.primosRecord is the ?selftest hook for it)
+  const duration = JSON.parse(await page.textContent("#selftest-state")).duration;
+  const startedRecording = Date.now();
+  const [recording] = await Promise.all([
+    page.waitForEvent("download", { timeout: 180000 }),
+    page.evaluate(() => window.primosRecord()),
+  ]);
+  const gifPath = join(out, "recording.gif");
+  await recording.saveAs(gifPath);
+  const seconds = ((Date.now() - startedRecording) / 1000).toFixed(1);
+  const gif = readGif(readFileSync(gifPath));
+  const expected = Math.floor(duration * 30 + 1e-9) + 1;
+  const middle = gif.frames[Math.floor(gif.frames.length / 2)];
+  check(recording.suggestedFilename() === "recording.gif" && gif.width === 640 &&
+    gif.frames.length === expected && gif.frames.length > 1 && !gif.frames[0].equals(middle),
+    `the page records a GIF: ${gif.frames.length} frames (${expected} for ${duration} s at 30 fps) ` +
+    `of ${gif.width}×${gif.height}, first and middle differ, in ${seconds} s`);
+
   // sharing by link: index.html?open=PATH opens a file served next to the page
   const openLink = async (path) => {
     const p = await browser.newPage({ viewport: { width: 1280, height: 800 } });

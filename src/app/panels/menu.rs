@@ -99,7 +99,6 @@ impl MenuPanel {
                     Action::Export(ExportKind::Model),
                     actions,
                 );
-                #[cfg(not(target_arch = "wasm32"))]
                 item(ui, "Export recording (GIF)…", Action::RecordGif, actions);
             });
             ui.menu_button("Edit", |ui| {
