@@ -180,3 +180,104 @@ fn a_recording_renders_a_frame_per_ui_frame_and_encodes_the_movement() {
     assert_eq!(frames.len(), 16);
     assert_ne!(frames[0], frames[8], "the arm moves");
 }
+
+/// Where the central panel's tabs are: what a growing message bar would push down.
+fn tabs_top(h: &egui_kittest::Harness<'_, PrimosApp>) -> f32 {
+    h.get_by_label("Analysis").rect().top()
+}
+
+#[test]
+fn missing_meshes_say_so_in_one_line_with_the_details_one_click_away() {
+    let mut h = harness();
+    let before = tabs_top(&h);
+    let visuals: String = (0..12)
+        .map(|i| {
+            format!(
+                "<visual><geometry><mesh filename=\"package://arm/meshes/part_{i}.dae\"/></geometry></visual>"
+            )
+        })
+        .collect();
+    let urdf = format!("<robot name=\"many\"><link name=\"base\">{visuals}</link></robot>");
+    h.state_mut().apply(Action::OpenFiles(vec![
+        primos::app::files::Picked::from_bytes("many.urdf", urdf.into_bytes()),
+    ]));
+    h.run();
+    let message = h.state().message().unwrap().to_string();
+    let first = message.lines().next().unwrap();
+    assert!(
+        first.starts_with("12 of 12 meshes could not be loaded — the robot is drawn without them")
+            && first.contains("Package paths"),
+        "{first}"
+    );
+    assert_eq!(
+        message.lines().count(),
+        13,
+        "a line per mesh behind the first"
+    );
+    // one line on screen: the layout below moves by one bar, the details are not shown
+    h.get_by_label_contains("12 of 12 meshes");
+    let shifted = tabs_top(&h) - before;
+    assert!(
+        shifted > 0.0 && shifted < 40.0,
+        "the bar takes one line: {shifted}"
+    );
+    assert!(h.query_by_label_contains("part_7.dae").is_none());
+    // details: every mesh and where it was looked for, in a box of bounded height
+    h.get_by_label("details").click();
+    h.run();
+    h.get_by_label_contains("part_7.dae");
+    let open = tabs_top(&h) - before;
+    assert!(open > shifted && open < 40.0 + 160.0 + 20.0, "{open}");
+    h.get_by_label("hide details").click();
+    h.run();
+    assert!(h.query_by_label_contains("part_7.dae").is_none());
+    h.get_by_label("dismiss").click();
+    h.run();
+    assert_eq!(h.state().message(), None);
+    assert_eq!(tabs_top(&h), before, "the layout is back as it was");
+    assert_eq!(
+        h.state().editor().robot().name,
+        "many",
+        "drawn without its meshes"
+    );
+}
+
+#[test]
+fn many_bad_files_dropped_at_once_are_one_line_and_a_list() {
+    let mut h = harness();
+    let before = tabs_top(&h);
+    let name = h.state().editor().dataset_name().to_string();
+    let mut files: Vec<_> = (0..6)
+        .map(|i| {
+            primos::app::files::Picked::from_bytes(
+                format!("walk_{i}.csv"),
+                format!("t,a\n0,1\n0.5,x{i}\n").into_bytes(),
+            )
+        })
+        .collect();
+    files.push(primos::app::files::Picked::from_bytes(
+        "good.csv",
+        b"t,a\n0,1\n0.5,2\n1,1\n".to_vec(),
+    ));
+    h.state_mut().apply(Action::OpenFiles(files));
+    h.run();
+    let message = h.state().message().unwrap().to_string();
+    let mut lines = message.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "6 of 7 files could not be read — nothing was loaded, the session stays"
+    );
+    let each: Vec<&str> = lines.collect();
+    assert_eq!(each.len(), 6);
+    for (i, line) in each.iter().enumerate() {
+        assert!(
+            line.contains(&format!("walk_{i}.csv")) && line.contains("line 3"),
+            "{line}"
+        );
+    }
+    assert_eq!(h.state().editor().dataset_name(), name, "the session stays");
+    assert!(tabs_top(&h) - before < 40.0);
+    h.get_by_label("details").click();
+    h.run();
+    h.get_by_label_contains("walk_5.csv");
+}

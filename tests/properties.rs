@@ -67,3 +67,30 @@ proptest! {
         prop_assert_eq!(bits(&back), bits(&t));
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    /// A damaged COLLADA file (cut anywhere, bytes changed anywhere, around its `<asset>` in
+    /// particular) gives a mesh or a warning, never a panic.
+    #[test]
+    fn damaged_collada_never_panics(
+        cut in 0usize..2000,
+        edits in proptest::collection::vec((0usize..2000, any::<u8>()), 0..6),
+    ) {
+        let mut bytes = std::fs::read(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/fuzz/seeds/mesh/triangle_mm_yup.dae"
+        ))
+        .unwrap()
+        .split_off(1);
+        for (at, b) in edits {
+            let i = at % bytes.len();
+            bytes[i] = b;
+        }
+        bytes.truncate(cut.min(bytes.len()));
+        if let Ok(mesh) = primos::robot::mesh::parse_mesh("x.dae", &bytes, [1.0; 3]) {
+            prop_assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.positions.len()));
+        }
+    }
+}

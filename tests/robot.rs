@@ -2,10 +2,13 @@
 
 mod common;
 
+use std::path::PathBuf;
+
 use nalgebra::{Matrix4, Vector3};
 use primos::math::rng::Rng;
+use primos::robot::packages::PackageSearch;
 use primos::robot::panda::builtin_panda;
-use primos::robot::{FileMeshes, NoMeshes, Robot, RobotError, Shape};
+use primos::robot::{FileMeshes, MeshSource, NoMeshes, Robot, RobotError, Shape};
 
 fn pos(robot: &Robot, q: &[f64], link: &str) -> Vector3<f64> {
     robot.forward(q)[robot.link(link).unwrap()]
@@ -88,12 +91,10 @@ fn real_panda_with_meshes_agrees_with_builtin() {
             );
         }
     }
-    // without package paths the meshes are missing, but the robot still loads and says where it looked
-    let (_, warnings) = primos::robot::load_urdf_file(&urdf, &[]).unwrap();
-    assert!(
-        !warnings.is_empty() && warnings[0].0.contains("was not found"),
-        "{warnings:?}"
-    );
+    // without package paths too: example-robot-data is a folder above the URDF's
+    let (alone, warnings) = primos::robot::load_urdf_file(&urdf, &[]).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(mesh_count(&alone), meshes);
 }
 
 const PLANAR: &str = r#"<robot name="planar">
@@ -260,8 +261,11 @@ fn missing_and_corrupt_meshes_leave_the_robot_loadable() {
       </link></robot>"#;
     let meshes = FileMeshes {
         base_dir: dir.path().to_path_buf(),
-        package_paths: vec![dir.path().to_path_buf()],
-        use_ros_package_path: false,
+        packages: PackageSearch {
+            package_paths: vec![dir.path().to_path_buf()],
+            ..Default::default()
+        },
+        ..Default::default()
     };
     let (robot, warnings) = Robot::from_urdf("m.urdf", urdf, &meshes).unwrap();
     assert_eq!(warnings.len(), 2, "{warnings:?}");
@@ -400,4 +404,245 @@ fn the_end_effector_is_a_tcp_then_a_hand_then_the_deepest_link() {
     let plain = gripper.replace("Gripper_Hand", "wrist");
     let (p, _) = Robot::from_urdf("p.urdf", &plain, &NoMeshes).unwrap();
     assert_eq!(p.links[p.end_effector()].name, "tip");
+}
+
+fn mesh_count(robot: &Robot) -> usize {
+    robot
+        .links
+        .iter()
+        .flat_map(|l| &l.visuals)
+        .filter(|v| matches!(&v.shape, Shape::Mesh { mesh: Some(_), .. }))
+        .count()
+}
+
+/// The UR5 layout of example-robot-data: `…/example-robot-data/robots/ur_description/urdf/
+/// ur5_robot.urdf` with meshes `package://example-robot-data/robots/ur_description/meshes/…`,
+/// built here from the shared Panda (its meshes linked, its URDF renamed). It loads with every
+/// mesh and no package path: the folder two levels above the URDF's is the package by its name.
+#[cfg(unix)]
+#[test]
+fn a_ur5_style_layout_finds_its_meshes_without_flags() {
+    let Some(datasets) = common::datasets() else {
+        return;
+    };
+    let panda = datasets
+        .parent()
+        .unwrap()
+        .join("robots/example-robot-data/robots/panda_description");
+    let tmp = tempfile::tempdir().unwrap();
+    let ur = tmp
+        .path()
+        .join("lab/example-robot-data/robots/ur_description");
+    std::fs::create_dir_all(ur.join("urdf")).unwrap();
+    std::os::unix::fs::symlink(panda.join("meshes"), ur.join("meshes")).unwrap();
+    let text = std::fs::read_to_string(panda.join("urdf/panda.urdf"))
+        .unwrap()
+        .replace("panda_description", "ur_description");
+    assert!(text.contains("package://example-robot-data/robots/ur_description/meshes/"));
+    let urdf = ur.join("urdf/ur5_robot.urdf");
+    std::fs::write(&urdf, text).unwrap();
+    let loaded = primos::robot::load_urdf_found(&urdf, &[]).unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    assert!(mesh_count(&loaded.robot) >= 10);
+    // the folder that holds the package, to remember as a package path
+    assert_eq!(loaded.package_roots, vec![tmp.path().join("lab")]);
+}
+
+#[test]
+fn each_package_rule_on_a_tree_and_every_place_searched_when_none_finds_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    let stl = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+    let put = |rel: &str| {
+        let p = t.join(rel);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(&p, stl).unwrap();
+    };
+    let found = |meshes: &FileMeshes, uri: &str| meshes.read(uri).map(|(name, _)| name);
+    let walk = |dir: &str| FileMeshes::new(&t.join(dir), &[]);
+    // the URDF's folder is inside the package, named so
+    put("ws/arm/meshes/a.stl");
+    std::fs::create_dir_all(t.join("ws/arm/urdf")).unwrap();
+    assert_eq!(
+        found(&walk("ws/arm/urdf"), "package://arm/meshes/a.stl").unwrap(),
+        t.join("ws/arm/meshes/a.stl").display().to_string()
+    );
+    // inside a package named by its package.xml (a checkout folder named otherwise)
+    put("src/arm_ros-main/meshes/b.stl");
+    std::fs::write(
+        t.join("src/arm_ros-main/package.xml"),
+        "<package format=\"3\"><name>arm_description</name></package>",
+    )
+    .unwrap();
+    std::fs::create_dir_all(t.join("src/arm_ros-main/urdf")).unwrap();
+    assert_eq!(
+        found(
+            &walk("src/arm_ros-main/urdf"),
+            "package://arm_description/meshes/b.stl"
+        )
+        .unwrap(),
+        t.join("src/arm_ros-main/meshes/b.stl")
+            .display()
+            .to_string()
+    );
+    // a folder above contains the package
+    put("robots/gripper/meshes/c.stl");
+    std::fs::create_dir_all(t.join("robots/urdf/arms")).unwrap();
+    let m = walk("robots/urdf/arms");
+    assert_eq!(
+        found(&m, "package://gripper/meshes/c.stl").unwrap(),
+        t.join("robots/gripper/meshes/c.stl").display().to_string()
+    );
+    assert_eq!(
+        m.found_roots.borrow().iter().cloned().collect::<Vec<_>>(),
+        vec![t.join("robots")]
+    );
+    // AMENT_PREFIX_PATH: <prefix>/share/<pkg>, before the walk up
+    put("install/hand/share/hand/meshes/d.stl");
+    put("elsewhere/hand/meshes/d.stl");
+    let prefixes = std::env::join_paths([t.join("nothing"), t.join("install/hand")]).unwrap();
+    let ament = FileMeshes {
+        base_dir: t.join("elsewhere/urdf"),
+        packages: PackageSearch::from_vars(&[], &t.join("elsewhere/urdf"), None, Some(&prefixes)),
+        ..Default::default()
+    };
+    assert_eq!(
+        found(&ament, "package://hand/meshes/d.stl").unwrap(),
+        t.join("install/hand/share/hand/meshes/d.stl")
+            .display()
+            .to_string()
+    );
+    // the given package paths come first of all
+    put("given/hand/meshes/d.stl");
+    let given = FileMeshes {
+        packages: PackageSearch::from_vars(
+            &[t.join("given")],
+            &t.join("elsewhere/urdf"),
+            None,
+            Some(&prefixes),
+        ),
+        ..Default::default()
+    };
+    assert_eq!(
+        found(&given, "package://hand/meshes/d.stl").unwrap(),
+        t.join("given/hand/meshes/d.stl").display().to_string()
+    );
+    // nothing finds it: the message lists every place searched, the root's included
+    let none = FileMeshes {
+        packages: PackageSearch::from_vars(
+            &[t.join("given")],
+            &t.join("robots/urdf/arms"),
+            Some(std::ffi::OsStr::new("/ros1")),
+            Some(&prefixes),
+        ),
+        ..Default::default()
+    };
+    let e = found(&none, "package://nope/m.stl").unwrap_err().0;
+    for place in [
+        t.join("given/nope/m.stl"),
+        PathBuf::from("/ros1/nope/m.stl"),
+        t.join("install/hand/share/nope/m.stl"),
+        t.join("robots/urdf/arms/nope/m.stl"),
+        t.join("robots/nope/m.stl"),
+        PathBuf::from("/nope/m.stl"),
+    ] {
+        assert!(e.contains(&place.display().to_string()), "{place:?} in {e}");
+    }
+}
+
+#[test]
+fn xacro_files_say_to_expand_them_first() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("arm.urdf.xacro");
+    std::fs::write(&file, "<robot name=\"a\"><link name=\"l\"/></robot>").unwrap();
+    let e = primos::robot::load_urdf_file(&file, &[])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("xacro") && e.contains("expand it first"), "{e}");
+    // a .urdf still holding macros (and in memory, as a browser picks it)
+    let text = r#"<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="a">
+        <xacro:property name="l" value="0.3"/><link name="base"/></robot>"#;
+    let e = Robot::from_urdf("arm.urdf", text, &NoMeshes).unwrap_err();
+    assert!(matches!(e, RobotError::Xacro { .. }), "{e}");
+    assert!(
+        e.to_string().contains("xacro arm.urdf -o robot.urdf"),
+        "{e}"
+    );
+    // an expanded file that only declares the namespace loads
+    let expanded = r#"<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="a"><link name="base"/></robot>"#;
+    assert!(Robot::from_urdf("arm.urdf", expanded, &NoMeshes).is_ok());
+}
+
+/// A COLLADA triangle (0,0,0), (1,0,0), (0,2,0) metres written in `per_metre` units per metre,
+/// with what the file's `<asset>` says, with or without the `<scene>` that instances it.
+fn dae_triangle(unit: Option<f64>, up: Option<&str>, per_metre: f64, scene: bool) -> Vec<u8> {
+    let points: Vec<String> = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0]
+        .iter()
+        .map(|v| (v * per_metre).to_string())
+        .collect();
+    let unit = unit.map_or(String::new(), |m| {
+        format!("<unit name=\"u\" meter=\"{m}\"/>")
+    });
+    let up = up.map_or(String::new(), |u| format!("<up_axis>{u}</up_axis>"));
+    let scene = if scene {
+        r##"<library_visual_scenes><visual_scene id="Scene"><node id="n"><instance_geometry url="#tri"/></node></visual_scene></library_visual_scenes><scene><instance_visual_scene url="#Scene"/></scene>"##
+    } else {
+        ""
+    };
+    format!(
+        r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<asset>{unit}{up}</asset>
+<library_geometries><geometry id="tri"><mesh>
+<source id="p"><float_array id="pa" count="9">{}</float_array><technique_common><accessor source="#pa" count="3" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+<vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+<triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+</mesh></geometry></library_geometries>{scene}
+</COLLADA>"##,
+        points.join(" ")
+    )
+    .into_bytes()
+}
+
+#[test]
+fn collada_units_and_up_axes_are_applied_once() {
+    use primos::robot::mesh::parse_mesh;
+    let parse = |bytes: &[u8], scale: f64| parse_mesh("t.dae", bytes, [scale; 3]).unwrap();
+    let metres = parse(&dae_triangle(None, None, 1.0, true), 1.0);
+    assert_eq!(
+        metres.positions,
+        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 2.0, 0.0]]
+    );
+    for scene in [true, false] {
+        let mm = parse(&dae_triangle(Some(0.001), Some("Z_UP"), 1000.0, scene), 1.0);
+        assert_eq!(mm.positions, metres.positions, "scene: {scene}");
+        // inches, and the URDF's scale on top
+        let inches = parse(&dae_triangle(Some(0.0254), None, 1.0 / 0.0254, scene), 2.0);
+        for (a, b) in inches.positions.iter().zip(&metres.positions) {
+            for k in 0..3 {
+                assert!((a[k] - 2.0 * b[k]).abs() < 1e-5, "{a:?} {b:?}");
+            }
+        }
+    }
+    // Y up: the file's +Y (the 2 m edge) becomes +Z, its normal (+Z in the file) becomes −Y
+    let y_up = parse(&dae_triangle(None, Some("Y_UP"), 1.0, true), 1.0);
+    assert_eq!(
+        y_up.positions,
+        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 2.0]]
+    );
+    assert!(
+        (y_up.normals[0][1] + 1.0).abs() < 1e-6,
+        "{:?}",
+        y_up.normals[0]
+    );
+    assert!(
+        (metres.normals[0][2] - 1.0).abs() < 1e-6,
+        "{:?}",
+        metres.normals[0]
+    );
+    let x_up = parse(&dae_triangle(Some(0.5), Some("X_UP"), 2.0, true), 1.0);
+    assert_eq!(
+        x_up.positions,
+        vec![[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 2.0, 0.0]]
+    );
 }

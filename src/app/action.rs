@@ -219,15 +219,9 @@ impl PrimosApp {
                 urdf,
                 package_paths,
             } => {
-                let (robot, warnings) = crate::robot::load_urdf_file(&urdf, &package_paths)?;
-                let source = super::session::RobotRef::Urdf {
-                    urdf: urdf.display().to_string(),
-                    package_paths: package_paths
-                        .iter()
-                        .map(|p| p.display().to_string())
-                        .collect(),
-                };
-                Ok(self.install_robot(robot, &warnings, source))
+                let loaded = crate::robot::load_urdf_found(&urdf, &package_paths)?;
+                let source = super::session::RobotRef::urdf(&urdf, &package_paths);
+                Ok(self.install_loaded(loaded, source))
             }
             Action::PickFiles(kind) => self.pick_files(kind),
             #[cfg(not(target_arch = "wasm32"))]

@@ -33,6 +33,8 @@ pub enum AppError {
     NotText { file: String },
     #[error("could not download {file}: {reason}")]
     Download { file: String, reason: String },
+    #[error("{}", files_message(*.total, .errors))]
+    Files { total: usize, errors: Vec<IoError> },
     #[error("could not open {url}: {reason}")]
     Fetch { url: String, reason: String },
     #[error(
@@ -47,6 +49,22 @@ pub enum AppError {
     Session { file: String, reason: String },
     #[error("end-effector via-point: {0}")]
     Task(#[from] TaskError),
+}
+
+/// Bad files among `total`: the one error, or a line that counts them and then each (the
+/// message bar shows the first line, the others as details).
+fn files_message(total: usize, errors: &[IoError]) -> String {
+    match errors {
+        [one] => one.to_string(),
+        many => {
+            let each: Vec<String> = many.iter().map(ToString::to_string).collect();
+            format!(
+                "{} of {total} files could not be read — nothing was loaded, the session stays\n{}",
+                many.len(),
+                each.join("\n")
+            )
+        }
+    }
 }
 
 /// What a successful action does to the message bar.

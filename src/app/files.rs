@@ -69,7 +69,7 @@ impl FileKind {
             Self::Demonstrations => ("demonstrations (CSV, JSON)", &["csv", "json", "txt", "tsv"]),
             Self::Model => ("primos model (JSON)", &["json"]),
             Self::Session => ("primos session (JSON)", &["json"]),
-            Self::Robot => ("URDF and meshes", &["urdf", "stl", "dae", "obj"]),
+            Self::Robot => ("URDF and meshes", &["urdf", "xacro", "stl", "dae", "obj"]),
         }
     }
 }
@@ -81,7 +81,10 @@ impl PrimosApp {
         if files.is_empty() {
             return Ok(Feedback::Quiet);
         }
-        if let Some(urdf) = files.iter().position(|f| f.extension() == "urdf") {
+        if let Some(urdf) = files
+            .iter()
+            .position(|f| matches!(f.extension().as_str(), "urdf" | "xacro"))
+        {
             return self.open_robot(&files, urdf);
         }
         // a session embeds a model or demonstrations: recognise it first
@@ -112,7 +115,12 @@ impl PrimosApp {
 
     /// Replaces the demonstrations (keeps the session when the files are bad).
     fn load_sources(&mut self, sources: &[Source]) -> Outcome {
-        let dataset = crate::io::dataset_from_sources(sources, None)?;
+        let dataset = crate::io::demos::dataset_from_every_source(sources).map_err(|errors| {
+            AppError::Files {
+                total: sources.len(),
+                errors,
+            }
+        })?;
         let name = match sources {
             [one] => one.file.clone(),
             many => format!("{} files", many.len()),
@@ -134,18 +142,21 @@ impl PrimosApp {
         if let Some(path) = &file.path {
             // on disk: package:// and relative paths resolve around the file and the package paths
             let package_paths = self.state.robot.package_paths();
-            let (robot, warnings) = crate::robot::load_urdf_file(path, &package_paths)?;
+            let loaded = crate::robot::load_urdf_found(path, &package_paths)?;
             // meshes missing on disk may be among the files picked together
-            if warnings.is_empty() || files.len() == 1 {
+            if loaded.warnings.is_empty() || files.len() == 1 {
                 let source = RobotRef::urdf(path, &package_paths);
-                return Ok(self.install_robot(robot, &warnings, source));
+                return Ok(self.install_loaded(loaded, source));
             }
         }
         let text = std::str::from_utf8(&file.bytes).map_err(|_| AppError::NotText {
             file: file.name.clone(),
         })?;
         let mut meshes = MemoryMeshes::default();
-        for f in files.iter().filter(|f| f.extension() != "urdf") {
+        for f in files
+            .iter()
+            .filter(|f| MESH_EXTENSIONS.contains(&f.extension().as_str()))
+        {
             meshes
                 .files
                 .insert(f.file_name().to_string(), f.bytes.clone());

@@ -41,16 +41,19 @@ impl PrimosApp {
     ) -> Feedback {
         self.robot_source = source;
         self.link = None;
+        let meshes = warnings_message(&robot, warnings);
         let conditioned = self.editor.set_robot(Arc::new(robot));
         self.history.clear();
         self.state.arm.frame(&self.editor);
-        let mut said: Vec<String> = warnings_message(warnings).into_iter().collect();
+        // what needs doing first; the mesh message (one line, then its details) last
+        let mut said: Vec<String> = Vec::new();
         if let Err(e) = conditioned {
             said.push(AppError::from(e).to_string());
         }
         if let Some(note) = self.editor.task_note() {
             said.push(note.to_string());
         }
+        said.extend(meshes);
         if said.is_empty() {
             Feedback::Clear
         } else {
@@ -59,13 +62,60 @@ impl PrimosApp {
     }
 }
 
-/// The mesh warnings of a robot as one message (`None` when there are none).
-pub(super) fn warnings_message(warnings: &[crate::robot::Warning]) -> Option<String> {
-    (!warnings.is_empty()).then(|| {
-        warnings
-            .iter()
-            .map(|w| w.0.as_str())
-            .collect::<Vec<_>>()
-            .join("\n")
-    })
+#[cfg(not(target_arch = "wasm32"))]
+impl PrimosApp {
+    /// Shows a robot loaded from disk, and keeps the package folders its meshes were found in
+    /// among the *Package paths* (the next robot from the same place finds its meshes at once).
+    pub(super) fn install_loaded(
+        &mut self,
+        loaded: crate::robot::LoadedUrdf,
+        source: super::session::RobotRef,
+    ) -> Feedback {
+        let known = self.state.robot.package_paths();
+        for root in loaded.package_roots {
+            if !known.contains(&root) {
+                let paths = &mut self.state.robot.package_paths;
+                if !paths.is_empty() && !paths.ends_with('\n') {
+                    paths.push('\n');
+                }
+                paths.push_str(&root.display().to_string());
+            }
+        }
+        self.install_robot(loaded.robot, &loaded.warnings, source)
+    }
+}
+
+/// The mesh warnings of a robot as one message (`None` when there are none): a first line that
+/// says how many of its meshes are missing and what to do, then each warning (every place
+/// searched) on a line of its own — the message bar shows the first and the rest on demand.
+pub(super) fn warnings_message(
+    robot: &crate::robot::Robot,
+    warnings: &[crate::robot::Warning],
+) -> Option<String> {
+    if warnings.is_empty() {
+        return None;
+    }
+    // each mesh file once (links may share one)
+    let mut meshes = std::collections::BTreeMap::new();
+    for v in robot.links.iter().flat_map(|l| &l.visuals) {
+        if let crate::robot::Shape::Mesh { source, mesh } = &v.shape {
+            *meshes.entry(source.as_str()).or_insert(true) &= mesh.is_some();
+        }
+    }
+    let missing = meshes.values().filter(|loaded| !**loaded).count();
+    let hint = if cfg!(target_arch = "wasm32") {
+        "pick the mesh files together with the URDF"
+    } else {
+        "add the folder that holds the package under Package paths (robot panel), or pick the meshes with the URDF"
+    };
+    let summary = if missing > 0 {
+        format!(
+            "{missing} of {} meshes could not be loaded — the robot is drawn without them; {hint}",
+            meshes.len()
+        )
+    } else {
+        format!("the robot loaded with {} warnings", warnings.len())
+    };
+    let details: Vec<&str> = warnings.iter().map(|w| w.0.as_str()).collect();
+    Some(format!("{summary}\n{}", details.join("\n")))
 }

@@ -252,7 +252,7 @@ impl PrimosApp {
         let recording = self.recording.as_ref().map(|r| r.progress());
         egui::Panel::top("menu").show(ui, |ui| state.menu.ui(ui, &facts, a));
         if let Some(msg) = message.as_deref() {
-            egui::Panel::top("message").show(ui, |ui| panels::menu::message_ui(ui, msg, a));
+            egui::Panel::top("message").show(ui, |ui| state.menu.message_ui(ui, msg, a));
         }
         egui::Panel::bottom("playback").show(ui, |ui| {
             state

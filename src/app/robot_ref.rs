@@ -160,12 +160,17 @@ impl RobotRef {
     /// Relative paths are taken from `dir`, the session file's folder (natively).
     pub fn load(&self, dir: Option<&std::path::Path>) -> Result<(Robot, Vec<String>), AppError> {
         let builtin = || -> Result<Robot, AppError> { Ok(crate::robot::panda::builtin_panda()?.0) };
-        let said = |w: Vec<Warning>| w.into_iter().map(|w| w.0).collect();
+        let said = |robot: Robot, w: Vec<Warning>| {
+            let notes = super::install::warnings_message(&robot, &w)
+                .into_iter()
+                .collect();
+            (robot, notes)
+        };
         match self {
             Self::Builtin => Ok((builtin()?, Vec::new())),
             Self::Embedded(e) => {
                 let (robot, warnings) = e.robot()?;
-                Ok((robot, said(warnings)))
+                Ok(said(robot, warnings))
             }
             Self::Picked { name } => Ok((
                 builtin()?,
@@ -185,7 +190,7 @@ impl RobotRef {
                 };
                 let paths: Vec<_> = package_paths.iter().map(at).collect();
                 let (robot, warnings) = crate::robot::load_urdf_file(&at(urdf), &paths)?;
-                Ok((robot, said(warnings)))
+                Ok(said(robot, warnings))
             }
             #[cfg(target_arch = "wasm32")]
             Self::Urdf { urdf, .. } => {

@@ -177,6 +177,24 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
     dataset_from_files(files, columns)
 }
 
+/// [`dataset_from_sources`] that reads every file before it fails, and gives every bad file's
+/// error (the editor lists them all), not only the first.
+pub fn dataset_from_every_source(sources: &[Source]) -> std::result::Result<Dataset, Vec<IoError>> {
+    let parsed = crate::math::parallel::map(sources, |s| parse_file(&s.file, &s.bytes));
+    let mut files = Vec::with_capacity(parsed.len());
+    let mut errors = Vec::new();
+    for p in parsed {
+        match p {
+            Ok(f) => files.push(f),
+            Err(e) => errors.push(e),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    dataset_from_files(files, None).map_err(|e| vec![e])
+}
+
 /// [`dataset_from_sources`] for files already parsed (in the order given).
 pub(crate) fn dataset_from_files(
     files: Vec<FileDemos>,

@@ -12,6 +12,11 @@ pub enum RobotError {
         #[source]
         source: std::io::Error,
     },
+    #[error(
+        "{file}: a xacro file, not a URDF yet: expand it first, e.g. `xacro {file} -o robot.urdf` \
+         (ROS 2: `ros2 run xacro xacro …`, ROS 1: `rosrun xacro xacro …`), then open robot.urdf"
+    )]
+    Xacro { file: String },
     #[error("{file}: not a valid URDF: {reason}")]
     Parse { file: String, reason: String },
     #[error("{file}: the robot has no links")]

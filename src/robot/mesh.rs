@@ -2,10 +2,13 @@
 //! them: ROS `package://` URIs, `file://` URIs and paths relative to the URDF (SPEC §10), or a set
 //! of files in memory (the browser picks files, it has no filesystem).
 
-use std::collections::HashMap;
+use std::cell::RefCell;
+use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
+use super::collada::{Asset, read_asset};
 use super::error::Warning;
+use super::packages::{Candidate, PackageSearch};
 
 /// A triangle mesh ready for drawing: positions, unit normals, optional per-vertex colours.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,56 +55,68 @@ impl MeshSource for NoMeshes {
     }
 }
 
-/// Mesh files on disk, resolved the ROS way.
+/// Mesh files on disk, resolved the ROS way ([`PackageSearch`] for `package://`).
 #[derive(Debug, Clone, Default)]
 pub struct FileMeshes {
     /// Folder of the URDF file (relative paths and `file://` without a leading slash).
     pub base_dir: PathBuf,
-    /// `--package-path` folders, searched first; each holds packages as sub-folders.
-    pub package_paths: Vec<PathBuf>,
-    /// Whether to search `ROS_PACKAGE_PATH` after the package paths.
-    pub use_ros_package_path: bool,
+    /// Where `package://` URIs are looked for.
+    pub packages: PackageSearch,
+    /// The package-holding folders that resolved a URI (for the editor to remember).
+    pub found_roots: RefCell<BTreeSet<PathBuf>>,
 }
 
 impl FileMeshes {
+    /// Meshes of the URDF in `base_dir`: the package paths given, then the environment's
+    /// (`ROS_PACKAGE_PATH`, `AMENT_PREFIX_PATH`), then the folders above `base_dir`.
+    pub fn new(base_dir: &Path, package_paths: &[PathBuf]) -> Self {
+        Self {
+            base_dir: base_dir.to_path_buf(),
+            packages: PackageSearch::from_env(package_paths, base_dir),
+            found_roots: RefCell::default(),
+        }
+    }
+
     /// Every place a URI may live, in the order they are tried.
     pub fn candidates(&self, uri: &str) -> Vec<PathBuf> {
+        self.located(uri).into_iter().map(|c| c.path).collect()
+    }
+
+    fn located(&self, uri: &str) -> Vec<Candidate> {
+        let at = |p: &Path| Candidate {
+            path: if p.is_absolute() {
+                p.to_path_buf()
+            } else {
+                self.base_dir.join(p)
+            },
+            root: None,
+        };
         if let Some(rest) = uri.strip_prefix("package://") {
             let (pkg, path) = rest.split_once('/').unwrap_or((rest, ""));
-            let mut roots = self.package_paths.clone();
-            if self.use_ros_package_path
-                && let Some(env) = std::env::var_os("ROS_PACKAGE_PATH")
-            {
-                roots.extend(std::env::split_paths(&env));
-            }
-            roots.iter().map(|r| r.join(pkg).join(path)).collect()
+            self.packages.candidates(pkg, path)
         } else if let Some(rest) = uri.strip_prefix("file://") {
-            let p = Path::new(rest);
-            vec![if p.is_absolute() {
-                p.to_path_buf()
-            } else {
-                self.base_dir.join(p)
-            }]
+            vec![at(Path::new(rest))]
         } else {
-            let p = Path::new(uri);
-            vec![if p.is_absolute() {
-                p.to_path_buf()
-            } else {
-                self.base_dir.join(p)
-            }]
+            vec![at(Path::new(uri))]
         }
     }
 }
 
 impl MeshSource for FileMeshes {
     fn read(&self, uri: &str) -> Result<(String, Vec<u8>), Warning> {
-        let candidates = self.candidates(uri);
+        let candidates = self.located(uri);
         for c in &candidates {
-            if c.is_file() {
-                return std::fs::read(c)
-                    .map(|b| (c.display().to_string(), b))
+            if c.path.is_file() {
+                if let Some(root) = &c.root {
+                    self.found_roots.borrow_mut().insert(root.clone());
+                }
+                return std::fs::read(&c.path)
+                    .map(|b| (c.path.display().to_string(), b))
                     .map_err(|e| {
-                        Warning(format!("mesh '{uri}': cannot read {}: {e}", c.display()))
+                        Warning(format!(
+                            "mesh '{uri}': cannot read {}: {e}",
+                            c.path.display()
+                        ))
                     });
             }
         }
@@ -112,7 +127,7 @@ impl MeshSource for FileMeshes {
                 "looked in {}",
                 candidates
                     .iter()
-                    .map(|c| c.display().to_string())
+                    .map(|c| c.path.display().to_string())
                     .collect::<Vec<_>>()
                     .join(", ")
             )
@@ -148,7 +163,16 @@ pub fn load_mesh(source: &dyn MeshSource, uri: &str, scale: [f64; 3]) -> Result<
 }
 
 /// Parses STL, COLLADA or OBJ bytes (the type from the name's extension or the contents).
+/// COLLADA files are brought to metres and Z up as their `<asset>` says ([`super::collada`]),
+/// before the URDF's `scale`.
 pub fn parse_mesh(name: &str, bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, Warning> {
+    let looks_collada = name.to_ascii_lowercase().ends_with(".dae")
+        || memchr::memmem::find(&bytes[..bytes.len().min(1024)], b"<COLLADA").is_some();
+    let (asset, neutral) = match looks_collada.then(|| read_asset(bytes)).flatten() {
+        Some((asset, neutral)) => (asset, Some(neutral)),
+        None => (Asset::default(), None),
+    };
+    let bytes = neutral.as_deref().unwrap_or(bytes);
     let loader = mesh_loader::Loader::default();
     let scene = std::panic::catch_unwind(|| loader.load_from_slice(bytes, name))
         .map_err(|_| {
@@ -175,6 +199,7 @@ pub fn parse_mesh(name: &str, bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, 
             .and_then(|m| m.color.diffuse)
             .unwrap_or([0.75, 0.75, 0.78, 1.0]);
         for v in &mesh.vertices {
+            let v = asset.point(*v);
             out.positions.push([v[0] * s[0], v[1] * s[1], v[2] * s[2]]);
         }
         if any_color {
@@ -190,6 +215,7 @@ pub fn parse_mesh(name: &str, bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, 
         if mesh.normals.len() == nv {
             // normals transform with the inverse scale
             for n in &mesh.normals {
+                let n = asset.turn(*n);
                 out.normals
                     .push(normalize([n[0] / s[0], n[1] / s[1], n[2] / s[2]]));
             }
@@ -276,8 +302,11 @@ mod tests {
         assert!(e.0.contains("x.stl"), "{e}");
         let src = FileMeshes {
             base_dir: PathBuf::from("/nonexistent"),
-            package_paths: vec![PathBuf::from("/a"), PathBuf::from("/b")],
-            use_ros_package_path: false,
+            packages: PackageSearch {
+                package_paths: vec![PathBuf::from("/a"), PathBuf::from("/b")],
+                ..Default::default()
+            },
+            ..Default::default()
         };
         let e = load_mesh(&src, "package://pkg/meshes/m.stl", [1.0; 3]).unwrap_err();
         assert!(
@@ -297,8 +326,11 @@ mod tests {
     fn resolves_package_file_and_relative_uris() {
         let src = FileMeshes {
             base_dir: PathBuf::from("/robots/urdf"),
-            package_paths: vec![PathBuf::from("/ws")],
-            use_ros_package_path: false,
+            packages: PackageSearch {
+                package_paths: vec![PathBuf::from("/ws")],
+                ..Default::default()
+            },
+            ..Default::default()
         };
         assert_eq!(
             src.candidates("package://pkg/a/b.stl"),

@@ -1,6 +1,7 @@
 //! Robots from URDF (SPEC §10): the kinematic tree, meshes, forward kinematics, the DoF → joint
 //! mapping, and the built-in Franka Panda made of primitive shapes.
 
+pub mod collada;
 pub mod error;
 pub mod fk;
 pub mod jacobian;
@@ -8,6 +9,7 @@ pub mod limits;
 pub mod mapping;
 pub mod mesh;
 pub mod model;
+pub mod packages;
 pub mod panda;
 pub mod sample;
 pub mod task;
@@ -16,19 +18,45 @@ pub use error::{RobotError, Warning};
 pub use mesh::{FileMeshes, MemoryMeshes, MeshSource, NoMeshes, TriMesh};
 pub use model::{Joint, JointKind, Link, Robot, Shape, Visual};
 
-/// Loads a URDF file from disk, meshes resolved against its folder, the package paths and then
-/// `ROS_PACKAGE_PATH`.
+/// Loads a URDF file from disk, meshes resolved against its folder, the package paths, the
+/// environment and the folders above it ([`packages`]).
 pub fn load_urdf_file(
     path: &std::path::Path,
     package_paths: &[std::path::PathBuf],
 ) -> Result<(Robot, Vec<Warning>), RobotError> {
+    load_urdf_found(path, package_paths).map(|l| (l.robot, l.warnings))
+}
+
+/// A robot loaded from disk, and the package-holding folders its meshes were found in.
+#[derive(Debug)]
+pub struct LoadedUrdf {
+    pub robot: Robot,
+    pub warnings: Vec<Warning>,
+    pub package_roots: Vec<std::path::PathBuf>,
+}
+
+/// [`load_urdf_file`], saying where `package://` meshes were found too.
+pub fn load_urdf_found(
+    path: &std::path::Path,
+    package_paths: &[std::path::PathBuf],
+) -> Result<LoadedUrdf, RobotError> {
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xacro"))
+    {
+        return Err(RobotError::Xacro {
+            file: path.display().to_string(),
+        });
+    }
     let (file, text) = read_urdf(path)?;
-    let meshes = FileMeshes {
-        base_dir: path.parent().map(|p| p.to_path_buf()).unwrap_or_default(),
-        package_paths: package_paths.to_vec(),
-        use_ros_package_path: true,
-    };
-    Robot::from_urdf(&file, &text, &meshes)
+    let dir = path.parent().unwrap_or(std::path::Path::new(""));
+    let meshes = FileMeshes::new(dir, package_paths);
+    let (robot, warnings) = Robot::from_urdf(&file, &text, &meshes)?;
+    Ok(LoadedUrdf {
+        robot,
+        warnings,
+        package_roots: meshes.found_roots.into_inner().into_iter().collect(),
+    })
 }
 
 /// Loads only the kinematics of a URDF file (joints, links, limits): no mesh is read, so none

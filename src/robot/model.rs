@@ -119,6 +119,13 @@ impl Robot {
         text: &str,
         meshes: &dyn MeshSource,
     ) -> Result<(Self, Vec<Warning>)> {
+        // xacro macros left in: the file needs expanding (an expanded one may still declare
+        // the xacro namespace, so only its elements count)
+        if text.contains("<xacro:") {
+            return Err(RobotError::Xacro {
+                file: file.to_string(),
+            });
+        }
         let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse {
             file: file.to_string(),
             reason: e.to_string(),

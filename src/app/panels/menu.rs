@@ -6,9 +6,11 @@ use crate::app::action::{Action, ExportKind, FileKind};
 use crate::app::logic::{EXPORT_SHORTCUT, REDO_SHORTCUT, UNDO_SHORTCUT};
 use crate::app::{Tab, theme};
 
-/// The menu bar: no state of its own.
+/// The menu bar and the message bar: whether the message's details are open.
 #[derive(Debug, Default)]
-pub struct MenuPanel;
+pub struct MenuPanel {
+    details_open: bool,
+}
 
 /// What the menu shows as enabled.
 #[derive(Debug, Clone, Copy)]
@@ -136,12 +138,55 @@ fn item(ui: &mut egui::Ui, label: &str, action: Action, actions: &mut Vec<Action
         actions.push(action);
     }
 }
-/// The message bar: what went wrong (or a notice), with a button to dismiss it.
-pub fn message_ui(ui: &mut egui::Ui, message: &str, actions: &mut Vec<Action>) {
-    ui.horizontal(|ui| {
-        ui.colored_label(theme::ERROR, message);
-        if ui.small_button("dismiss").clicked() {
-            actions.push(Action::DismissMessage);
+/// The most height the message's details take before they scroll.
+const DETAILS_HEIGHT: f32 = 160.0;
+
+impl MenuPanel {
+    /// The message bar: what went wrong (or a notice) on one line — its first; the other lines
+    /// (every file, every place searched) behind *details*, in a scrolling box — and *dismiss*.
+    /// However long the message, the bar takes a line (and the box when asked for).
+    pub fn message_ui(&mut self, ui: &mut egui::Ui, message: &str, actions: &mut Vec<Action>) {
+        let (summary, details) = message.split_once('\n').unwrap_or((message, ""));
+        let details = details.trim();
+        ui.horizontal(|ui| {
+            // the buttons' room first, so that the summary is cut, not the buttons
+            let buttons = if details.is_empty() { 70.0 } else { 170.0 };
+            let width = (ui.available_width() - buttons).max(40.0);
+            ui.allocate_ui_with_layout(
+                egui::vec2(width, ui.spacing().interact_size.y),
+                egui::Layout::left_to_right(egui::Align::Center),
+                |ui| {
+                    ui.add(
+                        egui::Label::new(egui::RichText::new(summary).color(theme::ERROR))
+                            .truncate(),
+                    )
+                    .on_hover_text(summary);
+                },
+            );
+            if !details.is_empty() {
+                let label = if self.details_open {
+                    "hide details"
+                } else {
+                    "details"
+                };
+                if ui.small_button(label).clicked() {
+                    self.details_open = !self.details_open;
+                }
+            }
+            if ui.small_button("dismiss").clicked() {
+                self.details_open = false;
+                actions.push(Action::DismissMessage);
+            }
+        });
+        if self.details_open && !details.is_empty() {
+            egui::ScrollArea::vertical()
+                .id_salt("message details")
+                .max_height(DETAILS_HEIGHT)
+                .show(ui, |ui| {
+                    for line in details.lines() {
+                        ui.add(egui::Label::new(egui::RichText::new(line).small()).wrap());
+                    }
+                });
         }
-    });
+    }
 }

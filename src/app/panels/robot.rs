@@ -44,8 +44,10 @@ impl RobotPanel {
             .default_open(false)
             .show(ui, |ui| {
                 ui.weak(
-                    "folders that hold ROS packages: package://NAME/… resolves to FOLDER/NAME/… \
-                     (one folder per line; used by the next robot you open)",
+                    "folders that hold ROS packages: package://NAME/… is looked for as \
+                     FOLDER/NAME/… here first, then in ROS_PACKAGE_PATH, AMENT_PREFIX_PATH and \
+                     the folders above the URDF; folders that worked are added (one per line; \
+                     used by the next robot you open)",
                 );
                 let edit = egui::TextEdit::multiline(&mut self.package_paths)
                     .desired_rows(2)
