@@ -281,3 +281,37 @@ fn many_bad_files_dropped_at_once_are_one_line_and_a_list() {
     h.run();
     h.get_by_label_contains("walk_5.csv");
 }
+
+#[test]
+fn the_editor_keeps_the_package_folders_that_worked() {
+    let tmp = tempfile::tempdir().unwrap();
+    let arm = tmp.path().join("lab/arm");
+    std::fs::create_dir_all(arm.join("urdf")).unwrap();
+    std::fs::create_dir_all(arm.join("meshes")).unwrap();
+    std::fs::write(
+        arm.join("meshes/a.stl"),
+        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n",
+    )
+    .unwrap();
+    std::fs::write(
+        arm.join("urdf/arm.urdf"),
+        r#"<robot name="arm"><link name="base"><visual><geometry><mesh filename="package://arm/meshes/a.stl"/></geometry></visual></link></robot>"#,
+    )
+    .unwrap();
+    let mut h = harness();
+    h.state_mut().state_mut().robot.package_paths = "/somewhere/else".into();
+    h.state_mut()
+        .apply(Action::OpenPaths(vec![arm.join("urdf/arm.urdf")]));
+    assert_eq!(h.state().message(), None, "found without a flag");
+    assert_eq!(
+        h.state().state().robot.package_paths(),
+        vec![
+            std::path::PathBuf::from("/somewhere/else"),
+            tmp.path().join("lab")
+        ]
+    );
+    // opened again, nothing is added twice
+    h.state_mut()
+        .apply(Action::OpenPaths(vec![arm.join("urdf/arm.urdf")]));
+    assert_eq!(h.state().state().robot.package_paths().len(), 2);
+}
