@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use super::plot::{self, Curve};
+use super::reference::{Comparison, Reference};
 use super::{CliError, DataArgs};
 use crate::io::files::write_text;
 use crate::math::evaluation::{
@@ -35,6 +36,11 @@ pub struct ExperimentArgs {
     /// Skip the leave-one-out curve.
     #[arg(long)]
     no_loo: bool,
+    /// A published figure to compare with: its points are drawn over fig3 and experiment.json
+    /// gets a "reference" table (the parameters each method needs for the same NRMSEs, there
+    /// and here). paper-fig3b: the paper's Fig. 3(b), MoCap subject #143.
+    #[arg(long, value_name = "NAME")]
+    reference: Option<Reference>,
     /// Principal movements n_c of the per-demonstration table (capped at the rank).
     #[arg(long, value_name = "K", default_value_t = crate::math::inspect::DEFAULT_COMPONENTS)]
     per_demo_components: usize,
@@ -52,6 +58,9 @@ struct ExperimentDoc<'a> {
     evaluation: &'a Evaluation,
     /// CPCA points that no other grid point beats with as few parameters.
     cpca_front: Vec<FrontPoint>,
+    /// The published figure's points next to this experiment's (with --reference).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reference: Option<Comparison>,
     /// The demonstration inspector's table.
     #[serde(flatten)]
     per_demo: &'a PerDemoReport,
@@ -110,9 +119,15 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         source,
     })?;
     let cpca_front = front(report.cpca.iter().map(|r| (r.params, r.nrmse)));
+    let primos: Vec<(usize, f64)> = report.primos.iter().map(|r| (r.params, r.nrmse)).collect();
+    let comparison = a.reference.map(|r| {
+        let cpca: Vec<(usize, f64)> = cpca_front.iter().map(|p| (p.params, p.nrmse)).collect();
+        super::reference::compare(r, &primos, &cpca)
+    });
     let doc = ExperimentDoc {
         evaluation: &report,
         cpca_front: cpca_front.clone(),
+        reference: comparison,
         per_demo: &per_demo,
     };
     write_text(
@@ -120,7 +135,6 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         &crate::io::to_json("experiment report", &doc, true)?,
     )?;
 
-    let primos: Vec<(usize, f64)> = report.primos.iter().map(|r| (r.params, r.nrmse)).collect();
     let loo: Vec<(usize, f64)> = report
         .primos
         .iter()
@@ -150,6 +164,25 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
             plot::rgb(crate::theme::LEAVE_ONE_OUT),
         ));
     }
+    // the published points, as markers in the methods' colours
+    let references: Vec<Curve> = a
+        .reference
+        .map(|r| {
+            let points = r.points();
+            vec![
+                Curve::new(
+                    &format!("PriMos, {}", r.name()),
+                    points.iter().map(|p| (p.primos, p.nrmse)).collect(),
+                    plot::rgb(crate::theme::CURRENT),
+                ),
+                Curve::new(
+                    &format!("CPCA, {}", r.name()),
+                    points.iter().map(|p| (p.cpca, p.nrmse)).collect(),
+                    plot::rgb(crate::theme::CPCA),
+                ),
+            ]
+        })
+        .unwrap_or_default();
     let promp = (report.promp.params, report.promp.nrmse);
     let title = format!(
         "{} demonstrations, {} DoFs, {} basis functions",
@@ -157,7 +190,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     );
     for ext in ["svg", "png"] {
         let file = a.out.join(format!("fig3.{ext}"));
-        plot::params_vs_nrmse(&file, &title, &fig3, promp)?;
+        plot::params_vs_nrmse(&file, &title, &fig3, &references, promp)?;
         let file = a.out.join(format!("components.{ext}"));
         let mut curves = vec![Curve::new(
             "PriMos",

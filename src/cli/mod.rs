@@ -10,6 +10,7 @@ mod fit;
 mod plot;
 #[cfg(feature = "render")]
 mod record;
+mod reference;
 mod robot;
 mod sample;
 

@@ -107,13 +107,21 @@ fn fig3<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
     curves: &[Curve],
+    references: &[Curve],
     promp: (usize, f64),
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
     let (lo, hi) = nrmse_range(curves, promp.1);
+    let (lo_ref, hi_ref) = nrmse_range(references, promp.1);
+    let (lo, hi) = if references.is_empty() {
+        (lo, hi)
+    } else {
+        (lo.min(lo_ref), hi.max(hi_ref))
+    };
     let max_params = curves
         .iter()
+        .chain(references)
         .flat_map(|c| c.points.iter().map(|p| p.0))
         .chain([promp.0])
         .max()
@@ -168,6 +176,18 @@ fn fig3<DB: DrawingBackend>(
                     .map(|&(p, e)| Circle::new((-e.log10(), p as f64), 3, color.filled())),
             )
             .map_err(err)?;
+    }
+    for r in references {
+        let color = r.color;
+        chart
+            .draw_series(
+                r.points
+                    .iter()
+                    .map(|&(p, e)| Cross::new((-e.log10(), p as f64), 6, color.stroke_width(2))),
+            )
+            .map_err(err)?
+            .label(r.name.clone())
+            .legend(move |(x, y)| Cross::new((x + 10, y), 5, color.stroke_width(2)));
     }
     chart
         .draw_series(std::iter::once(TriangleMarker::new(
@@ -240,16 +260,18 @@ fn components_plot<DB: DrawingBackend>(
 }
 
 /// Fig. 3: parameters needed against NRMSE, one step curve per method, the ProMP as a marker.
+/// `references`: published points, drawn as crosses.
 pub fn params_vs_nrmse(
     file: &Path,
     title: &str,
     curves: &[Curve],
+    references: &[Curve],
     promp: (usize, f64),
 ) -> Result<(), CliError> {
     with_backend(
         file,
-        |r| fig3(r, title, curves, promp),
-        |r| fig3(r, title, curves, promp),
+        |r| fig3(r, title, curves, references, promp),
+        |r| fig3(r, title, curves, references, promp),
     )
 }
 
