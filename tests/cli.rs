@@ -198,7 +198,7 @@ fn help_explains_every_command() {
     let out = primos(&["--help"]);
     assert!(out.status.success());
     let h = stdout(&out);
-    for cmd in ["eval", "fit", "sample", "experiment"] {
+    for cmd in ["eval", "fit", "sample", "experiment", "figures"] {
         assert!(h.contains(cmd), "{h}");
     }
     let out = primos(&["sample", "--help"]);
@@ -230,6 +230,140 @@ fn experiment_writes_json_and_plots() {
     let png = std::fs::read(out_dir.join("fig3.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
     assert!(out_dir.join("components.png").is_file());
+}
+
+#[test]
+fn experiment_draws_and_compares_the_papers_points() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 6);
+    let out_dir = dir.path().join("out");
+    let d = dir.path().to_str().unwrap();
+    let o = out_dir.to_str().unwrap();
+    let out = primos(&[
+        "experiment",
+        d,
+        "--basis",
+        "8",
+        "--cpca-basis",
+        "3",
+        "--no-loo",
+        "--reference",
+        "paper-fig3b",
+        "--out",
+        o,
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&std::fs::read_to_string(out_dir.join("experiment.json")).unwrap());
+    let rows = v["reference"]["rows"].as_array().unwrap();
+    assert_eq!(v["reference"]["reference"], "paper-fig3b");
+    assert_eq!(rows.len(), 8);
+    assert_eq!(rows[7]["primos_reference"], 18);
+    // "here": the fewest PriMos components on the curve with NRMSE ≤ the row's, by hand
+    let curve: Vec<(u64, f64)> = v["evaluation"]["primos"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r["params"].as_u64().unwrap(), r["nrmse"].as_f64().unwrap()))
+        .collect();
+    for r in rows {
+        let e = r["nrmse"].as_f64().unwrap();
+        let fewest = curve.iter().filter(|p| p.1 <= e).map(|p| p.0).min();
+        assert_eq!(r["primos"].as_u64(), fewest, "{r}");
+    }
+    let svg = std::fs::read_to_string(out_dir.join("fig3.svg")).unwrap();
+    assert!(svg.contains("PriMos, paper-fig3b") && svg.contains("CPCA, paper-fig3b"));
+    let bad = primos(&["experiment", d, "--reference", "fig9", "--out", o]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("paper-fig3b"), "{}", stderr(&bad));
+}
+
+#[test]
+fn figures_write_the_variance_figure_and_the_samples_comparison() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 6);
+    let out_dir = dir.path().join("out");
+    let d = dir.path().to_str().unwrap();
+    let o = out_dir.to_str().unwrap();
+    let out = primos(&[
+        "figures",
+        d,
+        "--basis",
+        "8",
+        "--components",
+        "1,3",
+        "--samples",
+        "12",
+        "--steps",
+        "50",
+        "--out",
+        o,
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains("leave the demonstrations' envelope"));
+    let v = json(&std::fs::read_to_string(out_dir.join("variance.json")).unwrap());
+    let bands = v["bands"].as_array().unwrap();
+    let names: Vec<&str> = bands.iter().map(|b| b["name"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        ["ProMP", "Pro-PriMos, n_c = 1", "Pro-PriMos, n_c = 3"]
+    );
+    let values: Vec<u64> = bands
+        .iter()
+        .map(|b| b["covariance_values"].as_u64().unwrap())
+        .collect();
+    assert_eq!(values, [16 * 16, 1, 9], "(n·d)², then n_c²");
+    assert_eq!(v["dofs"].as_array().unwrap().len(), 2);
+    assert_eq!(bands[0]["std"].as_array().unwrap().len(), 50);
+    let s = json(&std::fs::read_to_string(out_dir.join("samples.json")).unwrap());
+    let methods = s["methods"].as_array().unwrap();
+    assert_eq!(methods.len(), 3);
+    for m in methods {
+        assert_eq!(m["trajectories"].as_array().unwrap().len(), 12);
+        let outside: Vec<f64> = m["outside"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let any = m["outside_any"].as_f64().unwrap();
+        assert!(outside.iter().all(|&x| (0.0..=any).contains(&x)) && any <= 1.0);
+    }
+    // the envelope at phase 0 and 1: the demonstrations' first and last rows, read here
+    let (mut first, mut last) = (vec![], vec![]);
+    for i in 0..6 {
+        let text = std::fs::read_to_string(dir.path().join(format!("demo_{i:03}.csv"))).unwrap();
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').skip(1).map(|c| c.parse().unwrap()).collect())
+            .collect();
+        first.push(rows[0].clone());
+        last.push(rows[rows.len() - 1].clone());
+    }
+    let dofs: Vec<&str> = s["dofs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap())
+        .collect();
+    for (c, name) in dofs.iter().enumerate() {
+        let j = ["shoulder", "elbow"]
+            .iter()
+            .position(|n| n == name)
+            .unwrap();
+        for (k, rows) in [(0, &first), (49, &last)] {
+            let lo = rows.iter().map(|r| r[j]).fold(f64::INFINITY, f64::min);
+            let hi = rows.iter().map(|r| r[j]).fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(s["envelope_min"][k][c].as_f64().unwrap(), lo);
+            assert_eq!(s["envelope_max"][k][c].as_f64().unwrap(), hi);
+        }
+    }
+    for f in ["variance.svg", "variance.png", "samples.svg", "samples.png"] {
+        assert!(out_dir.join(f).is_file(), "{f}");
+    }
+    let bad = primos(&["figures", d, "--dofs", "knee", "--out", o]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("'knee'") && stderr(&bad).contains("shoulder"));
 }
 
 #[test]

@@ -6,8 +6,10 @@ mod args;
 mod editor;
 mod eval;
 mod experiment;
+mod figures;
 mod fit;
 mod plot;
+mod plot_bands;
 #[cfg(feature = "render")]
 mod record;
 mod reference;
@@ -73,6 +75,9 @@ enum Command {
     /// The paper's comparison: parameters against NRMSE for PriMos and a full CPCA grid, plus the
     /// leave-one-out curve, written as JSON and SVG/PNG plots.
     Experiment(experiment::ExperimentArgs),
+    /// The paper's other figures: mean ± 2σ of chosen DoFs for Pro-PriMos against the ProMP,
+    /// and their samples beside each other against the demonstrations' envelope (JSON, SVG, PNG).
+    Figures(figures::FiguresArgs),
     /// Forward kinematics of a URDF: the world position of every link, as JSON.
     Fk(robot::FkArgs),
     /// Draw a URDF robot headless (software rendering works) and write a PNG image, or record it
@@ -152,6 +157,7 @@ pub fn main() -> ExitCode {
         Some(Command::Fit(a)) => fit::run(&a),
         Some(Command::Sample(a)) => sample::run(&a),
         Some(Command::Experiment(a)) => experiment::run(&a),
+        Some(Command::Figures(a)) => figures::run(&a),
         Some(Command::Fk(a)) => robot::fk(&a),
         #[cfg(feature = "render")]
         Some(Command::Render(a)) => robot::render(&a),

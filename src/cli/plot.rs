@@ -48,7 +48,7 @@ fn register_font() {
     });
 }
 
-fn plot_error(file: &Path, e: impl std::fmt::Display) -> CliError {
+pub(super) fn plot_error(file: &Path, e: impl std::fmt::Display) -> CliError {
     CliError::Plot {
         file: file.display().to_string(),
         reason: e.to_string(),
@@ -56,7 +56,7 @@ fn plot_error(file: &Path, e: impl std::fmt::Display) -> CliError {
 }
 
 /// Draws with an SVG or a PNG backend depending on the extension.
-fn with_backend(
+pub(super) fn with_backend(
     file: &Path,
     draw: impl Fn(DrawingArea<SVGBackend, Shift>) -> Result<(), String>,
     draw_png: impl Fn(DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
@@ -76,7 +76,7 @@ fn with_backend(
 
 type Chart<'a, DB, X, Y> = ChartContext<'a, DB, Cartesian2d<X, Y>>;
 
-fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
+pub(super) fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
     chart: &mut Chart<'a, DB, X, Y>,
     position: SeriesLabelPosition,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {

@@ -1,0 +1,148 @@
+//! How sampled movements compare with the demonstrations (the paper's Table I compares 40
+//! samples of a ProMP with 40 of Pro-PriMos): the demonstrations' envelope on a common phase
+//! grid (each demonstration on its own phase z = (t − t₁)/(t_T − t₁), linearly interpolated), the
+//! range each DoF covers, and the share of samples that leave the envelope.
+
+use nalgebra::DMatrix;
+
+use super::basis::phases;
+use super::dataset::Dataset;
+
+/// Per step and DoF, the lowest and highest value of any demonstration at that phase.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Envelope {
+    pub min: DMatrix<f64>,
+    pub max: DMatrix<f64>,
+}
+
+/// The value of one DoF of a demonstration at phase `z`, linear between its own phases.
+fn at_phase(z_demo: &[f64], column: &[f64], z: f64) -> f64 {
+    let k = z_demo.partition_point(|&p| p < z);
+    if k == 0 {
+        return column[0];
+    }
+    if k >= z_demo.len() {
+        return column[column.len() - 1];
+    }
+    let (z0, z1) = (z_demo[k - 1], z_demo[k]);
+    let w = if z1 > z0 { (z - z0) / (z1 - z0) } else { 1.0 };
+    column[k - 1] + w * (column[k] - column[k - 1])
+}
+
+impl Envelope {
+    /// The envelope of every demonstration of `dataset` at the phases `grid`.
+    pub fn of(dataset: &Dataset, grid: &[f64]) -> Self {
+        let d = dataset.dof_count();
+        let mut min = DMatrix::from_element(grid.len(), d, f64::INFINITY);
+        let mut max = DMatrix::from_element(grid.len(), d, f64::NEG_INFINITY);
+        for demo in dataset.demos() {
+            let z = phases(demo.t());
+            for j in 0..d {
+                let column = demo.q().column(j);
+                let column = column.as_slice();
+                for (k, &zk) in grid.iter().enumerate() {
+                    let v = at_phase(&z, column, zk);
+                    min[(k, j)] = min[(k, j)].min(v);
+                    max[(k, j)] = max[(k, j)].max(v);
+                }
+            }
+        }
+        Self { min, max }
+    }
+}
+
+/// How a set of sampled trajectories (each steps × DoFs, on the envelope's grid) spreads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleSpread {
+    /// Per DoF: the highest value minus the lowest, over every sample and step.
+    pub range: Vec<f64>,
+    /// Per DoF: the share of samples below the envelope's minimum or above its maximum at some
+    /// step.
+    pub outside: Vec<f64>,
+    /// The share of samples that leave the envelope in some DoF.
+    pub outside_any: f64,
+}
+
+/// The spread of `samples` against `envelope` (same grid and DoFs).
+pub fn spread(samples: &[DMatrix<f64>], envelope: &Envelope) -> SampleSpread {
+    let d = envelope.min.ncols();
+    let mut lo = vec![f64::INFINITY; d];
+    let mut hi = vec![f64::NEG_INFINITY; d];
+    let mut outside = vec![0usize; d];
+    let mut outside_any = 0usize;
+    for q in samples {
+        let mut any = false;
+        for j in 0..d {
+            let mut out = false;
+            for k in 0..q.nrows() {
+                let v = q[(k, j)];
+                lo[j] = lo[j].min(v);
+                hi[j] = hi[j].max(v);
+                out |= v < envelope.min[(k, j)] || v > envelope.max[(k, j)];
+            }
+            outside[j] += usize::from(out);
+            any |= out;
+        }
+        outside_any += usize::from(any);
+    }
+    let share = |c: usize| {
+        if samples.is_empty() {
+            0.0
+        } else {
+            c as f64 / samples.len() as f64
+        }
+    };
+    SampleSpread {
+        range: lo.iter().zip(&hi).map(|(l, h)| (h - l).max(0.0)).collect(),
+        outside: outside.into_iter().map(share).collect(),
+        outside_any: share(outside_any),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Demonstration;
+
+    fn dataset() -> Dataset {
+        // two demonstrations of one DoF on different time stamps
+        let a = Demonstration::new(
+            "a",
+            vec![0.0, 1.0, 2.0],
+            DMatrix::from_column_slice(3, 1, &[0.0, 2.0, 0.0]),
+        )
+        .unwrap();
+        let b = Demonstration::new(
+            "b",
+            vec![10.0, 14.0],
+            DMatrix::from_column_slice(2, 1, &[1.0, -1.0]),
+        )
+        .unwrap();
+        Dataset::new(vec!["x".into()], vec![a, b]).unwrap()
+    }
+
+    #[test]
+    fn the_envelope_by_hand() {
+        // at z = 0: a 0, b 1; z = 0.25: a 1, b 0.5; z = 0.5: a 2, b 0; z = 1: a 0, b −1
+        let e = Envelope::of(&dataset(), &[0.0, 0.25, 0.5, 1.0]);
+        assert_eq!(e.min.as_slice(), &[0.0, 0.5, 0.0, -1.0]);
+        assert_eq!(e.max.as_slice(), &[1.0, 1.0, 2.0, 0.0]);
+    }
+
+    #[test]
+    fn range_and_the_share_outside() {
+        let e = Envelope::of(&dataset(), &[0.0, 0.5, 1.0]);
+        // inside; above at z = 0.5 (2.5 > 2); below at z = 1 (−1.5 < −1); on the bounds
+        let samples = [
+            DMatrix::from_column_slice(3, 1, &[0.5, 1.0, -0.5]),
+            DMatrix::from_column_slice(3, 1, &[0.5, 2.5, -0.5]),
+            DMatrix::from_column_slice(3, 1, &[0.5, 1.0, -1.5]),
+            DMatrix::from_column_slice(3, 1, &[1.0, 0.0, 0.0]),
+        ];
+        let s = spread(&samples, &e);
+        assert_eq!(s.range, vec![4.0]);
+        assert_eq!(s.outside, vec![0.5]);
+        assert_eq!(s.outside_any, 0.5);
+        assert_eq!(spread(&[], &e).outside_any, 0.0);
+    }
+}
