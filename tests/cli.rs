@@ -278,6 +278,68 @@ fn experiment_draws_and_compares_the_papers_points() {
 }
 
 #[test]
+fn standardize_equals_evaluating_standardised_files() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 5);
+    // the same demonstrations standardised here, per DoF over every file
+    let files: Vec<Vec<Vec<f64>>> = (0..5)
+        .map(|i| {
+            std::fs::read_to_string(dir.path().join(format!("demo_{i:03}.csv")))
+                .unwrap()
+                .lines()
+                .skip(1)
+                .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+                .collect()
+        })
+        .collect();
+    let all: Vec<&Vec<f64>> = files.iter().flatten().collect();
+    let n = all.len() as f64;
+    let stats: Vec<(f64, f64)> = (1..3)
+        .map(|j| {
+            let m = all.iter().map(|r| r[j]).sum::<f64>() / n;
+            let v = all.iter().map(|r| (r[j] - m).powi(2)).sum::<f64>() / n;
+            (m, v.sqrt())
+        })
+        .collect();
+    let std_dir = dir.path().join("standardised");
+    std::fs::create_dir(&std_dir).unwrap();
+    for (i, rows) in files.iter().enumerate() {
+        let mut text = String::from("t,shoulder,elbow\n");
+        for r in rows {
+            let z = |j: usize| (r[j] - stats[j - 1].0) / stats[j - 1].1;
+            text.push_str(&format!("{},{},{}\n", r[0], z(1), z(2)));
+        }
+        std::fs::write(std_dir.join(format!("demo_{i:03}.csv")), text).unwrap();
+    }
+    let eval = |args: &[&str]| json(&stdout(&primos(args)));
+    let flag = eval(&[
+        "eval",
+        dir.path().to_str().unwrap(),
+        "--basis",
+        "6",
+        "--standardize",
+    ]);
+    let files = eval(&["eval", std_dir.to_str().unwrap(), "--basis", "6"]);
+    let plain = eval(&["eval", dir.path().to_str().unwrap(), "--basis", "6"]);
+    let close = |a: &serde_json::Value, b: &serde_json::Value| {
+        (a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < 1e-9
+    };
+    assert!(close(&flag["promp"]["nrmse"], &files["promp"]["nrmse"]));
+    for (a, b) in flag["primos"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(files["primos"].as_array().unwrap())
+    {
+        assert!(close(&a["nrmse"], &b["nrmse"]), "{a} {b}");
+    }
+    assert!(!close(
+        &flag["primos"][0]["nrmse"],
+        &plain["primos"][0]["nrmse"]
+    ));
+}
+
+#[test]
 fn figures_write_the_variance_figure_and_the_samples_comparison() {
     let dir = tempfile::tempdir().unwrap();
     write_demos(dir.path(), 6);

@@ -82,7 +82,7 @@ fn count(v: &serde_json::Value) -> String {
 #[test]
 fn the_document_has_its_checked_tables() {
     let tables = checked_tables();
-    assert_eq!(tables.len(), 2, "{tables:?}");
+    assert_eq!(tables.len(), 3, "{tables:?}");
     assert_eq!(tables[0].1.len(), 8);
     assert!(tables[1].1.len() >= 5);
 }

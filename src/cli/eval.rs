@@ -34,6 +34,10 @@ pub struct EvalArgs {
         requires = "cpca_latent"
     )]
     cpca_basis: Option<Vec<usize>>,
+    /// Standardise every DoF over the whole set first ((q − mean) / std per DoF), so that fits
+    /// and NRMSE weigh every DoF alike whatever its unit.
+    #[arg(long)]
+    standardize: bool,
     /// Add the demonstration inspector's table: per demonstration its training and held-out
     /// error, outlier score and flag, Mahalanobis distance and α (see the README).
     #[arg(long)]
@@ -54,6 +58,11 @@ struct EvalDoc<'a> {
 pub fn run(a: &EvalArgs) -> Result<(), CliError> {
     let params = a.data.params()?;
     let dataset = a.data.load()?;
+    let dataset = if a.standardize {
+        dataset.standardized()?
+    } else {
+        dataset
+    };
     let request = EvalRequest {
         components: a.components.clone(),
         loo: a.loo,

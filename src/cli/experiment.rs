@@ -33,6 +33,10 @@ pub struct ExperimentArgs {
     /// CPCA basis sizes n of the grid. Default: 2,3,4,5,6,8,10,12,15,20,25,30.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     cpca_basis: Option<Vec<usize>>,
+    /// Standardise every DoF over the whole set first ((q − mean) / std per DoF), so that fits
+    /// and NRMSE weigh every DoF alike whatever its unit.
+    #[arg(long)]
+    standardize: bool,
     /// Skip the leave-one-out curve.
     #[arg(long)]
     no_loo: bool,
@@ -77,6 +81,11 @@ fn front(points: impl IntoIterator<Item = (usize, f64)>) -> Vec<FrontPoint> {
 pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     let params = a.data.params()?;
     let dataset = a.data.load()?;
+    let dataset = if a.standardize {
+        dataset.standardized()?
+    } else {
+        dataset
+    };
     let d = dataset.dof_count();
     let dim = params.basis() * d;
     let k_max = a.max_components.unwrap_or(dim.min(30)).min(dim).max(1);

@@ -183,6 +183,52 @@ impl Dataset {
         Self::new(self.dofs, demos)
     }
 
+    /// Every DoF standardised over the whole set: q′ = (q − m_j) / s_j with m_j, s_j the mean
+    /// and population standard deviation of every value of DoF j (a DoF that does not vary — its
+    /// spread below 1e-9 of the largest DoF's, i.e. round-off — is only centred). Fits and NRMSE on the result weigh every DoF alike, whatever its unit —
+    /// the per-channel standardisation a user may choose before a comparison.
+    pub fn standardized(&self) -> Result<Self> {
+        let d = self.dof_count();
+        let count = self.total_frames() as f64;
+        let mut mean = vec![0.0; d];
+        for demo in &self.demos {
+            for j in 0..d {
+                mean[j] += demo.q.column(j).sum();
+            }
+        }
+        mean.iter_mut().for_each(|m| *m /= count);
+        let mut var = vec![0.0; d];
+        for demo in &self.demos {
+            for j in 0..d {
+                var[j] += demo
+                    .q
+                    .column(j)
+                    .iter()
+                    .map(|v| (v - mean[j]).powi(2))
+                    .sum::<f64>();
+            }
+        }
+        // a DoF whose spread is round-off next to the others' (1e-9 of the largest) does not vary
+        let spread: Vec<f64> = var.iter().map(|v| (v / count).sqrt()).collect();
+        let largest = spread.iter().copied().fold(0.0, f64::max);
+        let scale: Vec<f64> = spread
+            .iter()
+            .map(|&s| if s > 1e-9 * largest { s } else { 1.0 })
+            .collect();
+        let demos = self
+            .demos
+            .iter()
+            .map(|demo| Demonstration {
+                name: demo.name.clone(),
+                t: demo.t.clone(),
+                q: DMatrix::from_fn(demo.q.nrows(), d, |r, j| {
+                    (demo.q[(r, j)] - mean[j]) / scale[j]
+                }),
+            })
+            .collect();
+        Self::new(self.dofs.clone(), demos)
+    }
+
     /// First value of the dataset (used to report a constant dataset).
     pub(crate) fn first_value(&self) -> f64 {
         self.demos[0].q[(0, 0)]
@@ -204,6 +250,55 @@ fn two_pass_std(demos: &[Demonstration]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn standardising_by_hand() {
+        // DoF a: 1, 3 | 5 → mean 3, var (4 + 0 + 4)/3 = 8/3; DoF b constant 7 → only centred
+        let d1 = Demonstration::new(
+            "1",
+            vec![0.0, 1.0],
+            DMatrix::from_row_slice(2, 2, &[1.0, 7.0, 3.0, 7.0]),
+        )
+        .unwrap();
+        let d2 = Demonstration::new(
+            "2",
+            vec![0.0, 2.0, 3.0],
+            DMatrix::from_row_slice(3, 2, &[5.0, 7.0, 3.0, 7.0, 3.0, 7.0]),
+        )
+        .unwrap();
+        let ds = Dataset::new(vec!["a".into(), "b".into()], vec![d1, d2]).unwrap();
+        let st = ds.standardized().unwrap();
+        // a: 1, 3, 5, 3, 3 → mean 3, var (4 + 0 + 4 + 0 + 0)/5 = 1.6
+        let s = 1.6f64.sqrt();
+        let a: Vec<f64> = st
+            .demos()
+            .iter()
+            .flat_map(|d| d.q().column(0).iter().copied().collect::<Vec<_>>())
+            .collect();
+        let expected = [-2.0 / s, 0.0, 2.0 / s, 0.0, 0.0];
+        for (x, e) in a.iter().zip(expected) {
+            assert!((x - e).abs() < 1e-15, "{a:?}");
+        }
+        assert!(
+            st.demos()
+                .iter()
+                .all(|d| d.q().column(1).iter().all(|&v| v == 0.0))
+        );
+        assert_eq!(st.demos()[1].t(), &[0.0, 2.0, 3.0]);
+        assert_eq!(st.dofs(), ds.dofs());
+        // round-off in a constant DoF is not blown up to unit spread
+        let d3 = Demonstration::new(
+            "3",
+            vec![0.0, 1.0],
+            DMatrix::from_row_slice(2, 2, &[1.0, 0.1, 5.0, 0.1 + 1e-16]),
+        )
+        .unwrap();
+        let st = Dataset::new(vec!["a".into(), "b".into()], vec![d3])
+            .unwrap()
+            .standardized()
+            .unwrap();
+        assert!(st.demos()[0].q().column(1).iter().all(|v| v.abs() < 1e-15));
+    }
 
     #[test]
     fn rejects_bad_demonstrations() {
