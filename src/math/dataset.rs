@@ -190,17 +190,19 @@ impl Dataset {
     pub fn standardized(&self) -> Result<Self> {
         let d = self.dof_count();
         let count = self.total_frames() as f64;
-        let mut mean = vec![0.0; d];
-        for demo in &self.demos {
-            for j in 0..d {
-                mean[j] += demo.q.column(j).sum();
-            }
-        }
-        mean.iter_mut().for_each(|m| *m /= count);
+        let mean: Vec<f64> = (0..d)
+            .map(|j| {
+                self.demos
+                    .iter()
+                    .map(|demo| demo.q.column(j).sum())
+                    .sum::<f64>()
+                    / count
+            })
+            .collect();
         let mut var = vec![0.0; d];
         for demo in &self.demos {
-            for j in 0..d {
-                var[j] += demo
+            for (j, v) in var.iter_mut().enumerate() {
+                *v += demo
                     .q
                     .column(j)
                     .iter()
