@@ -206,7 +206,7 @@ impl Dataset {
                     .q
                     .column(j)
                     .iter()
-                    .map(|v| (v - mean[j]).powi(2))
+                    .map(|x| (x - mean[j]).powi(2))
                     .sum::<f64>();
             }
         }
