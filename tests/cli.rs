@@ -340,6 +340,74 @@ fn standardize_equals_evaluating_standardised_files() {
 }
 
 #[test]
+fn nrmse_per_dof_is_a_choice_and_pooled_stays_the_spec_output() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 5);
+    let d = dir.path().to_str().unwrap();
+    let eval = |args: &[&str]| json(&stdout(&primos(args)));
+    let pooled = eval(&[
+        "eval",
+        d,
+        "--basis",
+        "6",
+        "--loo",
+        "--cpca-latent",
+        "1",
+        "--cpca-basis",
+        "4",
+    ]);
+    assert!(
+        pooled.get("nrmse").is_none(),
+        "the SPEC's output has no such field"
+    );
+    let per_dof = eval(&[
+        "eval",
+        d,
+        "--basis",
+        "6",
+        "--loo",
+        "--cpca-latent",
+        "1",
+        "--cpca-basis",
+        "4",
+        "--nrmse",
+        "per-dof",
+    ]);
+    assert_eq!(per_dof["nrmse"], "per-dof");
+    let f = |v: &serde_json::Value| v.as_f64().unwrap();
+    assert_ne!(
+        f(&per_dof["primos"][0]["nrmse"]),
+        f(&pooled["primos"][0]["nrmse"])
+    );
+    assert!(per_dof["primos"][0]["loo_nrmse"].as_f64().is_some());
+    assert!(per_dof["cpca"][0]["nrmse"].as_f64().is_some());
+    // with one DoF the two measures are one
+    let one = |how: &str| {
+        eval(&[
+            "eval",
+            d,
+            "--basis",
+            "6",
+            "--columns",
+            "elbow",
+            "--loo",
+            "--nrmse",
+            how,
+        ])
+    };
+    let (a, b) = (one("pooled"), one("per-dof"));
+    for key in ["nrmse", "loo_nrmse"] {
+        assert!(
+            (f(&a["primos"][1][key]) - f(&b["primos"][1][key])).abs() < 1e-12,
+            "{key}"
+        );
+    }
+    assert!((f(&a["promp"]["nrmse"]) - f(&b["promp"]["nrmse"])).abs() < 1e-12);
+    let bad = primos(&["eval", d, "--nrmse", "median"]);
+    assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
 fn figures_write_the_variance_figure_and_the_samples_comparison() {
     let dir = tempfile::tempdir().unwrap();
     write_demos(dir.path(), 6);

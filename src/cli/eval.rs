@@ -34,6 +34,10 @@ pub struct EvalArgs {
         requires = "cpca_latent"
     )]
     cpca_basis: Option<Vec<usize>>,
+    /// How errors become an NRMSE: pooled (SPEC §7: RMSE over every entry / std of every entry)
+    /// or per-dof (the mean over the DoFs that vary of RMSE_j / std_j).
+    #[arg(long, value_name = "HOW", default_value = "pooled")]
+    nrmse: super::NrmseArg,
     /// Standardise every DoF over the whole set first ((q − mean) / std per DoF), so that fits
     /// and NRMSE weigh every DoF alike whatever its unit.
     #[arg(long)]
@@ -67,6 +71,7 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         components: a.components.clone(),
         loo: a.loo,
         cpca: a.cpca_latent.clone().zip(a.cpca_basis.clone()),
+        normalisation: a.nrmse.into(),
     };
     let report = evaluate(&dataset, &params, &request)?;
     let per_demo = match a.per_demo {

@@ -33,6 +33,10 @@ pub struct ExperimentArgs {
     /// CPCA basis sizes n of the grid. Default: 2,3,4,5,6,8,10,12,15,20,25,30.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     cpca_basis: Option<Vec<usize>>,
+    /// How errors become an NRMSE: pooled (SPEC §7: RMSE over every entry / std of every entry)
+    /// or per-dof (the mean over the DoFs that vary of RMSE_j / std_j).
+    #[arg(long, value_name = "HOW", default_value = "pooled")]
+    nrmse: super::NrmseArg,
     /// Standardise every DoF over the whole set first ((q − mean) / std per DoF), so that fits
     /// and NRMSE weigh every DoF alike whatever its unit.
     #[arg(long)]
@@ -108,13 +112,20 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
             components: Some((1..=k_max).collect()),
             loo: !a.no_loo && dataset.len() >= 2,
             cpca: None,
+            normalisation: a.nrmse.into(),
         },
     )?;
     bar.inc(1);
     let mut cpca: Vec<CpcaRow> = Vec::new();
     for &n in &bases {
         bar.set_message(format!("CPCA with {n} basis functions"));
-        cpca.extend(cpca_rows(&dataset, &latents, &[n], params.ridge())?);
+        cpca.extend(cpca_rows(
+            &dataset,
+            &latents,
+            &[n],
+            params.ridge(),
+            a.nrmse.into(),
+        )?);
         bar.inc(1);
     }
     bar.set_message("per-demonstration errors");

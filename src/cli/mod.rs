@@ -90,6 +90,24 @@ enum Command {
     Editor(editor::EditorArgs),
 }
 
+/// `--nrmse`: how eval and experiment turn errors into an NRMSE.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum NrmseArg {
+    /// SPEC §7: RMSE over every entry / std of every entry of the set.
+    Pooled,
+    /// The mean over the DoFs that vary of RMSE_j / std_j.
+    PerDof,
+}
+
+impl From<NrmseArg> for crate::math::per_dof::Normalisation {
+    fn from(a: NrmseArg) -> Self {
+        match a {
+            NrmseArg::Pooled => Self::Pooled,
+            NrmseArg::PerDof => Self::PerDof,
+        }
+    }
+}
+
 /// Options shared by every command that reads demonstrations.
 #[derive(Args, Debug, Clone)]
 pub struct DataArgs {

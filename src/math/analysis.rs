@@ -219,6 +219,7 @@ mod tests {
                 components: Some((1..=8).collect()),
                 loo: true,
                 cpca: Some(((1..=3).collect(), vec![3, 5])),
+                normalisation: Default::default(),
             },
         )
         .unwrap();

@@ -122,16 +122,17 @@ impl Cpca {
         x
     }
 
-    /// Squared errors of one demonstration for every k = 1..=k_max at one basis size n: the
-    /// latent fit is linear per coordinate, so q̂_k = q̂_{k−1} + (Φw_k)v_kᵀ is built one rank at
-    /// a time.
-    fn errors_by_latent(
+    /// The residual q − q̂_k of one demonstration for every k = 1..=k_max at one basis size n,
+    /// handed to `visit` in turn: the latent fit is linear per coordinate, so
+    /// q̂_k = q̂_{k−1} + (Φw_k)v_kᵀ is built one rank at a time.
+    pub(crate) fn residuals_by_latent(
         &self,
         demo: &Demonstration,
         k_max: usize,
         basis: usize,
         ridge: f64,
-    ) -> Result<Vec<SquaredError>> {
+        mut visit: impl FnMut(&DMatrix<f64>),
+    ) -> Result<()> {
         let d = self.mean.len();
         let params = FitParams::new(basis, None, ridge)?;
         let phi = RbfBasis::new(&params).matrix(&phases(demo.t()));
@@ -142,7 +143,6 @@ impl Cpca {
         let fitted = &phi * w; // T×k_max latent reconstructions
         // residual r = q − x̄ − Σ_{c<k} (Φw_c)v_cᵀ, updated one rank at a time
         let mut residual = self.centred(demo);
-        let mut out = Vec::with_capacity(k_max);
         for c in 0..k_max {
             let l = fitted.column(c);
             let v = self.directions.column(c);
@@ -150,11 +150,26 @@ impl Cpca {
                 let vj = v[j];
                 residual.column_mut(j).axpy(-vj, &l, 1.0);
             }
-            out.push(SquaredError {
-                sum: residual.iter().map(|x| x * x).sum(),
-                count: residual.len(),
-            });
+            visit(&residual);
         }
+        Ok(())
+    }
+
+    /// Squared errors of one demonstration for every k = 1..=k_max at one basis size n.
+    fn errors_by_latent(
+        &self,
+        demo: &Demonstration,
+        k_max: usize,
+        basis: usize,
+        ridge: f64,
+    ) -> Result<Vec<SquaredError>> {
+        let mut out = Vec::with_capacity(k_max);
+        self.residuals_by_latent(demo, k_max, basis, ridge, |r| {
+            out.push(SquaredError {
+                sum: r.iter().map(|x| x * x).sum(),
+                count: r.len(),
+            });
+        })?;
         Ok(out)
     }
 

@@ -183,11 +183,10 @@ impl Dataset {
         Self::new(self.dofs, demos)
     }
 
-    /// Every DoF standardised over the whole set: q′ = (q − m_j) / s_j with m_j, s_j the mean
-    /// and population standard deviation of every value of DoF j (a DoF that does not vary — its
-    /// spread below 1e-9 of the largest DoF's, i.e. round-off — is only centred). Fits and NRMSE on the result weigh every DoF alike, whatever its unit —
-    /// the per-channel standardisation a user may choose before a comparison.
-    pub fn standardized(&self) -> Result<Self> {
+    /// Per DoF the mean and the population standard deviation of every value of it in the set;
+    /// the deviation is `None` for a DoF that does not vary (its spread below 1e-9 of the
+    /// largest DoF's: round-off).
+    pub fn dof_spreads(&self) -> (Vec<f64>, Vec<Option<f64>>) {
         let d = self.dof_count();
         let count = self.total_frames() as f64;
         let mean: Vec<f64> = (0..d)
@@ -199,24 +198,38 @@ impl Dataset {
                     / count
             })
             .collect();
-        let mut var = vec![0.0; d];
-        for demo in &self.demos {
-            for (j, v) in var.iter_mut().enumerate() {
-                *v += demo
-                    .q
-                    .column(j)
+        let spread: Vec<f64> = (0..d)
+            .map(|j| {
+                let squares: f64 = self
+                    .demos
                     .iter()
-                    .map(|x| (x - mean[j]).powi(2))
-                    .sum::<f64>();
-            }
-        }
-        // a DoF whose spread is round-off next to the others' (1e-9 of the largest) does not vary
-        let spread: Vec<f64> = var.iter().map(|v| (v / count).sqrt()).collect();
-        let largest = spread.iter().copied().fold(0.0, f64::max);
-        let scale: Vec<f64> = spread
-            .iter()
-            .map(|&s| if s > 1e-9 * largest { s } else { 1.0 })
+                    .map(|demo| {
+                        demo.q
+                            .column(j)
+                            .iter()
+                            .map(|x| (x - mean[j]).powi(2))
+                            .sum::<f64>()
+                    })
+                    .sum();
+                (squares / count).sqrt()
+            })
             .collect();
+        let largest = spread.iter().copied().fold(0.0, f64::max);
+        let spread = spread
+            .into_iter()
+            .map(|s| (s > 1e-9 * largest).then_some(s))
+            .collect();
+        (mean, spread)
+    }
+
+    /// Every DoF standardised over the whole set: q′ = (q − m_j) / s_j with m_j, s_j the mean
+    /// and population standard deviation of every value of DoF j ([`Self::dof_spreads`]; a DoF
+    /// that does not vary is only centred). Fits and NRMSE on the result weigh every DoF alike,
+    /// whatever its unit — the per-channel standardisation a user may choose before a comparison.
+    pub fn standardized(&self) -> Result<Self> {
+        let d = self.dof_count();
+        let (mean, spread) = self.dof_spreads();
+        let scale: Vec<f64> = spread.iter().map(|s| s.unwrap_or(1.0)).collect();
         let demos = self
             .demos
             .iter()

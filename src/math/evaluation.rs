@@ -10,6 +10,7 @@ use super::inspect::{DemoRow, Inspection};
 use super::loo::loo_nrmse;
 use super::nrmse::{primos_nrmse, promp_nrmse};
 use super::params::FitParams;
+use super::per_dof::{self, Normalisation};
 use super::primos::PrincipalMovements;
 use super::promp::ProMp;
 
@@ -51,6 +52,9 @@ pub struct Evaluation {
     pub basis: usize,
     pub width: f64,
     pub ridge: f64,
+    /// Written only when not SPEC §7's pooled NRMSE ("per-dof").
+    #[serde(rename = "nrmse", skip_serializing_if = "Option::is_none")]
+    pub normalisation: Option<&'static str>,
     pub promp: PrompRow,
     pub primos: Vec<PrimosRow>,
     pub cpca: Vec<CpcaRow>,
@@ -90,6 +94,8 @@ pub struct EvalRequest {
     pub loo: bool,
     /// (latent k list, basis n list); every pair with k ≤ d.
     pub cpca: Option<(Vec<usize>, Vec<usize>)>,
+    /// How errors become an NRMSE: pooled (SPEC §7, the default) or per DoF.
+    pub normalisation: Normalisation,
 }
 
 /// The component list actually used: the explicit one, or the defaults capped at n·d.
@@ -124,11 +130,16 @@ pub fn evaluate(
     let promp = ProMp::fit(dataset, params)?;
     let pm = PrincipalMovements::fit(&promp);
     let components = component_list(request.components.as_deref(), promp.weight_dim())?;
-    let nrmse = primos_nrmse(dataset, &promp, &pm, &components)?;
-    let loo = if request.loo {
-        Some(loo_nrmse(dataset, &promp, &components)?)
+    let per_dof = request.normalisation == Normalisation::PerDof;
+    let nrmse = if per_dof {
+        per_dof::primos_nrmse(dataset, &promp, &pm, &components)?
     } else {
-        None
+        primos_nrmse(dataset, &promp, &pm, &components)?
+    };
+    let loo = match (request.loo, per_dof) {
+        (false, _) => None,
+        (true, false) => Some(loo_nrmse(dataset, &promp, &components)?),
+        (true, true) => Some(per_dof::loo_nrmse(dataset, &promp, &components)?),
     };
     let primos = components
         .iter()
@@ -143,7 +154,18 @@ pub fn evaluate(
         .collect();
     let cpca = match &request.cpca {
         None => Vec::new(),
-        Some((latents, bases)) => cpca_rows(dataset, latents, bases, params.ridge())?,
+        Some((latents, bases)) => cpca_rows(
+            dataset,
+            latents,
+            bases,
+            params.ridge(),
+            request.normalisation,
+        )?,
+    };
+    let promp_nrmse = if per_dof {
+        per_dof::promp_nrmse(dataset, &promp)?
+    } else {
+        promp_nrmse(dataset, &promp)?
     };
     Ok(Evaluation {
         demos: dataset.len(),
@@ -152,9 +174,10 @@ pub fn evaluate(
         basis: params.basis(),
         width: params.width(),
         ridge: params.ridge(),
+        normalisation: per_dof.then_some("per-dof"),
         promp: PrompRow {
             params: promp.weight_dim(),
-            nrmse: promp_nrmse(dataset, &promp)?,
+            nrmse: promp_nrmse,
         },
         primos,
         cpca,
@@ -167,9 +190,13 @@ pub fn cpca_rows(
     latents: &[usize],
     bases: &[usize],
     ridge: f64,
+    normalisation: Normalisation,
 ) -> Result<Vec<CpcaRow>> {
     let cpca = Cpca::fit(dataset);
-    let points = cpca.grid(dataset, latents, bases, ridge)?;
+    let points = match normalisation {
+        Normalisation::Pooled => cpca.grid(dataset, latents, bases, ridge)?,
+        Normalisation::PerDof => per_dof::cpca_grid(dataset, &cpca, latents, bases, ridge)?,
+    };
     let mut rows = Vec::with_capacity(points.len());
     for &k in latents.iter().filter(|&&k| k <= dataset.dof_count()) {
         for &n in bases {
@@ -199,6 +226,7 @@ mod tests {
             components: None,
             loo: true,
             cpca: Some((vec![1, 2, 3], vec![4, 6])),
+            normalisation: Normalisation::Pooled,
         };
         let ev = evaluate(&ds, &params, &req).unwrap();
         assert_eq!(

@@ -20,6 +20,7 @@ pub mod loo;
 pub mod nrmse;
 pub(crate) mod parallel;
 pub mod params;
+pub mod per_dof;
 pub mod primos;
 pub mod pro_primos;
 pub mod promp;
