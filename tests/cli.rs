@@ -405,6 +405,12 @@ fn nrmse_per_dof_is_a_choice_and_pooled_stays_the_spec_output() {
     assert!((f(&a["promp"]["nrmse"]) - f(&b["promp"]["nrmse"])).abs() < 1e-12);
     let bad = primos(&["eval", d, "--nrmse", "median"]);
     assert_eq!(bad.status.code(), Some(2));
+    // --resample: every demonstration on T frames
+    let r = eval(&["eval", d, "--basis", "6", "--resample", "20"]);
+    assert_eq!(r["frames"], 5 * 20);
+    let bad = primos(&["eval", d, "--resample", "1"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("--resample 1"), "{}", stderr(&bad));
 }
 
 #[test]

@@ -38,10 +38,8 @@ pub struct EvalArgs {
     /// or per-dof (the mean over the DoFs that vary of RMSE_j / std_j).
     #[arg(long, value_name = "HOW", default_value = "pooled")]
     nrmse: super::NrmseArg,
-    /// Standardise every DoF over the whole set first ((q − mean) / std per DoF), so that fits
-    /// and NRMSE weigh every DoF alike whatever its unit.
-    #[arg(long)]
-    standardize: bool,
+    #[command(flatten)]
+    prep: super::PrepArgs,
     /// Add the demonstration inspector's table: per demonstration its training and held-out
     /// error, outlier score and flag, Mahalanobis distance and α (see the README).
     #[arg(long)]
@@ -62,11 +60,7 @@ struct EvalDoc<'a> {
 pub fn run(a: &EvalArgs) -> Result<(), CliError> {
     let params = a.data.params()?;
     let dataset = a.data.load()?;
-    let dataset = if a.standardize {
-        dataset.standardized()?
-    } else {
-        dataset
-    };
+    let dataset = a.prep.apply(dataset)?;
     let request = EvalRequest {
         components: a.components.clone(),
         loo: a.loo,

@@ -37,10 +37,8 @@ pub struct ExperimentArgs {
     /// or per-dof (the mean over the DoFs that vary of RMSE_j / std_j).
     #[arg(long, value_name = "HOW", default_value = "pooled")]
     nrmse: super::NrmseArg,
-    /// Standardise every DoF over the whole set first ((q − mean) / std per DoF), so that fits
-    /// and NRMSE weigh every DoF alike whatever its unit.
-    #[arg(long)]
-    standardize: bool,
+    #[command(flatten)]
+    prep: super::PrepArgs,
     /// Skip the leave-one-out curve.
     #[arg(long)]
     no_loo: bool,
@@ -85,11 +83,7 @@ fn front(points: impl IntoIterator<Item = (usize, f64)>) -> Vec<FrontPoint> {
 pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     let params = a.data.params()?;
     let dataset = a.data.load()?;
-    let dataset = if a.standardize {
-        dataset.standardized()?
-    } else {
-        dataset
-    };
+    let dataset = a.prep.apply(dataset)?;
     let d = dataset.dof_count();
     let dim = params.basis() * d;
     let k_max = a.max_components.unwrap_or(dim.min(30)).min(dim).max(1);

@@ -108,6 +108,40 @@ impl From<NrmseArg> for crate::math::per_dof::Normalisation {
     }
 }
 
+/// How eval and experiment prepare the demonstrations before the fits (choices a comparison may
+/// make; none by default, as SPEC §7 measures).
+#[derive(Args, Debug, Clone)]
+pub struct PrepArgs {
+    /// Resample every demonstration to T frames evenly spread over its own duration (linear in
+    /// between) first, so that every take weighs alike in a pooled error however long it is.
+    #[arg(long, value_name = "T")]
+    resample: Option<usize>,
+    /// Standardise every DoF over the whole set first ((q − mean) / std per DoF), so that fits
+    /// and NRMSE weigh every DoF alike whatever its unit.
+    #[arg(long)]
+    standardize: bool,
+}
+
+impl PrepArgs {
+    /// The dataset resampled, then standardised, as asked.
+    fn apply(&self, dataset: crate::math::Dataset) -> Result<crate::math::Dataset, CliError> {
+        let dataset = match self.resample {
+            Some(t) if t < 2 => {
+                return Err(CliError::Usage(format!(
+                    "--resample {t}: at least 2 frames are needed"
+                )));
+            }
+            Some(t) => dataset.resampled(t)?,
+            None => dataset,
+        };
+        Ok(if self.standardize {
+            dataset.standardized()?
+        } else {
+            dataset
+        })
+    }
+}
+
 /// Options shared by every command that reads demonstrations.
 #[derive(Args, Debug, Clone)]
 pub struct DataArgs {

@@ -19,6 +19,21 @@ pub fn phases(t: &[f64]) -> Vec<f64> {
     t.iter().map(|&tk| (tk - first) / span).collect()
 }
 
+/// The value of one DoF of a demonstration (`column`, at its phases `z_demo`, increasing) at
+/// phase `z`, linear between its own phases and held at the ends.
+pub fn value_at_phase(z_demo: &[f64], column: &[f64], z: f64) -> f64 {
+    let k = z_demo.partition_point(|&p| p < z);
+    if k == 0 {
+        return column[0];
+    }
+    if k >= z_demo.len() {
+        return column[column.len() - 1];
+    }
+    let (z0, z1) = (z_demo[k - 1], z_demo[k]);
+    let w = if z1 > z0 { (z - z0) / (z1 - z0) } else { 1.0 };
+    column[k - 1] + w * (column[k] - column[k - 1])
+}
+
 /// Evenly spaced phases 0, 1/(T−1), …, 1 for a grid of `steps` points (time modulation, SPEC §5).
 pub fn uniform_phases(steps: usize) -> Vec<f64> {
     match steps {

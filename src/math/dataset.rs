@@ -244,6 +244,36 @@ impl Dataset {
         Self::new(self.dofs.clone(), demos)
     }
 
+    /// Every demonstration resampled to `frames` time stamps evenly spread over its own span
+    /// (its values linear in between): every take then weighs alike in a pooled error, however
+    /// long it was recorded.
+    pub fn resampled(&self, frames: usize) -> Result<Self> {
+        if frames < 2 {
+            return Err(MathError::TooFewFrames {
+                name: "--resample".into(),
+                frames,
+            });
+        }
+        let demos = self
+            .demos
+            .iter()
+            .map(|demo| {
+                let z = super::basis::phases(&demo.t);
+                let grid: Vec<f64> = (0..frames)
+                    .map(|k| k as f64 / (frames - 1) as f64)
+                    .collect();
+                let (t0, t1) = (demo.t[0], demo.t[demo.t.len() - 1]);
+                let t = grid.iter().map(|g| t0 + g * (t1 - t0)).collect();
+                let q = DMatrix::from_fn(frames, demo.q.ncols(), |k, j| {
+                    let column = demo.q.column(j);
+                    super::basis::value_at_phase(&z, column.as_slice(), grid[k])
+                });
+                Demonstration::new(demo.name.clone(), t, q)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Self::new(self.dofs.clone(), demos)
+    }
+
     /// First value of the dataset (used to report a constant dataset).
     pub(crate) fn first_value(&self) -> f64 {
         self.demos[0].q[(0, 0)]
@@ -265,6 +295,24 @@ fn two_pass_std(demos: &[Demonstration]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn resampling_by_hand() {
+        // t = 0, 1, 4 with values 0, 2, 8: five frames over 0…4 are t = 0, 1, 2, 3, 4 with values
+        // 0, 2, 4, 6, 8 (linear between the recorded frames)
+        let d = Demonstration::new(
+            "a",
+            vec![0.0, 1.0, 4.0],
+            DMatrix::from_column_slice(3, 1, &[0.0, 2.0, 8.0]),
+        )
+        .unwrap();
+        let ds = Dataset::new(vec!["x".into()], vec![d]).unwrap();
+        let r = ds.resampled(5).unwrap();
+        assert_eq!(r.demos()[0].t(), &[0.0, 1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(r.demos()[0].q().as_slice(), &[0.0, 2.0, 4.0, 6.0, 8.0]);
+        assert_eq!(r.demos()[0].name(), "a");
+        assert!(ds.resampled(1).is_err());
+    }
 
     #[test]
     fn standardising_by_hand() {

@@ -5,7 +5,7 @@
 
 use nalgebra::DMatrix;
 
-use super::basis::phases;
+use super::basis::{phases, value_at_phase};
 use super::dataset::Dataset;
 
 /// Per step and DoF, the lowest and highest value of any demonstration at that phase.
@@ -13,20 +13,6 @@ use super::dataset::Dataset;
 pub struct Envelope {
     pub min: DMatrix<f64>,
     pub max: DMatrix<f64>,
-}
-
-/// The value of one DoF of a demonstration at phase `z`, linear between its own phases.
-fn at_phase(z_demo: &[f64], column: &[f64], z: f64) -> f64 {
-    let k = z_demo.partition_point(|&p| p < z);
-    if k == 0 {
-        return column[0];
-    }
-    if k >= z_demo.len() {
-        return column[column.len() - 1];
-    }
-    let (z0, z1) = (z_demo[k - 1], z_demo[k]);
-    let w = if z1 > z0 { (z - z0) / (z1 - z0) } else { 1.0 };
-    column[k - 1] + w * (column[k] - column[k - 1])
 }
 
 impl Envelope {
@@ -41,7 +27,7 @@ impl Envelope {
                 let column = demo.q().column(j);
                 let column = column.as_slice();
                 for (k, &zk) in grid.iter().enumerate() {
-                    let v = at_phase(&z, column, zk);
+                    let v = value_at_phase(&z, column, zk);
                     min[(k, j)] = min[(k, j)].min(v);
                     max[(k, j)] = max[(k, j)].max(v);
                 }
