@@ -82,7 +82,7 @@ fn count(v: &serde_json::Value) -> String {
 #[test]
 fn the_document_has_its_checked_tables() {
     let tables = checked_tables();
-    assert_eq!(tables.len(), 3, "{tables:?}");
+    assert_eq!(tables.len(), 4, "{tables:?}");
     assert_eq!(tables[0].1.len(), 8);
     assert!(tables[1].1.len() >= 5);
 }
@@ -139,6 +139,48 @@ fn the_reproduction_document_matches_the_code() {
                     }
                     assert_eq!(got, row[2..], "the row \"{}\" ({extra})", row[0]);
                 }
+            }
+            "figures" => {
+                let out = tempfile::tempdir().unwrap();
+                let mut args = args.clone();
+                args.extend(["--out".into(), out.path().display().to_string()]);
+                let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+                let o = common::primos(&refs);
+                assert!(o.status.success(), "{}", common::stderr(&o));
+                let doc: serde_json::Value = serde_json::from_str(
+                    &std::fs::read_to_string(out.path().join("samples.json")).unwrap(),
+                )
+                .unwrap();
+                let all: Vec<&str> = doc["all_dofs"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_str().unwrap())
+                    .collect();
+                let drawn: Vec<usize> = doc["dofs"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| all.iter().position(|a| *a == v.as_str().unwrap()).unwrap())
+                    .collect();
+                let f = |v: &serde_json::Value| v.as_f64().unwrap();
+                let got: Vec<Vec<String>> = doc["methods"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|m| {
+                        let mut row = vec![
+                            m["name"].as_str().unwrap().to_string(),
+                            format!("{:.3}", f(&m["outside_any"])),
+                        ];
+                        for &j in &drawn {
+                            row.push(format!("{:.2}", f(&m["range"][j])));
+                            row.push(format!("{:.3}", f(&m["outside"][j])));
+                        }
+                        row
+                    })
+                    .collect();
+                assert_eq!(got, rows, "the table after \"checked: {command}\"");
             }
             other => panic!("no check for the command {other}"),
         }
