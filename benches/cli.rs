@@ -2,7 +2,9 @@
 //! - `primos eval mocap_walk` (defaults; a synthetic set of the same shape without `../shared`),
 //!   and with `--per-demo --loo` (the demonstration inspector);
 //! - `primos eval` on 10 000 demonstrations × 8 DoF of ~40 frames, one CSV file each;
-//! - `primos eval --loo` on the same 10 000.
+//! - `primos eval --loo` on the same 10 000;
+//! - `primos experiment mocap_143 --reference paper-fig3b` (the paper's own MoCap set: 42 × ~720
+//!   × 62, full CPCA grid, leave-one-out, the figures), when `../shared` has it.
 //!
 //! The 10 000 files are written once into a temporary folder (deterministic). Run:
 //! `cargo bench --bench cli`.
@@ -69,6 +71,24 @@ fn cli(c: &mut Criterion) {
     group.bench_function("eval mocap_walk --per-demo --loo", |b| {
         b.iter(|| primos(&[eval, &walk, per_demo, loo]))
     });
+
+    let m143 = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/datasets/mocap_143");
+    if m143.is_dir() {
+        let out = tempfile::tempdir().unwrap();
+        let args = [
+            Path::new("experiment"),
+            &m143,
+            Path::new("--reference"),
+            Path::new("paper-fig3b"),
+            Path::new("--out"),
+            out.path(),
+        ];
+        group.bench_function("experiment mocap_143 --reference paper-fig3b", |b| {
+            b.iter(|| primos(&args))
+        });
+    } else {
+        eprintln!("no ../shared/datasets/mocap_143: the experiment benchmark is skipped");
+    }
 
     let many = tempfile::tempdir().unwrap();
     write_many(many.path(), 10_000);
