@@ -74,6 +74,17 @@ fn run_json(args: &[String]) -> serde_json::Value {
     serde_json::from_str(&common::stdout(&out)).unwrap()
 }
 
+/// Runs a command that writes into `--out DIR` and reads `file` of it as JSON.
+fn run_out(args: &[String], file: &str) -> serde_json::Value {
+    let out = tempfile::tempdir().unwrap();
+    let mut args = args.to_vec();
+    args.extend(["--out".into(), out.path().display().to_string()]);
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = common::primos(&refs);
+    assert!(o.status.success(), "{refs:?}: {}", common::stderr(&o));
+    serde_json::from_str(&std::fs::read_to_string(out.path().join(file)).unwrap()).unwrap()
+}
+
 /// A count as the document writes it: a number, or – for none.
 fn count(v: &serde_json::Value) -> String {
     v.as_u64().map_or("–".to_string(), |n| n.to_string())
@@ -94,16 +105,7 @@ fn the_reproduction_document_matches_the_code() {
         let args = words(&command, &data);
         match args[0].as_str() {
             "experiment" => {
-                let out = tempfile::tempdir().unwrap();
-                let mut args = args.clone();
-                args.extend(["--out".into(), out.path().display().to_string()]);
-                let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-                let o = common::primos(&refs);
-                assert!(o.status.success(), "{}", common::stderr(&o));
-                let doc: serde_json::Value = serde_json::from_str(
-                    &std::fs::read_to_string(out.path().join("experiment.json")).unwrap(),
-                )
-                .unwrap();
+                let doc = run_out(&args, "experiment.json");
                 let got: Vec<Vec<String>> = doc["reference"]["rows"]
                     .as_array()
                     .unwrap()
@@ -141,16 +143,7 @@ fn the_reproduction_document_matches_the_code() {
                 }
             }
             "figures" => {
-                let out = tempfile::tempdir().unwrap();
-                let mut args = args.clone();
-                args.extend(["--out".into(), out.path().display().to_string()]);
-                let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-                let o = common::primos(&refs);
-                assert!(o.status.success(), "{}", common::stderr(&o));
-                let doc: serde_json::Value = serde_json::from_str(
-                    &std::fs::read_to_string(out.path().join("samples.json")).unwrap(),
-                )
-                .unwrap();
+                let doc = run_out(&args, "samples.json");
                 let all: Vec<&str> = doc["all_dofs"]
                     .as_array()
                     .unwrap()

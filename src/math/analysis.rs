@@ -175,7 +175,13 @@ impl Analysis {
                     return Ok(());
                 };
                 let cpca = self.cpca.get_or_insert_with(|| Cpca::fit(&self.dataset));
-                let points = cpca.grid(&self.dataset, &self.latents, &[n], self.params.ridge())?;
+                let points = cpca.grid(
+                    &self.dataset,
+                    &self.latents,
+                    &[n],
+                    self.params.ridge(),
+                    super::per_dof::Normalisation::Pooled,
+                )?;
                 self.report.cpca.extend(points);
             }
         }

@@ -10,6 +10,7 @@ use super::linalg::apply_sign_rule;
 use super::nrmse::SquaredError;
 use super::parallel;
 use super::params::FitParams;
+use super::per_dof::{DofErrors, Normalisation};
 use super::ridge::fit_design;
 
 /// The pooled-frame PCA: x̄ and every eigenvector of the population covariance, sorted by
@@ -125,7 +126,7 @@ impl Cpca {
     /// The residual q − q̂_k of one demonstration for every k = 1..=k_max at one basis size n,
     /// handed to `visit` in turn: the latent fit is linear per coordinate, so
     /// q̂_k = q̂_{k−1} + (Φw_k)v_kᵀ is built one rank at a time.
-    pub(crate) fn residuals_by_latent(
+    fn residuals_by_latent(
         &self,
         demo: &Demonstration,
         k_max: usize,
@@ -155,31 +156,15 @@ impl Cpca {
         Ok(())
     }
 
-    /// Squared errors of one demonstration for every k = 1..=k_max at one basis size n.
-    fn errors_by_latent(
-        &self,
-        demo: &Demonstration,
-        k_max: usize,
-        basis: usize,
-        ridge: f64,
-    ) -> Result<Vec<SquaredError>> {
-        let mut out = Vec::with_capacity(k_max);
-        self.residuals_by_latent(demo, k_max, basis, ridge, |r| {
-            out.push(SquaredError {
-                sum: r.iter().map(|x| x * x).sum(),
-                count: r.len(),
-            });
-        })?;
-        Ok(out)
-    }
-
-    /// NRMSE over the dataset for every (k, n) pair; pairs with k > d are left out.
+    /// NRMSE over the dataset for every (k, n) pair, pooled (SPEC §7) or per DoF; pairs with
+    /// k > d are left out.
     pub fn grid(
         &self,
         dataset: &Dataset,
         latents: &[usize],
         bases: &[usize],
         ridge: f64,
+        normalisation: Normalisation,
     ) -> Result<Vec<CpcaPoint>> {
         let d = self.mean.len();
         let latents: Vec<usize> = latents.iter().copied().filter(|&k| k <= d).collect();
@@ -191,22 +176,34 @@ impl Cpca {
         };
         let std = dataset.value_std();
         let per_basis = parallel::map(bases, |&n| -> Result<Vec<CpcaPoint>> {
-            let mut total = vec![SquaredError::default(); k_max];
+            let mut pooled = vec![SquaredError::default(); k_max];
+            let mut per_dof = vec![DofErrors::zeros(d); k_max];
             for demo in dataset.demos() {
-                for (t, e) in total
-                    .iter_mut()
-                    .zip(self.errors_by_latent(demo, k_max, n, ridge)?)
-                {
-                    *t = t.merged(e);
-                }
+                let mut k = 0;
+                self.residuals_by_latent(demo, k_max, n, ridge, |r| {
+                    match normalisation {
+                        Normalisation::Pooled => {
+                            pooled[k] = pooled[k].merged(SquaredError {
+                                sum: r.iter().map(|x| x * x).sum(),
+                                count: r.len(),
+                            });
+                        }
+                        Normalisation::PerDof => per_dof[k].add_residual(r),
+                    }
+                    k += 1;
+                })?;
             }
             latents
                 .iter()
                 .map(|&k| {
+                    let nrmse = match normalisation {
+                        Normalisation::Pooled => pooled[k - 1].nrmse(std, dataset)?,
+                        Normalisation::PerDof => per_dof[k - 1].nrmse(dataset)?,
+                    };
                     Ok(CpcaPoint {
                         latent: k,
                         basis: n,
-                        nrmse: total[k - 1].nrmse(std, dataset)?,
+                        nrmse,
                     })
                 })
                 .collect()
@@ -229,7 +226,9 @@ mod tests {
     fn grid_matches_direct_reconstruction() {
         let ds = wave_dataset(4, 3, 40).unwrap();
         let cpca = Cpca::fit(&ds);
-        let grid = cpca.grid(&ds, &[1, 2, 3, 4], &[4, 7], 1e-6).unwrap();
+        let grid = cpca
+            .grid(&ds, &[1, 2, 3, 4], &[4, 7], 1e-6, Normalisation::Pooled)
+            .unwrap();
         assert_eq!(grid.len(), 6); // k = 4 > d = 3 left out
         for p in &grid {
             let recs: Vec<_> = ds
@@ -268,7 +267,9 @@ mod tests {
     fn full_latent_and_rich_basis_reconstruct_well() {
         let ds = wave_dataset(3, 2, 60).unwrap();
         let cpca = Cpca::fit(&ds);
-        let g = cpca.grid(&ds, &[2], &[25], 1e-9).unwrap();
+        let g = cpca
+            .grid(&ds, &[2], &[25], 1e-9, Normalisation::Pooled)
+            .unwrap();
         assert!(g[0].nrmse < 0.05, "{g:?}");
         assert!(cpca.reconstruct(&ds.demos()[0], 3, 5, 0.0).is_err());
     }

@@ -193,10 +193,7 @@ pub fn cpca_rows(
     normalisation: Normalisation,
 ) -> Result<Vec<CpcaRow>> {
     let cpca = Cpca::fit(dataset);
-    let points = match normalisation {
-        Normalisation::Pooled => cpca.grid(dataset, latents, bases, ridge)?,
-        Normalisation::PerDof => per_dof::cpca_grid(dataset, &cpca, latents, bases, ridge)?,
-    };
+    let points = cpca.grid(dataset, latents, bases, ridge, normalisation)?;
     let mut rows = Vec::with_capacity(points.len());
     for &k in latents.iter().filter(|&&k| k <= dataset.dof_count()) {
         for &n in bases {

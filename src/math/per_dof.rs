@@ -2,11 +2,10 @@
 //! over the DoFs that vary of RMSE_j / std_j, each DoF's error against its own spread, so that a
 //! DoF in millimetres weighs as much as one in radians. The fits do not change (the same ProMP,
 //! PriMos, leave-one-out folds and CPCA grid); only the measure does, from reconstructions made
-//! explicitly, one per demonstration and model.
+//! explicitly, one per demonstration and model (CPCA's in `Cpca::grid`).
 
 use nalgebra::{DMatrix, DVector};
 
-use super::cpca::{Cpca, CpcaPoint};
 use super::dataset::Dataset;
 use super::error::{MathError, Result};
 use super::loo::LeaveOneOut;
@@ -167,53 +166,11 @@ pub fn loo_nrmse(dataset: &Dataset, promp: &ProMp, components: &[usize]) -> Resu
     columns_nrmse(&rows, components.len(), dataset)
 }
 
-/// The CPCA grid (SPEC §6) for every (k, n) pair with k ≤ d.
-pub fn cpca_grid(
-    dataset: &Dataset,
-    cpca: &Cpca,
-    latents: &[usize],
-    bases: &[usize],
-    ridge: f64,
-) -> Result<Vec<CpcaPoint>> {
-    let d = dataset.dof_count();
-    let latents: Vec<usize> = latents.iter().copied().filter(|&k| k <= d).collect();
-    if latents.contains(&0) {
-        return Err(MathError::BadLatent { k: 0, dofs: d });
-    }
-    let Some(&k_max) = latents.iter().max() else {
-        return Ok(Vec::new());
-    };
-    let per_basis = parallel::map(bases, |&n| -> Result<Vec<CpcaPoint>> {
-        let mut total = vec![DofErrors::zeros(d); k_max];
-        for demo in dataset.demos() {
-            let mut k = 0;
-            cpca.residuals_by_latent(demo, k_max, n, ridge, |r| {
-                total[k].add_residual(r);
-                k += 1;
-            })?;
-        }
-        latents
-            .iter()
-            .map(|&k| {
-                Ok(CpcaPoint {
-                    latent: k,
-                    basis: n,
-                    nrmse: total[k - 1].nrmse(dataset)?,
-                })
-            })
-            .collect()
-    });
-    let mut points = Vec::new();
-    for p in per_basis {
-        points.extend(p?);
-    }
-    Ok(points)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::math::basis::phases;
+    use crate::math::cpca::Cpca;
     use crate::math::params::FitParams;
     use crate::math::primos::{alpha, weights_of};
     use crate::math::synthetic::wave_dataset;
@@ -271,7 +228,9 @@ mod tests {
         assert!((full - promp_nrmse(&ds, &promp).unwrap()).abs() < 1e-6);
         // CPCA: one reconstruction by its own function
         let cpca = Cpca::fit(&ds);
-        let grid = cpca_grid(&ds, &cpca, &[2], &[5], 1e-6).unwrap();
+        let grid = cpca
+            .grid(&ds, &[2], &[5], 1e-6, Normalisation::PerDof)
+            .unwrap();
         let mut e = DofErrors::zeros(3);
         for demo in ds.demos() {
             e.add_residual(&(cpca.reconstruct(demo, 2, 5, 1e-6).unwrap() - demo.q()));
