@@ -165,12 +165,40 @@ pub fn held_out_errors(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::math::basis::phases;
     use crate::math::params::FitParams;
     use crate::math::primos::{alpha, weights_of};
     use crate::math::synthetic::wave_dataset;
+
+    /// Demonstration `i` reconstructed with n_c = k principal movements of a fresh fit and PCA
+    /// of the others (the brute force the leave-one-out tests compare with).
+    pub(crate) fn held_out_by_refitting(
+        ds: &Dataset,
+        params: &FitParams,
+        promp: &ProMp,
+        i: usize,
+        k: usize,
+    ) -> DMatrix<f64> {
+        let rest: Vec<_> = ds
+            .demos()
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != i)
+            .map(|(_, d)| d.clone())
+            .collect();
+        let sub = Dataset::new(ds.dofs().to_vec(), rest).unwrap();
+        let p = ProMp::fit(&sub, params).unwrap();
+        let pm = PrincipalMovements::fit(&p);
+        let omega = pm.components(k).unwrap();
+        let a = alpha(&omega, pm.mean_weights(), &promp.fits()[i], params.ridge()).unwrap();
+        let w = weights_of(pm.mean_weights(), &omega, &a);
+        let demo = &ds.demos()[i];
+        let phi = promp.basis().matrix(&phases(demo.t()));
+        let n = phi.ncols();
+        phi * DMatrix::from_column_slice(n, ds.dof_count(), w.as_slice())
+    }
 
     #[test]
     fn matches_refitting_from_scratch() {
@@ -182,23 +210,10 @@ mod tests {
         for (c, &k) in [1usize, 2].iter().enumerate() {
             let mut err = SquaredError::default();
             for i in 0..5 {
-                let rest: Vec<_> = ds
-                    .demos()
-                    .iter()
-                    .enumerate()
-                    .filter(|(j, _)| *j != i)
-                    .map(|(_, d)| d.clone())
-                    .collect();
-                let sub = Dataset::new(ds.dofs().to_vec(), rest).unwrap();
-                let p = ProMp::fit(&sub, &params).unwrap();
-                let pm = PrincipalMovements::fit(&p);
-                let omega = pm.components(k).unwrap();
-                let a = alpha(&omega, pm.mean_weights(), &promp.fits()[i], 1e-6).unwrap();
-                let w = weights_of(pm.mean_weights(), &omega, &a);
-                let demo = &ds.demos()[i];
-                let phi = promp.basis().matrix(&phases(demo.t()));
-                let rec = phi * DMatrix::from_column_slice(5, 2, w.as_slice());
-                err.add(&rec, demo.q());
+                err.add(
+                    &held_out_by_refitting(&ds, &params, &promp, i, k),
+                    ds.demos()[i].q(),
+                );
             }
             let expect = err.rmse() / ds.value_std();
             assert!((got[c] - expect).abs() < 1e-12, "{} vs {expect}", got[c]);

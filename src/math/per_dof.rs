@@ -255,23 +255,8 @@ mod tests {
         let got = loo_nrmse(&ds, &promp, &[2]).unwrap()[0];
         let mut e = DofErrors::zeros(2);
         for i in 0..5 {
-            let rest: Vec<_> = ds
-                .demos()
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != i)
-                .map(|(_, d)| d.clone())
-                .collect();
-            let sub = Dataset::new(ds.dofs().to_vec(), rest).unwrap();
-            let p = ProMp::fit(&sub, &params).unwrap();
-            let pm = PrincipalMovements::fit(&p);
-            let omega = pm.components(2).unwrap();
-            let a = alpha(&omega, pm.mean_weights(), &promp.fits()[i], 1e-6).unwrap();
-            let w = weights_of(pm.mean_weights(), &omega, &a);
-            let demo = &ds.demos()[i];
-            let phi = promp.basis().matrix(&phases(demo.t()));
-            let rec = phi * DMatrix::from_column_slice(5, 2, w.as_slice());
-            e.add_residual(&(rec - demo.q()));
+            let rec = crate::math::loo::tests::held_out_by_refitting(&ds, &params, &promp, i, 2);
+            e.add_residual(&(rec - ds.demos()[i].q()));
         }
         assert!((got - e.nrmse(&ds).unwrap()).abs() < 1e-9, "{got}");
     }
