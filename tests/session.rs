@@ -236,15 +236,38 @@ fn a_robot_by_path_is_saved_relative_to_the_session_and_moves_with_it() {
     assert_eq!(app.message(), None);
     assert_eq!(app.editor().robot().name, h.state().editor().robot().name);
     assert_eq!(app.editor().current(), h.state().editor().current());
-    // opened from elsewhere (no folder), the relative path is not found: said, session stays
+    // saved again somewhere else, the path is relative to the new place (not the old one)
+    let deeper = moved.join("runs/today");
+    std::fs::create_dir_all(&deeper).unwrap();
+    let again = app.session_text_in(Some(&deeper)).unwrap();
+    assert!(
+        again.contains("\"urdf\": \"../../robots/arm.urdf\""),
+        "{again}"
+    );
+    // opened from elsewhere (no folder), the relative path is not found: the data and edits
+    // open on the built-in Panda, and the message says why
     let mut third = harness();
     open(&mut third, "s.json", &text);
     let msg = third.state().message().unwrap().to_string();
-    assert!(msg.contains("arm.urdf"), "{msg}");
-    assert_eq!(
-        third.state().editor().dataset_name(),
-        "built-in pouring set"
+    assert!(
+        msg.contains("arm.urdf") && msg.contains("built-in Panda"),
+        "{msg}"
     );
+    assert_eq!(
+        third.state().editor().edit_state(),
+        h.state().editor().edit_state()
+    );
+    // a relative path with nothing in common with the session's folder is saved absolute
+    let given = primos::app::robot_ref::RobotRef::Urdf {
+        urdf: "robots/arm.urdf".into(),
+        package_paths: vec![],
+    };
+    let primos::app::robot_ref::RobotRef::Urdf { urdf, .. } =
+        given.relative_to(std::path::Path::new("/"))
+    else {
+        panic!()
+    };
+    assert!(std::path::Path::new(&urdf).is_absolute(), "{urdf}");
 }
 
 #[test]

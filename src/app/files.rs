@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex};
 use super::PrimosApp;
 use super::action::{AppError, ExportKind, Feedback, FileKind, Outcome};
 use super::editor::Editor;
-use super::robot_ref::{EmbeddedRobot, RobotRef};
+use super::robot_ref::{EmbeddedRobot, PickedThenDisk, RobotRef};
 use crate::io::Source;
 use crate::io::model::MODEL_FORMAT;
 use crate::robot::MemoryMeshes;
@@ -138,20 +138,6 @@ impl PrimosApp {
 
     fn open_robot(&mut self, files: &[Picked], urdf: usize) -> Outcome {
         let file = &files[urdf];
-        #[cfg(not(target_arch = "wasm32"))]
-        if let Some(path) = &file.path {
-            // on disk: package:// and relative paths resolve around the file and the package paths
-            let package_paths = self.state.robot.package_paths();
-            let loaded = crate::robot::load_urdf_found(path, &package_paths)?;
-            // meshes missing on disk may be among the files picked together
-            if loaded.warnings.is_empty() || files.len() == 1 {
-                let source = RobotRef::urdf(path, &package_paths);
-                return Ok(self.install_loaded(loaded, source));
-            }
-        }
-        let text = std::str::from_utf8(&file.bytes).map_err(|_| AppError::NotText {
-            file: file.name.clone(),
-        })?;
         let mut meshes = MemoryMeshes::default();
         for f in files
             .iter()
@@ -161,7 +147,34 @@ impl PrimosApp {
                 .files
                 .insert(f.file_name().to_string(), f.bytes.clone());
         }
-        let (robot, warnings, mut embedded) = EmbeddedRobot::load(&file.name, text, &meshes)?;
+        #[cfg(not(target_arch = "wasm32"))]
+        let disk = file.path.as_ref().map(|path| {
+            let dir = path.parent().unwrap_or(std::path::Path::new(""));
+            crate::robot::FileMeshes::new(dir, &self.state.robot.package_paths())
+        });
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(path) = &file.path
+            && meshes.files.is_empty()
+        {
+            // on disk alone: package:// and relative paths resolve around the file
+            let package_paths = self.state.robot.package_paths();
+            let loaded = crate::robot::load_urdf_found(path, &package_paths)?;
+            let source = RobotRef::urdf(path, &package_paths);
+            return Ok(self.install_loaded(loaded, source));
+        }
+        let text = std::str::from_utf8(&file.bytes).map_err(|_| AppError::NotText {
+            file: file.name.clone(),
+        })?;
+        // meshes picked together first, then (natively) what the URDF's folder and the package
+        // paths hold; the session embeds every mesh read
+        let source = PickedThenDisk {
+            picked: &meshes,
+            #[cfg(not(target_arch = "wasm32"))]
+            disk: disk.as_ref().map(|d| d as &dyn crate::robot::MeshSource),
+            #[cfg(target_arch = "wasm32")]
+            disk: None,
+        };
+        let (robot, warnings, mut embedded) = EmbeddedRobot::load(&file.name, text, &source)?;
         embedded.name = file.file_name().to_string();
         Ok(self.install_robot(robot, &warnings, RobotRef::Embedded(embedded)))
     }

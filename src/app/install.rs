@@ -114,7 +114,11 @@ pub(super) fn warnings_message(
             meshes.len()
         )
     } else {
-        format!("the robot loaded with {} warnings", warnings.len())
+        let n = warnings.len();
+        format!(
+            "the robot loaded with {n} warning{}",
+            if n == 1 { "" } else { "s" }
+        )
     };
     let details: Vec<&str> = warnings.iter().map(|w| w.0.as_str()).collect();
     Some(format!("{summary}\n{}", details.join("\n")))

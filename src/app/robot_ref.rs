@@ -4,7 +4,7 @@
 //! included.
 
 use std::cell::RefCell;
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD;
@@ -20,9 +20,9 @@ pub enum RobotRef {
     /// The built-in Panda.
     #[default]
     Builtin,
-    /// A URDF on disk, with the folders its `package://` meshes were found in. In a saved
-    /// session the paths are relative to the session file's folder when they share more than
-    /// the root with it.
+    /// A URDF on disk, with the package paths it was opened with. In a saved session the paths
+    /// are relative to the session file's folder when they share a folder with it, absolute
+    /// otherwise.
     Urdf {
         urdf: String,
         package_paths: Vec<String>,
@@ -69,43 +69,56 @@ impl<'de> Deserialize<'de> for Base64 {
     }
 }
 
-/// A mesh source that notes which files a URDF read, so that only those are embedded.
+/// A mesh source that keeps the files a URDF read (by file name, as [`MemoryMeshes`] finds them
+/// again), so that exactly those are embedded.
 struct Noting<'a> {
-    inner: &'a MemoryMeshes,
-    read: RefCell<BTreeSet<String>>,
+    inner: &'a dyn MeshSource,
+    read: RefCell<BTreeMap<String, Base64>>,
 }
 
 impl MeshSource for Noting<'_> {
     fn read(&self, uri: &str) -> Result<(String, Vec<u8>), Warning> {
         let (name, bytes) = self.inner.read(uri)?;
-        self.read.borrow_mut().insert(name.clone());
+        let file = name.rsplit(['/', '\\']).next().unwrap_or(&name).to_string();
+        self.read.borrow_mut().insert(file, Base64(bytes.clone()));
         Ok((name, bytes))
     }
 }
 
+/// Files picked together first (by file name), then, for what they lack, a URDF's own folder
+/// and package paths on disk.
+pub struct PickedThenDisk<'a> {
+    pub picked: &'a MemoryMeshes,
+    pub disk: Option<&'a dyn MeshSource>,
+}
+
+impl MeshSource for PickedThenDisk<'_> {
+    fn read(&self, uri: &str) -> Result<(String, Vec<u8>), Warning> {
+        match (self.picked.read(uri), self.disk) {
+            (Ok(found), _) => Ok(found),
+            (Err(_), Some(disk)) => disk.read(uri),
+            (Err(w), None) => Err(w),
+        }
+    }
+}
+
 impl EmbeddedRobot {
-    /// The robot of a URDF's text with its meshes among `meshes` (by file name); the embedding
-    /// keeps the URDF and the meshes it read.
+    /// The robot of a URDF's text with its meshes from `meshes`; the embedding keeps the URDF
+    /// and the mesh files it read.
     pub fn load(
         name: &str,
         urdf: &str,
-        meshes: &MemoryMeshes,
+        meshes: &dyn MeshSource,
     ) -> Result<(Robot, Vec<Warning>, Self), AppError> {
         let noting = Noting {
             inner: meshes,
             read: RefCell::default(),
         };
         let (robot, warnings) = Robot::from_urdf(name, urdf, &noting)?;
-        let meshes = noting
-            .read
-            .into_inner()
-            .into_iter()
-            .filter_map(|n| meshes.files.get(&n).map(|b| (n, Base64(b.clone()))))
-            .collect();
         let embedded = Self {
             name: name.to_string(),
             urdf: urdf.to_string(),
-            meshes,
+            meshes: noting.read.into_inner(),
         };
         Ok((robot, warnings, embedded))
     }
@@ -141,8 +154,13 @@ impl RobotRef {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn relative_to(&self, dir: &std::path::Path) -> Self {
         let rel = |p: &String| {
-            relative_path(std::path::Path::new(p), dir)
-                .map_or_else(|| p.clone(), |r| r.display().to_string())
+            let path = std::path::Path::new(p);
+            match relative_path(path, dir) {
+                Some(r) => r.display().to_string(),
+                // nothing in common: absolute, so that it means the same from the session's folder
+                None => std::path::absolute(path)
+                    .map_or_else(|_| p.clone(), |a| a.display().to_string()),
+            }
         };
         match self {
             Self::Urdf {
@@ -153,6 +171,27 @@ impl RobotRef {
                 package_paths: package_paths.iter().map(rel).collect(),
             },
             other => other.clone(),
+        }
+    }
+
+    /// The reference with relative paths taken from `dir` (the folder of the session it was
+    /// read from), so that it means the same wherever it is saved next.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn resolved_in(&self, dir: Option<&std::path::Path>) -> Self {
+        let (
+            Some(dir),
+            Self::Urdf {
+                urdf,
+                package_paths,
+            },
+        ) = (dir, self)
+        else {
+            return self.clone();
+        };
+        let at = |p: &String| dir.join(p).display().to_string();
+        Self::Urdf {
+            urdf: at(urdf),
+            package_paths: package_paths.iter().map(at).collect(),
         }
     }
 
@@ -189,8 +228,17 @@ impl RobotRef {
                     None => std::path::PathBuf::from(p),
                 };
                 let paths: Vec<_> = package_paths.iter().map(at).collect();
-                let (robot, warnings) = crate::robot::load_urdf_file(&at(urdf), &paths)?;
-                Ok(said(robot, warnings))
+                match crate::robot::load_urdf_file(&at(urdf), &paths) {
+                    Ok((robot, warnings)) => Ok(said(robot, warnings)),
+                    // the data and edits are worth opening without their robot
+                    Err(e) => Ok((
+                        builtin()?,
+                        vec![format!(
+                            "the session's robot could not be loaded ({e}): showing the built-in \
+                             Panda (open the URDF again, or move it back)"
+                        )],
+                    )),
+                }
             }
             #[cfg(target_arch = "wasm32")]
             Self::Urdf { urdf, .. } => {
@@ -207,16 +255,21 @@ impl RobotRef {
     }
 }
 
-/// `path` relative to the folder `dir` (both made absolute from the working folder), when
-/// they share more than the root; `None` otherwise.
+/// `path` relative to the folder `dir` (both made absolute from the working folder, `..` and
+/// links resolved where they exist), when they share a named folder; `None` otherwise.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn relative_path(path: &std::path::Path, dir: &std::path::Path) -> Option<std::path::PathBuf> {
-    let path = std::path::absolute(path).ok()?;
-    let dir = std::path::absolute(dir).ok()?;
+    use std::path::Component;
+    let full = |p: &std::path::Path| std::fs::canonicalize(p).or_else(|_| std::path::absolute(p));
+    let path = full(path).ok()?;
+    let dir = full(dir).ok()?;
     let p: Vec<_> = path.components().collect();
     let d: Vec<_> = dir.components().collect();
     let common = p.iter().zip(&d).take_while(|(a, b)| a == b).count();
-    if common < 2 {
+    if !p[..common]
+        .iter()
+        .any(|c| matches!(c, Component::Normal(_)))
+    {
         return None;
     }
     let mut out = std::path::PathBuf::new();

@@ -127,7 +127,14 @@ impl PrimosApp {
         editor.restore(state)?;
         editor.set_phase(head.phase);
         self.install_editor(editor);
-        self.robot_source = head.robot;
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            self.robot_source = head.robot.resolved_in(dir);
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            self.robot_source = head.robot;
+        }
         if let Some(camera) = head.camera {
             self.state.arm.camera = Some(camera);
         }

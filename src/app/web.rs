@@ -303,7 +303,8 @@ pub fn start() {
     eframe::WebLogger::init(log::LevelFilter::Warn).ok();
     let wants_selftest = web_sys::window()
         .and_then(|w| w.location().search().ok())
-        .is_some_and(|q| q.contains("selftest"));
+        .and_then(|q| web_sys::UrlSearchParams::new_with_str(&q).ok())
+        .is_some_and(|p| p.has("selftest"));
     SELFTEST.with(|s| s.set(wants_selftest));
     if wants_selftest && let Err(e) = selftest() {
         log::error!("primos self-test failed: {e}");

@@ -184,8 +184,8 @@ impl Dataset {
     }
 
     /// Per DoF the mean and the population standard deviation of every value of it in the set;
-    /// the deviation is `None` for a DoF that does not vary (its spread below 1e-9 of the
-    /// largest DoF's: round-off).
+    /// the deviation is `None` for a DoF that does not vary (its spread round-off: below 1e-9
+    /// of the largest DoF's, or 1e-12 of its own mean's magnitude).
     pub fn dof_spreads(&self) -> (Vec<f64>, Vec<Option<f64>>) {
         let d = self.dof_count();
         let count = self.total_frames() as f64;
@@ -217,7 +217,8 @@ impl Dataset {
         let largest = spread.iter().copied().fold(0.0, f64::max);
         let spread = spread
             .into_iter()
-            .map(|s| (s > 1e-9 * largest).then_some(s))
+            .zip(&mean)
+            .map(|(s, m)| (s > 1e-9 * largest && s > 1e-12 * m.abs()).then_some(s))
             .collect();
         (mean, spread)
     }

@@ -43,7 +43,7 @@ pub struct SampleSpread {
     /// Per DoF: the highest value minus the lowest, over every sample and step.
     pub range: Vec<f64>,
     /// Per DoF: the share of samples below the envelope's minimum or above its maximum at some
-    /// step.
+    /// step (by more than round-off: 1e-9 of the DoF's largest magnitude).
     pub outside: Vec<f64>,
     /// The share of samples that leave the envelope in some DoF.
     pub outside_any: f64,
@@ -56,15 +56,29 @@ pub fn spread(samples: &[DMatrix<f64>], envelope: &Envelope) -> SampleSpread {
     let mut hi = vec![f64::NEG_INFINITY; d];
     let mut outside = vec![0usize; d];
     let mut outside_any = 0usize;
+    // round-off is not leaving: a DoF every demonstration holds still has min = max
+    let tolerance: Vec<f64> = (0..d)
+        .map(|j| {
+            let scale = envelope
+                .min
+                .column(j)
+                .iter()
+                .chain(envelope.max.column(j).iter())
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            1e-9 * scale.max(f64::MIN_POSITIVE)
+        })
+        .collect();
+    let steps = envelope.min.nrows();
     for q in samples {
         let mut any = false;
-        for j in 0..d {
+        for j in 0..d.min(q.ncols()) {
             let mut out = false;
-            for k in 0..q.nrows() {
+            for k in 0..q.nrows().min(steps) {
                 let v = q[(k, j)];
                 lo[j] = lo[j].min(v);
                 hi[j] = hi[j].max(v);
-                out |= v < envelope.min[(k, j)] || v > envelope.max[(k, j)];
+                out |= v < envelope.min[(k, j)] - tolerance[j]
+                    || v > envelope.max[(k, j)] + tolerance[j];
             }
             outside[j] += usize::from(out);
             any |= out;
@@ -130,5 +144,18 @@ mod tests {
         assert_eq!(s.outside, vec![0.5]);
         assert_eq!(s.outside_any, 0.5);
         assert_eq!(spread(&[], &e).outside_any, 0.0);
+        // a DoF held still: round-off around it is not leaving, a real step is
+        let still = Envelope {
+            min: DMatrix::from_element(2, 1, 3.0),
+            max: DMatrix::from_element(2, 1, 3.0),
+        };
+        let noise = [DMatrix::from_column_slice(
+            2,
+            1,
+            &[3.0 + 1e-14, 3.0 - 1e-14],
+        )];
+        assert_eq!(spread(&noise, &still).outside, vec![0.0]);
+        let step = [DMatrix::from_column_slice(2, 1, &[3.0, 3.001])];
+        assert_eq!(spread(&step, &still).outside, vec![1.0]);
     }
 }

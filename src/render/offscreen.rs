@@ -351,7 +351,14 @@ impl PendingFrame {
     pub fn try_take(&self, device: &wgpu::Device) -> Option<Result<Image, RenderError>> {
         // let the device finish what it can without blocking (a browser does it between frames)
         let _ = device.poll(wgpu::PollType::Poll);
-        let mapped = self.arrived.lock().ok()?.take()?;
+        let mapped = match self.arrived.lock() {
+            Ok(mut a) => a.take()?,
+            Err(_) => {
+                return Some(Err(RenderError::Readback(
+                    "the readback state broke".into(),
+                )));
+            }
+        };
         Some(
             mapped
                 .map_err(|e| RenderError::Readback(e.to_string()))

@@ -55,31 +55,31 @@ impl Asset {
 /// so that the unit is applied once, here). `None` when the bytes are not COLLADA text or say
 /// nothing of either.
 pub fn read_asset(bytes: &[u8]) -> Option<(Asset, Vec<u8>)> {
-    let text = std::str::from_utf8(bytes).ok()?;
-    let root = text.find("<COLLADA")?;
-    let start = root + text[root..].find("<asset")?;
-    let end = start + text[start..].find("</asset>")?;
-    let asset_text = &text[start..end];
+    // the tags are ASCII: found in the bytes, whatever the text's encoding elsewhere
+    let find =
+        |from: usize, what: &[u8]| memchr::memmem::find(&bytes[from..], what).map(|i| from + i);
+    let root = find(0, b"<COLLADA")?;
+    let start = find(root, b"<asset")?;
+    let end = find(start, b"</asset>")?;
+    let asset_text = String::from_utf8_lossy(&bytes[start..end]);
     let mut asset = Asset::default();
     let mut out = None;
-    if let Some(u) = asset_text.find("<unit") {
-        let unit_end = asset_text[u..]
-            .find('>')
-            .map_or(asset_text.len(), |e| u + e);
-        let tag = &asset_text[u..unit_end];
-        if let Some((value_at, value)) = attribute(tag, "meter") {
-            if let Ok(m) = value.trim().parse::<f32>()
-                && m.is_finite()
-                && m > 0.0
+    if let Some(u) = find(start, b"<unit").filter(|&u| u < end) {
+        let tag_end = find(u, b">").map_or(end, |e| e.min(end));
+        if let Some((value_at, value)) = attribute(&bytes[u..tag_end], b"meter") {
+            if let Some(m) = std::str::from_utf8(value)
+                .ok()
+                .and_then(|v| v.trim().parse::<f32>().ok())
+                .filter(|m| m.is_finite() && *m > 0.0)
             {
                 asset.meter = m;
             }
-            let at = start + u + value_at;
-            let mut neutral = String::with_capacity(text.len());
-            neutral.push_str(&text[..at]);
-            neutral.push('1');
-            neutral.push_str(&text[at + value.len()..]);
-            out = Some(neutral.into_bytes());
+            let at = u + value_at;
+            let mut neutral = Vec::with_capacity(bytes.len());
+            neutral.extend_from_slice(&bytes[..at]);
+            neutral.push(b'1');
+            neutral.extend_from_slice(&bytes[at + value.len()..]);
+            out = Some(neutral);
         }
     }
     if let Some(a) = asset_text.find("<up_axis>") {
@@ -94,20 +94,26 @@ pub fn read_asset(bytes: &[u8]) -> Option<(Asset, Vec<u8>)> {
     Some((asset, out.unwrap_or_else(|| bytes.to_vec())))
 }
 
-/// `name="value"` in a tag: the value's offset in the tag and the value.
-fn attribute<'a>(tag: &'a str, name: &str) -> Option<(usize, &'a str)> {
+/// `name="value"` in a tag's bytes: the value's offset in the tag and the value.
+fn attribute<'a>(tag: &'a [u8], name: &[u8]) -> Option<(usize, &'a [u8])> {
     let mut from = 0;
-    while let Some(i) = tag[from..].find(name) {
+    while let Some(i) = memchr::memmem::find(&tag[from..], name) {
         let at = from + i;
-        let after = tag[at + name.len()..].trim_start();
-        let boundary = at == 0 || tag[..at].ends_with(char::is_whitespace);
-        if boundary && let Some(rest) = after.strip_prefix('=') {
-            let rest = rest.trim_start();
-            let quote = rest.chars().next()?;
-            if quote == '"' || quote == '\'' {
-                let value_start = tag.len() - rest.len() + 1;
-                let len = rest[1..].find(quote)?;
-                return Some((value_start, &tag[value_start..value_start + len]));
+        let boundary = at == 0 || tag[at - 1].is_ascii_whitespace();
+        let mut k = at + name.len();
+        let skip = |k: &mut usize| {
+            while tag.get(*k).is_some_and(u8::is_ascii_whitespace) {
+                *k += 1;
+            }
+        };
+        skip(&mut k);
+        if boundary && tag.get(k) == Some(&b'=') {
+            k += 1;
+            skip(&mut k);
+            if let Some(&quote) = tag.get(k).filter(|q| **q == b'"' || **q == b'\'') {
+                let start = k + 1;
+                let len = memchr::memchr(quote, &tag[start..])?;
+                return Some((start, &tag[start..start + len]));
             }
         }
         from = at + name.len();
@@ -141,6 +147,13 @@ mod tests {
         assert!(asset.is_identity());
         assert_eq!(same, plain.as_bytes());
         assert!(read_asset(b"solid stl").is_none());
+        // not UTF-8 elsewhere (a Latin-1 author): the asset is still read and neutralised
+        let mut latin =
+            b"<COLLADA><asset><contributor><author>Jos\xe9</author></contributor>".to_vec();
+        latin.extend_from_slice(b"<unit meter=\"0.01\"/></asset></COLLADA>");
+        let (asset, neutral) = read_asset(&latin).unwrap();
+        assert_eq!(asset.meter, 0.01);
+        assert!(memchr::memmem::find(&neutral, b"meter=\"1\"").is_some());
     }
 
     #[test]

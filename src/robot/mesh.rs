@@ -102,8 +102,28 @@ impl FileMeshes {
     }
 }
 
+/// Why a `package://PKG/PATH` URI names no file inside a package (an empty or `..` package,
+/// a path that climbs out or is absolute); `None` for a sound one or another kind of URI.
+fn unsound_package_uri(uri: &str) -> Option<&'static str> {
+    let rest = uri.strip_prefix("package://")?;
+    let (pkg, path) = rest.split_once('/').unwrap_or((rest, ""));
+    if pkg.is_empty() || pkg == "." || pkg == ".." {
+        return Some("it names no package");
+    }
+    let climbs = Path::new(path).components().any(|c| {
+        !matches!(
+            c,
+            std::path::Component::Normal(_) | std::path::Component::CurDir
+        )
+    });
+    climbs.then_some("its path leaves the package")
+}
+
 impl MeshSource for FileMeshes {
     fn read(&self, uri: &str) -> Result<(String, Vec<u8>), Warning> {
+        if let Some(why) = unsound_package_uri(uri) {
+            return Err(Warning(format!("mesh '{uri}' was not loaded: {why}")));
+        }
         let candidates = self.located(uri);
         for c in &candidates {
             if c.path.is_file() {
@@ -319,6 +339,26 @@ mod tests {
                 .unwrap_err()
                 .0
                 .contains("'m.dae'")
+        );
+    }
+
+    #[test]
+    fn package_uris_stay_inside_their_package() {
+        let src = FileMeshes::default();
+        for (uri, why) in [
+            ("package:///etc/passwd", "names no package"),
+            ("package://../x.stl", "names no package"),
+            ("package://pkg/../../x.stl", "leaves the package"),
+            ("package://pkg//abs/x.stl", "leaves the package"),
+        ] {
+            let e = src.read(uri).unwrap_err().0;
+            assert!(e.contains(why), "{uri}: {e}");
+        }
+        assert_eq!(unsound_package_uri("package://pkg/./meshes/a.stl"), None);
+        assert_eq!(
+            unsound_package_uri("../meshes/a.stl"),
+            None,
+            "not a package URI"
         );
     }
 

@@ -6,10 +6,11 @@ use crate::app::action::{Action, ExportKind, FileKind};
 use crate::app::logic::{EXPORT_SHORTCUT, REDO_SHORTCUT, UNDO_SHORTCUT};
 use crate::app::{Tab, theme};
 
-/// The menu bar and the message bar: whether the message's details are open.
+/// The menu bar and the message bar: the message whose details are open (a new message starts
+/// with them closed).
 #[derive(Debug, Default)]
 pub struct MenuPanel {
-    details_open: bool,
+    details_open: Option<String>,
 }
 
 /// What the menu shows as enabled.
@@ -163,22 +164,19 @@ impl MenuPanel {
                     .on_hover_text(summary);
                 },
             );
+            let open = self.details_open.as_deref() == Some(message);
             if !details.is_empty() {
-                let label = if self.details_open {
-                    "hide details"
-                } else {
-                    "details"
-                };
+                let label = if open { "hide details" } else { "details" };
                 if ui.small_button(label).clicked() {
-                    self.details_open = !self.details_open;
+                    self.details_open = (!open).then(|| message.to_string());
                 }
             }
             if ui.small_button("dismiss").clicked() {
-                self.details_open = false;
+                self.details_open = None;
                 actions.push(Action::DismissMessage);
             }
         });
-        if self.details_open && !details.is_empty() {
+        if self.details_open.as_deref() == Some(message) && !details.is_empty() {
             egui::ScrollArea::vertical()
                 .id_salt("message details")
                 .max_height(DETAILS_HEIGHT)
