@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use super::{CliError, DataArgs};
 use crate::io::files::write_text;
-use crate::math::figures::{Band, Method, Sampled, sample_methods, variance_bands};
+use crate::math::figures::{Band, Method, Models, Sampled, sample_methods, variance_bands};
 
 #[derive(Args, Debug)]
 pub struct FiguresArgs {
@@ -144,11 +144,11 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
         .collect();
     let names = dataset.dofs().to_vec();
     let weight_dim = params.basis() * names.len();
-    let bands = variance_bands(&dataset, &params, &a.components, &grid)?;
+    let models = Models::fit(&dataset, &params, &a.components)?;
+    let bands = variance_bands(&models, &grid)?;
     let dofs = chosen(&names, a.dofs.as_deref(), &bands[0])?;
     let drawn: Vec<String> = dofs.iter().map(|&j| names[j].clone()).collect();
-    let (envelope, sampled) =
-        sample_methods(&dataset, &params, &a.components, &grid, a.samples, a.seed)?;
+    let (envelope, sampled) = sample_methods(&models, &dataset, &grid, a.samples, a.seed)?;
 
     std::fs::create_dir_all(&a.out).map_err(|source| crate::io::IoError::Write {
         file: a.out.display().to_string(),

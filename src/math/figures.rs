@@ -52,14 +52,15 @@ pub fn promp_factor(promp: &ProMp) -> DMatrix<f64> {
     promp.centred_weights() / (promp.fits().len() as f64).sqrt()
 }
 
-/// The models compared: the ProMP and Pro-PriMos for each n_c of `components`.
-struct Models {
+/// The models compared: the ProMP and Pro-PriMos for each n_c of `components`, fitted once
+/// for both figures.
+pub struct Models {
     promp: ProMp,
     primos: Vec<(usize, ProPrimos)>,
 }
 
 impl Models {
-    fn fit(dataset: &Dataset, params: &FitParams, components: &[usize]) -> Result<Self> {
+    pub fn fit(dataset: &Dataset, params: &FitParams, components: &[usize]) -> Result<Self> {
         let promp = ProMp::fit(dataset, params)?;
         let primos = components
             .iter()
@@ -71,14 +72,8 @@ impl Models {
 
 /// Mean ± σ of the ProMP (Eq. 4) and of Pro-PriMos for each n_c in `components` (Eq. 11), on
 /// the phases `grid`, without observation noise.
-pub fn variance_bands(
-    dataset: &Dataset,
-    params: &FitParams,
-    components: &[usize],
-    grid: &[f64],
-) -> Result<Vec<Band>> {
-    let models = Models::fit(dataset, params, components)?;
-    let synth = Synthesizer::new(models.promp.basis(), grid, dataset.dof_count());
+pub fn variance_bands(models: &Models, grid: &[f64]) -> Result<Vec<Band>> {
+    let synth = Synthesizer::new(models.promp.basis(), grid, models.promp.dofs());
     let (mean, std) = synth.band(models.promp.mean(), &promp_factor(&models.promp), 0.0)?;
     let mut bands = vec![Band {
         method: Method::ProMp,
@@ -108,14 +103,12 @@ pub struct Sampled {
 /// (α ~ N(μ_α, Σ_α), ω = ω̄ + Ωα), each method from its own generator seeded with `seed`, on the
 /// phases `grid`; with the demonstrations' envelope there.
 pub fn sample_methods(
+    models: &Models,
     dataset: &Dataset,
-    params: &FitParams,
-    components: &[usize],
     grid: &[f64],
     count: usize,
     seed: u64,
 ) -> Result<(Envelope, Vec<Sampled>)> {
-    let models = Models::fit(dataset, params, components)?;
     let envelope = Envelope::of(dataset, grid);
     let synth = Synthesizer::new(models.promp.basis(), grid, dataset.dof_count());
     let mut out = Vec::new();
@@ -178,7 +171,8 @@ mod tests {
         let ds = wave_dataset(8, 2, 40).unwrap();
         let params = FitParams::new(6, None, 1e-6).unwrap();
         let grid = phases(&(0..11).map(f64::from).collect::<Vec<_>>());
-        let bands = variance_bands(&ds, &params, &[2], &grid).unwrap();
+        let models = Models::fit(&ds, &params, &[2]).unwrap();
+        let bands = variance_bands(&models, &grid).unwrap();
         assert_eq!(bands.len(), 2);
         let promp = ProMp::fit(&ds, &params).unwrap();
         let model = ProPrimos::fit(&ds, &params, 2).unwrap();
@@ -222,8 +216,9 @@ mod tests {
         let ds = wave_dataset(8, 2, 40).unwrap();
         let params = FitParams::new(6, None, 1e-6).unwrap();
         let grid: Vec<f64> = (0..21).map(|k| k as f64 / 20.0).collect();
-        let (env, a) = sample_methods(&ds, &params, &[3], &grid, 10, 4).unwrap();
-        let (_, b) = sample_methods(&ds, &params, &[3], &grid, 10, 4).unwrap();
+        let models = Models::fit(&ds, &params, &[3]).unwrap();
+        let (env, a) = sample_methods(&models, &ds, &grid, 10, 4).unwrap();
+        let (_, b) = sample_methods(&models, &ds, &grid, 10, 4).unwrap();
         assert_eq!(a, b, "the same seed, the same samples");
         assert_eq!(a.len(), 2);
         for s in &a {
