@@ -45,6 +45,21 @@ pub enum CliError {
     Plot { file: String, reason: String },
 }
 
+/// Writes `text` and a newline to standard output. A reader that went away (`primos eval … |
+/// head`) ends the output quietly, as Unix tools do; any other failure is an error.
+pub(crate) fn print_stdout(text: &str) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(IoError::Write {
+            file: "standard output".into(),
+            source: e,
+        }
+        .into()),
+        _ => Ok(()),
+    }
+}
+
 #[derive(Parser, Debug)]
 #[command(
     name = "primos",

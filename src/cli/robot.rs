@@ -67,8 +67,10 @@ pub fn fk(a: &FkArgs) -> Result<(), CliError> {
             )
         })
         .collect();
-    println!("{{\n  \"links\": {{\n{}\n  }}\n}}", entries.join(",\n"));
-    Ok(())
+    super::print_stdout(&format!(
+        "{{\n  \"links\": {{\n{}\n  }}\n}}",
+        entries.join(",\n")
+    ))
 }
 
 /// A JSON number; non-finite values (not produced by FK of finite joints) as `null`.
