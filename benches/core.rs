@@ -64,10 +64,23 @@ fn many_demonstrations(c: &mut Criterion) {
     group.finish();
 }
 
+fn subspace_bound(c: &mut Criterion) {
+    // the size of mocap_143 on its grid: 42 takes × 2 152 phases × 62 DoFs
+    let ds = wave_dataset(42, 62, 2152).unwrap();
+    let ks: Vec<usize> = (1..=30).collect();
+    let mut group = c.benchmark_group("bound");
+    group.sample_size(10);
+    group.bench_function("subspace bound 42 x 2152 x 62, n_c = 1..30", |b| {
+        b.iter(|| black_box(primos::math::bound::subspace_bound(black_box(&ds), &ks).unwrap()))
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
     fit_and_pca,
     slider_and_sampling,
-    many_demonstrations
+    many_demonstrations,
+    subspace_bound
 );
 criterion_main!(benches);

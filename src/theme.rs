@@ -81,6 +81,8 @@ pub const PLAYBACK: Rgba = GREEN;
 pub const LEAVE_ONE_OUT: Rgba = GREEN;
 /// CPCA curves (the paper's baseline).
 pub const CPCA: Rgba = ORANGE;
+/// The least error any model of n_c shared principal movements reaches (`--bound`).
+pub const BOUND: Rgba = PURPLE;
 /// Secondary marks on plots (grids, reference points).
 pub const SECONDARY: Rgba = GREY;
 /// Messages that report a failure.

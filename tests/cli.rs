@@ -414,6 +414,74 @@ fn nrmse_per_dof_is_a_choice_and_pooled_stays_the_spec_output() {
 }
 
 #[test]
+fn the_subspace_bound_is_asked_for_and_stays_below_primos() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 6);
+    let d = dir.path().to_str().unwrap();
+    let plain = json(&stdout(&primos(&["eval", d, "--basis", "6"])));
+    assert!(plain["primos"][0].get("bound").is_none());
+    let out = primos(&[
+        "eval",
+        d,
+        "--basis",
+        "6",
+        "--components",
+        "1,2,5",
+        "--bound",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&stdout(&out));
+    let f = |v: &serde_json::Value| v.as_f64().unwrap();
+    let rows = v["primos"].as_array().unwrap();
+    for r in rows {
+        assert!(f(&r["bound"]) <= f(&r["nrmse"]) + 1e-9, "{r}");
+    }
+    assert!(f(&rows[0]["bound"]) > 0.0 && f(&rows[0]["bound"]) >= f(&rows[2]["bound"]));
+    // six takes: five directions about their mean say everything
+    assert!(f(&rows[2]["bound"]) < 1e-6, "{}", rows[2]);
+    let bad = primos(&["eval", d, "--bound", "--nrmse", "per-dof"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("pooled"), "{}", stderr(&bad));
+    let out_dir = dir.path().join("out");
+    let o = primos(&[
+        "experiment",
+        d,
+        "--basis",
+        "6",
+        "--no-loo",
+        "--bound",
+        "--cpca-basis",
+        "3",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc = std::fs::read_to_string(out_dir.join("experiment.json")).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&doc).unwrap();
+    assert!(doc["evaluation"]["primos"][0]["bound"].as_f64().is_some());
+    let svg = std::fs::read_to_string(out_dir.join("fig3.svg")).unwrap();
+    assert!(svg.contains("least NRMSE of any n_c-movement model"));
+}
+
+#[test]
+fn a_reader_that_goes_away_ends_the_output_quietly() {
+    // `primos eval … | head -1`: the pipe closes before the JSON is written
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 5);
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_primos"))
+        .args(["eval", dir.path().to_str().unwrap(), "--basis", "6"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
 fn figures_write_the_variance_figure_and_the_samples_comparison() {
     let dir = tempfile::tempdir().unwrap();
     write_demos(dir.path(), 6);

@@ -42,6 +42,7 @@ fn report_is_finite(ds: &Dataset, params: &FitParams, loo: bool) -> Result<(), M
             loo,
             cpca: Some((vec![1, 2], vec![3])),
             normalisation: Default::default(),
+            bound: false,
         },
     )?;
     assert!(ev.promp.nrmse.is_finite());

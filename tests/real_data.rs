@@ -23,6 +23,7 @@ fn mocap_primos_beats_cpca_and_improves_with_components() {
             loo: false,
             cpca: Some(((1..=30).collect(), vec![1, 2, 3, 5, 6, 10, 15, 30])),
             normalisation: Default::default(),
+            bound: false,
         },
     )
     .unwrap();

@@ -38,6 +38,11 @@ pub struct EvalArgs {
     /// or per-dof (the mean over the DoFs that vary of RMSE_j / std_j).
     #[arg(long, value_name = "HOW", default_value = "pooled")]
     nrmse: super::NrmseArg,
+    /// Also the least pooled NRMSE any model of n_c shared principal movements can reach on
+    /// these data, whatever its basis (the truncated SVD of the takes on one phase grid,
+    /// Eckart–Young), as "bound" in every PriMos row.
+    #[arg(long)]
+    bound: bool,
     #[command(flatten)]
     prep: super::PrepArgs,
     /// Add the demonstration inspector's table: per demonstration its training and held-out
@@ -66,6 +71,7 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         loo: a.loo,
         cpca: a.cpca_latent.clone().zip(a.cpca_basis.clone()),
         normalisation: a.nrmse.into(),
+        bound: a.bound,
     };
     let report = evaluate(&dataset, &params, &request)?;
     let per_demo = match a.per_demo {
@@ -76,6 +82,5 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         evaluation: &report,
         per_demo,
     };
-    println!("{}", crate::io::to_json("evaluation", &doc, true)?);
-    Ok(())
+    super::print_stdout(&crate::io::to_json("evaluation", &doc, true)?)
 }

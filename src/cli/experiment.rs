@@ -39,6 +39,10 @@ pub struct ExperimentArgs {
     nrmse: super::NrmseArg,
     #[command(flatten)]
     prep: super::PrepArgs,
+    /// Also the least pooled NRMSE any model of n_c shared principal movements can reach on
+    /// these data (see eval --bound): "bound" in every PriMos row, a dashed curve in the plots.
+    #[arg(long)]
+    bound: bool,
     /// Skip the leave-one-out curve.
     #[arg(long)]
     no_loo: bool,
@@ -107,6 +111,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
             loo: !a.no_loo && dataset.len() >= 2,
             cpca: None,
             normalisation: a.nrmse.into(),
+            bound: a.bound,
         },
     )?;
     bar.inc(1);
@@ -178,6 +183,22 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
             plot::rgb(crate::theme::LEAVE_ONE_OUT),
         ));
     }
+    // the subspace bound (a zero past the set's rank has no place on a log axis)
+    let bound: Vec<(usize, f64)> = report
+        .primos
+        .iter()
+        .filter_map(|r| r.bound.filter(|&b| b > 1e-9).map(|b| (r.params, b)))
+        .collect();
+    let bound_curve = (!bound.is_empty()).then(|| {
+        Curve::new(
+            "least NRMSE of any n_c-movement model",
+            bound.clone(),
+            plot::rgb(crate::theme::BOUND),
+        )
+    });
+    if let Some(c) = &bound_curve {
+        fig3.push(Curve::new(&c.name, to_pairs(front(bound.clone())), c.color));
+    }
     // the published points, as markers in the methods' colours
     let references: Vec<Curve> = a
         .reference
@@ -218,6 +239,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
                 plot::rgb(crate::theme::LEAVE_ONE_OUT),
             ));
         }
+        curves.extend(bound_curve.clone());
         plot::nrmse_vs_components(&file, &title, &curves, promp.1)?;
     }
     eprintln!(

@@ -20,6 +20,7 @@ const GREY: RGBColor = rgb(theme::SECONDARY);
 const SIZE: (u32, u32) = (900, 600);
 
 /// A named series of (parameters or components, NRMSE) points.
+#[derive(Clone)]
 pub struct Curve {
     pub name: String,
     pub points: Vec<(usize, f64)>,

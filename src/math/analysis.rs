@@ -226,6 +226,7 @@ mod tests {
                 loo: true,
                 cpca: Some(((1..=3).collect(), vec![3, 5])),
                 normalisation: Default::default(),
+                bound: false,
             },
         )
         .unwrap();

@@ -60,6 +60,8 @@ pub enum MathError {
     TooManyComponents { asked: usize, max: usize },
     #[error("the number of components must be at least 1")]
     NoComponents,
+    #[error("the subspace bound is a bound on the pooled NRMSE: leave out --nrmse per-dof")]
+    BoundNeedsPooled,
     #[error("expected {expected} values for {what}, got {got}")]
     WrongLength {
         what: &'static str,

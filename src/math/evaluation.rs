@@ -32,6 +32,10 @@ pub struct PrimosRow {
     pub nrmse: f64,
     pub loo_nrmse: Option<f64>,
     pub explained_variance: f64,
+    /// The least pooled NRMSE any model of this many shared principal movements reaches on the
+    /// set ([`super::bound::subspace_bound`]); written when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bound: Option<f64>,
 }
 
 /// One CPCA row.
@@ -96,6 +100,8 @@ pub struct EvalRequest {
     pub cpca: Option<(Vec<usize>, Vec<usize>)>,
     /// How errors become an NRMSE: pooled (SPEC §7, the default) or per DoF.
     pub normalisation: Normalisation,
+    /// Also the subspace bound of every n_c (pooled NRMSE only).
+    pub bound: bool,
 }
 
 /// The component list actually used: the explicit one, or the defaults capped at n·d.
@@ -136,6 +142,11 @@ pub fn evaluate(
     } else {
         primos_nrmse(dataset, &promp, &pm, &components)?
     };
+    let bound = match (request.bound, per_dof) {
+        (false, _) => None,
+        (true, false) => Some(super::bound::subspace_bound(dataset, &components)?),
+        (true, true) => return Err(MathError::BoundNeedsPooled),
+    };
     let loo = match (request.loo, per_dof) {
         (false, _) => None,
         (true, false) => Some(loo_nrmse(dataset, &promp, &components)?),
@@ -150,6 +161,7 @@ pub fn evaluate(
             nrmse: nrmse[i],
             loo_nrmse: loo.as_ref().map(|l| l[i]),
             explained_variance: pm.explained_variance(k),
+            bound: bound.as_ref().map(|b| b[i]),
         })
         .collect();
     let cpca = match &request.cpca {
@@ -224,6 +236,7 @@ mod tests {
             loo: true,
             cpca: Some((vec![1, 2, 3], vec![4, 6])),
             normalisation: Normalisation::Pooled,
+            bound: false,
         };
         let ev = evaluate(&ds, &params, &req).unwrap();
         assert_eq!(

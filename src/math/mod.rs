@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod basis;
+pub mod bound;
 pub mod coactivation;
 pub mod conditioning;
 pub mod cpca;
