@@ -8,8 +8,22 @@ use std::path::{Path, PathBuf};
 
 const DOC: &str = include_str!("../docs/reproduction.md");
 
-/// The checked tables: the command after `checked:` and the body rows (cells trimmed).
-fn checked_tables() -> Vec<(String, Vec<Vec<String>>)> {
+/// A checked table: the command after `checked:`, the header's cells and the body rows (cells
+/// trimmed).
+struct Table {
+    command: String,
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+fn cells(line: &str) -> Vec<String> {
+    line.trim_matches('|')
+        .split('|')
+        .map(|c| c.trim().to_string())
+        .collect()
+}
+
+fn checked_tables() -> Vec<Table> {
     let mut out = Vec::new();
     let mut lines = DOC.lines();
     while let Some(line) = lines.next() {
@@ -19,19 +33,17 @@ fn checked_tables() -> Vec<(String, Vec<Vec<String>>)> {
         else {
             continue;
         };
-        let rows: Vec<Vec<String>> = lines
+        let table: Vec<Vec<String>> = lines
             .by_ref()
             .take_while(|l| !l.starts_with("<!-- end -->"))
             .filter(|l| l.starts_with('|'))
-            .skip(2) // the header and its rule
-            .map(|l| {
-                l.trim_matches('|')
-                    .split('|')
-                    .map(|c| c.trim().to_string())
-                    .collect()
-            })
+            .map(cells)
             .collect();
-        out.push((command.to_string(), rows));
+        out.push(Table {
+            command: command.to_string(),
+            header: table.first().cloned().unwrap_or_default(),
+            rows: table.into_iter().skip(2).collect(), // the header and its rule
+        });
     }
     out
 }
@@ -90,59 +102,235 @@ fn count(v: &serde_json::Value) -> String {
     v.as_u64().map_or("–".to_string(), |n| n.to_string())
 }
 
+/// A step table of the paper: (NRMSE, parameters) rows of the pgfplots source, `nan` rows left out.
+type Curve = Vec<(f64, f64)>;
+
+/// The two step tables of the paper's Fig. 3(b): PriMos, CPCA.
+fn paper_curves(tex: &str) -> (Curve, Curve) {
+    let start = tex
+        .find("title={(b) MoCap Dataset}")
+        .expect("the paper's Fig. 3(b)");
+    let mut tables = tex[start..].split("table {%").skip(1).map(|t| {
+        let body = t.split("};").next().unwrap_or("");
+        body.lines()
+            .filter_map(|l| {
+                let mut it = l.split_whitespace();
+                let x = it.next()?.parse::<f64>().ok()?;
+                let y = it.next()?.parse::<f64>().ok()?;
+                y.is_finite().then_some((x, y))
+            })
+            .collect::<Vec<_>>()
+    });
+    let primos = tables.next().expect("the PriMos table");
+    let cpca = tables.next().expect("the CPCA table");
+    (primos, cpca)
+}
+
+/// The NRMSE a curve of the paper reaches with `params` parameters: the smallest NRMSE of its
+/// table that needs no more.
+fn reading(curve: &[(f64, f64)], params: usize) -> f64 {
+    curve
+        .iter()
+        .filter(|(_, y)| *y <= params as f64)
+        .map(|(x, _)| *x)
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn paper() -> Option<(Curve, Curve)> {
+    let file = common::datasets()?.join("../paper/paper.tex");
+    match std::fs::read_to_string(&file) {
+        Ok(tex) => Some(paper_curves(&tex)),
+        Err(_) => {
+            eprintln!(
+                "skipped: no paper at {} (its curves are read from it)",
+                file.display()
+            );
+            None
+        }
+    }
+}
+
+/// The command's arguments with a row's `ARGS` cell in place of the word `ARGS`.
+fn with_row_args(args: &[String], extra: &str, data: &Path) -> Vec<String> {
+    let mut out: Vec<String> = args.iter().filter(|a| *a != "ARGS").cloned().collect();
+    for w in extra.trim_matches('`').split_whitespace() {
+        out.push(if w == "$COLS" {
+            cols(data)
+        } else {
+            w.to_string()
+        });
+    }
+    out
+}
+
+/// One PriMos row of an evaluation by its component count.
+fn primos_row(v: &serde_json::Value, k: usize) -> &serde_json::Value {
+    v["primos"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["components"].as_u64() == Some(k as u64))
+        .unwrap_or_else(|| panic!("no PriMos row with {k} components"))
+}
+
+/// A cell of a variant table from its header: "ProMP", "n_c = K" or "bound, n_c = K".
+fn variant_cell(v: &serde_json::Value, column: &str) -> String {
+    let f = |x: &serde_json::Value| format!("{:.4}", x.as_f64().unwrap());
+    if column == "ProMP" {
+        return f(&v["promp"]["nrmse"]);
+    }
+    let (key, k) = match column.strip_prefix("bound, n_c = ") {
+        Some(k) => ("bound", k),
+        None => ("nrmse", column.strip_prefix("n_c = ").expect(column)),
+    };
+    f(&primos_row(v, k.parse().unwrap())[key])
+}
+
+fn ratio(a: f64, b: f64) -> String {
+    format!("{:.2}", a / b)
+}
+
 #[test]
 fn the_document_has_its_checked_tables() {
     let tables = checked_tables();
-    assert_eq!(tables.len(), 4, "{tables:?}");
-    assert_eq!(tables[0].1.len(), 8);
-    assert!(tables[1].1.len() >= 5);
+    assert_eq!(tables.len(), 7);
+    assert_eq!(tables[0].header[0], "NRMSE");
+    assert_eq!(tables[0].rows.len(), 8);
+    assert_eq!(tables[1].rows.len(), 18);
+    assert!(tables.iter().all(|t| t.rows.len() >= 3));
+}
+
+#[test]
+fn the_paper_is_read_as_the_shipped_reference() {
+    // the per-count readings come from the same tables as assets/reference/paper_fig3b.csv
+    let Some((primos, cpca)) = paper() else {
+        return;
+    };
+    let reference = include_str!("../assets/reference/paper_fig3b.csv");
+    // a threshold's count is the one at the first grid NRMSE at or above it
+    let needed = |curve: &[(f64, f64)], x: f64| {
+        curve
+            .iter()
+            .filter(|(g, _)| *g >= x)
+            .fold((f64::INFINITY, f64::NAN), |best, &p| {
+                if p.0 < best.0 { p } else { best }
+            })
+            .1
+    };
+    let lines: Vec<&str> = reference
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("nrmse"))
+        .collect();
+    assert_eq!(lines.len(), 8);
+    for line in lines {
+        let v: Vec<f64> = line.split(',').map(|c| c.trim().parse().unwrap()).collect();
+        assert_eq!(needed(&primos, v[0]), v[1], "PriMos at {}", v[0]);
+        assert_eq!(needed(&cpca, v[0]), v[2], "CPCA at {}", v[0]);
+    }
 }
 
 #[test]
 fn the_reproduction_document_matches_the_code() {
     let Some(data) = mocap_143() else { return };
-    for (command, rows) in checked_tables() {
+    let Some((paper_primos, paper_cpca)) = paper() else {
+        return;
+    };
+    let mut experiments = std::collections::HashMap::new();
+    for Table {
+        command,
+        header,
+        rows,
+    } in checked_tables()
+    {
         let args = words(&command, &data);
-        match args[0].as_str() {
-            "experiment" => {
-                let doc = run_out(&args, "experiment.json");
-                let got: Vec<Vec<String>> = doc["reference"]["rows"]
+        let at = format!("the table after \"checked: {command}\"");
+        match (args[0].as_str(), header[0].as_str()) {
+            ("experiment", first) => {
+                let doc = experiments
+                    .entry(command.clone())
+                    .or_insert_with(|| run_out(&args, "experiment.json"));
+                let got: Vec<Vec<String>> = if first == "NRMSE" {
+                    doc["reference"]["rows"]
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .map(|r| {
+                            vec![
+                                r["nrmse"].as_f64().unwrap().to_string(),
+                                count(&r["primos_reference"]),
+                                count(&r["primos"]),
+                                count(&r["cpca_reference"]),
+                                count(&r["cpca"]),
+                            ]
+                        })
+                        .collect()
+                } else {
+                    assert_eq!(first, "parameters", "{at}");
+                    rows.iter()
+                        .map(|row| {
+                            let p: usize = row[0].parse().unwrap();
+                            let theirs = reading(&paper_cpca, p);
+                            let ours = doc["cpca_front"]
+                                .as_array()
+                                .unwrap()
+                                .iter()
+                                .filter(|f| f["params"].as_u64().unwrap() <= p as u64)
+                                .map(|f| f["nrmse"].as_f64().unwrap())
+                                .fold(f64::INFINITY, f64::min);
+                            let bound = doc["evaluation"]["primos"]
+                                .as_array()
+                                .unwrap()
+                                .iter()
+                                .find(|r| r["components"].as_u64() == Some(p as u64))
+                                .map(|r| r["bound"].as_f64().unwrap());
+                            let mut out = vec![
+                                row[0].clone(),
+                                format!("{theirs:.3}"),
+                                format!("{ours:.3}"),
+                                ratio(theirs, ours),
+                            ];
+                            match bound {
+                                Some(b) => out.extend([format!("{b:.3}"), ratio(theirs, b)]),
+                                None => out.extend(["–".into(), "–".into()]),
+                            }
+                            out
+                        })
+                        .collect()
+                };
+                assert_eq!(got, rows, "{at}");
+            }
+            ("eval", "n_c") => {
+                let v = run_json(&args);
+                let got: Vec<Vec<String>> = v["primos"]
                     .as_array()
                     .unwrap()
                     .iter()
                     .map(|r| {
+                        let k = r["components"].as_u64().unwrap() as usize;
+                        let theirs = reading(&paper_primos, k);
+                        let (ours, bound) =
+                            (r["nrmse"].as_f64().unwrap(), r["bound"].as_f64().unwrap());
                         vec![
-                            r["nrmse"].as_f64().unwrap().to_string(),
-                            count(&r["primos_reference"]),
-                            count(&r["primos"]),
-                            count(&r["cpca_reference"]),
-                            count(&r["cpca"]),
+                            k.to_string(),
+                            format!("{theirs:.3}"),
+                            format!("{ours:.3}"),
+                            ratio(theirs, ours),
+                            format!("{bound:.3}"),
+                            ratio(theirs, bound),
                         ]
                     })
                     .collect();
-                assert_eq!(got, rows, "the table after \"checked: {command}\"");
+                assert_eq!(got, rows, "{at}");
             }
-            "eval" => {
+            ("eval", "variant") => {
                 for row in &rows {
-                    let extra = row[1].trim_matches('`');
-                    let mut args = args.clone();
-                    args.retain(|a| a != "ARGS");
-                    for w in extra.split_whitespace() {
-                        args.push(if w == "$COLS" {
-                            cols(&data)
-                        } else {
-                            w.to_string()
-                        });
-                    }
-                    let v = run_json(&args);
-                    let mut got = vec![format!("{:.4}", v["promp"]["nrmse"].as_f64().unwrap())];
-                    for r in v["primos"].as_array().unwrap() {
-                        got.push(format!("{:.4}", r["nrmse"].as_f64().unwrap()));
-                    }
-                    assert_eq!(got, row[2..], "the row \"{}\" ({extra})", row[0]);
+                    let v = run_json(&with_row_args(&args, &row[1], &data));
+                    let got: Vec<String> =
+                        header[2..].iter().map(|c| variant_cell(&v, c)).collect();
+                    assert_eq!(got, row[2..], "the row \"{}\" ({}) of {at}", row[0], row[1]);
                 }
             }
-            "figures" => {
+            ("figures", _) => {
                 let doc = run_out(&args, "samples.json");
                 let all: Vec<&str> = doc["all_dofs"]
                     .as_array()
@@ -173,9 +361,9 @@ fn the_reproduction_document_matches_the_code() {
                         row
                     })
                     .collect();
-                assert_eq!(got, rows, "the table after \"checked: {command}\"");
+                assert_eq!(got, rows, "{at}");
             }
-            other => panic!("no check for the command {other}"),
+            (verb, first) => panic!("no check for the command {verb} with a table of {first}"),
         }
     }
 }
