@@ -464,6 +464,40 @@ fn the_subspace_bound_is_asked_for_and_stays_below_primos() {
 }
 
 #[test]
+fn one_cpca_width_is_a_choice_written_in_the_output() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 5);
+    let d = dir.path().to_str().unwrap();
+    let eval = |extra: &[&str]| {
+        let mut args = vec!["eval", d, "--cpca-latent", "1,2", "--cpca-basis", "4,8"];
+        args.extend(extra);
+        let out = primos(&args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        json(&stdout(&out))
+    };
+    let rule = eval(&[]);
+    assert!(rule.get("cpca_width").is_none());
+    let fixed = eval(&["--cpca-width", "0.003"]);
+    assert_eq!(fixed["cpca_width"], 0.003);
+    assert_ne!(rule["cpca"], fixed["cpca"]);
+    assert_eq!(
+        rule["primos"], fixed["primos"],
+        "PriMos keeps its own basis"
+    );
+    let bad = primos(&[
+        "eval",
+        d,
+        "--cpca-latent",
+        "1",
+        "--cpca-basis",
+        "4",
+        "--cpca-width",
+        "-1",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
 fn a_reader_that_goes_away_ends_the_output_quietly() {
     // `primos eval … | head -1`: the pipe closes before the JSON is written
     let dir = tempfile::tempdir().unwrap();

@@ -41,6 +41,7 @@ fn report_is_finite(ds: &Dataset, params: &FitParams, loo: bool) -> Result<(), M
             components: None,
             loo,
             cpca: Some((vec![1, 2], vec![3])),
+            cpca_width: None,
             normalisation: Default::default(),
             bound: false,
         },

@@ -22,6 +22,7 @@ fn mocap_primos_beats_cpca_and_improves_with_components() {
             components: Some(vec![1, 2, 3, 5, 8, 10, 15]),
             loo: false,
             cpca: Some(((1..=30).collect(), vec![1, 2, 3, 5, 6, 10, 15, 30])),
+            cpca_width: None,
             normalisation: Default::default(),
             bound: false,
         },

@@ -193,7 +193,7 @@ fn ratio(a: f64, b: f64) -> String {
 #[test]
 fn the_document_has_its_checked_tables() {
     let tables = checked_tables();
-    assert_eq!(tables.len(), 7);
+    assert_eq!(tables.len(), 8);
     assert_eq!(tables[0].header[0], "NRMSE");
     assert_eq!(tables[0].rows.len(), 8);
     assert_eq!(tables[1].rows.len(), 18);
@@ -245,6 +245,18 @@ fn the_reproduction_document_matches_the_code() {
         let args = words(&command, &data);
         let at = format!("the table after \"checked: {command}\"");
         match (args[0].as_str(), header[0].as_str()) {
+            ("experiment", "CPCA width") => {
+                for row in &rows {
+                    let doc = run_out(&with_row_args(&args, &row[1], &data), "experiment.json");
+                    let got: Vec<String> = doc["reference"]["rows"]
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .map(|r| count(&r["cpca"]))
+                        .collect();
+                    assert_eq!(got, row[2..], "the row \"{}\" of {at}", row[0]);
+                }
+            }
             ("experiment", first) => {
                 let doc = experiments
                     .entry(command.clone())

@@ -34,6 +34,10 @@ pub struct EvalArgs {
         requires = "cpca_latent"
     )]
     cpca_basis: Option<Vec<usize>>,
+    /// One basis width h for every CPCA basis size instead of the default rule h(n) of each n
+    /// (SPEC §6); written as "cpca_width" in the output.
+    #[arg(long, value_name = "H")]
+    cpca_width: Option<f64>,
     /// How errors become an NRMSE: pooled (SPEC §7: RMSE over every entry / std of every entry)
     /// or per-dof (the mean over the DoFs that vary of RMSE_j / std_j).
     #[arg(long, value_name = "HOW", default_value = "pooled")]
@@ -70,6 +74,7 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         components: a.components.clone(),
         loo: a.loo,
         cpca: a.cpca_latent.clone().zip(a.cpca_basis.clone()),
+        cpca_width: a.cpca_width,
         normalisation: a.nrmse.into(),
         bound: a.bound,
     };

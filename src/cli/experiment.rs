@@ -33,6 +33,10 @@ pub struct ExperimentArgs {
     /// CPCA basis sizes n of the grid. Default: 2,3,4,5,6,8,10,12,15,20,25,30.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     cpca_basis: Option<Vec<usize>>,
+    /// One basis width h for every CPCA basis size instead of the default rule h(n) of each n
+    /// (SPEC §6); written as "cpca_width" in the output.
+    #[arg(long, value_name = "H")]
+    cpca_width: Option<f64>,
     /// How errors become an NRMSE: pooled (SPEC §7: RMSE over every entry / std of every entry)
     /// or per-dof (the mean over the DoFs that vary of RMSE_j / std_j).
     #[arg(long, value_name = "HOW", default_value = "pooled")]
@@ -110,6 +114,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
             components: Some((1..=k_max).collect()),
             loo: !a.no_loo && dataset.len() >= 2,
             cpca: None,
+            cpca_width: a.cpca_width,
             normalisation: a.nrmse.into(),
             bound: a.bound,
         },
@@ -122,7 +127,10 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
             &dataset,
             &latents,
             &[n],
-            params.ridge(),
+            crate::math::cpca::LatentFit {
+                ridge: params.ridge(),
+                width: a.cpca_width,
+            },
             a.nrmse.into(),
         )?);
         bar.inc(1);

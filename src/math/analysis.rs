@@ -179,7 +179,7 @@ impl Analysis {
                     &self.dataset,
                     &self.latents,
                     &[n],
-                    self.params.ridge(),
+                    super::cpca::LatentFit::spec(self.params.ridge()),
                     super::per_dof::Normalisation::Pooled,
                 )?;
                 self.report.cpca.extend(points);
@@ -225,6 +225,7 @@ mod tests {
                 components: Some((1..=8).collect()),
                 loo: true,
                 cpca: Some(((1..=3).collect(), vec![3, 5])),
+                cpca_width: None,
                 normalisation: Default::default(),
                 bound: false,
             },

@@ -223,7 +223,13 @@ mod tests {
         // span of ψ_b e_l around the joint mean: one affine subspace of that dimension
         let ds = wiggles(9, 10, 3);
         let points = crate::math::cpca::Cpca::fit(&ds)
-            .grid(&ds, &[1, 2, 3], &[2, 3, 4], 1e-10, Default::default())
+            .grid(
+                &ds,
+                &[1, 2, 3],
+                &[2, 3, 4],
+                crate::math::cpca::LatentFit::spec(1e-10),
+                Default::default(),
+            )
             .unwrap();
         let ks: Vec<usize> = points.iter().map(|p| p.params()).collect();
         let bound = subspace_bound(&ds, &ks).unwrap();

@@ -30,6 +30,25 @@ pub struct CpcaPoint {
     pub nrmse: f64,
 }
 
+/// How CPCA fits each latent trajectory: the ridge λ and the basis width h, the default rule
+/// h(n) of each basis size n (SPEC §6) unless one width is given for every n.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LatentFit {
+    pub ridge: f64,
+    pub width: Option<f64>,
+}
+
+impl LatentFit {
+    /// SPEC §6: ridge λ, the default width of each n.
+    pub fn spec(ridge: f64) -> Self {
+        Self { ridge, width: None }
+    }
+
+    fn params(&self, basis: usize) -> Result<FitParams> {
+        FitParams::new(basis, self.width, self.ridge)
+    }
+}
+
 impl CpcaPoint {
     /// Parameters per movement, k·n.
     pub fn params(&self) -> usize {
@@ -89,25 +108,25 @@ impl Cpca {
         &self.eigenvalues
     }
 
-    /// Reconstruction of one demonstration with k latent dimensions and an n-basis MP
-    /// (width h(n) by the default rule, ridge λ).
+    /// Reconstruction of one demonstration with k latent dimensions and an n-basis MP fitted
+    /// as `fit` says.
     pub fn reconstruct(
         &self,
         demo: &Demonstration,
         latent: usize,
         basis: usize,
-        ridge: f64,
+        fit: LatentFit,
     ) -> Result<DMatrix<f64>> {
         let d = self.mean.len();
         if latent == 0 || latent > d {
             return Err(MathError::BadLatent { k: latent, dofs: d });
         }
-        let params = FitParams::new(basis, None, ridge)?;
+        let params = fit.params(basis)?;
         let phi = RbfBasis::new(&params).matrix(&phases(demo.t()));
         let vk = self.directions.columns(0, latent).into_owned();
         let latent_traj = self.centred(demo) * &vk;
-        let fit = fit_design(&phi, ridge, &latent_traj, demo.name())?;
-        let w = DMatrix::from_column_slice(basis, latent, fit.weights.as_slice());
+        let latent_fit = fit_design(&phi, fit.ridge, &latent_traj, demo.name())?;
+        let w = DMatrix::from_column_slice(basis, latent, latent_fit.weights.as_slice());
         let mut rec = &phi * w * vk.transpose();
         for c in 0..d {
             rec.column_mut(c).add_scalar_mut(self.mean[c]);
@@ -131,16 +150,16 @@ impl Cpca {
         demo: &Demonstration,
         k_max: usize,
         basis: usize,
-        ridge: f64,
+        fit: LatentFit,
         mut visit: impl FnMut(&DMatrix<f64>),
     ) -> Result<()> {
         let d = self.mean.len();
-        let params = FitParams::new(basis, None, ridge)?;
+        let params = fit.params(basis)?;
         let phi = RbfBasis::new(&params).matrix(&phases(demo.t()));
         let vk = self.directions.columns(0, k_max).into_owned();
         let latent_traj = self.centred(demo) * &vk;
-        let fit = fit_design(&phi, ridge, &latent_traj, demo.name())?;
-        let w = DMatrix::from_column_slice(basis, k_max, fit.weights.as_slice());
+        let latent_fit = fit_design(&phi, fit.ridge, &latent_traj, demo.name())?;
+        let w = DMatrix::from_column_slice(basis, k_max, latent_fit.weights.as_slice());
         let fitted = &phi * w; // T×k_max latent reconstructions
         // residual r = q − x̄ − Σ_{c<k} (Φw_c)v_cᵀ, updated one rank at a time
         let mut residual = self.centred(demo);
@@ -163,7 +182,7 @@ impl Cpca {
         dataset: &Dataset,
         latents: &[usize],
         bases: &[usize],
-        ridge: f64,
+        fit: LatentFit,
         normalisation: Normalisation,
     ) -> Result<Vec<CpcaPoint>> {
         let d = self.mean.len();
@@ -180,7 +199,7 @@ impl Cpca {
             let mut per_dof = vec![DofErrors::zeros(d); k_max];
             for demo in dataset.demos() {
                 let mut k = 0;
-                self.residuals_by_latent(demo, k_max, n, ridge, |r| {
+                self.residuals_by_latent(demo, k_max, n, fit, |r| {
                     match normalisation {
                         Normalisation::Pooled => {
                             pooled[k] = pooled[k].merged(SquaredError {
@@ -227,19 +246,60 @@ mod tests {
         let ds = wave_dataset(4, 3, 40).unwrap();
         let cpca = Cpca::fit(&ds);
         let grid = cpca
-            .grid(&ds, &[1, 2, 3, 4], &[4, 7], 1e-6, Normalisation::Pooled)
+            .grid(
+                &ds,
+                &[1, 2, 3, 4],
+                &[4, 7],
+                LatentFit::spec(1e-6),
+                Normalisation::Pooled,
+            )
             .unwrap();
         assert_eq!(grid.len(), 6); // k = 4 > d = 3 left out
         for p in &grid {
             let recs: Vec<_> = ds
                 .demos()
                 .iter()
-                .map(|d| cpca.reconstruct(d, p.latent, p.basis, 1e-6).unwrap())
+                .map(|d| {
+                    cpca.reconstruct(d, p.latent, p.basis, LatentFit::spec(1e-6))
+                        .unwrap()
+                })
                 .collect();
             let direct = nrmse(&ds, &recs).unwrap();
             assert!((p.nrmse - direct).abs() < 1e-10, "{p:?} vs {direct}");
             assert_eq!(p.params(), p.latent * p.basis);
         }
+    }
+
+    #[test]
+    fn every_latent_with_one_width_is_the_promp_of_that_width() {
+        // k = d keeps every direction: a rotation, under which the ridge fit of each coordinate
+        // is the same, so the CPCA reconstruction is the ProMP's with the same basis
+        let ds = wave_dataset(5, 3, 30).unwrap();
+        let cpca = Cpca::fit(&ds);
+        for width in [None, Some(0.002), Some(0.05)] {
+            let fit = LatentFit { ridge: 1e-8, width };
+            let got = cpca
+                .grid(&ds, &[3], &[6], fit, Normalisation::Pooled)
+                .unwrap()[0]
+                .nrmse;
+            let params = FitParams::new(6, width, 1e-8).unwrap();
+            let promp = crate::math::ProMp::fit(&ds, &params).unwrap();
+            let want = crate::math::nrmse::promp_nrmse(&ds, &promp).unwrap();
+            assert!((got - want).abs() < 1e-9, "{width:?}: {got} against {want}");
+        }
+        let rule = cpca.grid(
+            &ds,
+            &[1],
+            &[6],
+            LatentFit::spec(1e-8),
+            Normalisation::Pooled,
+        );
+        let narrow = LatentFit {
+            ridge: 1e-8,
+            width: Some(0.002),
+        };
+        let narrow = cpca.grid(&ds, &[1], &[6], narrow, Normalisation::Pooled);
+        assert_ne!(rule.unwrap()[0].nrmse, narrow.unwrap()[0].nrmse);
     }
 
     #[test]
@@ -268,9 +328,18 @@ mod tests {
         let ds = wave_dataset(3, 2, 60).unwrap();
         let cpca = Cpca::fit(&ds);
         let g = cpca
-            .grid(&ds, &[2], &[25], 1e-9, Normalisation::Pooled)
+            .grid(
+                &ds,
+                &[2],
+                &[25],
+                LatentFit::spec(1e-9),
+                Normalisation::Pooled,
+            )
             .unwrap();
         assert!(g[0].nrmse < 0.05, "{g:?}");
-        assert!(cpca.reconstruct(&ds.demos()[0], 3, 5, 0.0).is_err());
+        assert!(
+            cpca.reconstruct(&ds.demos()[0], 3, 5, LatentFit::spec(0.0))
+                .is_err()
+        );
     }
 }

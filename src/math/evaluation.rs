@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::cpca::Cpca;
+use super::cpca::{Cpca, LatentFit};
 use super::dataset::Dataset;
 use super::error::{MathError, Result};
 use super::inspect::{DemoRow, Inspection};
@@ -62,6 +62,9 @@ pub struct Evaluation {
     pub promp: PrompRow,
     pub primos: Vec<PrimosRow>,
     pub cpca: Vec<CpcaRow>,
+    /// The one width of every CPCA basis; written only when not the default rule h(n).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cpca_width: Option<f64>,
 }
 
 /// The demonstration inspector's table (`eval --per-demo`, `experiment`), in the field order
@@ -98,6 +101,8 @@ pub struct EvalRequest {
     pub loo: bool,
     /// (latent k list, basis n list); every pair with k ≤ d.
     pub cpca: Option<(Vec<usize>, Vec<usize>)>,
+    /// One basis width for every CPCA basis size (`None`: the default rule h(n), SPEC §6).
+    pub cpca_width: Option<f64>,
     /// How errors become an NRMSE: pooled (SPEC §7, the default) or per DoF.
     pub normalisation: Normalisation,
     /// Also the subspace bound of every n_c (pooled NRMSE only).
@@ -170,7 +175,10 @@ pub fn evaluate(
             dataset,
             latents,
             bases,
-            params.ridge(),
+            LatentFit {
+                ridge: params.ridge(),
+                width: request.cpca_width,
+            },
             request.normalisation,
         )?,
     };
@@ -193,6 +201,7 @@ pub fn evaluate(
         },
         primos,
         cpca,
+        cpca_width: request.cpca_width,
     })
 }
 
@@ -201,11 +210,11 @@ pub fn cpca_rows(
     dataset: &Dataset,
     latents: &[usize],
     bases: &[usize],
-    ridge: f64,
+    fit: LatentFit,
     normalisation: Normalisation,
 ) -> Result<Vec<CpcaRow>> {
     let cpca = Cpca::fit(dataset);
-    let points = cpca.grid(dataset, latents, bases, ridge, normalisation)?;
+    let points = cpca.grid(dataset, latents, bases, fit, normalisation)?;
     let mut rows = Vec::with_capacity(points.len());
     for &k in latents.iter().filter(|&&k| k <= dataset.dof_count()) {
         for &n in bases {
@@ -235,6 +244,7 @@ mod tests {
             components: None,
             loo: true,
             cpca: Some((vec![1, 2, 3], vec![4, 6])),
+            cpca_width: None,
             normalisation: Normalisation::Pooled,
             bound: false,
         };

@@ -229,11 +229,22 @@ mod tests {
         // CPCA: one reconstruction by its own function
         let cpca = Cpca::fit(&ds);
         let grid = cpca
-            .grid(&ds, &[2], &[5], 1e-6, Normalisation::PerDof)
+            .grid(
+                &ds,
+                &[2],
+                &[5],
+                crate::math::cpca::LatentFit::spec(1e-6),
+                Normalisation::PerDof,
+            )
             .unwrap();
         let mut e = DofErrors::zeros(3);
         for demo in ds.demos() {
-            e.add_residual(&(cpca.reconstruct(demo, 2, 5, 1e-6).unwrap() - demo.q()));
+            e.add_residual(
+                &(cpca
+                    .reconstruct(demo, 2, 5, crate::math::cpca::LatentFit::spec(1e-6))
+                    .unwrap()
+                    - demo.q()),
+            );
         }
         assert!((grid[0].nrmse - e.nrmse(&ds).unwrap()).abs() < 1e-12);
         // on one DoF, per DoF is pooled
