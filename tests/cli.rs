@@ -498,6 +498,39 @@ fn one_cpca_width_is_a_choice_written_in_the_output() {
 }
 
 #[test]
+fn fig3_on_the_papers_axes_cuts_off_what_lies_beyond() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 6);
+    let d = dir.path().to_str().unwrap();
+    let draw = |extra: &[&str]| {
+        let out_dir = dir.path().join(format!("out{}", extra.len()));
+        let mut args = vec![
+            "experiment",
+            d,
+            "--basis",
+            "70",
+            "--no-loo",
+            "--cpca-basis",
+            "3,40",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let o = primos(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read_to_string(out_dir.join("fig3.svg")).unwrap()
+    };
+    let data = draw(&[]);
+    let paper = draw(&["--paper-axes"]);
+    // 140 ProMP weights: inside the fitted axes, above the paper's 125
+    assert!(data.contains("ProMP (140 parameters)"));
+    assert!(paper.contains("ProMP (140 parameters, NRMSE"), "{paper}");
+    // tick labels are text lines of their own in plotters' SVG
+    assert!(paper.contains("the paper&apos;s axes") && paper.contains("\n120\n"));
+    assert!(!data.contains("\n120\n"), "a log axis has no tick at 120");
+}
+
+#[test]
 fn a_reader_that_goes_away_ends_the_output_quietly() {
     // `primos eval … | head -1`: the pipe closes before the JSON is written
     let dir = tempfile::tempdir().unwrap();

@@ -55,6 +55,11 @@ pub struct ExperimentArgs {
     /// and here). paper-fig3b: the paper's Fig. 3(b), MoCap subject #143.
     #[arg(long, value_name = "NAME")]
     reference: Option<Reference>,
+    /// Draw fig3 on the axes of the paper's Fig. 3(b) — NRMSE from 1 to 0.01 (log, reversed),
+    /// 0 to 125 parameters (linear) — cutting off what lies beyond, as the paper does. Default:
+    /// axes that show every point, parameters on a log axis.
+    #[arg(long)]
+    paper_axes: bool,
     /// Principal movements n_c of the per-demonstration table (capped at the rank).
     #[arg(long, value_name = "K", default_value_t = crate::math::inspect::DEFAULT_COMPONENTS)]
     per_demo_components: usize,
@@ -233,7 +238,11 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     );
     for ext in ["svg", "png"] {
         let file = a.out.join(format!("fig3.{ext}"));
-        plot::params_vs_nrmse(&file, &title, &fig3, &references, promp)?;
+        let axes = match a.paper_axes {
+            true => super::plot_fig3::Axes::Paper,
+            false => super::plot_fig3::Axes::Data,
+        };
+        super::plot_fig3::params_vs_nrmse(&file, &title, &fig3, &references, promp, axes)?;
         let file = a.out.join(format!("components.{ext}"));
         let mut curves = vec![Curve::new(
             "PriMos",

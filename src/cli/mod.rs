@@ -10,6 +10,7 @@ mod figures;
 mod fit;
 mod plot;
 mod plot_bands;
+mod plot_fig3;
 #[cfg(feature = "render")]
 mod record;
 mod reference;

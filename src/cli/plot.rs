@@ -1,5 +1,5 @@
 //! The experiment's figures, drawn once for SVG and once for PNG with the same code (plotters).
-//! Fig. 3 of the paper: NRMSE on a reversed log axis, the parameters needed to reach it upwards.
+//! Fig. 3 itself is in `plot_fig3`.
 
 use std::path::Path;
 use std::sync::Once;
@@ -16,7 +16,7 @@ pub const fn rgb(c: Rgba) -> RGBColor {
     RGBColor(c.r, c.g, c.b)
 }
 
-const GREY: RGBColor = rgb(theme::SECONDARY);
+pub(super) const GREY: RGBColor = rgb(theme::SECONDARY);
 const SIZE: (u32, u32) = (900, 600);
 
 /// A named series of (parameters or components, NRMSE) points.
@@ -90,7 +90,7 @@ pub(super) fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
         .draw()
 }
 
-fn nrmse_range(curves: &[Curve], extra: f64) -> (f64, f64) {
+pub(super) fn nrmse_range(curves: &[Curve], extra: f64) -> (f64, f64) {
     let mut lo = extra;
     let mut hi = extra;
     for c in curves {
@@ -102,105 +102,6 @@ fn nrmse_range(curves: &[Curve], extra: f64) -> (f64, f64) {
     let lo = lo.max(1e-12);
     let hi = hi.max(lo * 10.0);
     (lo / 1.5, hi * 1.5)
-}
-
-fn fig3<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    title: &str,
-    curves: &[Curve],
-    references: &[Curve],
-    promp: (usize, f64),
-) -> Result<(), String> {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    root.fill(&WHITE).map_err(err)?;
-    let (lo, hi) = nrmse_range(curves, promp.1);
-    let (lo_ref, hi_ref) = nrmse_range(references, promp.1);
-    let (lo, hi) = if references.is_empty() {
-        (lo, hi)
-    } else {
-        (lo.min(lo_ref), hi.max(hi_ref))
-    };
-    let max_params = curves
-        .iter()
-        .chain(references)
-        .flat_map(|c| c.points.iter().map(|p| p.0))
-        .chain([promp.0])
-        .max()
-        .unwrap_or(1) as f64;
-    // x = −log10(NRMSE): better reconstructions to the right, as in the paper
-    let x_range = (-hi.log10())..(-lo.log10());
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("Parameters needed for an NRMSE — {title}"),
-            ("sans-serif", 20),
-        )
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x_range, (0.8f64..max_params * 1.5).log_scale())
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("NRMSE (reversed, log scale)")
-        .y_desc("parameters per movement (log scale)")
-        .x_label_formatter(&|x| format!("{:.3}", 10f64.powf(-x)))
-        .y_label_formatter(&|y| format!("{y:.0}"))
-        .draw()
-        .map_err(err)?;
-    for c in curves {
-        if c.points.is_empty() {
-            continue;
-        }
-        // step function: below NRMSE e_i, p_{i+1} parameters are needed
-        let mut path = Vec::new();
-        let mut prev: Option<(usize, f64)> = None;
-        for &(p, e) in &c.points {
-            match prev {
-                None => path.push((-hi.log10(), p as f64)),
-                Some((_, pe)) => path.push((-pe.log10(), p as f64)),
-            }
-            path.push((-e.log10(), p as f64));
-            prev = Some((p, e));
-        }
-        let color = c.color;
-        chart
-            .draw_series(LineSeries::new(path, color.stroke_width(2)))
-            .map_err(err)?
-            .label(c.name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-        chart
-            .draw_series(
-                c.points
-                    .iter()
-                    .map(|&(p, e)| Circle::new((-e.log10(), p as f64), 3, color.filled())),
-            )
-            .map_err(err)?;
-    }
-    for r in references {
-        let color = r.color;
-        chart
-            .draw_series(
-                r.points
-                    .iter()
-                    .map(|&(p, e)| Cross::new((-e.log10(), p as f64), 6, color.stroke_width(2))),
-            )
-            .map_err(err)?
-            .label(r.name.clone())
-            .legend(move |(x, y)| Cross::new((x + 10, y), 5, color.stroke_width(2)));
-    }
-    chart
-        .draw_series(std::iter::once(TriangleMarker::new(
-            (-promp.1.log10(), promp.0 as f64),
-            7,
-            GREY.filled(),
-        )))
-        .map_err(err)?
-        .label(format!("ProMP ({} parameters)", promp.0))
-        .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, GREY.filled()));
-    legend(&mut chart, SeriesLabelPosition::UpperLeft).map_err(err)?;
-    root.present().map_err(err)
 }
 
 fn components_plot<DB: DrawingBackend>(
@@ -258,22 +159,6 @@ fn components_plot<DB: DrawingBackend>(
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREY.stroke_width(1)));
     legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(err)?;
     root.present().map_err(err)
-}
-
-/// Fig. 3: parameters needed against NRMSE, one step curve per method, the ProMP as a marker.
-/// `references`: published points, drawn as crosses.
-pub fn params_vs_nrmse(
-    file: &Path,
-    title: &str,
-    curves: &[Curve],
-    references: &[Curve],
-    promp: (usize, f64),
-) -> Result<(), CliError> {
-    with_backend(
-        file,
-        |r| fig3(r, title, curves, references, promp),
-        |r| fig3(r, title, curves, references, promp),
-    )
 }
 
 /// NRMSE against the number of principal movements (training and leave-one-out).
