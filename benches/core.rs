@@ -71,7 +71,16 @@ fn subspace_bound(c: &mut Criterion) {
     let mut group = c.benchmark_group("bound");
     group.sample_size(10);
     group.bench_function("subspace bound 42 x 2152 x 62, n_c = 1..30", |b| {
-        b.iter(|| black_box(primos::math::bound::subspace_bound(black_box(&ds), &ks).unwrap()))
+        b.iter(|| {
+            black_box(primos::math::bound::subspace_bound(black_box(&ds), &ks, None).unwrap())
+        })
+    });
+    // more takes than values per take: the covariance side
+    let many = wave_dataset(10_000, 8, 100).unwrap();
+    group.bench_function("subspace bound 10000 x 100 x 8, n_c = 1..30", |b| {
+        b.iter(|| {
+            black_box(primos::math::bound::subspace_bound(black_box(&many), &ks, None).unwrap())
+        })
     });
     group.finish();
 }

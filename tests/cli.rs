@@ -425,6 +425,8 @@ fn the_subspace_bound_is_asked_for_and_stays_below_primos() {
         d,
         "--basis",
         "6",
+        "--resample",
+        "30",
         "--components",
         "1,2,5",
         "--bound",
@@ -438,7 +440,19 @@ fn the_subspace_bound_is_asked_for_and_stays_below_primos() {
     }
     assert!(f(&rows[0]["bound"]) > 0.0 && f(&rows[0]["bound"]) >= f(&rows[2]["bound"]));
     // six takes: five directions about their mean say everything
-    assert!(f(&rows[2]["bound"]) < 1e-6, "{}", rows[2]);
+    assert_eq!(f(&rows[2]["bound"]), 0.0, "{}", rows[2]);
+    let grid = primos(&[
+        "eval",
+        d,
+        "--components",
+        "1",
+        "--bound",
+        "--bound-grid",
+        "1",
+    ]);
+    assert_eq!(grid.status.code(), Some(2));
+    let alone = primos(&["eval", d, "--bound-grid", "50"]);
+    assert_eq!(alone.status.code(), Some(2), "--bound-grid needs --bound");
     let bad = primos(&["eval", d, "--bound", "--nrmse", "per-dof"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("pooled"), "{}", stderr(&bad));

@@ -44,6 +44,7 @@ fn report_is_finite(ds: &Dataset, params: &FitParams, loo: bool) -> Result<(), M
             cpca_width: None,
             normalisation: Default::default(),
             bound: false,
+            bound_grid: None,
         },
     )?;
     assert!(ev.promp.nrmse.is_finite());

@@ -25,6 +25,7 @@ fn mocap_primos_beats_cpca_and_improves_with_components() {
             cpca_width: None,
             normalisation: Default::default(),
             bound: false,
+            bound_grid: None,
         },
     )
     .unwrap();

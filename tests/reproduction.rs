@@ -193,10 +193,11 @@ fn ratio(a: f64, b: f64) -> String {
 #[test]
 fn the_document_has_its_checked_tables() {
     let tables = checked_tables();
-    assert_eq!(tables.len(), 8);
+    assert_eq!(tables.len(), 9);
     assert_eq!(tables[0].header[0], "NRMSE");
     assert_eq!(tables[0].rows.len(), 8);
-    assert_eq!(tables[1].rows.len(), 18);
+    assert_eq!(tables[2].header[0], "n_c");
+    assert_eq!(tables[2].rows.len(), 18);
     assert!(tables.iter().all(|t| t.rows.len() >= 3));
 }
 
@@ -248,12 +249,13 @@ fn the_reproduction_document_matches_the_code() {
             ("experiment", "CPCA width") => {
                 for row in &rows {
                     let doc = run_out(&with_row_args(&args, &row[1], &data), "experiment.json");
-                    let got: Vec<String> = doc["reference"]["rows"]
-                        .as_array()
-                        .unwrap()
+                    let reference = doc["reference"]["rows"].as_array().unwrap();
+                    let thresholds: Vec<String> = reference
                         .iter()
-                        .map(|r| count(&r["cpca"]))
+                        .map(|r| r["nrmse"].as_f64().unwrap().to_string())
                         .collect();
+                    assert_eq!(thresholds, header[2..], "the columns of {at}");
+                    let got: Vec<String> = reference.iter().map(|r| count(&r["cpca"])).collect();
                     assert_eq!(got, row[2..], "the row \"{}\" of {at}", row[0]);
                 }
             }
@@ -334,7 +336,7 @@ fn the_reproduction_document_matches_the_code() {
                     .collect();
                 assert_eq!(got, rows, "{at}");
             }
-            ("eval", "variant") => {
+            ("eval", _) if args.iter().any(|a| a == "ARGS") => {
                 for row in &rows {
                     let v = run_json(&with_row_args(&args, &row[1], &data));
                     let got: Vec<String> =
@@ -357,7 +359,7 @@ fn the_reproduction_document_matches_the_code() {
                     .map(|v| all.iter().position(|a| *a == v.as_str().unwrap()).unwrap())
                     .collect();
                 let f = |v: &serde_json::Value| v.as_f64().unwrap();
-                let got: Vec<Vec<String>> = doc["methods"]
+                let mut got: Vec<Vec<String>> = doc["methods"]
                     .as_array()
                     .unwrap()
                     .iter()
@@ -373,6 +375,12 @@ fn the_reproduction_document_matches_the_code() {
                         row
                     })
                     .collect();
+                let mut demos = vec!["demonstrations".to_string(), "–".to_string()];
+                for &j in &drawn {
+                    demos.push(format!("{:.2}", f(&doc["demonstrations_range"][j])));
+                    demos.push("–".to_string());
+                }
+                got.push(demos);
                 assert_eq!(got, rows, "{at}");
             }
             (verb, first) => panic!("no check for the command {verb} with a table of {first}"),

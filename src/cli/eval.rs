@@ -36,17 +36,22 @@ pub struct EvalArgs {
     cpca_basis: Option<Vec<usize>>,
     /// One basis width h for every CPCA basis size instead of the default rule h(n) of each n
     /// (SPEC §6); written as "cpca_width" in the output.
-    #[arg(long, value_name = "H")]
+    #[arg(long, value_name = "H", requires = "cpca_latent")]
     cpca_width: Option<f64>,
     /// How errors become an NRMSE: pooled (SPEC §7: RMSE over every entry / std of every entry)
     /// or per-dof (the mean over the DoFs that vary of RMSE_j / std_j).
     #[arg(long, value_name = "HOW", default_value = "pooled")]
     nrmse: super::NrmseArg,
-    /// Also the least pooled NRMSE any model of n_c shared principal movements can reach on
-    /// these data, whatever its basis (the truncated SVD of the takes on one phase grid,
-    /// Eckart–Young), as "bound" in every PriMos row.
+    /// Also the least pooled NRMSE any model of n_c shared principal movements can reach in
+    /// reconstructing these data (training, not leave-one-out), whatever its basis: the
+    /// truncated SVD of the takes on one phase grid (Eckart–Young), as "bound" in every PriMos row.
     #[arg(long)]
     bound: bool,
+    /// Phases of the bound's common grid (with --bound). Default: the takes' own phases when
+    /// they all share them (the bound is then exact), else as many as the longest take has
+    /// frames, every take resampled and weighted by its own frame count.
+    #[arg(long, value_name = "N", requires = "bound")]
+    bound_grid: Option<usize>,
     #[command(flatten)]
     prep: super::PrepArgs,
     /// Add the demonstration inspector's table: per demonstration its training and held-out
@@ -77,6 +82,7 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         cpca_width: a.cpca_width,
         normalisation: a.nrmse.into(),
         bound: a.bound,
+        bound_grid: a.bound_grid,
     };
     let report = evaluate(&dataset, &params, &request)?;
     let per_demo = match a.per_demo {

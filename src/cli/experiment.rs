@@ -44,9 +44,14 @@ pub struct ExperimentArgs {
     #[command(flatten)]
     prep: super::PrepArgs,
     /// Also the least pooled NRMSE any model of n_c shared principal movements can reach on
-    /// these data (see eval --bound): "bound" in every PriMos row, a dashed curve in the plots.
+    /// these data (see eval --bound): "bound" in every PriMos row, a purple curve in both plots.
     #[arg(long)]
     bound: bool,
+    /// Phases of the bound's common grid (with --bound). Default: the takes' own phases when
+    /// they all share them (the bound is then exact), else as many as the longest take has
+    /// frames, every take resampled and weighted by its own frame count.
+    #[arg(long, value_name = "N", requires = "bound")]
+    bound_grid: Option<usize>,
     /// Skip the leave-one-out curve.
     #[arg(long)]
     no_loo: bool,
@@ -106,6 +111,8 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         .clone()
         .unwrap_or_else(|| DEFAULT_CPCA_BASES.to_vec());
 
+    // checked before the long evaluation starts
+    let latent_fit = crate::math::cpca::LatentFit::new(params.ridge(), a.cpca_width)?;
     let bar = ProgressBar::new(1 + bases.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{spinner} [{elapsed}] {bar:30} {pos}/{len} {msg}")
@@ -122,6 +129,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
             cpca_width: a.cpca_width,
             normalisation: a.nrmse.into(),
             bound: a.bound,
+            bound_grid: a.bound_grid,
         },
     )?;
     bar.inc(1);
@@ -132,10 +140,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
             &dataset,
             &latents,
             &[n],
-            crate::math::cpca::LatentFit {
-                ridge: params.ridge(),
-                width: a.cpca_width,
-            },
+            latent_fit,
             a.nrmse.into(),
         )?);
         bar.inc(1);
@@ -200,11 +205,11 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     let bound: Vec<(usize, f64)> = report
         .primos
         .iter()
-        .filter_map(|r| r.bound.filter(|&b| b > 1e-9).map(|b| (r.params, b)))
+        .filter_map(|r| r.bound.filter(|&b| b > 0.0).map(|b| (r.params, b)))
         .collect();
     let bound_curve = (!bound.is_empty()).then(|| {
         Curve::new(
-            "least NRMSE of any n_c-movement model",
+            "least NRMSE of any n_c-movement model (training)",
             bound.clone(),
             plot::rgb(crate::theme::BOUND),
         )

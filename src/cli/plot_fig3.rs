@@ -65,11 +65,11 @@ impl View {
 }
 
 /// The step path of a front: below NRMSE e_i, p_{i+1} parameters are needed; from `start` on
-/// the x axis (the worst NRMSE shown).
+/// the x axis (the worst NRMSE shown). Points without a finite positive NRMSE are left out.
 fn steps(points: &[(usize, f64)], start: f64) -> Vec<(f64, f64)> {
     let mut path = Vec::new();
     let mut prev: Option<f64> = None;
-    for &(p, e) in points {
+    for &(p, e) in points.iter().filter(|(_, e)| e.is_finite() && *e > 0.0) {
         path.push((prev.map_or(start, |pe| -pe.log10()), p as f64));
         path.push((-e.log10(), p as f64));
         prev = Some(e);
@@ -84,6 +84,7 @@ fn clip(path: &[(f64, f64)], view: View) -> Vec<Vec<(f64, f64)>> {
     let mut current: Vec<(f64, f64)> = Vec::new();
     for w in path.windows(2) {
         let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+        debug_assert!(x0 == x1 || y0 == y1, "a step path has no slanted segment");
         let cx = |x: f64| x.clamp(view.x.0, view.x.1);
         let cy = |y: f64| y.clamp(view.y.0, view.y.1);
         // an axis-aligned segment is visible where its fixed coordinate is inside the view
@@ -100,6 +101,9 @@ fn clip(path: &[(f64, f64)], view: View) -> Vec<Vec<(f64, f64)>> {
             continue;
         }
         let (a, b) = ((cx(x0), cy(y0)), (cx(x1), cy(y1)));
+        if a == b {
+            continue; // nothing of it is left to draw
+        }
         if current.last() != Some(&a) {
             if current.len() > 1 {
                 pieces.push(std::mem::take(&mut current));
@@ -304,6 +308,20 @@ mod tests {
                 vec![(1.5, 10.0), (1.5, 5.0), (1.8, 5.0)],
             ]
         );
+    }
+
+    #[test]
+    fn a_worse_nrmse_than_the_axes_show_starts_at_their_edge() {
+        // one parameter reaches only NRMSE 2 (x < 0): every NRMSE shown needs the three of
+        // the next point, from the edge on
+        let path = steps(&[(1, 2.0), (3, 0.1)], 0.0);
+        assert_eq!(clip(&path, BOX), vec![vec![(0.0, 3.0), (1.0, 3.0)]]);
+    }
+
+    #[test]
+    fn points_without_an_nrmse_are_left_out() {
+        let path = steps(&[(1, f64::NAN), (2, 0.1), (3, 0.0), (4, 0.01)], 0.0);
+        assert_eq!(path, vec![(0.0, 2.0), (1.0, 2.0), (1.0, 4.0), (2.0, 4.0)]);
     }
 
     #[test]

@@ -228,6 +228,7 @@ mod tests {
                 cpca_width: None,
                 normalisation: Default::default(),
                 bound: false,
+                bound_grid: None,
             },
         )
         .unwrap();

@@ -1,103 +1,132 @@
 //! The least error any model of n_c shared principal movements can reach on a dataset.
 //!
 //! PriMos writes every demonstration as the mean movement plus n_c shared principal movements,
-//! τ = Ψ(ω̄ + Ωα) (Eq. 6, 7): all its reconstructions lie in one n_c-dimensional affine subspace
-//! of trajectories. Whatever the basis, its width, the ridge or the way α is found, no such
-//! model reconstructs the set better than the best n_c-dimensional affine subspace does, and on
-//! a common phase grid that subspace is the truncated SVD of the centred takes (Eckart–Young).
-//! Its error tells how much of a PriMos error is the linear model's and how much the basis
-//! fit's, and which NRMSE a claimed curve cannot go below on these data.
+//! τ = Ψ(ω̄ + Ωα) (Eq. 6, 7): all its reconstructions of the set (training, not leave-one-out,
+//! where every held-out take has its own Ω) lie in one n_c-dimensional affine subspace of
+//! trajectories over the phase. Whatever the basis, its width, the ridge or the way α is found,
+//! no such model reconstructs the set better than the best n_c-dimensional affine subspace does,
+//! and on a common phase grid that subspace is the truncated SVD of the centred takes
+//! (Eckart–Young). Its error tells how much of a PriMos error is the linear model's and how much
+//! the basis fit's, and which NRMSE a claimed curve cannot go below on these data.
 
 use nalgebra::DMatrix;
 
 use super::basis::{phases, value_at_phase};
 use super::dataset::Dataset;
 use super::error::{MathError, Result};
-use super::linalg::jacobi_eigen;
 
-/// Pooled NRMSE (SPEC §7) of the best `k`-dimensional affine subspace, for every `k` of
-/// `components`: every take resampled (linear between its frames) to one grid of as many
-/// phases as the longest take has frames, weighted by its own frame count so that the error
-/// weighs it as the pooled error of its own frames does, centred on the weighted mean; the
-/// error of rank k is the sum of the squared singular values past the k-th. Exact for sets
-/// whose takes share their phases; for others the resampling's (tiny) interpolation differs.
-pub fn subspace_bound(dataset: &Dataset, components: &[usize]) -> Result<Vec<f64>> {
+/// Pooled NRMSE (SPEC §7) of the best `k`-dimensional affine subspace of trajectories, for
+/// every `k` of `components`, on one phase grid:
+///
+/// - takes that all share their phases are used as they are: the bound is then exact;
+/// - otherwise every take is resampled (linear between its frames) to `grid` evenly spaced
+///   phases (default: as many as the longest take has frames) and weighted by its own frame
+///   count, so that it weighs as in the pooled error of its own frames. The bound is then that
+///   of the resampled takes — close to, not exactly, a bound at each take's own frames.
+///
+/// The takes are centred on their weighted mean; the error of rank k is the sum of the squared
+/// singular values past the k-th, zero from the rank of the centred takes on.
+pub fn subspace_bound(
+    dataset: &Dataset,
+    components: &[usize],
+    grid: Option<usize>,
+) -> Result<Vec<f64>> {
     if components.contains(&0) {
         return Err(MathError::NoComponents);
     }
-    let grid_len = dataset
-        .demos()
-        .iter()
-        .map(|d| d.frames())
-        .max()
-        .unwrap_or(2)
-        .max(2);
-    let grid: Vec<f64> = (0..grid_len)
-        .map(|g| g as f64 / (grid_len - 1) as f64)
-        .collect();
-    let d = dataset.dof_count();
-    // each take on the grid, DoF-major
-    let takes: Vec<Vec<f64>> = super::parallel::map(dataset.demos(), |demo| {
-        let z = phases(demo.t());
-        let q = demo.q();
-        let mut row = Vec::with_capacity(grid_len * d);
-        for j in 0..d {
-            let column = q.column(j);
-            row.extend(
-                grid.iter()
-                    .map(|&g| value_at_phase(&z, column.as_slice(), g)),
-            );
+    let std = dataset.value_std();
+    if std.is_nan() || std <= 0.0 {
+        return Err(MathError::ZeroSpread(dataset.first_value()));
+    }
+    let own: Vec<Vec<f64>> = dataset.demos().iter().map(|d| phases(d.t())).collect();
+    let shared = own.windows(2).all(|w| w[0] == w[1]);
+    let grid: Vec<f64> = match (shared, grid) {
+        (true, None) => own[0].clone(),
+        (_, grid) => {
+            let longest = own.iter().map(Vec::len).max().unwrap_or(2);
+            let g = grid.unwrap_or(longest);
+            if g < 2 {
+                return Err(MathError::TooFewFrames {
+                    name: "the bound's grid".into(),
+                    frames: g,
+                });
+            }
+            (0..g).map(|k| k as f64 / (g - 1) as f64).collect()
         }
-        row
-    });
+    };
+    let g = grid.len();
+    let (m, d) = (dataset.len(), dataset.dof_count());
     let weights: Vec<f64> = dataset
         .demos()
         .iter()
-        .map(|d| d.frames() as f64 / grid_len as f64)
+        .map(|demo| demo.frames() as f64 / g as f64)
         .collect();
     let total: f64 = weights.iter().sum();
-    let mean: Vec<f64> = (0..grid_len * d)
-        .map(|e| {
-            takes
-                .iter()
-                .zip(&weights)
-                .map(|(x, w)| w * x[e])
-                .sum::<f64>()
-                / total
-        })
-        .collect();
-    let rows: Vec<Vec<f64>> = takes
-        .iter()
-        .zip(&weights)
-        .map(|(x, w)| {
-            x.iter()
-                .zip(&mean)
-                .map(|(v, m)| w.sqrt() * (v - m))
-                .collect()
-        })
-        .collect();
-    let m = rows.len();
-    let products: Vec<Vec<f64>> = super::parallel::map(&rows, |a| {
-        rows.iter()
-            .map(|b| a.iter().zip(b).map(|(x, y)| x * y).sum())
-            .collect()
-    });
-    let gram = DMatrix::from_fn(m, m, |i, j| products[i][j]);
-    // σ² in decreasing order; round-off below zero is none
-    let (squares, _) = jacobi_eigen(&gram);
+    let takes: Vec<(&[f64], &super::Demonstration)> =
+        own.iter().map(Vec::as_slice).zip(dataset.demos()).collect();
+    // DoF j of every take on the grid (m × g), centred on the weighted mean of the takes and
+    // each row scaled by √weight: one block of the weighted data matrix at a time
+    let block = |j: usize| -> DMatrix<f64> {
+        let rows = super::parallel::map(&takes, |(z, demo)| {
+            let column = demo.q().column(j);
+            grid.iter()
+                .map(|&p| value_at_phase(z, column.as_slice(), p))
+                .collect::<Vec<f64>>()
+        });
+        let mean: Vec<f64> = (0..g)
+            .map(|k| {
+                rows.iter()
+                    .zip(&weights)
+                    .map(|(r, w)| w * r[k])
+                    .sum::<f64>()
+                    / total
+            })
+            .collect();
+        DMatrix::from_fn(m, g, |i, k| weights[i].sqrt() * (rows[i][k] - mean[k]))
+    };
+    // the squared singular values: from the m × m Gram matrix, or from the covariance of the
+    // grid values when there are more takes than values per take
+    let dim = g * d;
+    let squares = if m <= dim {
+        let mut gram = DMatrix::zeros(m, m);
+        for j in 0..d {
+            let b = block(j);
+            gram += &b * b.transpose();
+        }
+        decreasing_eigenvalues(gram)
+    } else {
+        let mut data = DMatrix::zeros(m, dim);
+        for j in 0..d {
+            data.columns_mut(j * g, g).copy_from(&block(j));
+        }
+        decreasing_eigenvalues(data.transpose() * &data)
+    };
+    // centred on their mean, m takes span at most m − 1 directions; eigenvalues below the PCA's
+    // rank cut-off of the largest are round-off
+    let rank = (m - 1).min(dim);
+    let floor = squares.first().copied().unwrap_or(0.0) * super::primos::RANK_TOLERANCE;
     let entries = (dataset.total_frames() * d) as f64;
-    let std = dataset.value_std();
     Ok(components
         .iter()
         .map(|&k| {
-            let rest: f64 = squares.iter().skip(k).map(|s| s.max(0.0)).sum();
-            if std > 0.0 {
-                (rest / entries).sqrt() / std
-            } else {
-                0.0
-            }
+            // the tail itself, not the total less the head: no cancellation
+            let rest: f64 = squares
+                .iter()
+                .take(rank)
+                .skip(k)
+                .filter(|&&s| s > floor)
+                .sum();
+            (rest / entries).sqrt() / std
         })
         .collect())
+}
+
+/// Eigenvalues of a symmetric matrix, largest first (nalgebra's solver: this bound is a
+/// report, not a path that must give the same bits on every target).
+fn decreasing_eigenvalues(symmetric: DMatrix<f64>) -> Vec<f64> {
+    let mut values: Vec<f64> = symmetric.symmetric_eigenvalues().iter().copied().collect();
+    values.sort_by(|a, b| b.total_cmp(a));
+    values
 }
 
 #[cfg(test)]
@@ -148,52 +177,97 @@ mod tests {
         // with eigenvalues 4 and 4/3; the line keeps 4, leaves 4/3 over 6 entries: MSE 2/9.
         // The six values have variance 8/9, so the NRMSE is √(2/9 ÷ 8/9) = 1/2.
         let ds = set(&[&[0.0, 0.0], &[2.0, 0.0], &[0.0, 2.0]]);
-        let b = subspace_bound(&ds, &[1, 2, 3]).unwrap();
+        let b = subspace_bound(&ds, &[1, 2, 3], None).unwrap();
         assert!((b[0] - 0.5).abs() < 1e-12, "{b:?}");
-        assert!(b[1].abs() < 1e-7 && b[2].abs() < 1e-7, "{b:?}");
+        // three takes about their mean span two directions: nothing is left past them
+        assert_eq!(b[1..], [0.0, 0.0]);
+    }
+
+    /// Takes of one DoF, each linear in the phase from `a` to `b` over `frames` frames (so that
+    /// resampling them is exact).
+    fn lines(takes: &[(f64, f64, usize)]) -> Dataset {
+        let values: Vec<Vec<f64>> = takes
+            .iter()
+            .map(|&(a, b, frames)| {
+                (0..frames)
+                    .map(|k| a + (b - a) * k as f64 / (frames - 1) as f64)
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<&[f64]> = values.iter().map(Vec::as_slice).collect();
+        set(&refs)
     }
 
     #[test]
-    fn longer_takes_weigh_more_as_in_the_pooled_error() {
-        // a take of 3 frames on the grid of 3 and one of 2 frames (resampled to 3, exactly
-        // linear): with one take each, a line through both is exact; the mean is weighted 3:2
-        let ds = set(&[&[0.0, 1.0, 2.0], &[1.0, 3.0]]);
-        assert!(subspace_bound(&ds, &[1]).unwrap()[0].abs() < 1e-7);
-        let three = set(&[&[0.0, 1.0, 2.0], &[1.0, 3.0], &[5.0, 5.0, 5.0]]);
-        // brute force: the best line lies in the plane of the centred takes (three points
-        // about their weighted mean span two directions); scan every direction of that plane
-        let x = [[0.0, 1.0, 2.0], [1.0, 2.0, 3.0], [5.0, 5.0, 5.0]];
-        let w = [1.0, 2.0 / 3.0, 1.0];
-        let total: f64 = w.iter().sum();
-        let mu: Vec<f64> = (0..3)
-            .map(|e| (0..3).map(|i| w[i] * x[i][e]).sum::<f64>() / total)
-            .collect();
-        let c: Vec<Vec<f64>> = x
-            .iter()
-            .map(|r| (0..3).map(|e| r[e] - mu[e]).collect())
-            .collect();
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(p, q)| p * q).sum::<f64>();
-        let e1: Vec<f64> = c[0].iter().map(|v| v / dot(&c[0], &c[0]).sqrt()).collect();
-        let r: Vec<f64> = (0..3).map(|e| c[1][e] - dot(&c[1], &e1) * e1[e]).collect();
-        let e2: Vec<f64> = r.iter().map(|v| v / dot(&r, &r).sqrt()).collect();
-        let steps = 200_000;
-        let best = (0..steps)
-            .map(|a| {
-                let th = std::f64::consts::PI * a as f64 / steps as f64;
-                let dir: Vec<f64> = (0..3)
-                    .map(|e| th.cos() * e1[e] + th.sin() * e2[e])
-                    .collect();
-                (0..3)
-                    .map(|i| w[i] * (dot(&c[i], &c[i]) - dot(&c[i], &dir).powi(2)))
-                    .sum::<f64>()
+    fn a_take_of_twice_the_frames_weighs_as_two_takes() {
+        // X on 6 frames, Y and Z on 3: in the pooled error X weighs twice Y or Z, as it does in
+        // a set of X twice, Y and Z on 6 frames each. Both have the same least squared error
+        // per entry (their NRMSE differ by their own std); equal weights would not.
+        let (x, y, z) = ((0.0, 2.0), (1.0, -1.0), (3.0, 3.5));
+        let uneven = lines(&[(x.0, x.1, 6), (y.0, y.1, 3), (z.0, z.1, 3)]);
+        let copies = lines(&[(x.0, x.1, 6), (x.0, x.1, 6), (y.0, y.1, 6), (z.0, z.1, 6)]);
+        let rmse = |ds: &Dataset| subspace_bound(ds, &[1], None).unwrap()[0] * ds.value_std();
+        assert!(
+            (rmse(&uneven) - rmse(&copies)).abs() < 1e-12,
+            "{} {}",
+            rmse(&uneven),
+            rmse(&copies)
+        );
+        let alike = lines(&[(x.0, x.1, 6), (y.0, y.1, 6), (z.0, z.1, 6)]);
+        assert!((rmse(&alike) - rmse(&copies)).abs() > 1e-3);
+        // and takes of one line family (a + b·z with b = 2a) reach it with one movement
+        let family = lines(&[(1.0, 3.0, 6), (-1.0, -3.0, 3), (0.5, 1.5, 4)]);
+        assert_eq!(subspace_bound(&family, &[1], None).unwrap()[0], 0.0);
+    }
+
+    #[test]
+    fn more_takes_than_values_by_brute_force() {
+        // ten takes of three frames of one DoF: the covariance side (3 × 3); the best line
+        // through the weighted mean, found by scanning every direction of the half sphere
+        let takes: Vec<[f64; 3]> = (0..10)
+            .map(|i| {
+                let a = i as f64;
+                [a.sin(), (0.7 * a).cos() + 0.1 * a, (1.3 * a).sin() * 0.5]
             })
-            .fold(f64::INFINITY, f64::min);
-        let values = [0.0, 1.0, 2.0, 1.0, 3.0, 5.0, 5.0, 5.0];
-        let vm = values.iter().sum::<f64>() / 8.0;
-        let var = values.iter().map(|v| (v - vm) * (v - vm)).sum::<f64>() / 8.0;
-        let brute = (best / 8.0).sqrt() / var.sqrt();
-        let b = subspace_bound(&three, &[1]).unwrap()[0];
-        assert!((b - brute).abs() < 1e-8, "{b} against {brute}");
+            .collect();
+        let refs: Vec<&[f64]> = takes.iter().map(|t| &t[..]).collect();
+        let ds = set(&refs);
+        let mu: Vec<f64> = (0..3)
+            .map(|e| takes.iter().map(|t| t[e]).sum::<f64>() / 10.0)
+            .collect();
+        let steps = 1500;
+        let mut best = f64::INFINITY;
+        for a in 0..steps {
+            for b in 0..steps {
+                let th = std::f64::consts::PI * a as f64 / steps as f64;
+                let ph = std::f64::consts::PI * b as f64 / steps as f64;
+                let dir = [th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()];
+                let r: f64 = takes
+                    .iter()
+                    .map(|t| {
+                        let c: Vec<f64> = (0..3).map(|e| t[e] - mu[e]).collect();
+                        let p: f64 = (0..3).map(|e| c[e] * dir[e]).sum();
+                        c.iter().map(|v| v * v).sum::<f64>() - p * p
+                    })
+                    .sum();
+                best = best.min(r);
+            }
+        }
+        let values: Vec<f64> = takes.iter().flatten().copied().collect();
+        let vm = values.iter().sum::<f64>() / 30.0;
+        let var = values.iter().map(|v| (v - vm) * (v - vm)).sum::<f64>() / 30.0;
+        let brute = (best / 30.0).sqrt() / var.sqrt();
+        let b = subspace_bound(&ds, &[1, 3, 5], None).unwrap();
+        assert!(
+            (b[0] - brute).abs() < 1e-4 * brute,
+            "{} against {brute}",
+            b[0]
+        );
+        assert_eq!(
+            b[1..],
+            [0.0, 0.0],
+            "three values per take: three directions at most"
+        );
     }
 
     #[test]
@@ -202,7 +276,7 @@ mod tests {
         // bound of its n_c
         let (ds, d) = (wiggles(8, 12, 2), 2);
         let ks = [1, 2, 3, 5, 7];
-        let bound = subspace_bound(&ds, &ks).unwrap();
+        let bound = subspace_bound(&ds, &ks, None).unwrap();
         assert!(bound.windows(2).all(|w| w[0] >= w[1]), "{bound:?}");
         assert!(bound[0] > 0.1, "{bound:?}");
         for n in [3, 6, 12] {
@@ -219,9 +293,10 @@ mod tests {
 
     #[test]
     fn no_cpca_goes_below_the_bound_of_its_parameters() {
-        // a CPCA of k latents and n basis functions keeps every take in the k·n-dimensional
-        // span of ψ_b e_l around the joint mean: one affine subspace of that dimension
-        let ds = wiggles(9, 10, 3);
+        // a CPCA of k latents and n basis functions keeps every take in the span of the k·n
+        // functions ψ_b v_l (v_l its directions) around the joint mean: one affine subspace
+        // twenty takes: every k·n below their 19 directions, so no bound is a trivial zero
+        let ds = wiggles(20, 10, 3);
         let points = crate::math::cpca::Cpca::fit(&ds)
             .grid(
                 &ds,
@@ -232,7 +307,7 @@ mod tests {
             )
             .unwrap();
         let ks: Vec<usize> = points.iter().map(|p| p.params()).collect();
-        let bound = subspace_bound(&ds, &ks).unwrap();
+        let bound = subspace_bound(&ds, &ks, None).unwrap();
         for (p, b) in points.iter().zip(&bound) {
             assert!(
                 p.nrmse >= b - 1e-9,
@@ -245,11 +320,20 @@ mod tests {
     }
 
     #[test]
-    fn zero_components_is_an_error() {
+    fn bad_requests_are_errors() {
         let ds = set(&[&[0.0, 1.0], &[1.0, 0.0]]);
         assert!(matches!(
-            subspace_bound(&ds, &[0]),
+            subspace_bound(&ds, &[0], None),
             Err(MathError::NoComponents)
+        ));
+        assert!(matches!(
+            subspace_bound(&ds, &[1], Some(1)),
+            Err(MathError::TooFewFrames { .. })
+        ));
+        let flat = set(&[&[2.0, 2.0], &[2.0, 2.0]]);
+        assert!(matches!(
+            subspace_bound(&flat, &[1], None),
+            Err(MathError::ZeroSpread(v)) if v == 2.0
         ));
     }
 }

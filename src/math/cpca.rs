@@ -34,14 +34,20 @@ pub struct CpcaPoint {
 /// h(n) of each basis size n (SPEC §6) unless one width is given for every n.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LatentFit {
-    pub ridge: f64,
-    pub width: Option<f64>,
+    ridge: f64,
+    width: Option<f64>,
 }
 
 impl LatentFit {
     /// SPEC §6: ridge λ, the default width of each n.
     pub fn spec(ridge: f64) -> Self {
         Self { ridge, width: None }
+    }
+
+    /// One width for every basis size, checked as every fit's (finite and positive).
+    pub fn new(ridge: f64, width: Option<f64>) -> Result<Self> {
+        FitParams::new(2, width, ridge)?;
+        Ok(Self { ridge, width })
     }
 
     fn params(&self, basis: usize) -> Result<FitParams> {
@@ -277,7 +283,7 @@ mod tests {
         let ds = wave_dataset(5, 3, 30).unwrap();
         let cpca = Cpca::fit(&ds);
         for width in [None, Some(0.002), Some(0.05)] {
-            let fit = LatentFit { ridge: 1e-8, width };
+            let fit = LatentFit::new(1e-8, width).unwrap();
             let got = cpca
                 .grid(&ds, &[3], &[6], fit, Normalisation::Pooled)
                 .unwrap()[0]
@@ -294,10 +300,8 @@ mod tests {
             LatentFit::spec(1e-8),
             Normalisation::Pooled,
         );
-        let narrow = LatentFit {
-            ridge: 1e-8,
-            width: Some(0.002),
-        };
+        let narrow = LatentFit::new(1e-8, Some(0.002)).unwrap();
+        assert!(LatentFit::new(1e-8, Some(-1.0)).is_err());
         let narrow = cpca.grid(&ds, &[1], &[6], narrow, Normalisation::Pooled);
         assert_ne!(rule.unwrap()[0].nrmse, narrow.unwrap()[0].nrmse);
     }

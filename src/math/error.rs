@@ -60,7 +60,7 @@ pub enum MathError {
     TooManyComponents { asked: usize, max: usize },
     #[error("the number of components must be at least 1")]
     NoComponents,
-    #[error("the subspace bound is a bound on the pooled NRMSE: leave out --nrmse per-dof")]
+    #[error("the subspace bound is defined for the pooled NRMSE only, not for the NRMSE per DoF")]
     BoundNeedsPooled,
     #[error("expected {expected} values for {what}, got {got}")]
     WrongLength {

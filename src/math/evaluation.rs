@@ -32,8 +32,9 @@ pub struct PrimosRow {
     pub nrmse: f64,
     pub loo_nrmse: Option<f64>,
     pub explained_variance: f64,
-    /// The least pooled NRMSE any model of this many shared principal movements reaches on the
-    /// set ([`super::bound::subspace_bound`]); written when asked for.
+    /// The least pooled NRMSE any model of this many shared principal movements reaches in
+    /// reconstructing the set (training, not leave-one-out; [`super::bound::subspace_bound`]);
+    /// written when asked for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bound: Option<f64>,
 }
@@ -107,6 +108,9 @@ pub struct EvalRequest {
     pub normalisation: Normalisation,
     /// Also the subspace bound of every n_c (pooled NRMSE only).
     pub bound: bool,
+    /// Phases of the bound's common grid (`None`: the takes' own when they share them, else as
+    /// many as the longest take has frames).
+    pub bound_grid: Option<usize>,
 }
 
 /// The component list actually used: the explicit one, or the defaults capped at n·d.
@@ -138,19 +142,26 @@ pub fn evaluate(
     params: &FitParams,
     request: &EvalRequest,
 ) -> Result<Evaluation> {
+    let per_dof = request.normalisation == Normalisation::PerDof;
+    if request.bound && per_dof {
+        return Err(MathError::BoundNeedsPooled);
+    }
+    let latent_fit = LatentFit::new(params.ridge(), request.cpca_width)?;
     let promp = ProMp::fit(dataset, params)?;
     let pm = PrincipalMovements::fit(&promp);
     let components = component_list(request.components.as_deref(), promp.weight_dim())?;
-    let per_dof = request.normalisation == Normalisation::PerDof;
     let nrmse = if per_dof {
         per_dof::primos_nrmse(dataset, &promp, &pm, &components)?
     } else {
         primos_nrmse(dataset, &promp, &pm, &components)?
     };
-    let bound = match (request.bound, per_dof) {
-        (false, _) => None,
-        (true, false) => Some(super::bound::subspace_bound(dataset, &components)?),
-        (true, true) => return Err(MathError::BoundNeedsPooled),
+    let bound = match request.bound {
+        false => None,
+        true => Some(super::bound::subspace_bound(
+            dataset,
+            &components,
+            request.bound_grid,
+        )?),
     };
     let loo = match (request.loo, per_dof) {
         (false, _) => None,
@@ -171,16 +182,9 @@ pub fn evaluate(
         .collect();
     let cpca = match &request.cpca {
         None => Vec::new(),
-        Some((latents, bases)) => cpca_rows(
-            dataset,
-            latents,
-            bases,
-            LatentFit {
-                ridge: params.ridge(),
-                width: request.cpca_width,
-            },
-            request.normalisation,
-        )?,
+        Some((latents, bases)) => {
+            cpca_rows(dataset, latents, bases, latent_fit, request.normalisation)?
+        }
     };
     let promp_nrmse = if per_dof {
         per_dof::promp_nrmse(dataset, &promp)?
@@ -247,6 +251,7 @@ mod tests {
             cpca_width: None,
             normalisation: Normalisation::Pooled,
             bound: false,
+            bound_grid: None,
         };
         let ev = evaluate(&ds, &params, &req).unwrap();
         assert_eq!(

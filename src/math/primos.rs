@@ -9,7 +9,7 @@ use super::promp::ProMp;
 use super::ridge::DemoFit;
 
 /// Eigenvalues below this fraction of the largest are treated as zero (rank cut-off).
-const RANK_TOLERANCE: f64 = 1e-12;
+pub(crate) const RANK_TOLERANCE: f64 = 1e-12;
 /// Eigenvalues below this fraction of the mean squared weight are zero: a standard deviation
 /// under 10⁻¹⁰ of the weights' own size is round-off, not variation.
 const ABSOLUTE_TOLERANCE: f64 = 1e-20;
