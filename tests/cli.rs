@@ -451,6 +451,7 @@ fn the_subspace_bound_is_asked_for_and_stays_below_primos() {
         "1",
     ]);
     assert_eq!(grid.status.code(), Some(2));
+    assert!(stderr(&grid).contains("--bound-grid"), "{}", stderr(&grid));
     let alone = primos(&["eval", d, "--bound-grid", "50"]);
     assert_eq!(alone.status.code(), Some(2), "--bound-grid needs --bound");
     let bad = primos(&["eval", d, "--bound", "--nrmse", "per-dof"]);

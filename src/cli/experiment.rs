@@ -47,11 +47,12 @@ pub struct ExperimentArgs {
     /// these data (see eval --bound): "bound" in every PriMos row, a purple curve in both plots.
     #[arg(long)]
     bound: bool,
-    /// Phases of the bound's common grid (with --bound). Default: the takes' own phases when
-    /// they all share them (the bound is then exact), else as many as the longest take has
-    /// frames, every take resampled and weighted by its own frame count.
-    #[arg(long, value_name = "N", requires = "bound")]
-    bound_grid: Option<usize>,
+    /// Phases of the bound's common grid (with --bound), 2 to 100 000: every take resampled to
+    /// them. Default: the takes as recorded when they all share their phases (the bound is then
+    /// exact), else as many phases as the longest take has frames, every take resampled and
+    /// weighted by its own frame count.
+    #[arg(long, value_name = "N", requires = "bound", value_parser = clap::value_parser!(u32).range(2..=100_000))]
+    bound_grid: Option<u32>,
     /// Skip the leave-one-out curve.
     #[arg(long)]
     no_loo: bool,
@@ -129,7 +130,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
             cpca_width: a.cpca_width,
             normalisation: a.nrmse.into(),
             bound: a.bound,
-            bound_grid: a.bound_grid,
+            bound_grid: a.bound_grid.map(|g| g as usize),
         },
     )?;
     bar.inc(1);

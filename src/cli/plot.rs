@@ -94,7 +94,8 @@ pub(super) fn nrmse_range(curves: &[Curve], extra: f64) -> (f64, f64) {
     let mut lo = extra;
     let mut hi = extra;
     for c in curves {
-        for &(_, e) in &c.points {
+        // not what a log axis cannot show (the curves leave it out too)
+        for &(_, e) in c.points.iter().filter(|(_, e)| e.is_finite() && *e > 0.0) {
             lo = lo.min(e);
             hi = hi.max(e);
         }

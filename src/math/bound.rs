@@ -18,7 +18,8 @@ use super::error::{MathError, Result};
 /// Pooled NRMSE (SPEC §7) of the best `k`-dimensional affine subspace of trajectories, for
 /// every `k` of `components`, on one phase grid:
 ///
-/// - takes that all share their phases are used as they are: the bound is then exact;
+/// - takes that all share their phases (to 1e-12) are used as recorded, unless a `grid` is
+///   given: the bound is then exact;
 /// - otherwise every take is resampled (linear between its frames) to `grid` evenly spaced
 ///   phases (default: as many as the longest take has frames) and weighted by its own frame
 ///   count, so that it weighs as in the pooled error of its own frames. The bound is then that
@@ -39,10 +40,14 @@ pub fn subspace_bound(
         return Err(MathError::ZeroSpread(dataset.first_value()));
     }
     let own: Vec<Vec<f64>> = dataset.demos().iter().map(|d| phases(d.t())).collect();
-    let shared = own.windows(2).all(|w| w[0] == w[1]);
-    let grid: Vec<f64> = match (shared, grid) {
-        (true, None) => own[0].clone(),
-        (_, grid) => {
+    // the same phases up to round-off (a resampled set's time stamps differ in their last bits)
+    let shared = own.windows(2).all(|w| {
+        w[0].len() == w[1].len() && w[0].iter().zip(&w[1]).all(|(a, b)| (a - b).abs() <= 1e-12)
+    });
+    let as_recorded = shared && grid.is_none();
+    let grid: Vec<f64> = match grid {
+        None if as_recorded => own[0].clone(),
+        grid => {
             let longest = own.iter().map(Vec::len).max().unwrap_or(2);
             let g = grid.unwrap_or(longest);
             if g < 2 {
@@ -69,9 +74,13 @@ pub fn subspace_bound(
     let block = |j: usize| -> DMatrix<f64> {
         let rows = super::parallel::map(&takes, |(z, demo)| {
             let column = demo.q().column(j);
-            grid.iter()
-                .map(|&p| value_at_phase(z, column.as_slice(), p))
-                .collect::<Vec<f64>>()
+            match as_recorded {
+                true => column.iter().copied().collect::<Vec<f64>>(),
+                false => grid
+                    .iter()
+                    .map(|&p| value_at_phase(z, column.as_slice(), p))
+                    .collect(),
+            }
         });
         let mean: Vec<f64> = (0..g)
             .map(|k| {
@@ -268,6 +277,47 @@ mod tests {
             [0.0, 0.0],
             "three values per take: three directions at most"
         );
+    }
+
+    #[test]
+    fn several_dofs_on_the_covariance_side_by_an_independent_solver() {
+        // twelve takes of three frames and two DoFs (six values a take): the residuals of every
+        // rank are the smallest eigenvalues of the 6 × 6 scatter matrix of the takes, built
+        // here entry by entry (frames then DoFs: any order of the values gives the same
+        // eigenvalues) and decomposed by cyclic Jacobi rotations
+        let ds = wiggles(12, 3, 2);
+        let values: Vec<Vec<f64>> = ds
+            .demos()
+            .iter()
+            .map(|d| d.q().transpose().iter().copied().collect())
+            .collect();
+        let mean: Vec<f64> = (0..6)
+            .map(|e| values.iter().map(|v| v[e]).sum::<f64>() / 12.0)
+            .collect();
+        let scatter = DMatrix::from_fn(6, 6, |a, b| {
+            values
+                .iter()
+                .map(|v| (v[a] - mean[a]) * (v[b] - mean[b]))
+                .sum::<f64>()
+        });
+        let (eig, _) = crate::math::linalg::jacobi_eigen(&scatter);
+        let all: Vec<f64> = ds
+            .demos()
+            .iter()
+            .flat_map(|d| d.q().iter().copied())
+            .collect();
+        let m = all.iter().sum::<f64>() / all.len() as f64;
+        let std = (all.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / all.len() as f64).sqrt();
+        let got = subspace_bound(&ds, &[1, 2, 3, 4, 5], None).unwrap();
+        for (k, g) in (1..=5).zip(&got) {
+            let want = (eig[k..].iter().sum::<f64>() / 72.0).sqrt() / std; // 12 × 3 × 2 entries
+            assert!((g - want).abs() < 1e-10, "rank {k}: {g} against {want}");
+        }
+        // given a grid of their own length, takes on one grid give the same
+        let again = subspace_bound(&ds, &[1, 2, 3, 4, 5], Some(3)).unwrap();
+        for (a, b) in again.iter().zip(&got) {
+            assert!((a - b).abs() < 1e-12, "{again:?} against {got:?}");
+        }
     }
 
     #[test]
