@@ -242,12 +242,12 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         "{} demonstrations, {} DoFs, {} basis functions",
         report.demos, report.dofs, report.basis
     );
+    let axes = match a.paper_axes {
+        true => super::plot_fig3::Axes::Paper,
+        false => super::plot_fig3::Axes::Data,
+    };
     for ext in ["svg", "png"] {
         let file = a.out.join(format!("fig3.{ext}"));
-        let axes = match a.paper_axes {
-            true => super::plot_fig3::Axes::Paper,
-            false => super::plot_fig3::Axes::Data,
-        };
         super::plot_fig3::params_vs_nrmse(&file, &title, &fig3, &references, promp, axes)?;
         let file = a.out.join(format!("components.{ext}"));
         let mut curves = vec![Curve::new(

@@ -139,9 +139,7 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
             "--components needs counts of at least 1".into(),
         ));
     }
-    let grid: Vec<f64> = (0..a.steps)
-        .map(|k| k as f64 / (a.steps - 1) as f64)
-        .collect();
+    let grid = crate::math::basis::uniform_phases(a.steps);
     let names = dataset.dofs().to_vec();
     let weight_dim = params.basis() * names.len();
     let models = Models::fit(&dataset, &params, &a.components)?;

@@ -51,12 +51,12 @@ pub fn subspace_bound(
             let longest = own.iter().map(Vec::len).max().unwrap_or(2);
             let g = grid.unwrap_or(longest);
             if g < 2 {
-                return Err(MathError::TooFewFrames {
-                    name: "the bound's grid".into(),
-                    frames: g,
+                return Err(MathError::TooFewPhases {
+                    what: "the bound's grid",
+                    count: g,
                 });
             }
-            (0..g).map(|k| k as f64 / (g - 1) as f64).collect()
+            super::basis::uniform_phases(g)
         }
     };
     let g = grid.len();
@@ -378,7 +378,7 @@ mod tests {
         ));
         assert!(matches!(
             subspace_bound(&ds, &[1], Some(1)),
-            Err(MathError::TooFewFrames { .. })
+            Err(MathError::TooFewPhases { .. })
         ));
         let flat = set(&[&[2.0, 2.0], &[2.0, 2.0]]);
         assert!(matches!(

@@ -88,6 +88,8 @@ pub struct Dataset {
     demos: Vec<Demonstration>,
     /// [`Self::value_std`], computed once (every NRMSE divides by it).
     value_std: f64,
+    /// [`Self::dof_spreads`], computed once (every per-DoF NRMSE divides by them).
+    dof_spreads: (Vec<f64>, Vec<Option<f64>>),
 }
 
 impl Dataset {
@@ -110,10 +112,12 @@ impl Dataset {
             }
         }
         let value_std = two_pass_std(&demos);
+        let dof_spreads = dof_spreads(&demos, dofs.len());
         Ok(Self {
             dofs,
             demos,
             value_std,
+            dof_spreads,
         })
     }
 
@@ -185,42 +189,9 @@ impl Dataset {
 
     /// Per DoF the mean and the population standard deviation of every value of it in the set;
     /// the deviation is `None` for a DoF that does not vary (its spread round-off: below 1e-9
-    /// of the largest DoF's, or 1e-12 of its own mean's magnitude).
-    pub fn dof_spreads(&self) -> (Vec<f64>, Vec<Option<f64>>) {
-        let d = self.dof_count();
-        let count = self.total_frames() as f64;
-        let mean: Vec<f64> = (0..d)
-            .map(|j| {
-                self.demos
-                    .iter()
-                    .map(|demo| demo.q.column(j).sum())
-                    .sum::<f64>()
-                    / count
-            })
-            .collect();
-        let spread: Vec<f64> = (0..d)
-            .map(|j| {
-                let squares: f64 = self
-                    .demos
-                    .iter()
-                    .map(|demo| {
-                        demo.q
-                            .column(j)
-                            .iter()
-                            .map(|x| (x - mean[j]).powi(2))
-                            .sum::<f64>()
-                    })
-                    .sum();
-                (squares / count).sqrt()
-            })
-            .collect();
-        let largest = spread.iter().copied().fold(0.0, f64::max);
-        let spread = spread
-            .into_iter()
-            .zip(&mean)
-            .map(|(s, m)| (s > 1e-9 * largest && s > 1e-12 * m.abs()).then_some(s))
-            .collect();
-        (mean, spread)
+    /// of the largest DoF's, or 1e-12 of its own mean's magnitude). Computed once, with the set.
+    pub fn dof_spreads(&self) -> (&[f64], &[Option<f64>]) {
+        (&self.dof_spreads.0, &self.dof_spreads.1)
     }
 
     /// Every DoF standardised over the whole set: q′ = (q − m_j) / s_j with m_j, s_j the mean
@@ -250,19 +221,17 @@ impl Dataset {
     /// long it was recorded.
     pub fn resampled(&self, frames: usize) -> Result<Self> {
         if frames < 2 {
-            return Err(MathError::TooFewFrames {
-                name: "--resample".into(),
-                frames,
+            return Err(MathError::TooFewPhases {
+                what: "a resampling",
+                count: frames,
             });
         }
+        let grid = super::basis::uniform_phases(frames);
         let demos = self
             .demos
             .iter()
             .map(|demo| {
                 let z = super::basis::phases(&demo.t);
-                let grid: Vec<f64> = (0..frames)
-                    .map(|k| k as f64 / (frames - 1) as f64)
-                    .collect();
                 let (t0, t1) = (demo.t[0], demo.t[demo.t.len() - 1]);
                 let t = grid.iter().map(|g| t0 + g * (t1 - t0)).collect();
                 let q = DMatrix::from_fn(frames, demo.q.ncols(), |k, j| {
@@ -279,6 +248,36 @@ impl Dataset {
     pub(crate) fn first_value(&self) -> f64 {
         self.demos[0].q[(0, 0)]
     }
+}
+
+/// [`Dataset::dof_spreads`], from the demonstrations.
+fn dof_spreads(demos: &[Demonstration], d: usize) -> (Vec<f64>, Vec<Option<f64>>) {
+    let count = demos.iter().map(|demo| demo.frames()).sum::<usize>() as f64;
+    let mean: Vec<f64> = (0..d)
+        .map(|j| demos.iter().map(|demo| demo.q.column(j).sum()).sum::<f64>() / count)
+        .collect();
+    let spread: Vec<f64> = (0..d)
+        .map(|j| {
+            let squares: f64 = demos
+                .iter()
+                .map(|demo| {
+                    demo.q
+                        .column(j)
+                        .iter()
+                        .map(|x| (x - mean[j]).powi(2))
+                        .sum::<f64>()
+                })
+                .sum();
+            (squares / count).sqrt()
+        })
+        .collect();
+    let largest = spread.iter().copied().fold(0.0, f64::max);
+    let spread = spread
+        .into_iter()
+        .zip(&mean)
+        .map(|(s, m)| (s > 1e-9 * largest && s > 1e-12 * m.abs()).then_some(s))
+        .collect();
+    (mean, spread)
 }
 
 /// Population standard deviation of every value of `demos`, in two passes for accuracy.
@@ -312,7 +311,10 @@ mod tests {
         assert_eq!(r.demos()[0].t(), &[0.0, 1.0, 2.0, 3.0, 4.0]);
         assert_eq!(r.demos()[0].q().as_slice(), &[0.0, 2.0, 4.0, 6.0, 8.0]);
         assert_eq!(r.demos()[0].name(), "a");
-        assert!(ds.resampled(1).is_err());
+        assert!(matches!(
+            ds.resampled(1),
+            Err(MathError::TooFewPhases { count: 1, .. })
+        ));
     }
 
     #[test]

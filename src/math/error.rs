@@ -23,6 +23,8 @@ pub enum MathError {
     NoDofs,
     #[error("demonstration '{name}' has {frames} frame(s); at least 2 are needed")]
     TooFewFrames { name: String, frames: usize },
+    #[error("{what} of {count} phase(s): at least 2 are needed")]
+    TooFewPhases { what: &'static str, count: usize },
     #[error("demonstration '{name}' has {got} DoF columns but the dataset has {expected}")]
     DofCountMismatch {
         name: String,

@@ -9,6 +9,7 @@ use super::dataset::Dataset;
 use super::envelope::{Envelope, SampleSpread, spread};
 use super::error::Result;
 use super::params::FitParams;
+use super::primos::PrincipalMovements;
 use super::pro_primos::ProPrimos;
 use super::promp::ProMp;
 use super::rng::Rng;
@@ -47,26 +48,29 @@ pub struct Band {
     pub std: DMatrix<f64>,
 }
 
-/// A factor F of the ProMP's Σ_ω (F Fᵀ = Σ_ω, Eq. 3): the centred weights over √m.
-pub fn promp_factor(promp: &ProMp) -> DMatrix<f64> {
-    promp.centred_weights() / (promp.fits().len() as f64).sqrt()
-}
-
 /// The models compared: the ProMP and Pro-PriMos for each n_c of `components`, fitted once
-/// for both figures.
+/// (one ProMP and one PCA for all of them) for both figures.
 pub struct Models {
     promp: ProMp,
+    /// F with F Fᵀ = Σ_ω (Eq. 3).
+    factor: DMatrix<f64>,
     primos: Vec<(usize, ProPrimos)>,
 }
 
 impl Models {
     pub fn fit(dataset: &Dataset, params: &FitParams, components: &[usize]) -> Result<Self> {
         let promp = ProMp::fit(dataset, params)?;
+        let pm = PrincipalMovements::fit(&promp);
         let primos = components
             .iter()
-            .map(|&k| Ok((k, ProPrimos::fit(dataset, params, k)?)))
+            .map(|&k| Ok((k, ProPrimos::from_fits(dataset, &promp, &pm, k)?)))
             .collect::<Result<Vec<_>>>()?;
-        Ok(Self { promp, primos })
+        let factor = promp.covariance_factor();
+        Ok(Self {
+            promp,
+            factor,
+            primos,
+        })
     }
 }
 
@@ -74,7 +78,7 @@ impl Models {
 /// the phases `grid`, without observation noise.
 pub fn variance_bands(models: &Models, grid: &[f64]) -> Result<Vec<Band>> {
     let synth = Synthesizer::new(models.promp.basis(), grid, models.promp.dofs());
-    let (mean, std) = synth.band(models.promp.mean(), &promp_factor(&models.promp), 0.0)?;
+    let (mean, std) = synth.band(models.promp.mean(), &models.factor, 0.0)?;
     let mut bands = vec![Band {
         method: Method::ProMp,
         mean,
@@ -112,12 +116,12 @@ pub fn sample_methods(
     let envelope = Envelope::of(dataset, grid);
     let synth = Synthesizer::new(models.promp.basis(), grid, dataset.dof_count());
     let mut out = Vec::new();
-    let factor = promp_factor(&models.promp);
+    let factor = &models.factor;
     let mut rng = Rng::new(seed);
     let weights: Vec<DVector<f64>> = (0..count)
         .map(|_| {
             let eps = DVector::from_fn(factor.ncols(), |_, _| rng.normal());
-            models.promp.mean() + &factor * eps
+            models.promp.mean() + factor * eps
         })
         .collect();
     out.push(sampled(Method::ProMp, &synth, &weights, &envelope)?);
@@ -161,7 +165,7 @@ mod tests {
     fn the_promp_factor_gives_its_covariance() {
         let ds = wave_dataset(6, 2, 30).unwrap();
         let promp = ProMp::fit(&ds, &FitParams::new(5, None, 1e-6).unwrap()).unwrap();
-        let f = promp_factor(&promp);
+        let f = promp.covariance_factor();
         let c = promp.covariance();
         assert!((&f * f.transpose() - &c).abs().max() < 1e-12 * c.abs().max().max(1.0));
     }

@@ -6,10 +6,11 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::basis::phases;
 use super::dataset::Dataset;
 use super::error::{MathError, Result};
 use super::loo::LeaveOneOut;
-use super::nrmse::reconstruct;
+use super::nrmse::reconstruct_with;
 use super::parallel;
 use super::primos::{NormalEquations, PrincipalMovements, grid_equations};
 use super::promp::ProMp;
@@ -61,7 +62,7 @@ impl DofErrors {
         let terms: Vec<f64> = self
             .sums
             .iter()
-            .zip(&spread)
+            .zip(spread)
             .filter_map(|(s, std)| std.map(|std| (s / self.frames.max(1) as f64).sqrt() / std))
             .collect();
         if terms.is_empty() {
@@ -71,12 +72,17 @@ impl DofErrors {
     }
 }
 
-/// The per-DoF errors of weights `w` of demonstration `i`.
-fn demo_errors(promp: &ProMp, dataset: &Dataset, i: usize, w: &DVector<f64>) -> DofErrors {
+/// The per-DoF errors of weights `w` of demonstration `i`, whose basis matrix is `phi`.
+fn demo_errors(phi: &DMatrix<f64>, dataset: &Dataset, i: usize, w: &DVector<f64>) -> DofErrors {
     let demo = &dataset.demos()[i];
     let mut e = DofErrors::zeros(dataset.dof_count());
-    e.add_residual(&(reconstruct(promp, demo, w) - demo.q()));
+    e.add_residual(&(reconstruct_with(phi, w, demo.q().ncols()) - demo.q()));
     e
+}
+
+/// Φ of demonstration `i` at its own phases.
+fn basis_matrix(promp: &ProMp, dataset: &Dataset, i: usize) -> DMatrix<f64> {
+    promp.basis().matrix(&phases(dataset.demos()[i].t()))
 }
 
 /// Sums the rows (one per demonstration) column by column, then normalises each column.
@@ -95,7 +101,10 @@ fn columns_nrmse(rows: &[Vec<DofErrors>], columns: usize, dataset: &Dataset) -> 
 /// The ProMP's own reconstruction Ψω_i of every demonstration.
 pub fn promp_nrmse(dataset: &Dataset, promp: &ProMp) -> Result<f64> {
     let rows: Vec<Vec<DofErrors>> = (0..dataset.len())
-        .map(|i| vec![demo_errors(promp, dataset, i, &promp.fits()[i].weights)])
+        .map(|i| {
+            let phi = basis_matrix(promp, dataset, i);
+            vec![demo_errors(&phi, dataset, i, &promp.fits()[i].weights)]
+        })
         .collect();
     Ok(columns_nrmse(&rows, 1, dataset)?[0])
 }
@@ -112,10 +121,11 @@ fn primos_demo(
 ) -> Result<Vec<DofErrors>> {
     let fit = &promp.fits()[i];
     let alphas = equations.solve(&equations.rhs(fit), promp.params().ridge(), components)?;
+    let phi = basis_matrix(promp, dataset, i); // once for every n_c
     Ok(components
         .iter()
         .zip(alphas)
-        .map(|(&k, a)| demo_errors(promp, dataset, i, &(mean + omega.columns(0, k) * a)))
+        .map(|(&k, a)| demo_errors(&phi, dataset, i, &(mean + omega.columns(0, k) * a)))
         .collect())
 }
 

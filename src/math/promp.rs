@@ -150,6 +150,12 @@ impl ProMp {
         x
     }
 
+    /// A factor F of Σ_ω with F Fᵀ = Σ_ω (Eq. 3): the centred weights over √m, (n·d)×m — what
+    /// sampling ω = μ_ω + Fε and the ±σ bands need, without forming Σ_ω.
+    pub fn covariance_factor(&self) -> DMatrix<f64> {
+        self.centred_weights() / (self.fits.len() as f64).sqrt()
+    }
+
     /// Σ_ω = (1/m) Σ (ω_i − μ_ω)(ω_i − μ_ω)ᵀ (Eq. 3, population). O((n·d)²·m): computed on demand.
     pub fn covariance(&self) -> DMatrix<f64> {
         let x = self.centred_weights();

@@ -42,7 +42,7 @@ pub(super) fn fit(
         .collect();
     let demo_alphas =
         crate::math::primos::alphas_of(&all, model.components(), model.mean_weights())?;
-    let promp_factor = promp.centred_weights() / (keep.len() as f64).sqrt();
+    let promp_factor = promp.covariance_factor();
     let promp_mean = promp.mean().clone();
     let inspection = Inspection::from_fit(fitted, promp, &pm, nc)?;
     Ok(Fit {
