@@ -144,6 +144,19 @@ mod tests {
     }
 
     #[test]
+    fn values_between_phases_are_linear_and_held_at_the_ends() {
+        // stamps 0, 1, 3: phases 0, 1/3, 1
+        let z = phases(&[0.0, 1.0, 3.0]);
+        let q = [0.0, 10.0, 30.0];
+        assert_eq!(value_at_phase(&z, &q, 0.0), 0.0);
+        // 0.5 is a quarter of the way from 1/3 to 1: 10 + 0.25·20
+        assert!((value_at_phase(&z, &q, 0.5) - 15.0).abs() < 1e-12);
+        assert_eq!(value_at_phase(&z, &q, 1.0), 30.0);
+        assert_eq!(value_at_phase(&z, &q, -0.1), 0.0);
+        assert_eq!(value_at_phase(&z, &q, 1.1), 30.0);
+    }
+
+    #[test]
     fn phases_map_to_unit_interval() {
         assert_eq!(phases(&[2.0, 3.0, 6.0]), vec![0.0, 0.25, 1.0]);
         assert_eq!(uniform_phases(3), vec![0.0, 0.5, 1.0]);

@@ -5,6 +5,7 @@
 
 use super::faint::Content;
 use crate::app::editor::Editor;
+use crate::math::basis::{phases, uniform_phases, value_at_phase};
 
 /// Above this many visible demonstrations the plots draw their spread (when the user wants it).
 pub const SPREAD_ABOVE: usize = 40;
@@ -33,20 +34,6 @@ impl Spread {
         (self.xs, self.curves) = spread(editor, content.dof);
         self.content = Some(content);
     }
-}
-
-/// The value of a demonstration's column at phase z ∈ [0, 1] of its own time span (linear).
-fn value_at(t: &[f64], column: impl Fn(usize) -> f64, z: f64) -> f64 {
-    let span = (t[t.len() - 1] - t[0]).max(1e-12);
-    let at = t[0] + z * span;
-    let k = t.partition_point(|&x| x <= at).clamp(1, t.len() - 1);
-    let (t0, t1) = (t[k - 1], t[k]);
-    let f = if t1 > t0 {
-        ((at - t0) / (t1 - t0)).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    column(k - 1) * (1.0 - f) + column(k) * f
 }
 
 /// Quantile p of sorted values, interpolating linearly between order statistics (NumPy's
@@ -81,14 +68,16 @@ fn spread(editor: &Editor, dof: usize) -> (Vec<f64>, [Vec<f64>; 5]) {
     let xs: Vec<f64> = (0..GRID)
         .map(|j| j as f64 / (GRID - 1) as f64 * duration)
         .collect();
+    // each demonstration's phases once, then the DoF's value at every grid phase
+    let takes: Vec<_> = shown.iter().map(|d| (phases(d.t()), d.q())).collect();
     let mut values = Vec::with_capacity(shown.len());
-    for j in 0..GRID {
-        let z = j as f64 / (GRID - 1) as f64;
+    for z in uniform_phases(GRID) {
         values.clear();
-        values.extend(shown.iter().map(|d| {
-            let q = d.q();
-            value_at(d.t(), |k| q[(k, dof)], z)
-        }));
+        values.extend(
+            takes
+                .iter()
+                .map(|(zs, q)| value_at_phase(zs, q.column(dof).as_slice(), z)),
+        );
         values.sort_by(f64::total_cmp);
         for (curve, &p) in curves.iter_mut().zip(&QUANTILES) {
             curve.push(quantile(&values, p));
@@ -111,14 +100,5 @@ mod tests {
         assert_eq!(quantile(&v, 0.25), 2.0);
         assert!((quantile(&v, 0.05) - 1.2).abs() < 1e-15);
         assert!(quantile(&[], 0.5).is_nan());
-    }
-
-    #[test]
-    fn values_between_samples_are_linear() {
-        let t = [0.0, 1.0, 3.0];
-        let q = [0.0, 10.0, 30.0];
-        assert_eq!(value_at(&t, |k| q[k], 0.0), 0.0);
-        assert!((value_at(&t, |k| q[k], 0.5) - 15.0).abs() < 1e-12);
-        assert_eq!(value_at(&t, |k| q[k], 1.0), 30.0);
     }
 }
