@@ -775,3 +775,64 @@ fn experiment_reports_the_flagged_take() {
     assert_eq!(v["per_demo"][0]["name"], "bad_take");
     assert_eq!(v["per_demo"][0]["outlier"], true);
 }
+
+#[test]
+fn a_listed_contexts_file_is_skipped_and_lists_of_names_may_have_spaces() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 4);
+    std::fs::write(
+        dir.path().join("contexts.csv"),
+        "demo,target\ndemo_000,1\ndemo_001,2\n",
+    )
+    .unwrap();
+    // what a shell's `*.csv` gives: the contexts file among the demonstrations
+    let mut files: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().path().to_str().unwrap().to_string())
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 5);
+    let mut args = vec!["eval"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend(["--basis", "6", "--columns", "elbow, shoulder"]);
+    let out = primos(&args);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&stdout(&out));
+    assert_eq!(v["demos"], 4);
+    assert_eq!(v["dofs"], 2);
+    // the same as the folder, with the DoFs in the order --columns gives
+    let d = dir.path().to_str().unwrap();
+    let folder = primos(&["eval", d, "--basis", "6", "--columns", "elbow,shoulder"]);
+    assert_eq!(json(&stdout(&folder))["primos"], v["primos"]);
+    // contexts alone, an empty name, no samples: refused in words, exit 2
+    let contexts = dir.path().join("contexts.csv");
+    let only = primos(&["eval", contexts.to_str().unwrap()]);
+    assert_eq!(only.status.code(), Some(2));
+    assert!(
+        stderr(&only).contains("contexts.csv holds contexts, not a demonstration"),
+        "{}",
+        stderr(&only)
+    );
+    let empty = primos(&["eval", d, "--columns", "elbow,,shoulder"]);
+    assert_eq!(empty.status.code(), Some(2));
+    assert!(
+        stderr(&empty).contains("an empty name"),
+        "{}",
+        stderr(&empty)
+    );
+    let model = dir.path().join("model.json");
+    let fit = primos(&["fit", d, "--basis", "6", "-o", model.to_str().unwrap()]);
+    assert!(fit.status.success(), "{}", stderr(&fit));
+    let out = dir.path().join("samples.json");
+    let none = primos(&[
+        "sample",
+        model.to_str().unwrap(),
+        "--count",
+        "0",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(stderr(&none).contains("at least 1"), "{}", stderr(&none));
+    assert!(!out.exists());
+}

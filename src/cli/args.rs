@@ -174,6 +174,24 @@ pub fn apply_map(
     Ok(())
 }
 
+/// One name of a comma-separated list (`--columns`, `--exclude`), without the spaces around it:
+/// `--columns "a, b"` names `a` and `b`.
+pub fn parse_name(s: &str) -> Result<String, String> {
+    match s.trim() {
+        "" => Err("an empty name (two commas in a row, or one at an end?)".into()),
+        name => Ok(name.to_string()),
+    }
+}
+
+/// A count of at least one (`sample --count`): zero trajectories is no request.
+pub fn parse_count(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(0) => Err("at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("{s:?} is not a whole number of at least 1")),
+    }
+}
+
 /// Parses `--size WIDTHxHEIGHT` (pixels, each between 16 and 8192): of images and windows.
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s

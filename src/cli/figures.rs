@@ -22,7 +22,7 @@ pub struct FiguresArgs {
     out: PathBuf,
     /// DoFs to draw (names). Default: the two whose movements vary most across the
     /// demonstrations (the largest mean σ of the ProMP).
-    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = super::args::parse_name)]
     dofs: Option<Vec<String>>,
     /// Principal movements n_c of the Pro-PriMos models (each beside the ProMP).
     #[arg(long, value_name = "LIST", value_delimiter = ',', default_values_t = [2usize, 5])]

@@ -70,7 +70,7 @@ pub(crate) fn print_stdout(text: &str) -> Result<(), CliError> {
                   weights to a few principal movements by PCA, and generate, sample and condition movements with a \
                   handful of numbers α.\n\nDemonstrations are CSV files (a header row; a column `t` or `time` in \
                   seconds, every other column a degree of freedom) or primos JSON files. A folder means every \
-                  .csv and .json file in it, sorted by name (contexts.csv is skipped).\n\nRun `primos` without a command to \
+                  .csv and .json file in it, sorted by name (a contexts.csv, in a folder or a list, is skipped).\n\nRun `primos` without a command to \
                   open the interactive editor.",
     after_help = "Examples:\n  primos eval ../shared/datasets/mocap_walk --loo\n  primos fit demos/ --components 5 -o model.json\n  primos sample model.json --count 10 --seed 1 -o samples.json\n  primos experiment demos/ --out results/"
 )]
@@ -175,11 +175,11 @@ pub struct DataArgs {
     #[arg(long, value_name = "L", default_value_t = crate::math::params::DEFAULT_RIDGE)]
     ridge: f64,
     /// Keep only these DoF columns, in this order (comma-separated names).
-    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = args::parse_name)]
     columns: Option<Vec<String>>,
     /// Leave out these demonstrations (comma-separated names: a CSV file's stem, a JSON
     /// demonstration's name).
-    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    #[arg(long, value_name = "NAMES", value_delimiter = ',', value_parser = args::parse_name)]
     exclude: Option<Vec<String>>,
 }
 

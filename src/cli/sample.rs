@@ -24,7 +24,7 @@ pub struct SampleArgs {
     #[arg(value_name = "MODEL.json")]
     model: PathBuf,
     /// Draw this many random trajectories from N(μ_α, Σ_α).
-    #[arg(long, value_name = "N", conflicts_with = "alpha")]
+    #[arg(long, value_name = "N", conflicts_with = "alpha", value_parser = super::args::parse_count)]
     count: Option<usize>,
     /// One trajectory for this α (one comma-separated value per component).
     #[arg(

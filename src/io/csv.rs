@@ -137,7 +137,8 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
         };
         let tk = match time_col {
             Some(c) => cell(c)?,
-            None => t.len() as f64,
+            // SPEC §1: t_k = k, k = 1…T
+            None => (t.len() + 1) as f64,
         };
         if let Some(&prev) = t.last()
             && tk <= prev
@@ -464,8 +465,9 @@ mod tests {
         let d = ok("a;Time;b\n1;0;2\n3;1;4\n");
         assert_eq!(d.dofs, vec!["a", "b"]);
         assert_eq!(d.demo.q()[(1, 0)], 3.0);
+        // no time column: t_k = k, k = 1…T (SPEC §1)
         let d = ok("x\ty\n1\t2\n3\t4\n5\t6\n");
-        assert_eq!(d.demo.t(), &[0.0, 1.0, 2.0]);
+        assert_eq!(d.demo.t(), &[1.0, 2.0, 3.0]);
     }
 
     #[test]

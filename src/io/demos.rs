@@ -116,7 +116,8 @@ pub(super) fn demos_from_node(
                 }
                 t
             }
-            None => (0..rows.len()).map(|k| k as f64).collect(),
+            // SPEC §1: t_k = k, k = 1…T
+            None => (1..=rows.len()).map(|k| k as f64).collect(),
         };
         let q = DMatrix::from_row_slice(rows.len(), d, &values);
         let demo = Demonstration::new(name, t, q).map_err(|e| node.error(Problem::Invalid(e)))?;
@@ -167,11 +168,38 @@ pub(crate) fn parse_file(file: &str, bytes: &[u8]) -> Result<FileDemos> {
     }
 }
 
+/// `true` for a file named `contexts.csv` (any folder, any case), which is never a demonstration
+/// (SPEC §1): left out of folders, lists of files, picks and drops alike.
+pub(crate) fn is_contexts_file(file: &str) -> bool {
+    std::path::Path::new(file)
+        .file_name()
+        .and_then(|n| n.to_str())
+        .is_some_and(|n| n.eq_ignore_ascii_case("contexts.csv"))
+}
+
+/// The sources that are demonstrations: all but a `contexts.csv`; an error when that is all.
+fn demonstration_sources(sources: &[Source]) -> Result<Vec<&Source>> {
+    let kept: Vec<&Source> = sources
+        .iter()
+        .filter(|s| !is_contexts_file(&s.file))
+        .collect();
+    match sources.first() {
+        Some(first) if kept.is_empty() => Err(IoError::content(
+            &first.file,
+            Location::default(),
+            Problem::OnlyContexts,
+        )),
+        _ => Ok(kept),
+    }
+}
+
 /// Builds one dataset from several files: DoFs matched by name in the first file's order, then
-/// restricted to `columns` (in the order given) when present.
+/// restricted to `columns` (in the order given) when present. A `contexts.csv` among them is
+/// left out.
 pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> Result<Dataset> {
+    let sources = demonstration_sources(sources)?;
     // files parse independently: in parallel where threads exist
-    let files = crate::math::parallel::map(sources, |s| parse_file(&s.file, &s.bytes))
+    let files = crate::math::parallel::map(&sources, |s| parse_file(&s.file, &s.bytes))
         .into_iter()
         .collect::<Result<Vec<_>>>()?;
     dataset_from_files(files, columns)
@@ -180,7 +208,8 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
 /// [`dataset_from_sources`] that reads every file before it fails, and gives every bad file's
 /// error (the editor lists them all), not only the first.
 pub fn dataset_from_every_source(sources: &[Source]) -> std::result::Result<Dataset, Vec<IoError>> {
-    let parsed = crate::math::parallel::map(sources, |s| parse_file(&s.file, &s.bytes));
+    let sources = demonstration_sources(sources).map_err(|e| vec![e])?;
+    let parsed = crate::math::parallel::map(&sources, |s| parse_file(&s.file, &s.bytes));
     let mut files = Vec::with_capacity(parsed.len());
     let mut errors = Vec::new();
     for p in parsed {
@@ -361,6 +390,44 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("appears twice"), "{e}");
+    }
+
+    #[test]
+    fn a_contexts_file_among_the_sources_is_left_out() {
+        let contexts = "demo,target_x\ndemo_000,0.5\n";
+        let sources = [
+            src("run/contexts.csv", contexts),
+            src("run/a.csv", "t,x\n0,1\n1,2\n"),
+            src("run/Contexts.CSV", contexts),
+        ];
+        let ds = dataset_from_sources(&sources, None).unwrap();
+        assert_eq!(ds.len(), 1);
+        assert_eq!(ds.demos()[0].name(), "a");
+        assert_eq!(dataset_from_every_source(&sources).unwrap().len(), 1);
+        // a file that only looks alike is read
+        let e = dataset_from_sources(&[src("my_contexts.csv", contexts)], None).unwrap_err();
+        assert!(e.to_string().contains("is not a number"), "{e}");
+        // contexts alone: said in words, naming the file
+        let e = dataset_from_sources(&sources[..1], None)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "run/contexts.csv: a file named contexts.csv holds contexts, not a demonstration: \
+             give the demonstrations too"
+        );
+        let errors = dataset_from_every_source(&sources[..1]).unwrap_err();
+        assert_eq!(errors.len(), 1);
+    }
+
+    #[test]
+    fn without_a_time_column_t_k_is_k() {
+        // SPEC §1: t_k = k for k = 1…T, in CSV and in JSON without "t"
+        let ds = dataset_from_sources(&[src("a.csv", "x\n5\n6\n7\n")], None).unwrap();
+        assert_eq!(ds.demos()[0].t(), &[1.0, 2.0, 3.0]);
+        let json = r#"{"format":"primos.demonstrations","version":1,"dofs":["a"],"demonstrations":[{"name":"d","q":[[1],[2]]}]}"#;
+        let ds = dataset_from_sources(&[src("d.json", json)], None).unwrap();
+        assert_eq!(ds.demos()[0].t(), &[1.0, 2.0]);
     }
 
     #[test]

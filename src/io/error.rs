@@ -110,6 +110,10 @@ pub enum Problem {
     UnknownDof { name: String, available: String },
     #[error("the folder has no .csv or .json demonstrations")]
     EmptyFolder,
+    #[error(
+        "a file named contexts.csv holds contexts, not a demonstration: give the demonstrations too"
+    )]
+    OnlyContexts,
     #[error("{0}")]
     Invalid(MathError),
 }

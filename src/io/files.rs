@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::demos::{Source, dataset_from_files, parse_file};
+use super::demos::{Source, dataset_from_files, is_contexts_file, parse_file};
 use super::error::{IoError, Location, Problem, Result};
 use crate::math::Dataset;
 
@@ -34,12 +34,14 @@ fn read_into(path: &Path, bytes: &mut Vec<u8>) -> std::io::Result<()> {
 /// `true` for a file of demonstrations a folder contributes (SPEC §1).
 fn is_demonstration_file(name: &std::ffi::OsStr) -> bool {
     let name = name.to_str().unwrap_or_default().to_ascii_lowercase();
-    (name.ends_with(".csv") || name.ends_with(".json")) && name != "contexts.csv"
+    (name.ends_with(".csv") || name.ends_with(".json")) && !is_contexts_file(&name)
 }
 
-/// Expands folders into their demonstration files (sorted by file name).
+/// Expands folders into their demonstration files (sorted by file name); a `contexts.csv` in a
+/// list is left out too (an error if it is all the list gives).
 pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
+    let mut contexts = None;
     for p in paths {
         if p.is_dir() {
             let entries = std::fs::read_dir(p).map_err(|source| IoError::Read {
@@ -66,11 +68,20 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
                 ));
             }
             out.extend(files);
+        } else if is_contexts_file(&p.display().to_string()) {
+            contexts.get_or_insert(p);
         } else {
             out.push(p.clone());
         }
     }
-    Ok(out)
+    match contexts {
+        Some(p) if out.is_empty() => Err(IoError::content(
+            &p.display().to_string(),
+            Location::default(),
+            Problem::OnlyContexts,
+        )),
+        _ => Ok(out),
+    }
 }
 
 /// Loads a dataset from files and folders, restricted to `columns` when given.
