@@ -836,3 +836,66 @@ fn a_listed_contexts_file_is_skipped_and_lists_of_names_may_have_spaces() {
     assert!(stderr(&none).contains("at least 1"), "{}", stderr(&none));
     assert!(!out.exists());
 }
+
+#[test]
+fn requests_that_would_lose_files_or_exhaust_memory_are_refused_in_words() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 4);
+    let d = dir.path().to_str().unwrap();
+    let refused = |args: &[&str], says: &str| {
+        let out = primos(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(says), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
+    };
+    // fit over its own input: refused, the CSV kept
+    let input = dir.path().join("demo_000.csv");
+    let before = std::fs::read(&input).unwrap();
+    refused(
+        &["fit", d, "-o", input.to_str().unwrap()],
+        "primos does not write over what it reads",
+    );
+    assert_eq!(std::fs::read(&input).unwrap(), before);
+    // a model written into the data folder: the next load says what it is
+    let model = dir.path().join("model.json");
+    let fit = primos(&["fit", d, "--basis", "6", "-o", model.to_str().unwrap()]);
+    assert!(fit.status.success(), "{}", stderr(&fit));
+    refused(&["eval", d], "a file primos wrote: keep outputs out");
+    let m = model.to_str().unwrap();
+    refused(
+        &["sample", m, "-o", m],
+        "primos does not write over what it reads",
+    );
+    let out = dir.path().join("out.json");
+    let o = out.to_str().unwrap();
+    // sizes past what memory holds: refused before anything is allocated
+    let demos = [0, 1, 2, 3].map(|i| format!("{d}/demo_{i:03}.csv"));
+    let mut eval: Vec<&str> = vec!["eval"];
+    eval.extend(demos.iter().map(String::as_str));
+    refused(
+        &[eval.as_slice(), &["--basis", "100000"]].concat(),
+        "100000 basis functions are more than primos fits (at most 1000",
+    );
+    refused(
+        &[eval.as_slice(), &["--resample", "100000000000"]].concat(),
+        "4 takes resampled to 100000000000 frames would be",
+    );
+    refused(
+        &["sample", m, "--count", "1000000000", "-o", o],
+        "1000000000 trajectories of 100 steps would be 200000000000 values",
+    );
+    refused(
+        &["sample", m, "--steps", "100000000", "-o", o],
+        "more than the 50000000 primos makes at once",
+    );
+    // numbers that would be written as null
+    refused(
+        &["sample", m, "--alpha", "1,NaN,0,0,0", "-o", o],
+        "is not a finite number",
+    );
+    refused(
+        &["sample", m, "--via", "z=0.5,z=0.7,elbow=1", "-o", o],
+        "'z' is given twice",
+    );
+    assert!(!out.exists());
+}

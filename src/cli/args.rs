@@ -23,7 +23,7 @@ pub fn parse_via(spec: &str, dofs: &[String]) -> Result<ViaPoint, CliError> {
         ))
     };
     let mut phase = None;
-    let mut variance = DEFAULT_VIA_VARIANCE;
+    let mut variance = None;
     let mut values = Vec::new();
     for part in spec.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         let Some((key, value)) = part.split_once('=') else {
@@ -32,9 +32,13 @@ pub fn parse_via(spec: &str, dofs: &[String]) -> Result<ViaPoint, CliError> {
         let (key, value) = (key.trim(), value.trim());
         let number =
             finite(value).ok_or_else(|| usage(format!("'{value}' is not a finite number")))?;
+        let once = |slot: &mut Option<f64>| match slot.replace(number) {
+            Some(_) => Err(usage(format!("'{key}' is given twice"))),
+            None => Ok(()),
+        };
         match key {
-            "z" => phase = Some(number),
-            "var" => variance = number,
+            "z" => once(&mut phase)?,
+            "var" => once(&mut variance)?,
             name => {
                 let Some(i) = dofs.iter().position(|d| d == name) else {
                     return Err(usage(format!(
@@ -55,7 +59,11 @@ pub fn parse_via(spec: &str, dofs: &[String]) -> Result<ViaPoint, CliError> {
     if values.is_empty() {
         return Err(usage("no DoF value is given".into()));
     }
-    Ok(ViaPoint::new(phase, values, variance)?)
+    Ok(ViaPoint::new(
+        phase,
+        values,
+        variance.unwrap_or(DEFAULT_VIA_VARIANCE),
+    )?)
 }
 
 /// A list of names, shortened after a dozen.
@@ -183,7 +191,12 @@ pub fn parse_name(s: &str) -> Result<String, String> {
     }
 }
 
-/// A count of at least one (`sample --count`): zero trajectories is no request.
+/// A finite number (`sample --alpha`): NaN and ±inf would be written out as nulls.
+pub fn parse_finite(s: &str) -> Result<f64, String> {
+    finite(s.trim()).ok_or_else(|| format!("{s:?} is not a finite number"))
+}
+
+/// A count of at least one (`--count`, `--samples`, `--max-components`, …): zero is no request.
 pub fn parse_count(s: &str) -> Result<usize, String> {
     match s.trim().parse::<usize>() {
         Ok(0) => Err("at least 1".into()),
@@ -292,5 +305,27 @@ mod tests {
         assert!(parse_via("z=2,a=1", &dofs).is_err());
         assert!(parse_via("z=0.5,a=x", &dofs).is_err());
         assert!(parse_via("z=0.5,a", &dofs).is_err());
+        // a key given twice is an error, not the last one winning
+        for spec in ["z=0.5,z=0.6,a=1", "z=0.5,a=1,var=1,var=2", "z=0.5,a=1,a=2"] {
+            let e = parse_via(spec, &dofs).unwrap_err().to_string();
+            assert!(e.contains("is given twice"), "{spec}: {e}");
+        }
+    }
+
+    #[test]
+    fn names_counts_and_numbers_of_lists() {
+        assert_eq!(parse_name(" b "), Ok("b".to_string()));
+        assert!(parse_name("  ").unwrap_err().contains("empty name"));
+        assert_eq!(parse_count("3"), Ok(3));
+        assert_eq!(parse_count("0"), Err("at least 1".to_string()));
+        assert!(parse_count("-1").is_err());
+        assert_eq!(parse_finite(" -1.5"), Ok(-1.5));
+        for bad in ["NaN", "inf", "-inf", "1e400", "x"] {
+            assert!(
+                parse_finite(bad)
+                    .unwrap_err()
+                    .contains("not a finite number")
+            );
+        }
     }
 }

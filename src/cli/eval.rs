@@ -60,7 +60,7 @@ pub struct EvalArgs {
     #[arg(long)]
     per_demo: bool,
     /// Principal movements n_c of the --per-demo table (capped at the rank).
-    #[arg(long, value_name = "K", default_value_t = crate::math::inspect::DEFAULT_COMPONENTS, requires = "per_demo")]
+    #[arg(long, value_name = "K", default_value_t = crate::math::inspect::DEFAULT_COMPONENTS, requires = "per_demo", value_parser = super::args::parse_count)]
     per_demo_components: usize,
 }
 

@@ -25,7 +25,7 @@ pub struct ExperimentArgs {
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Largest number of principal movements on the curve. Default: min(n·d, 30).
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", value_parser = super::args::parse_count)]
     max_components: Option<usize>,
     /// CPCA latent dimensions k of the grid. Default: every k from 1 to d.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
@@ -67,7 +67,7 @@ pub struct ExperimentArgs {
     #[arg(long)]
     paper_axes: bool,
     /// Principal movements n_c of the per-demonstration table (capped at the rank).
-    #[arg(long, value_name = "K", default_value_t = crate::math::inspect::DEFAULT_COMPONENTS)]
+    #[arg(long, value_name = "K", default_value_t = crate::math::inspect::DEFAULT_COMPONENTS, value_parser = super::args::parse_count)]
     per_demo_components: usize,
 }
 

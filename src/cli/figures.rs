@@ -28,7 +28,7 @@ pub struct FiguresArgs {
     #[arg(long, value_name = "LIST", value_delimiter = ',', default_values_t = [2usize, 5])]
     components: Vec<usize>,
     /// Samples drawn from each model (the paper's Table I: 40).
-    #[arg(long, value_name = "N", default_value_t = 40)]
+    #[arg(long, value_name = "N", default_value_t = 40, value_parser = super::args::parse_count)]
     samples: usize,
     /// Seed of each model's generator (xoshiro256** seeded by SplitMix64).
     #[arg(long, value_name = "S", default_value_t = 0)]
@@ -139,6 +139,7 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
             "--components needs counts of at least 1".into(),
         ));
     }
+    crate::math::trajectory::check_size(|| format!("a grid of {} steps", a.steps), &[a.steps])?;
     let grid = crate::math::basis::uniform_phases(a.steps);
     let names = dataset.dofs().to_vec();
     let weight_dim = params.basis() * names.len();

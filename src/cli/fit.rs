@@ -29,6 +29,7 @@ pub struct FitArgs {
 
 pub fn run(a: &FitArgs) -> Result<(), CliError> {
     let params = a.data.params()?;
+    a.data.refuse_overwriting(&a.output)?;
     let dataset = a.data.load()?;
     let model = ProPrimos::fit(&dataset, &params, a.components)?.with_noise(a.noise)?;
     write_text(&a.output, &model_to_json(&model)?)?;

@@ -197,6 +197,33 @@ impl DataArgs {
             None => dataset,
         })
     }
+
+    /// Refuses an output file that is one of the demonstrations' files (`fit d.csv -o d.csv`).
+    fn refuse_overwriting(&self, output: &std::path::Path) -> Result<(), CliError> {
+        let inputs = crate::io::files::expand_paths(&self.data)?;
+        refuse_overwriting(output, inputs.iter().map(PathBuf::as_path))
+    }
+}
+
+/// Refuses to write `output` over one of `inputs` (the same file, however named).
+fn refuse_overwriting<'a>(
+    output: &std::path::Path,
+    inputs: impl IntoIterator<Item = &'a std::path::Path>,
+) -> Result<(), CliError> {
+    let Ok(out) = output.canonicalize() else {
+        return Ok(()); // not there yet: nothing to lose
+    };
+    match inputs
+        .into_iter()
+        .find(|p| p.canonicalize().is_ok_and(|p| p == out))
+    {
+        Some(p) => Err(CliError::Usage(format!(
+            "the output {} is the input {}: primos does not write over what it reads",
+            output.display(),
+            p.display()
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// Runs the command line; returns the process exit code.

@@ -31,7 +31,8 @@ pub struct SampleArgs {
         long,
         value_name = "LIST",
         value_delimiter = ',',
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = super::args::parse_finite
     )]
     alpha: Option<Vec<f64>>,
     /// Condition on a via-point first: "z=PHASE,DOF=VALUE,…[,var=V]" with the phase in [0, 1]
@@ -67,7 +68,7 @@ pub struct SampleArgs {
     #[arg(long, requires_all = ["urdf", "count"])]
     within_limits: bool,
     /// The most draws --within-limits makes. Default: 100 per sample asked for, at least 1000.
-    #[arg(long, value_name = "N", requires = "within_limits")]
+    #[arg(long, value_name = "N", requires = "within_limits", value_parser = super::args::parse_count)]
     max_attempts: Option<usize>,
     /// Number of time steps T of the output grid.
     #[arg(long, value_name = "T", default_value_t = DEFAULT_STEPS)]
@@ -84,6 +85,7 @@ pub struct SampleArgs {
 }
 
 pub fn run(a: &SampleArgs) -> Result<(), CliError> {
+    super::refuse_overwriting(&a.output, [a.model.as_path()])?;
     let src = crate::io::files::read_source(&a.model)?;
     let model = if crate::io::session::is_session(&src.bytes) {
         // a session stands for its fit: its data with its settings, or its model

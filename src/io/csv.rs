@@ -113,7 +113,7 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
         let cell = |i: usize| -> Result<f64> {
             let problem_cell = || {
                 let raw = rec.get(i).unwrap_or_default().trim_ascii();
-                (String::from_utf8_lossy(raw).into_owned(), names[i].clone())
+                (shown_cell(&String::from_utf8_lossy(raw)), names[i].clone())
             };
             let v: f64 = rec
                 .text(i)
@@ -417,6 +417,21 @@ impl<'a> Records<'a> {
     }
 }
 
+/// A cell as an error message quotes it: control characters made visible (a NUL reads `\0`),
+/// and cut after 40 characters (a 5 MB cell is not echoed whole).
+fn shown_cell(cell: &str) -> String {
+    const MOST: usize = 40;
+    let mut out: String = cell
+        .chars()
+        .take(MOST)
+        .flat_map(char::escape_debug)
+        .collect();
+    if cell.chars().nth(MOST).is_some() {
+        out.push('…');
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -458,6 +473,20 @@ mod tests {
         assert_eq!(d.dofs, vec!["a", "b"]);
         assert_eq!(d.demo.t(), &[0.0, 0.5, 1.0]);
         assert_eq!(d.demo.q()[(2, 1)], 6.0);
+    }
+
+    #[test]
+    fn a_bad_cell_is_quoted_short_and_visible() {
+        let long = "9".repeat(100) + "x";
+        let e = fail(&format!("t,a\n0,1\n1,{long}\n"));
+        assert!(
+            e.contains(&format!(
+                "'{}…' in column 'a' is not a number",
+                "9".repeat(40)
+            )),
+            "{e}"
+        );
+        assert!(fail("t,a\n0,1\n1,5\0\n").contains("'5\\0' in column 'a'"));
     }
 
     #[test]

@@ -79,7 +79,10 @@ pub enum Problem {
     NotUtf8,
     #[error("invalid JSON: {0}")]
     Syntax(String),
-    #[error("\"format\" is '{found}' but '{expected}' is expected")]
+    #[error(
+        "\"format\" is '{found}' but '{expected}' is expected{}",
+        format_hint(found, expected)
+    )]
     WrongFormat {
         found: String,
         expected: &'static str,
@@ -116,6 +119,17 @@ pub enum Problem {
     OnlyContexts,
     #[error("{0}")]
     Invalid(MathError),
+}
+
+/// A word on a file of primos's own where demonstrations were expected: a model or samples
+/// written into the demonstrations' folder are read back with them.
+fn format_hint(found: &str, expected: &str) -> &'static str {
+    if expected == "primos.demonstrations" && found.starts_with("primos.") {
+        " (a file primos wrote: keep outputs out of the demonstrations' folder, or list the \
+         demonstration files)"
+    } else {
+        ""
+    }
 }
 
 /// Every error of the io layer.

@@ -191,6 +191,15 @@ impl SampleRequest {
         &self,
         model: &crate::math::ProPrimos,
     ) -> std::result::Result<crate::math::trajectory::TimeGrid, crate::math::MathError> {
+        // checked before anything is allocated: a typo's 10⁹ samples is an error, not an abort
+        let count = match (&self.alpha, self.count) {
+            (None, Some(n)) => n,
+            _ => 1,
+        };
+        crate::math::trajectory::check_size(
+            || format!("{count} trajectories of {} steps", self.steps),
+            &[count, self.steps, model.dofs().len()],
+        )?;
         crate::math::trajectory::TimeGrid::uniform(
             self.duration.unwrap_or(model.duration()),
             self.steps,

@@ -226,6 +226,10 @@ impl Dataset {
                 count: frames,
             });
         }
+        super::trajectory::check_size(
+            || format!("{} takes resampled to {frames} frames", self.demos.len()),
+            &[self.demos.len(), frames, self.dofs.len()],
+        )?;
         let grid = super::basis::uniform_phases(frames);
         let demos = self
             .demos

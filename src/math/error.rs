@@ -9,6 +9,12 @@ use thiserror::Error;
 pub enum MathError {
     #[error("the number of basis functions must be at least 1 (got {0})")]
     NoBasis(usize),
+    #[error(
+        "{0} basis functions are more than primos fits (at most {max}: each demonstration's \
+         Gram matrix alone has n² entries)",
+        max = super::params::MAX_BASIS
+    )]
+    TooManyBasis(usize),
     #[error("the basis width must be a positive finite number (got {0})")]
     BadWidth(f64),
     #[error("the ridge factor must be a finite number ≥ 0 (got {0})")]
@@ -25,6 +31,13 @@ pub enum MathError {
     TooFewFrames { name: String, frames: usize },
     #[error("{what} of {count} phase(s): at least 2 are needed")]
     TooFewPhases { what: &'static str, count: usize },
+    #[error(
+        "{what} would be {values} values, more than the {max} primos makes at once \
+         ({max_mb} MB): ask for fewer",
+        max = super::trajectory::MAX_VALUES,
+        max_mb = super::trajectory::MAX_VALUES * 8 / 1_000_000
+    )]
+    TooManyValues { what: String, values: usize },
     #[error("demonstration '{name}' has {got} DoF columns but the dataset has {expected}")]
     DofCountMismatch {
         name: String,

@@ -113,6 +113,16 @@ pub fn sample_methods(
     count: usize,
     seed: u64,
 ) -> Result<(Envelope, Vec<Sampled>)> {
+    let methods = 1 + models.primos.len();
+    super::trajectory::check_size(
+        || {
+            format!(
+                "{count} samples of {methods} models on {} phases",
+                grid.len()
+            )
+        },
+        &[count, methods, grid.len(), dataset.dof_count()],
+    )?;
     let envelope = Envelope::of(dataset, grid);
     let synth = Synthesizer::new(models.promp.basis(), grid, dataset.dof_count());
     let mut out = Vec::new();

@@ -5,6 +5,10 @@ use super::error::{MathError, Result};
 
 /// Default number of basis functions (SPEC §2).
 pub const DEFAULT_BASIS: usize = 20;
+/// The most basis functions a fit takes: n² entries per demonstration's Gram matrix (8 MB at
+/// n = 1000) — far past any movement's detail (the paper uses up to 20), and short of a request
+/// that would exhaust memory.
+pub const MAX_BASIS: usize = 1000;
 /// Default ridge factor λ (SPEC §2).
 pub const DEFAULT_RIDGE: f64 = 1e-6;
 
@@ -27,6 +31,9 @@ impl FitParams {
     pub fn new(basis: usize, width: Option<f64>, ridge: f64) -> Result<Self> {
         if basis == 0 {
             return Err(MathError::NoBasis(basis));
+        }
+        if basis > MAX_BASIS {
+            return Err(MathError::TooManyBasis(basis));
         }
         let width = width.unwrap_or_else(|| default_width(basis));
         if !(width.is_finite() && width > 0.0) {
@@ -82,6 +89,11 @@ mod tests {
         assert!(matches!(
             FitParams::new(0, None, 0.0),
             Err(MathError::NoBasis(0))
+        ));
+        assert!(FitParams::new(MAX_BASIS, None, 0.0).is_ok());
+        assert!(matches!(
+            FitParams::new(MAX_BASIS + 1, None, 0.0),
+            Err(MathError::TooManyBasis(1001))
         ));
         assert!(matches!(
             FitParams::new(3, Some(-1.0), 0.0),

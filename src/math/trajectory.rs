@@ -7,6 +7,24 @@ use super::basis::{RbfBasis, uniform_phases};
 use super::error::{MathError, Result};
 use super::linalg::matmul_slices;
 
+/// The most values (trajectories × steps × DoFs, or takes × frames × DoFs) one request makes:
+/// 50 million, 400 MB of numbers (about 1 GB as JSON). More is a typo's zeros, refused in words
+/// before anything is allocated instead of aborting the process when memory runs out.
+pub const MAX_VALUES: usize = 50_000_000;
+
+/// Refuses a request of more than [`MAX_VALUES`] values (the product of `factors`); `what` names
+/// it for the message.
+pub fn check_size(what: impl FnOnce() -> String, factors: &[usize]) -> Result<()> {
+    let values = factors.iter().fold(1usize, |a, &f| a.saturating_mul(f));
+    if values > MAX_VALUES {
+        return Err(MathError::TooManyValues {
+            what: what(),
+            values,
+        });
+    }
+    Ok(())
+}
+
 /// Time stamps t_k = D·k/(T−1) and their phases z_k = k/(T−1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimeGrid {
@@ -20,6 +38,7 @@ impl TimeGrid {
         if steps < 2 {
             return Err(MathError::TooFewSteps(steps));
         }
+        check_size(|| format!("a grid of {steps} steps"), &[steps])?;
         if !(duration.is_finite() && duration > 0.0) {
             return Err(MathError::BadDuration(duration));
         }
@@ -140,6 +159,23 @@ impl Synthesizer {
 mod tests {
     use super::*;
     use crate::math::params::FitParams;
+
+    #[test]
+    fn oversized_requests_are_refused_before_allocating() {
+        assert!(check_size(|| unreachable!(), &[1000, 1000, 50]).is_ok());
+        let e = check_size(|| "10 samples".into(), &[10, MAX_VALUES]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "10 samples would be 500000000 values, more than the 50000000 primos makes at once \
+             (400 MB): ask for fewer"
+        );
+        // a product past usize::MAX saturates, still refused
+        assert!(check_size(String::new, &[usize::MAX, 3]).is_err());
+        assert!(matches!(
+            TimeGrid::uniform(1.0, MAX_VALUES + 1),
+            Err(MathError::TooManyValues { .. })
+        ));
+    }
 
     #[test]
     fn grid_follows_spec() {

@@ -200,7 +200,16 @@ pub fn parse_mesh(name: &str, bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, 
                 "mesh '{name}' could not be read: the file is corrupt"
             ))
         })?
-        .map_err(|e| Warning(format!("mesh '{name}' could not be read: {e}")))?;
+        .map_err(|e| {
+            // mesh-loader's own words for an unknown type name a `{path:?}` it never fills in
+            let why = match e.to_string() {
+                w if w.contains("unrecognized file type") => {
+                    "it is not STL, COLLADA (.dae) or OBJ".to_string()
+                }
+                w => w,
+            };
+            Warning(format!("mesh '{name}' could not be read: {why}"))
+        })?;
     let s = [scale[0] as f32, scale[1] as f32, scale[2] as f32];
     let mut out = TriMesh {
         positions: Vec::new(),
@@ -314,6 +323,15 @@ mod tests {
         assert_eq!(m.indices.len(), 3);
         // normal of the xz triangle (0,0,0),(1,0,0),(0,0,1) is −y
         assert!((m.normals[0][1] + 1.0).abs() < 1e-6, "{:?}", m.normals[0]);
+    }
+
+    #[test]
+    fn a_file_of_another_type_is_named_in_words() {
+        let e = parse_mesh("passwd", b"root:x:0:0:root:/root:/bin/bash\n", [1.0; 3]).unwrap_err();
+        assert_eq!(
+            e.0,
+            "mesh 'passwd' could not be read: it is not STL, COLLADA (.dae) or OBJ"
+        );
     }
 
     #[test]
