@@ -224,6 +224,12 @@ fn bad_robot_files_are_clear_errors() {
     );
     let mimic = "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/><limit lower='0' upper='1' effort='1' velocity='1'/><mimic joint='nope'/></joint></robot>";
     assert!(msg(mimic).contains("mimics 'nope'"));
+    let nan = "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='fixed'><parent link='a'/><child link='b'/><origin xyz='1 NaN 2'/></joint></robot>";
+    assert_eq!(
+        msg(nan),
+        "bad.urdf: joint 'j' has <origin xyz> \"1 NaN 2\": every value must be a finite number"
+    );
+    assert!(msg(&nan.replace("xyz='1 NaN 2'", "rpy='0 inf 0'")).contains("<origin rpy>"));
     let err = primos::robot::load_urdf_file(std::path::Path::new("/nonexistent/robot.urdf"), &[])
         .unwrap_err();
     assert!(

@@ -89,7 +89,16 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let src = crate::io::files::read_source(&a.model)?;
     let model = if crate::io::session::is_session(&src.bytes) {
         // a session stands for its fit: its data with its settings, or its model
-        crate::io::session::parse_session_data(&src.file, &src.bytes)?.fitted_model()?
+        crate::io::session::parse_session_data(&src.file, &src.bytes)?
+            .fitted_model()
+            .map_err(|e| {
+                // the session's settings or data cannot be fitted: say which file
+                crate::io::IoError::content(
+                    &src.file,
+                    crate::io::Location::default(),
+                    crate::io::Problem::Invalid(e),
+                )
+            })?
     } else {
         parse_model(&src.file, &src.bytes)?
     };

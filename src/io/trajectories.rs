@@ -104,7 +104,15 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
     let json = document(file, text, TRAJECTORIES_FORMAT, TRAJECTORIES_VERSION)?;
     let root = Node::new(file, &json);
     let dofs = root.field("dofs")?.strings("dofs")?;
-    let t = root.field("t")?.numbers("t")?;
+    let t_node = root.field("t")?;
+    let t = t_node.numbers("t")?;
+    // a time axis, as in demonstrations: strictly increasing
+    if let Some(k) = (1..t.len()).find(|&k| t[k] <= t[k - 1]) {
+        return Err(t_node.array("t")?[k].error(Problem::TimeNotIncreasing {
+            previous: t[k - 1],
+            value: t[k],
+        }));
+    }
     let mut trajectories = Vec::new();
     for node in root.field("trajectories")?.array("trajectories")? {
         let name = node.field("name")?.string("name")?.to_string();
@@ -286,6 +294,16 @@ mod tests {
         let text = trajectories_to_json(&t).unwrap();
         assert!(text.contains("\"alpha\":null"));
         assert_eq!(parse_trajectories("t.json", text.as_bytes()).unwrap(), t);
+        // a time axis that goes back is an error pointing at the value
+        let back = text.replacen("0.2]", "0.05]", 1);
+        assert_ne!(back, text);
+        let e = parse_trajectories("t.json", back.as_bytes())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("t.json: line ") && e.contains("0.05 comes after 0.1"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -19,6 +19,13 @@ pub enum RobotError {
     Xacro { file: String },
     #[error("{file}: not a valid URDF: {reason}")]
     Parse { file: String, reason: String },
+    #[error("{file}: joint '{joint}' has {what} \"{values}\": every value must be a finite number")]
+    NotFinite {
+        file: String,
+        joint: String,
+        what: &'static str,
+        values: String,
+    },
     #[error("{file}: the robot has no links")]
     NoLinks { file: String },
     #[error("{file}: the link name '{link}' is used twice")]

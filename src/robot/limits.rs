@@ -21,6 +21,43 @@ pub fn dof_bounds(robot: &Robot, mapping: &[Option<usize>]) -> Vec<DofBounds> {
         .collect()
 }
 
+/// DoFs that look mapped to the wrong joint: the whole of `q` (T×d, e.g. the mean movement)
+/// lies outside the joint's range, further from it than the range is wide — another unit
+/// (a `gripper` of 1 = open on a finger joint of 0…0.04 m) more than a movement off its limits.
+/// Each doubt in words, with the way out.
+pub fn mapping_doubts(
+    robot: &Robot,
+    mapping: &[Option<usize>],
+    dofs: &[String],
+    q: &DMatrix<f64>,
+) -> Vec<String> {
+    let mut out = Vec::new();
+    for (d, j) in mapping.iter().enumerate() {
+        let Some(joint) = j.and_then(|j| robot.joints.get(j)) else {
+            continue;
+        };
+        let (Some((lo, hi)), Some(name)) = (joint.limits, dofs.get(d)) else {
+            continue;
+        };
+        if d >= q.ncols() || q.nrows() == 0 {
+            continue;
+        }
+        let column = q.column(d);
+        let gap = column
+            .iter()
+            .map(|&v| (lo - v).max(v - hi))
+            .fold(f64::INFINITY, f64::min);
+        if gap > (hi - lo).max(0.0) {
+            out.push(format!(
+                "DoF '{name}' stays at least {gap:.3} outside the range {lo}…{hi} of '{}', the \
+                 joint it drives: if that is not its joint, --map {name}=none leaves it out",
+                joint.name
+            ));
+        }
+    }
+    out
+}
+
 /// Checks a trajectory `q` (T×d, rows at `times`) whose DoF `i` drives joint `mapping[i]`.
 /// DoFs without a joint, and joints without a limit, are not checked.
 pub fn check_limits(
@@ -56,6 +93,27 @@ mod tests {
         assert_eq!(r.joints[0].velocity, Some(2.0));
         assert_eq!(r.joints[1].limits, None);
         assert_eq!(r.joints[1].velocity, Some(0.5));
+    }
+
+    #[test]
+    fn a_dof_in_another_unit_is_doubted_and_a_movement_off_its_limits_is_not() {
+        let r = arm();
+        let dofs = ["a".to_string(), "b".to_string(), "c".to_string()];
+        let map = [Some(0), Some(1), Some(0)];
+        // a: 3.5…4 is at least 2.5 past j1's −1…1 (wider than the range, 2): doubted;
+        // b: j2 has no range; c: 1.5…2.5 is 0.5 past it, a movement off its limit
+        let q = DMatrix::from_row_slice(2, 3, &[3.5, 9.0, 1.5, 4.0, 9.0, 2.5]);
+        let doubts = mapping_doubts(&r, &map, &dofs, &q);
+        assert_eq!(
+            doubts,
+            [
+                "DoF 'a' stays at least 2.500 outside the range -1…1 of 'j1', the joint it drives: \
+              if that is not its joint, --map a=none leaves it out"
+            ]
+        );
+        // crossing into the range once clears the doubt
+        let q = DMatrix::from_row_slice(2, 3, &[3.5, 9.0, 1.5, 0.0, 9.0, 2.5]);
+        assert!(mapping_doubts(&r, &map, &dofs, &q).is_empty());
     }
 
     #[test]

@@ -218,6 +218,21 @@ impl Robot {
                 | urdf_rs::JointType::Planar
                 | urdf_rs::JointType::Spherical => JointKind::Fixed,
             };
+            // NaN or ±inf in a joint's frame would turn every pose below it into NaN
+            for (what, values) in [
+                ("<origin xyz>", j.origin.xyz.0),
+                ("<origin rpy>", j.origin.rpy.0),
+                ("<axis xyz>", j.axis.xyz.0),
+            ] {
+                if values.iter().any(|v| !v.is_finite()) {
+                    return Err(RobotError::NotFinite {
+                        file: f(),
+                        joint: j.name.clone(),
+                        what,
+                        values: format!("{} {} {}", values[0], values[1], values[2]),
+                    });
+                }
+            }
             let axis_v = Vector3::from(j.axis.xyz.0);
             let axis = if kind.is_movable() {
                 Unit::try_new(axis_v, 1e-12).ok_or_else(|| RobotError::ZeroAxis {

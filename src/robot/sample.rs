@@ -3,7 +3,7 @@
 //! each checked against its limits ([`super::limits`]), and optionally only the samples that stay
 //! within them.
 
-use super::limits::{DofBounds, LimitReport, dof_bounds};
+use super::limits::{DofBounds, LimitReport, dof_bounds, mapping_doubts};
 use super::model::Robot;
 use super::task::{LatentModel, TaskError, TaskVia, condition_task};
 use crate::io::checks::{SamplingReport, TaskViaReport};
@@ -52,9 +52,14 @@ pub enum SampleError {
     #[error(
         "none of {attempts} samples stays within the robot's limits; the closest one {closest}. \
          Try a longer --duration (velocities scale with 1/duration), fewer or looser via-points, \
-         or more attempts"
+         or more attempts{doubts}"
     )]
-    NoneWithinLimits { attempts: usize, closest: String },
+    NoneWithinLimits {
+        attempts: usize,
+        closest: String,
+        /// Mapping doubts ([`mapping_doubts`]), each led by ". ".
+        doubts: String,
+    },
 }
 
 /// What a trajectories file says of a task-space via-point and where the mean put its link.
@@ -160,6 +165,11 @@ pub fn sample_on_robot(
     let dist = conditioned.distribution;
     let grid = request.grid(model)?;
     let bounds: Vec<DofBounds> = dof_bounds(on.robot, on.mapping);
+    let mean = model
+        .synthesizer(grid.phases())
+        .trajectory(&model.weights(&dist.mean)?)?;
+    let doubts = mapping_doubts(on.robot, on.mapping, model.dofs(), &mean);
+    warnings.extend(doubts.iter().cloned());
     let (mut out, sampling) = match (on.within_limits, request.count, &request.alpha) {
         (Some(cap), Some(count), None) => {
             let synth = model.synthesizer(grid.phases());
@@ -178,6 +188,7 @@ pub fn sample_on_robot(
                     closest: draws
                         .closest
                         .map_or("was not drawn".into(), |r| describe(&r, model.dofs())),
+                    doubts: doubts.iter().map(|d| format!(". {d}")).collect(),
                 });
             }
             if draws.accepted.len() < count {
