@@ -54,20 +54,7 @@ pub(super) fn demos_from_node(
     file: &str,
     root: Node<'_>,
 ) -> Result<(Vec<String>, Vec<Demonstration>)> {
-    let dofs_node = root.field("dofs")?;
-    let dofs = dofs_node.strings("dofs")?;
-    if dofs.is_empty() {
-        return Err(dofs_node.error(Problem::NoDofColumn));
-    }
-    for (i, n) in dofs.iter().enumerate() {
-        if let Some(j) = dofs[..i].iter().position(|m| m == n) {
-            return Err(dofs_node.error(Problem::DuplicateColumn {
-                name: n.clone(),
-                first: j + 1,
-                second: i + 1,
-            }));
-        }
-    }
+    let dofs = root.field("dofs")?.dof_names()?;
     let d = dofs.len();
     let list = root.field("demonstrations")?;
     let mut demos = Vec::new();
@@ -418,6 +405,27 @@ mod tests {
         );
         let errors = dataset_from_every_source(&sources[..1]).unwrap_err();
         assert_eq!(errors.len(), 1);
+    }
+
+    #[test]
+    fn json_dof_names_are_checked_like_a_header() {
+        let doc = |dofs: &str| {
+            format!(
+                r#"{{"format":"primos.demonstrations","version":1,"dofs":{dofs},"demonstrations":[{{"name":"d","q":[[1,2],[3,4]]}}]}}"#
+            )
+        };
+        let fail = |dofs: &str| {
+            dataset_from_sources(&[src("d.json", &doc(dofs))], None)
+                .unwrap_err()
+                .to_string()
+        };
+        assert!(dataset_from_sources(&[src("d.json", &doc(r#"["a","b"]"#))], None).is_ok());
+        // the error points at the entry: column 59 is the second name's opening quote
+        assert_eq!(
+            fail(r#"["a","a"]"#),
+            "d.json: line 1, column 59: the DoF name 'a' appears twice in \"dofs\" (entries 1 and 2)"
+        );
+        assert!(fail(r#"["a"," "]"#).contains("DoF 2 of \"dofs\" has no name"));
     }
 
     #[test]

@@ -55,6 +55,14 @@ pub enum Problem {
         first: usize,
         second: usize,
     },
+    #[error("DoF {entry} of \"dofs\" has no name")]
+    EmptyDofName { entry: usize },
+    #[error("the DoF name '{name}' appears twice in \"dofs\" (entries {first} and {second})")]
+    DuplicateDof {
+        name: String,
+        first: usize,
+        second: usize,
+    },
     #[error("there are two time columns ('{first}' and '{second}')")]
     TwoTimeColumns { first: String, second: String },
     #[error("there is no DoF column, only the time column")]

@@ -75,7 +75,7 @@ pub fn parse_model(file: &str, bytes: &[u8]) -> Result<ProPrimos> {
 
 /// The model of a `primos.model` document node (its header already checked).
 pub(super) fn model_from_node(root: Node<'_>) -> Result<ProPrimos> {
-    let dofs = root.field("dofs")?.strings("dofs")?;
+    let dofs = root.field("dofs")?.dof_names()?;
     let basis = root.field("basis")?;
     let n = basis.field("n")?.count("basis.n")?;
     let width = basis.field("width")?.number("basis.width")?;

@@ -124,6 +124,29 @@ impl<'a> Node<'a> {
             .map(|n| n.string(field).map(str::to_string))
             .collect()
     }
+
+    /// A `"dofs"` list: at least one name, none empty, none twice (as a CSV header must be);
+    /// an error points at the offending entry.
+    pub fn dof_names(&self) -> Result<Vec<String>> {
+        let dofs = self.strings("dofs")?;
+        if dofs.is_empty() {
+            return Err(self.error(Problem::NoDofColumn));
+        }
+        let items = self.array("dofs")?;
+        for (i, n) in dofs.iter().enumerate() {
+            if n.trim().is_empty() {
+                return Err(items[i].error(Problem::EmptyDofName { entry: i + 1 }));
+            }
+            if let Some(j) = dofs[..i].iter().position(|m| m == n) {
+                return Err(items[i].error(Problem::DuplicateDof {
+                    name: n.clone(),
+                    first: j + 1,
+                    second: i + 1,
+                }));
+            }
+        }
+        Ok(dofs)
+    }
 }
 
 /// Parses the text and checks `"format"` and `"version"` (1 ≤ version ≤ `supported`).

@@ -103,7 +103,7 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
     let text = text(file, bytes)?;
     let json = document(file, text, TRAJECTORIES_FORMAT, TRAJECTORIES_VERSION)?;
     let root = Node::new(file, &json);
-    let dofs = root.field("dofs")?.strings("dofs")?;
+    let dofs = root.field("dofs")?.dof_names()?;
     let t_node = root.field("t")?;
     let t = t_node.numbers("t")?;
     // a time axis, as in demonstrations: strictly increasing
