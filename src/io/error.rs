@@ -63,6 +63,16 @@ pub enum Problem {
         first: usize,
         second: usize,
     },
+    #[error("\"{field}\" is {value}: a variance cannot be negative")]
+    NegativeVariance { field: String, value: f64 },
+    #[error("\"{field}\" is not symmetric: [{row}][{column}] is {a} but [{column}][{row}] is {b}")]
+    NotSymmetric {
+        field: &'static str,
+        row: usize,
+        column: usize,
+        a: f64,
+        b: f64,
+    },
     #[error("there are two time columns ('{first}' and '{second}')")]
     TwoTimeColumns { first: String, second: String },
     #[error("there is no DoF column, only the time column")]

@@ -119,12 +119,43 @@ pub(super) fn model_from_node(root: Node<'_>) -> Result<ProPrimos> {
             sigma[(r, c)] = v;
         }
     }
+    // a covariance: symmetric (to round-off, relative to its largest variance: off-diagonal
+    // entries of a PCA's Σ_α are round-off themselves) with variances ≥ 0 on its diagonal
+    let scale = (0..nc).map(|r| sigma[(r, r)].abs()).fold(0.0, f64::max);
+    for r in 0..nc {
+        if sigma[(r, r)] < 0.0 {
+            return Err(sigma_rows[r].error(Problem::NegativeVariance {
+                field: format!("sigma_alpha[{r}][{r}]"),
+                value: sigma[(r, r)],
+            }));
+        }
+        for c in 0..r {
+            let (a, b) = (sigma[(r, c)], sigma[(c, r)]);
+            if (a - b).abs() > 1e-9 * scale.max(a.abs()).max(b.abs()) {
+                return Err(sigma_rows[r].error(Problem::NotSymmetric {
+                    field: "sigma_alpha",
+                    row: r,
+                    column: c,
+                    a,
+                    b,
+                }));
+            }
+        }
+    }
+    let eigen_node = root.field("eigenvalues")?;
+    let eigenvalues = eigen_node.numbers_of_len("eigenvalues", nc)?;
+    if let Some((i, &value)) = eigenvalues.iter().enumerate().find(|(_, v)| **v < 0.0) {
+        return Err(
+            eigen_node.array("eigenvalues")?[i].error(Problem::NegativeVariance {
+                field: format!("eigenvalues[{i}]"),
+                value,
+            }),
+        );
+    }
     let parts = ModelParts {
         params,
         mean_weights: DVector::from_vec(mean_weights),
-        eigenvalues: root
-            .field("eigenvalues")?
-            .numbers_of_len("eigenvalues", nc)?,
+        eigenvalues,
         total_variance: root.field("total_variance")?.number("total_variance")?,
         mu_alpha: DVector::from_vec(root.field("mu_alpha")?.numbers_of_len("mu_alpha", nc)?),
         sigma_alpha: sigma,
@@ -179,5 +210,46 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("newer"), "{e}");
+    }
+
+    #[test]
+    fn a_covariance_that_is_none_is_refused() {
+        let ds = wave_dataset(6, 2, 20).unwrap();
+        let m = ProPrimos::fit(&ds, &FitParams::new(4, None, 1e-6).unwrap(), 2).unwrap();
+        let doc: serde_json::Value = serde_json::from_str(&model_to_json(&m).unwrap()).unwrap();
+        let edited = |edit: &dyn Fn(&mut serde_json::Value)| {
+            let mut d = doc.clone();
+            edit(&mut d);
+            parse_model("m.json", d.to_string().as_bytes())
+                .unwrap_err()
+                .to_string()
+        };
+        let s10 = doc["sigma_alpha"][1][0].as_f64().unwrap();
+        let e = edited(&|d| d["sigma_alpha"][1][0] = (s10 * 2.0 + 1.0).into());
+        assert!(
+            e.contains("\"sigma_alpha\" is not symmetric: [1][0] is"),
+            "{e}"
+        );
+        let e = edited(&|d| d["sigma_alpha"][0][0] = (-1.0).into());
+        assert!(
+            e.contains("\"sigma_alpha[0][0]\" is -1: a variance cannot be negative"),
+            "{e}"
+        );
+        let e = edited(&|d| d["eigenvalues"][1] = (-0.5).into());
+        assert!(
+            e.contains("\"eigenvalues[1]\" is -0.5: a variance cannot be negative"),
+            "{e}"
+        );
+        // round-off asymmetry is no reason to refuse a file
+        // round-off asymmetry is no reason to refuse a file, measured against the largest
+        // variance: an off-diagonal entry near 0 may differ from its mirror by a round-off
+        let top = doc["sigma_alpha"][0][0].as_f64().unwrap();
+        let mut d = doc.clone();
+        d["sigma_alpha"][1][0] = (s10 + 1e-13 * top).into();
+        assert!(parse_model("m.json", d.to_string().as_bytes()).is_ok());
+        d["sigma_alpha"][1][0] = (1e-13 * top).into();
+        d["sigma_alpha"][0][1] = (-1e-13 * top).into();
+        let back = parse_model("m.json", d.to_string().as_bytes());
+        assert!(back.is_ok(), "{:?}", back.err());
     }
 }

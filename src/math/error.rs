@@ -59,7 +59,7 @@ pub enum MathError {
         dof: String,
     },
     #[error(
-        "the ridge regression of demonstration '{name}' is singular ({frames} frames, {basis} basis functions, ridge {ridge}); use a ridge factor > 0 or fewer basis functions"
+        "the ridge regression of demonstration '{name}' is singular ({frames} frames, {basis} basis functions, ridge {ridge}): use a larger ridge factor, fewer basis functions, or a narrower width (very wide basis functions are all alike)"
     )]
     SingularFit {
         name: String,
