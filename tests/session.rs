@@ -426,3 +426,41 @@ fn a_session_from_a_link_keeps_the_link_and_a_failed_fetch_says_its_status() {
             .contains("not opened from a link")
     );
 }
+
+#[test]
+fn a_session_with_settings_no_fit_takes_or_a_flag_per_demonstration_off_is_refused_naming_it() {
+    let text = std::fs::read_to_string(EXAMPLE).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert!(primos::io::session::parse_session_data("s.json", text.as_bytes()).is_ok());
+    let refused = |doc: &serde_json::Value| {
+        let pretty = serde_json::to_string_pretty(doc).unwrap();
+        primos::io::session::parse_session_data("s.json", pretty.as_bytes())
+            .unwrap_err()
+            .to_string()
+    };
+    let used = doc["state"]["used"].as_array().unwrap().len();
+    doc["state"]["used"].as_array_mut().unwrap().pop();
+    let e = refused(&doc);
+    assert!(
+        e.starts_with("s.json: line ")
+            && e.contains(&format!(
+                "\"state.used (one per demonstration)\" has {} value(s) but {used} are expected",
+                used - 1
+            )),
+        "{e}"
+    );
+    doc["state"]["used"]
+        .as_array_mut()
+        .unwrap()
+        .push(true.into());
+    doc["state"]["settings"]["basis"] = 0.into();
+    let e = refused(&doc);
+    assert!(
+        e.starts_with("s.json: line ")
+            && e.contains("the number of basis functions must be at least 1 (got 0)"),
+        "{e}"
+    );
+    doc["state"]["settings"]["basis"] = 20.into();
+    doc["state"]["settings"]["ridge"] = (-1.0).into();
+    assert!(refused(&doc).contains("ridge"), "{}", refused(&doc));
+}

@@ -84,8 +84,11 @@ pub fn parse_session_data(file: &str, bytes: &[u8]) -> Result<SessionData> {
         settings.field("ridge")?.number("settings.ridge")?,
         settings.field("components")?.count("settings.components")?,
     );
-    let used = state
-        .field("used")?
+    // the settings must be a fit's: said of the settings, in the session's file
+    crate::math::FitParams::new(fit.0, fit.1, fit.2)
+        .map_err(|e| settings.error(Problem::Invalid(e)))?;
+    let used_node = state.field("used")?;
+    let used = used_node
         .array("used")?
         .iter()
         .map(|u| u.boolean("used"))
@@ -94,6 +97,14 @@ pub fn parse_session_data(file: &str, bytes: &[u8]) -> Result<SessionData> {
         check_header(node, DEMOS_FORMAT, DEMOS_VERSION)?;
         let (dofs, demos) = demos_from_node(file, node)?;
         let dataset = Dataset::new(dofs, demos).map_err(|e| node.error(Problem::Invalid(e)))?;
+        // one flag per demonstration
+        if used.len() != dataset.len() {
+            return Err(used_node.error(Problem::WrongLength {
+                field: "state.used (one per demonstration)".into(),
+                expected: dataset.len(),
+                got: used.len(),
+            }));
+        }
         return Ok(SessionData {
             file: file.to_string(),
             name,
