@@ -803,6 +803,7 @@ fn a_listed_contexts_file_is_skipped_and_lists_of_names_may_have_spaces() {
     // the same as the folder, with the DoFs in the order --columns gives
     let d = dir.path().to_str().unwrap();
     let folder = primos(&["eval", d, "--basis", "6", "--columns", "elbow,shoulder"]);
+    assert!(folder.status.success(), "{}", stderr(&folder));
     assert_eq!(json(&stdout(&folder))["primos"], v["primos"]);
     // contexts alone, an empty name, no samples: refused in words, exit 2
     let contexts = dir.path().join("contexts.csv");
@@ -878,11 +879,11 @@ fn requests_that_would_lose_files_or_exhaust_memory_are_refused_in_words() {
     );
     refused(
         &[eval.as_slice(), &["--resample", "100000000000"]].concat(),
-        "4 takes resampled to 100000000000 frames would be",
+        "4 takes × 100000000000 frames × 2 DoFs would be",
     );
     refused(
         &["sample", m, "--count", "1000000000", "-o", o],
-        "1000000000 trajectories of 100 steps would be 200000000000 values",
+        "1000000000 trajectories × 100 steps × 2 DoFs would be 200000000000 values",
     );
     refused(
         &["sample", m, "--steps", "100000000", "-o", o],

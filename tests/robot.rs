@@ -230,6 +230,17 @@ fn bad_robot_files_are_clear_errors() {
         "bad.urdf: joint 'j' has <origin xyz> \"1 NaN 2\": every value must be a finite number"
     );
     assert!(msg(&nan.replace("xyz='1 NaN 2'", "rpy='0 inf 0'")).contains("<origin rpy>"));
+    let nan_mimic = mimic
+        .replace("<mimic joint='nope'/>", "")
+        .replace(
+            "</joint></robot>",
+            "</joint><link name='c'/><joint name='k' type='revolute'><parent link='b'/><child link='c'/><axis xyz='0 0 1'/><limit lower='0' upper='1' effort='1' velocity='1'/><mimic joint='j' multiplier='NaN'/></joint></robot>",
+        );
+    assert!(
+        msg(&nan_mimic).contains("joint 'k' has <mimic multiplier offset> \"NaN 0\""),
+        "{}",
+        msg(&nan_mimic)
+    );
     let err = primos::robot::load_urdf_file(std::path::Path::new("/nonexistent/robot.urdf"), &[])
         .unwrap_err();
     assert!(

@@ -33,6 +33,11 @@ pub fn parse_via(spec: &str, dofs: &[String]) -> Result<ViaPoint, CliError> {
         let number =
             finite(value).ok_or_else(|| usage(format!("'{value}' is not a finite number")))?;
         let once = |slot: &mut Option<f64>| match slot.replace(number) {
+            Some(_) if dofs.iter().any(|d| d == key) => Err(usage(format!(
+                "'{key}' is given twice: in --via '{key}' is the {} key, so the DoF named '{key}' \
+                 cannot be conditioned on here",
+                if key == "z" { "phase" } else { "variance" }
+            ))),
             Some(_) => Err(usage(format!("'{key}' is given twice"))),
             None => Ok(()),
         };
@@ -182,7 +187,8 @@ pub fn apply_map(
     Ok(())
 }
 
-/// One name of a comma-separated list (`--columns`, `--exclude`), without the spaces around it:
+/// One name of a comma-separated list (`--columns`, `--exclude`, `figures --dofs`), without the
+/// spaces around it:
 /// `--columns "a, b"` names `a` and `b`.
 pub fn parse_name(s: &str) -> Result<String, String> {
     match s.trim() {
@@ -310,6 +316,12 @@ mod tests {
             let e = parse_via(spec, &dofs).unwrap_err().to_string();
             assert!(e.contains("is given twice"), "{spec}: {e}");
         }
+        let xyz = ["x".to_string(), "z".to_string()];
+        let e = parse_via("z=0.5,z=0.1", &xyz).unwrap_err().to_string();
+        assert!(
+            e.contains("the DoF named 'z' cannot be conditioned on"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -139,7 +139,7 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
             "--components needs counts of at least 1".into(),
         ));
     }
-    crate::math::trajectory::check_size(|| format!("a grid of {} steps", a.steps), &[a.steps])?;
+    crate::math::trajectory::check_size(&[(a.steps, "step", "steps")])?;
     let grid = crate::math::basis::uniform_phases(a.steps);
     let names = dataset.dofs().to_vec();
     let weight_dim = params.basis() * names.len();

@@ -218,9 +218,16 @@ fn refuse_overwriting<'a>(
         .find(|p| p.canonicalize().is_ok_and(|p| p == out))
     {
         Some(p) => Err(CliError::Usage(format!(
-            "the output {} is the input {}: primos does not write over what it reads",
+            "the output {} is the input {}: primos does not write over what it reads{}",
             output.display(),
-            p.display()
+            p.display(),
+            if p.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+            {
+                " (a file primos wrote? keep outputs out of the demonstrations' folder)"
+            } else {
+                ""
+            }
         ))),
         None => Ok(()),
     }

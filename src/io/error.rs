@@ -55,6 +55,8 @@ pub enum Problem {
         first: usize,
         second: usize,
     },
+    #[error("\"dofs\" is empty: at least one DoF is needed")]
+    NoDofs,
     #[error("DoF {entry} of \"dofs\" has no name")]
     EmptyDofName { entry: usize },
     #[error("the DoF name '{name}' appears twice in \"dofs\" (entries {first} and {second})")]

@@ -125,16 +125,22 @@ impl<'a> Node<'a> {
             .collect()
     }
 
-    /// A `"dofs"` list: at least one name, none empty, none twice (as a CSV header must be);
+    /// A `"dofs"` list: at least one name, none empty, none twice (as a CSV header must be),
+    /// each without surrounding spaces;
     /// an error points at the offending entry.
     pub fn dof_names(&self) -> Result<Vec<String>> {
-        let dofs = self.strings("dofs")?;
+        // names trimmed, as CSV header cells are
+        let dofs: Vec<String> = self
+            .strings("dofs")?
+            .into_iter()
+            .map(|n| n.trim().to_string())
+            .collect();
         if dofs.is_empty() {
-            return Err(self.error(Problem::NoDofColumn));
+            return Err(self.error(Problem::NoDofs));
         }
         let items = self.array("dofs")?;
         for (i, n) in dofs.iter().enumerate() {
-            if n.trim().is_empty() {
+            if n.is_empty() {
                 return Err(items[i].error(Problem::EmptyDofName { entry: i + 1 }));
             }
             if let Some(j) = dofs[..i].iter().position(|m| m == n) {

@@ -204,10 +204,11 @@ impl SampleRequest {
             (None, Some(n)) => n,
             _ => 1,
         };
-        crate::math::trajectory::check_size(
-            || format!("{count} trajectories of {} steps", self.steps),
-            &[count, self.steps, model.dofs().len()],
-        )?;
+        crate::math::trajectory::check_size(&[
+            (count, "trajectory", "trajectories"),
+            (self.steps, "step", "steps"),
+            (model.dofs().len(), "DoF", "DoFs"),
+        ])?;
         crate::math::trajectory::TimeGrid::uniform(
             self.duration.unwrap_or(model.duration()),
             self.steps,

@@ -226,10 +226,11 @@ impl Dataset {
                 count: frames,
             });
         }
-        super::trajectory::check_size(
-            || format!("{} takes resampled to {frames} frames", self.demos.len()),
-            &[self.demos.len(), frames, self.dofs.len()],
-        )?;
+        super::trajectory::check_size(&[
+            (self.demos.len(), "take", "takes"),
+            (frames, "frame", "frames"),
+            (self.dofs.len(), "DoF", "DoFs"),
+        ])?;
         let grid = super::basis::uniform_phases(frames);
         let demos = self
             .demos

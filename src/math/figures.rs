@@ -114,15 +114,12 @@ pub fn sample_methods(
     seed: u64,
 ) -> Result<(Envelope, Vec<Sampled>)> {
     let methods = 1 + models.primos.len();
-    super::trajectory::check_size(
-        || {
-            format!(
-                "{count} samples of {methods} models on {} phases",
-                grid.len()
-            )
-        },
-        &[count, methods, grid.len(), dataset.dof_count()],
-    )?;
+    super::trajectory::check_size(&[
+        (count, "sample", "samples"),
+        (methods, "model", "models"),
+        (grid.len(), "phase", "phases"),
+        (dataset.dof_count(), "DoF", "DoFs"),
+    ])?;
     let envelope = Envelope::of(dataset, grid);
     let synth = Synthesizer::new(models.promp.basis(), grid, dataset.dof_count());
     let mut out = Vec::new();

@@ -12,15 +12,21 @@ use super::linalg::matmul_slices;
 /// before anything is allocated instead of aborting the process when memory runs out.
 pub const MAX_VALUES: usize = 50_000_000;
 
-/// Refuses a request of more than [`MAX_VALUES`] values (the product of `factors`); `what` names
-/// it for the message.
-pub fn check_size(what: impl FnOnce() -> String, factors: &[usize]) -> Result<()> {
-    let values = factors.iter().fold(1usize, |a, &f| a.saturating_mul(f));
+/// One factor of a request's size: a count and its noun, singular and plural
+/// (`(200, "sample", "samples")`).
+pub type SizeFactor = (usize, &'static str, &'static str);
+
+/// Refuses a request of more than [`MAX_VALUES`] values (the product of `factors`), each factor
+/// named in the message: "1000000000 samples × 100 steps × 2 DoFs would be …".
+pub fn check_size(factors: &[SizeFactor]) -> Result<()> {
+    let values = factors.iter().fold(1usize, |a, f| a.saturating_mul(f.0));
     if values > MAX_VALUES {
-        return Err(MathError::TooManyValues {
-            what: what(),
-            values,
-        });
+        let what = factors
+            .iter()
+            .map(|&(n, one, many)| format!("{n} {}", if n == 1 { one } else { many }))
+            .collect::<Vec<_>>()
+            .join(" × ");
+        return Err(MathError::TooManyValues { what, values });
     }
     Ok(())
 }
@@ -38,7 +44,7 @@ impl TimeGrid {
         if steps < 2 {
             return Err(MathError::TooFewSteps(steps));
         }
-        check_size(|| format!("a grid of {steps} steps"), &[steps])?;
+        check_size(&[(steps, "step", "steps")])?;
         if !(duration.is_finite() && duration > 0.0) {
             return Err(MathError::BadDuration(duration));
         }
@@ -162,15 +168,16 @@ mod tests {
 
     #[test]
     fn oversized_requests_are_refused_before_allocating() {
-        assert!(check_size(|| unreachable!(), &[1000, 1000, 50]).is_ok());
-        let e = check_size(|| "10 samples".into(), &[10, MAX_VALUES]).unwrap_err();
+        assert!(check_size(&[(1000, "a", "b"), (1000, "c", "d"), (50, "e", "f")]).is_ok());
+        let e =
+            check_size(&[(1, "sample", "samples"), (MAX_VALUES + 1, "step", "steps")]).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "10 samples would be 500000000 values, more than the 50000000 primos makes at once \
-             (400 MB): ask for fewer"
+            "1 sample × 50000001 steps would be 50000001 values, more than the 50000000 primos \
+             makes at once (400 MB): ask for fewer"
         );
         // a product past usize::MAX saturates, still refused
-        assert!(check_size(String::new, &[usize::MAX, 3]).is_err());
+        assert!(check_size(&[(usize::MAX, "", ""), (3, "", "")]).is_err());
         assert!(matches!(
             TimeGrid::uniform(1.0, MAX_VALUES + 1),
             Err(MathError::TooManyValues { .. })

@@ -271,10 +271,19 @@ impl Robot {
                         joint: j.name.clone(),
                         target: m.joint.clone(),
                     })?;
+                let (multiplier, offset) = (m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0));
+                if !(multiplier.is_finite() && offset.is_finite()) {
+                    return Err(RobotError::NotFinite {
+                        file: f(),
+                        joint: j.name.clone(),
+                        what: "<mimic multiplier offset>",
+                        values: format!("{multiplier} {offset}"),
+                    });
+                }
                 robot.joints[ji].mimic = Some(Mimic {
                     joint: target,
-                    multiplier: m.multiplier.unwrap_or(1.0),
-                    offset: m.offset.unwrap_or(0.0),
+                    multiplier,
+                    offset,
                 });
             }
         }

@@ -12,7 +12,8 @@ use crate::robot::limits::check_limits;
 use crate::robot::mapping::robot_info;
 use crate::robot::sample::task_via_report;
 
-/// The most numbers one export holds (about 200 MB of JSON): a browser tab has a few hundred MB.
+/// The most numbers one export holds (about 200 MB of JSON): a browser tab has a few hundred MB,
+/// so the editor stops well below the command line's [`crate::math::trajectory::MAX_VALUES`].
 pub const MAX_EXPORT_VALUES: usize = 10_000_000;
 
 impl Editor {
