@@ -327,10 +327,10 @@ mod tests {
 
     #[test]
     fn a_file_of_another_type_is_named_in_words() {
-        let e = parse_mesh("passwd", b"root:x:0:0:root:/root:/bin/bash\n", [1.0; 3]).unwrap_err();
+        let e = parse_mesh("notes", b"not a mesh at all\n", [1.0; 3]).unwrap_err();
         assert_eq!(
             e.0,
-            "mesh 'passwd' could not be read: it is not STL, COLLADA (.dae) or OBJ"
+            "mesh 'notes' could not be read: it is not STL, COLLADA (.dae) or OBJ"
         );
     }
 
