@@ -165,14 +165,12 @@ pub fn sample_on_robot(
     let dist = conditioned.distribution;
     let grid = request.grid(model)?;
     let bounds: Vec<DofBounds> = dof_bounds(on.robot, on.mapping);
-    let mean = model
-        .synthesizer(grid.phases())
-        .trajectory(&model.weights(&dist.mean)?)?;
+    let synth = model.synthesizer(grid.phases());
+    let mean = synth.trajectory(&model.weights(&dist.mean)?)?;
     let doubts = mapping_doubts(on.robot, on.mapping, model.dofs(), &mean);
     warnings.extend(doubts.iter().cloned());
     let (mut out, sampling) = match (on.within_limits, request.count, &request.alpha) {
         (Some(cap), Some(count), None) => {
-            let synth = model.synthesizer(grid.phases());
             let draws = draw_within(
                 &dist,
                 &mut Rng::new(request.seed),
