@@ -18,8 +18,8 @@ use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use eframe::egui;
-use primos::app::files::Picked;
-use primos::app::native::Launch;
+use primos::app::action::Picked;
+use primos::app::launch::native::Launch;
 use primos::app::{Action, PrimosApp, State};
 
 const SIZE: egui::Vec2 = egui::vec2(1400.0, 860.0);

@@ -7,7 +7,7 @@ fn main() -> std::process::ExitCode {
 
 #[cfg(all(target_arch = "wasm32", feature = "editor"))]
 fn main() {
-    primos::app::web::start();
+    primos::app::launch::web::start();
 }
 
 #[cfg(all(target_arch = "wasm32", not(feature = "editor")))]

@@ -2,9 +2,10 @@
 //! via-point, the end-effector handle — recorded as one step, not one per frame. New data or a
 //! new robot starts a new history.
 
-use super::PrimosApp;
-use super::action::{Action, Feedback, Outcome};
-use super::editor::EditState;
+use crate::app::PrimosApp;
+use crate::app::action::Action;
+use crate::app::editor::EditState;
+use crate::app::error::{Feedback, Outcome};
 
 /// The most steps kept (the oldest go first); a step is a few hundred bytes.
 pub const MAX_STEPS: usize = 500;
@@ -46,7 +47,36 @@ impl Gesture {
             | Action::SetMapping { .. }
             | Action::AutoMapping
             | Action::SlidersToDemo(_) => Self::Single,
-            _ => return None,
+            // not edits: files, views, playback, exports, jobs and the history itself
+            Action::OpenFiles(_)
+            | Action::OpenFetched(_)
+            | Action::OpenExample
+            | Action::CopyLink
+            | Action::PickFiles(_)
+            | Action::LoadBuiltinSet
+            | Action::LoadBuiltinRobot
+            | Action::SetVisible { .. }
+            | Action::ToggleSweep(_)
+            | Action::ShowPrincipal(_)
+            | Action::TogglePlay
+            | Action::SetPhase(_)
+            | Action::FrameCamera
+            | Action::Export(_)
+            | Action::SaveSession
+            | Action::RecordGif
+            | Action::CancelRecording
+            | Action::StartAnalysis
+            | Action::StopAnalysis
+            | Action::SelectDemo(_)
+            | Action::ReplayDemo(_)
+            | Action::ShowTab(_)
+            | Action::Undo
+            | Action::Redo
+            | Action::DismissMessage => return None,
+            #[cfg(not(target_arch = "wasm32"))]
+            Action::OpenPaths(_) | Action::OpenRobotFile { .. } | Action::PickFolder => {
+                return None;
+            }
         })
     }
 }

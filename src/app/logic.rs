@@ -4,9 +4,10 @@
 
 use eframe::egui;
 
-use super::PrimosApp;
-use super::action::{Action, ExportKind};
-use super::editor::Editor;
+use crate::app::PrimosApp;
+use crate::app::action::{Action, ExportKind, Tab};
+use crate::app::editor::Editor;
+use crate::app::jobs::Job;
 use crate::math::MathError;
 
 /// Exports the trajectories file.
@@ -137,7 +138,7 @@ impl PrimosApp {
         }
         // the inspector's held-out errors: one per frame, like the analysis, while its tab is
         // open (nobody waits for them otherwise; an idle editor stays idle)
-        if self.tab == super::Tab::Demonstrations && self.editor.inspection_pending() {
+        if self.tab == Tab::Demonstrations && self.editor.inspection_pending() {
             if let Err(e) = self.editor.step_inspection() {
                 self.report(Err(e.into()));
             }
@@ -146,7 +147,8 @@ impl PrimosApp {
         if let Some(run) = self.analysis.as_mut()
             && run.running()
         {
-            run.step();
+            // a failed step is shown in the analysis tab, not the message bar
+            let _ = run.advance();
             ctx.request_repaint();
         }
         self.step_recording(ctx);
@@ -160,7 +162,7 @@ impl PrimosApp {
             return;
         };
         ctx.request_repaint();
-        match job.step() {
+        match job.advance() {
             Ok(false) => {}
             Ok(true) => {
                 if let Some(job) = self.recording.take() {
@@ -173,7 +175,7 @@ impl PrimosApp {
             }
             Err(e) => {
                 self.recording = None;
-                self.report(Err(e.into()));
+                self.report(Err(e));
             }
         }
     }
@@ -226,9 +228,9 @@ impl PrimosApp {
                     let name = d.path().display().to_string();
                     // a file the browser cannot read arrives empty and fails to parse, by name
                     let bytes = d.bytes_async().await.unwrap_or_default();
-                    files.push(super::files::Picked::from_bytes(name, bytes));
+                    files.push(crate::app::action::Picked::from_bytes(name, bytes));
                 }
-                super::files::deliver(&inbox, Some(&ctx), Action::OpenFiles(files));
+                crate::app::platform::web::deliver(&inbox, Some(&ctx), Action::OpenFiles(files));
             });
         }
     }
@@ -246,7 +248,7 @@ impl PrimosApp {
             self.apply(action);
         }
         #[cfg(target_arch = "wasm32")]
-        super::web::report_state(self);
+        crate::app::platform::web::report_state(self);
     }
 
     /// The window (or browser tab) title names what is loaded.
@@ -254,7 +256,7 @@ impl PrimosApp {
         let title = format!("primos — {}", self.editor.dataset_name());
         if self.title != title {
             #[cfg(target_arch = "wasm32")]
-            super::web::set_title(&title);
+            crate::app::platform::web::set_title(&title);
             ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
             self.title = title;
         }

@@ -2,39 +2,39 @@
 //! see the mean, the principal movements, samples, the ±2σ band and the robot arm, export JSON.
 //!
 //! Shaped like egui's `egui_demo_app`: a persisted [`State`] (the panels and what they keep)
-//! apart from the runtime [`PrimosApp`]; each frame runs the [`logic`] (clocks, analysis, files,
-//! shortcuts), lays out the [`panels`], which return [`Action`]s, and applies them in
-//! [`PrimosApp::apply`], the one place where a failure becomes the message bar.
+//! apart from the runtime [`PrimosApp`]; each frame runs the [`logic`] (clocks, background
+//! [`jobs`], files, shortcuts), lays out the [`panels`], which return [`Action`]s (plain data),
+//! and applies them in [`PrimosApp::apply`] ([`apply`]), the one place where a failure becomes
+//! the message bar. [`platform`] holds what differs natively and in a browser, [`launch`] the
+//! entry points, [`view3d`] the 3D view; `docs/ARCHITECTURE.md` draws the whole house.
 
 pub mod action;
+pub mod apply;
 pub mod editor;
 pub mod error;
-pub mod files;
 pub mod history;
-mod install;
-pub mod link;
+pub mod jobs;
+pub mod launch;
 mod logic;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod native;
 pub mod panels;
+pub mod platform;
 pub mod plots;
-pub mod recording;
 pub mod robot_ref;
-pub mod session;
 pub mod theme;
 pub mod view3d;
-#[cfg(target_arch = "wasm32")]
-pub mod web;
 
 use eframe::egui;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-pub use action::{Action, AppError, ExportKind, FileKind};
+pub use action::{Action, ExportKind, FileKind, Tab};
 use editor::{Editor, FitSettings};
+pub use error::AppError;
+use jobs::analysis::AnalysisRun;
+use jobs::recording::RecordingJob;
 use logic::Clocks;
 use panels::alpha::AlphaPanel;
-use panels::analysis::{AnalysisPanel, AnalysisRun};
+use panels::analysis::AnalysisPanel;
 use panels::arm::ArmPanel;
 use panels::data::DataPanel;
 use panels::demos::DemosPanel;
@@ -45,6 +45,7 @@ use panels::playback::PlaybackPanel;
 use panels::robot::RobotPanel;
 use panels::vias::ViasPanel;
 use plots::{JointPlots, PlotOptions};
+use robot_ref::RobotRef;
 
 use crate::math::rng::Rng;
 use crate::robot::panda::builtin_panda;
@@ -76,14 +77,6 @@ pub struct State {
     pub analysis: AnalysisPanel,
 }
 
-/// What the central panel shows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Tab {
-    Plots,
-    Demonstrations,
-    Analysis,
-}
-
 /// The application: the persisted state, the editor (the one source of what is shown), and
 /// what runs between frames.
 pub struct PrimosApp {
@@ -96,7 +89,7 @@ pub struct PrimosApp {
     message: Option<String>,
     rng: Rng,
     /// Files from async dialogs and web drops.
-    inbox: files::Inbox,
+    inbox: action::Inbox,
     tab: Tab,
     /// The title last set.
     title: String,
@@ -105,11 +98,11 @@ pub struct PrimosApp {
     /// Undo and redo.
     history: history::History,
     /// Where the robot on show came from (what a session file records).
-    robot_source: session::RobotRef,
+    robot_source: RobotRef,
     /// The address that opens the current session again, when it came from a link.
     link: Option<String>,
     /// A recording of the arm being rendered, a frame per UI frame.
-    recording: Option<recording::RecordingJob>,
+    recording: Option<RecordingJob>,
     /// The page's GPU device (a browser has no other to record with).
     #[cfg(target_arch = "wasm32")]
     render_state: Option<eframe::egui_wgpu::RenderState>,
@@ -143,12 +136,12 @@ impl PrimosApp {
             analysis: None,
             message,
             rng: Rng::new(1),
-            inbox: files::Inbox::default(),
+            inbox: action::Inbox::default(),
             tab: Tab::Plots,
             title: String::new(),
             ctx: None,
             history: history::History::default(),
-            robot_source: session::RobotRef::Builtin,
+            robot_source: RobotRef::Builtin,
             link: None,
             recording: None,
             #[cfg(target_arch = "wasm32")]

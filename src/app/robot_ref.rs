@@ -10,7 +10,7 @@ use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD;
 use serde::{Deserialize, Serialize};
 
-use super::action::AppError;
+use crate::app::error::AppError;
 use crate::robot::{MemoryMeshes, MeshSource, Robot, Warning};
 
 /// Where the session's robot came from.
@@ -200,9 +200,7 @@ impl RobotRef {
     pub fn load(&self, dir: Option<&std::path::Path>) -> Result<(Robot, Vec<String>), AppError> {
         let builtin = || -> Result<Robot, AppError> { Ok(crate::robot::panda::builtin_panda()?.0) };
         let said = |robot: Robot, w: Vec<Warning>| {
-            let notes = super::install::warnings_message(&robot, &w)
-                .into_iter()
-                .collect();
+            let notes = warnings_message(&robot, &w).into_iter().collect();
             (robot, notes)
         };
         match self {
@@ -283,6 +281,45 @@ pub fn relative_path(path: &std::path::Path, dir: &std::path::Path) -> Option<st
         out.push(".");
     }
     Some(out)
+}
+
+/// The mesh warnings of a robot as one message (`None` when there are none): a first line that
+/// says how many of its meshes are missing and what to do, then each warning (every place
+/// searched) on a line of its own — the message bar shows the first and the rest on demand.
+pub fn warnings_message(
+    robot: &crate::robot::Robot,
+    warnings: &[crate::robot::Warning],
+) -> Option<String> {
+    if warnings.is_empty() {
+        return None;
+    }
+    // each mesh file once (links may share one)
+    let mut meshes = std::collections::BTreeMap::new();
+    for v in robot.links.iter().flat_map(|l| &l.visuals) {
+        if let crate::robot::Shape::Mesh { source, mesh } = &v.shape {
+            *meshes.entry(source.as_str()).or_insert(true) &= mesh.is_some();
+        }
+    }
+    let missing = meshes.values().filter(|loaded| !**loaded).count();
+    let hint = if cfg!(target_arch = "wasm32") {
+        "pick the mesh files together with the URDF"
+    } else {
+        "add the folder that holds the package under Package paths (robot panel), or pick the meshes with the URDF"
+    };
+    let summary = if missing > 0 {
+        format!(
+            "{missing} of {} meshes could not be loaded — the robot is drawn without them; {hint}",
+            meshes.len()
+        )
+    } else {
+        let n = warnings.len();
+        format!(
+            "the robot loaded with {n} warning{}",
+            if n == 1 { "" } else { "s" }
+        )
+    };
+    let details: Vec<&str> = warnings.iter().map(|w| w.0.as_str()).collect();
+    Some(format!("{summary}\n{}", details.join("\n")))
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]

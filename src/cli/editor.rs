@@ -7,7 +7,7 @@ use clap::Args;
 
 use super::CliError;
 use super::args::parse_size;
-use crate::app::native::Launch;
+use crate::app::launch::native::Launch;
 
 #[derive(Args, Debug)]
 pub struct EditorArgs {
@@ -45,6 +45,6 @@ pub fn run(a: &EditorArgs) -> Result<(), CliError> {
 
 /// Opens the editor window.
 pub fn launch(launch: Launch) -> Result<(), CliError> {
-    crate::app::native::run(launch)
+    crate::app::launch::native::run(launch)
         .map_err(|e| CliError::Usage(format!("the editor could not start: {e}")))
 }

@@ -12,7 +12,7 @@ use super::reference::{Comparison, Reference};
 use super::{CliError, DataArgs};
 use crate::io::files::write_text;
 use crate::math::evaluation::{
-    CpcaRow, EvalRequest, Evaluation, PerDemoReport, cpca_rows, evaluate, per_demo_report,
+    EvalRequest, Evaluation, PerDemoReport, comparison, per_demo_report, report,
 };
 
 pub use crate::math::analysis::DEFAULT_CPCA_BASES;
@@ -103,54 +103,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     let params = a.data.params()?;
     let dataset = a.data.load()?;
     let dataset = a.prep.apply(dataset)?;
-    let d = dataset.dof_count();
-    let dim = params.basis() * d;
-    let k_max = a.max_components.unwrap_or(dim.min(30)).min(dim).max(1);
-    let latents = a.cpca_latent.clone().unwrap_or_else(|| (1..=d).collect());
-    let bases = a
-        .cpca_basis
-        .clone()
-        .unwrap_or_else(|| DEFAULT_CPCA_BASES.to_vec());
-
-    // checked before the long evaluation starts
-    let latent_fit = crate::math::cpca::LatentFit::new(params.ridge(), a.cpca_width)?;
-    let bar = ProgressBar::new(1 + bases.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed}] {bar:30} {pos}/{len} {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_message("PriMos and leave-one-out");
-    let mut report = evaluate(
-        &dataset,
-        &params,
-        &EvalRequest {
-            components: Some((1..=k_max).collect()),
-            loo: !a.no_loo && dataset.len() >= 2,
-            cpca: None,
-            cpca_width: a.cpca_width,
-            normalisation: a.nrmse.into(),
-            bound: a.bound,
-            bound_grid: a.bound_grid.map(|g| g as usize),
-        },
-    )?;
-    bar.inc(1);
-    let mut cpca: Vec<CpcaRow> = Vec::new();
-    for &n in &bases {
-        bar.set_message(format!("CPCA with {n} basis functions"));
-        cpca.extend(cpca_rows(
-            &dataset,
-            &latents,
-            &[n],
-            latent_fit,
-            a.nrmse.into(),
-        )?);
-        bar.inc(1);
-    }
-    bar.set_message("per-demonstration errors");
-    let per_demo = per_demo_report(&dataset, &params, a.per_demo_components)?;
-    bar.finish_and_clear();
-    cpca.sort_by_key(|r| (r.latent, r.basis));
-    report.cpca = cpca;
+    let (report, per_demo) = compare(a, &dataset, &params)?;
 
     std::fs::create_dir_all(&a.out).map_err(|source| crate::io::IoError::Write {
         file: a.out.display().to_string(),
@@ -172,7 +125,70 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         &a.out.join("experiment.json"),
         &crate::io::to_json("experiment report", &doc, true)?,
     )?;
+    write_figures(a, &report, cpca_front, &primos)?;
+    eprintln!(
+        "primos: wrote experiment.json, fig3.svg/.png and components.svg/.png to {}",
+        a.out.display()
+    );
+    eprintln!("primos: {}", outlier_summary(&per_demo));
+    Ok(())
+}
 
+/// Steps of a kind (held-out demonstrations, CPCA basis sizes) run together, in parallel,
+/// between two updates of the progress bar.
+const STEPS_AT_ONCE: usize = 16;
+
+/// The comparison — the same job the editor's analysis steps through, here driven to its end
+/// with a progress bar — and the demonstration inspector's table.
+fn compare(
+    a: &ExperimentArgs,
+    dataset: &crate::math::Dataset,
+    params: &crate::math::FitParams,
+) -> Result<(Evaluation, PerDemoReport), CliError> {
+    let d = dataset.dof_count();
+    let dim = params.basis() * d;
+    let k_max = a.max_components.unwrap_or(dim.min(30)).min(dim).max(1);
+    let request = EvalRequest {
+        components: Some((1..=k_max).collect()),
+        loo: !a.no_loo && dataset.len() >= 2,
+        cpca: Some((
+            a.cpca_latent.clone().unwrap_or_else(|| (1..=d).collect()),
+            a.cpca_basis
+                .clone()
+                .unwrap_or_else(|| DEFAULT_CPCA_BASES.to_vec()),
+        )),
+        cpca_width: a.cpca_width,
+        normalisation: a.nrmse.into(),
+        bound: a.bound,
+        bound_grid: a.bound_grid.map(|g| g as usize),
+    };
+    // checked before the long evaluation starts
+    let mut job = comparison(dataset, params, &request)?;
+    let bar = ProgressBar::new(job.total_steps() as u64 + 1);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed}] {bar:30} {pos}/{len} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    while !job.is_done() {
+        bar.set_message(job.next_step_label());
+        bar.inc(job.advance(STEPS_AT_ONCE)? as u64);
+    }
+    let mut evaluation = report(&job, a.cpca_width);
+    evaluation.cpca.sort_by_key(|r| (r.latent, r.basis));
+    bar.set_message("per-demonstration errors");
+    let per_demo = per_demo_report(dataset, params, a.per_demo_components)?;
+    bar.finish_and_clear();
+    Ok((evaluation, per_demo))
+}
+
+/// fig3 (NRMSE against parameters: PriMos, CPCA's front, leave-one-out, the bound, the
+/// published points) and the components figure, as SVG and PNG.
+fn write_figures(
+    a: &ExperimentArgs,
+    report: &Evaluation,
+    cpca_front: Vec<FrontPoint>,
+    primos: &[(usize, f64)],
+) -> Result<(), CliError> {
     let loo: Vec<(usize, f64)> = report
         .primos
         .iter()
@@ -186,7 +202,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     let mut fig3 = vec![
         Curve::new(
             "PriMos",
-            to_pairs(front(primos.clone())),
+            to_pairs(front(primos.to_vec())),
             plot::rgb(crate::theme::CURRENT),
         ),
         Curve::new(
@@ -252,7 +268,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         let file = a.out.join(format!("components.{ext}"));
         let mut curves = vec![Curve::new(
             "PriMos",
-            primos.clone(),
+            primos.to_vec(),
             plot::rgb(crate::theme::CURRENT),
         )];
         if !loo.is_empty() {
@@ -265,11 +281,6 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         curves.extend(bound_curve.clone());
         plot::nrmse_vs_components(&file, &title, &curves, promp.1)?;
     }
-    eprintln!(
-        "primos: wrote experiment.json, fig3.svg/.png and components.svg/.png to {}",
-        a.out.display()
-    );
-    eprintln!("primos: {}", outlier_summary(&per_demo));
     Ok(())
 }
 

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use super::{CliError, DataArgs};
 use crate::io::files::write_text;
-use crate::math::figures::{Band, Method, Models, Sampled, sample_methods, variance_bands};
+use crate::math::bands::{Band, Method, Models, Sampled, sample_methods, variance_bands};
 
 #[derive(Args, Debug)]
 pub struct FiguresArgs {

@@ -248,7 +248,7 @@ pub fn main() -> ExitCode {
     };
     let result = match cli.command {
         #[cfg(feature = "editor")]
-        None => editor::launch(crate::app::native::Launch::default()),
+        None => editor::launch(crate::app::launch::native::Launch::default()),
         #[cfg(not(feature = "editor"))]
         None => Err(CliError::Usage(
             "this primos was built without the editor: name a command (see --help)".into(),
@@ -262,7 +262,10 @@ pub fn main() -> ExitCode {
         Some(Command::Figures(a)) => figures::run(&a),
         Some(Command::Fk(a)) => robot::fk(&a),
         #[cfg(feature = "render")]
-        Some(Command::Render(a)) => robot::render(&a),
+        Some(Command::Render(a)) => match a.trajectory() {
+            Some(trajectory) => record::record(&a, trajectory),
+            None => robot::render(&a),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,8 +9,8 @@ use plotters::prelude::*;
 
 use super::CliError;
 use super::plot::{legend, rgb, with_backend};
+use crate::math::bands::{Band, Method, Sampled};
 use crate::math::envelope::Envelope;
-use crate::math::figures::{Band, Method, Sampled};
 use crate::theme;
 
 /// A model's colour: the ProMP grey, Pro-PriMos in the editor's colours by n_c's order.

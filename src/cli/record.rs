@@ -5,8 +5,9 @@
 use std::path::Path;
 
 use super::CliError;
-use super::robot::{RenderArgs, write_bytes};
+use super::robot::RenderArgs;
 use crate::io::files::read_source;
+use crate::io::files::write_bytes;
 use crate::io::parse_trajectories;
 use crate::render::Polyline;
 use crate::render::offscreen::Offscreen;

@@ -7,6 +7,8 @@ use clap::Args;
 use super::CliError;
 #[cfg(feature = "render")]
 use super::args::parse_size;
+#[cfg(feature = "render")]
+use crate::io::files::write_bytes;
 use crate::robot::fk::parse_joint_list;
 use crate::robot::{Robot, load_urdf_file};
 
@@ -125,12 +127,9 @@ pub struct RenderArgs {
     path: bool,
 }
 
-/// Draws the posed robot headless and writes a PNG, or records it playing a trajectory.
+/// Draws the posed robot headless and writes a PNG (`--trajectory` records instead: `record`).
 #[cfg(feature = "render")]
 pub fn render(a: &RenderArgs) -> Result<(), CliError> {
-    if let Some(trajectory) = &a.trajectory {
-        return super::record::record(a, trajectory);
-    }
     let (robot, q) = a.robot.load()?;
     let (w, h) = a.size;
     let image = crate::render::offscreen::render_robot(&robot, &q, w, h)?;
@@ -140,23 +139,15 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
             "render: name the image with -o OUT.png (or --trajectory with --gif)".into(),
         )
     })?;
-    write_bytes(output, &png)
-}
-
-/// Writes a file; a failure names it.
-#[cfg(feature = "render")]
-pub(super) fn write_bytes(file: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
-    std::fs::write(file, bytes).map_err(|e| {
-        crate::render::offscreen::RenderError::Write {
-            file: file.display().to_string(),
-            reason: e.to_string(),
-        }
-        .into()
-    })
+    Ok(write_bytes(output, &png)?)
 }
 
 #[cfg(feature = "render")]
 impl RenderArgs {
+    /// The trajectories file to record, when one is named.
+    pub(super) fn trajectory(&self) -> Option<&std::path::Path> {
+        self.trajectory.as_deref()
+    }
     pub(super) fn robot(&self) -> &RobotArgs {
         &self.robot
     }

@@ -122,14 +122,7 @@ impl<'a> LimitsDoc<'a> {
 pub(super) fn parse_robot(node: Node<'_>, dofs: &[String]) -> Result<RobotInfo> {
     let name = node.field("name")?.string("name")?.to_string();
     let joints_node = node.field("joints")?;
-    let items = joints_node.array("joints")?;
-    if items.len() != dofs.len() {
-        return Err(joints_node.error(Problem::WrongLength {
-            field: "joints".into(),
-            expected: dofs.len(),
-            got: items.len(),
-        }));
-    }
+    let items = joints_node.array_of_len("joints", dofs.len())?;
     let joints = items
         .iter()
         .map(|j| match j.json.value {

@@ -6,6 +6,7 @@ use nalgebra::DMatrix;
 
 use super::error::{IoError, Location, Problem, Result};
 use crate::math::Demonstration;
+use crate::math::dataset::first_not_increasing;
 
 /// One parsed CSV file: its DoF names (file order) and the demonstration.
 #[derive(Debug, Clone, PartialEq)]
@@ -16,85 +17,140 @@ pub struct CsvDemo {
 
 /// Reads one CSV demonstration; `file` names it in errors, `name` becomes the demonstration name.
 pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
-    let err = |loc: Location, p: Problem| IoError::content(file, loc, p);
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
-        return Err(err(Location::default(), Problem::Empty));
+    let (mut records, header) = read_header(file, bytes)?;
+    let columns = Columns::of(file, header)?;
+    let (t, values) = read_rows(file, &mut records, &columns, bytes)?;
+    if t.len() < 2 {
+        return Err(IoError::content(
+            file,
+            Location::default(),
+            Problem::TooFewRows { rows: t.len() },
+        ));
     }
-    // The header is the first line that is neither blank nor a comment.
+    let q = DMatrix::from_row_slice(t.len(), columns.dofs.len(), &values);
+    let demo = Demonstration::new(name, t, q)
+        .map_err(|e| IoError::content(file, Location::default(), Problem::Invalid(e)))?;
+    Ok(CsvDemo {
+        dofs: columns
+            .dofs
+            .iter()
+            .map(|&c| columns.names[c].clone())
+            .collect(),
+        demo,
+    })
+}
+
+/// The header: the first line that is neither blank nor a comment, its delimiter detected
+/// (SPEC §1); the records that follow it, and the header as read with the line it is on.
+fn read_header<'a>(file: &str, bytes: &'a [u8]) -> Result<(Records<'a>, OwnedRecord)> {
+    let empty = || IoError::content(file, Location::default(), Problem::Empty);
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(empty());
+    }
     let Some((header_no, header_line)) = bytes.split(|&b| b == b'\n').enumerate().find(|(_, l)| {
         let t = l.trim_ascii();
         !t.is_empty() && !t.starts_with(b"#")
     }) else {
-        return Err(err(Location::default(), Problem::Empty));
+        return Err(empty());
     };
-    let delimiter = detect_delimiter(header_line);
-
-    let mut records = Records::new(delimiter, bytes);
-    let header = loop {
+    let mut records = Records::new(detect_delimiter(header_line), bytes);
+    let mut header = loop {
         match records.next() {
             Some(r) if r.fields().all(|f| f.trim_ascii().is_empty()) && r.len() <= 1 => continue,
             Some(r) => break r.to_owned(),
-            None => return Err(err(Location::default(), Problem::Empty)),
+            None => return Err(empty()),
         }
     };
-    let header_line_no = header.line.max(header_no + 1);
-    let names: Vec<String> = header
-        .fields
-        .iter()
-        .map(|f| f.trim_ascii())
-        .map(|f| {
-            String::from_utf8(f.to_vec())
-                .map_err(|_| err(Location::line(header_line_no), Problem::NotUtf8))
-        })
-        .collect::<Result<_>>()?;
-    if names.iter().all(|n| n.parse::<f64>().is_ok()) {
-        return Err(err(
-            Location::line(header_line_no),
-            Problem::MissingHeader {
-                first: names.join(","),
-            },
-        ));
-    }
-    for (i, n) in names.iter().enumerate() {
-        if n.is_empty() {
+    header.line = header.line.max(header_no + 1);
+    Ok((records, header))
+}
+
+/// The header's columns: their names, which is the time (at most one `t`/`time`) and which
+/// are DoFs (at least one).
+struct Columns {
+    names: Vec<String>,
+    time: Option<usize>,
+    dofs: Vec<usize>,
+}
+
+impl Columns {
+    /// Checks the header's names: text, not all numbers (a missing header), none empty, none
+    /// twice (a hash map from names: wide files stay linear).
+    fn of(file: &str, header: OwnedRecord) -> Result<Self> {
+        let line = header.line;
+        let err = |loc: Location, p: Problem| IoError::content(file, loc, p);
+        let names: Vec<String> = header
+            .fields
+            .iter()
+            .map(|f| {
+                String::from_utf8(f.trim_ascii().to_vec())
+                    .map_err(|_| err(Location::line(line), Problem::NotUtf8))
+            })
+            .collect::<Result<_>>()?;
+        if names.iter().all(|n| n.parse::<f64>().is_ok()) {
             return Err(err(
-                Location::at(header_line_no, i + 1),
-                Problem::EmptyColumnName { column: i + 1 },
-            ));
-        }
-        if let Some(j) = names[..i].iter().position(|m| m == n) {
-            return Err(err(
-                Location::at(header_line_no, i + 1),
-                Problem::DuplicateColumn {
-                    name: n.clone(),
-                    first: j + 1,
-                    second: i + 1,
+                Location::line(line),
+                Problem::MissingHeader {
+                    first: names.join(","),
                 },
             ));
         }
+        let mut seen = std::collections::HashMap::with_capacity(names.len());
+        for (i, n) in names.iter().enumerate() {
+            if n.is_empty() {
+                return Err(err(
+                    Location::at(line, i + 1),
+                    Problem::EmptyColumnName { column: i + 1 },
+                ));
+            }
+            if let Some(&j) = seen.get(n.as_str()) {
+                return Err(err(
+                    Location::at(line, i + 1),
+                    Problem::DuplicateColumn {
+                        name: n.clone(),
+                        first: j + 1,
+                        second: i + 1,
+                    },
+                ));
+            }
+            seen.insert(n.as_str(), i);
+        }
+        let is_time = |n: &str| n.eq_ignore_ascii_case("t") || n.eq_ignore_ascii_case("time");
+        let time_cols: Vec<usize> = (0..names.len()).filter(|&i| is_time(&names[i])).collect();
+        if time_cols.len() > 1 {
+            return Err(err(
+                Location::at(line, time_cols[1] + 1),
+                Problem::TwoTimeColumns {
+                    first: names[time_cols[0]].clone(),
+                    second: names[time_cols[1]].clone(),
+                },
+            ));
+        }
+        let time = time_cols.first().copied();
+        let dofs: Vec<usize> = (0..names.len()).filter(|&i| Some(i) != time).collect();
+        if dofs.is_empty() {
+            return Err(err(Location::line(line), Problem::NoDofColumn));
+        }
+        Ok(Self { names, time, dofs })
     }
-    let is_time = |n: &str| n.eq_ignore_ascii_case("t") || n.eq_ignore_ascii_case("time");
-    let time_cols: Vec<usize> = (0..names.len()).filter(|&i| is_time(&names[i])).collect();
-    if time_cols.len() > 1 {
-        return Err(err(
-            Location::at(header_line_no, time_cols[1] + 1),
-            Problem::TwoTimeColumns {
-                first: names[time_cols[0]].clone(),
-                second: names[time_cols[1]].clone(),
-            },
-        ));
-    }
-    let time_col = time_cols.first().copied();
-    let dof_cols: Vec<usize> = (0..names.len()).filter(|&i| Some(i) != time_col).collect();
-    if dof_cols.is_empty() {
-        return Err(err(Location::line(header_line_no), Problem::NoDofColumn));
-    }
+}
 
+/// Every row after the header: its time (or k, SPEC §1) and its DoF values, row-major; a ragged
+/// row, a cell that is not a finite number or a time not after the one before is an error at
+/// its line and column.
+fn read_rows(
+    file: &str,
+    records: &mut Records<'_>,
+    columns: &Columns,
+    bytes: &[u8],
+) -> Result<(Vec<f64>, Vec<f64>)> {
+    let err = |loc: Location, p: Problem| IoError::content(file, loc, p);
+    let names = &columns.names;
     // at most one row per line end after the header
     let rows = memchr::memchr_iter(b'\n', bytes).count() + 1;
     let mut t: Vec<f64> = Vec::with_capacity(rows);
-    let mut values: Vec<f64> = Vec::with_capacity(rows * dof_cols.len()); // row-major while reading
+    let mut values: Vec<f64> = Vec::with_capacity(rows * columns.dofs.len());
     // one record buffer for every row: no allocation per line
     while let Some(rec) = records.next() {
         let line = rec.line;
@@ -135,40 +191,27 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
             }
             Ok(v)
         };
-        let tk = match time_col {
+        let tk = match columns.time {
             Some(c) => cell(c)?,
             // SPEC §1: t_k = k, k = 1…T
             None => (t.len() + 1) as f64,
         };
-        if let Some(&prev) = t.last()
-            && tk <= prev
-        {
+        t.push(tk);
+        // the one definition of an increasing time axis, applied to the last two
+        if first_not_increasing(&t[t.len().saturating_sub(2)..]).is_some() {
             return Err(err(
-                Location::at(line, time_col.map_or(1, |c| c + 1)),
+                Location::at(line, columns.time.map_or(1, |c| c + 1)),
                 Problem::TimeNotIncreasing {
-                    previous: prev,
+                    previous: t[t.len() - 2],
                     value: tk,
                 },
             ));
         }
-        t.push(tk);
-        for &c in &dof_cols {
+        for &c in &columns.dofs {
             values.push(cell(c)?);
         }
     }
-    if t.len() < 2 {
-        return Err(err(
-            Location::default(),
-            Problem::TooFewRows { rows: t.len() },
-        ));
-    }
-    let q = DMatrix::from_row_slice(t.len(), dof_cols.len(), &values);
-    let demo = Demonstration::new(name, t, q)
-        .map_err(|e| err(Location::default(), Problem::Invalid(e)))?;
-    Ok(CsvDemo {
-        dofs: dof_cols.iter().map(|&c| names[c].clone()).collect(),
-        demo,
-    })
+    Ok((t, values))
 }
 
 /// A decimal number as people write them in CSV: what Rust's f64 parser accepts, except the

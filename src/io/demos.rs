@@ -1,18 +1,10 @@
 //! Datasets of demonstrations from CSV and JSON files (SPEC §1): DoFs matched by name across
-//! files (order of the first file), `--columns` selection, the `primos.demonstrations` format.
-
-use nalgebra::DMatrix;
-use serde::Serialize;
+//! files (order of the first file), `--columns` selection, sessions read as their used data.
 
 use super::csv::parse_csv;
+use super::demos_json::{parse_demos_json, stem};
 use super::error::{IoError, Location, Problem, Result};
-use super::schema::{Node, document, text};
 use crate::math::{Dataset, Demonstration};
-
-/// Format name of demonstration files.
-pub const DEMOS_FORMAT: &str = "primos.demonstrations";
-/// Newest version of [`DEMOS_FORMAT`] this build reads and writes.
-pub const DEMOS_VERSION: u32 = 1;
 
 /// A file's name and contents: what the browser hands us, and what the CLI reads from disk.
 #[derive(Debug, Clone)]
@@ -29,95 +21,8 @@ pub(crate) struct FileDemos {
     demos: Vec<Demonstration>,
 }
 
-fn stem(file: &str) -> String {
-    let base = file.rsplit(['/', '\\']).next().unwrap_or(file);
-    match base.rsplit_once('.') {
-        Some((s, _)) if !s.is_empty() => s.to_string(),
-        _ => base.to_string(),
-    }
-}
-
 fn is_json(file: &str) -> bool {
     file.to_ascii_lowercase().ends_with(".json")
-}
-
-/// Reads a `primos.demonstrations` JSON document.
-pub fn parse_demos_json(file: &str, bytes: &[u8]) -> Result<(Vec<String>, Vec<Demonstration>)> {
-    let text = text(file, bytes)?;
-    let json = document(file, text, DEMOS_FORMAT, DEMOS_VERSION)?;
-    demos_from_node(file, Node::new(file, &json))
-}
-
-/// The DoF names and demonstrations of a `primos.demonstrations` document node (its header
-/// already checked).
-pub(super) fn demos_from_node(
-    file: &str,
-    root: Node<'_>,
-) -> Result<(Vec<String>, Vec<Demonstration>)> {
-    let dofs = root.field("dofs")?.dof_names()?;
-    let d = dofs.len();
-    let list = root.field("demonstrations")?;
-    let mut demos = Vec::new();
-    for (idx, node) in list.array("demonstrations")?.into_iter().enumerate() {
-        let name = match node.optional("name") {
-            Some(n) => n.string("name")?.to_string(),
-            None => format!("{}_{idx}", stem(file)),
-        };
-        let q_node = node.field("q")?;
-        let rows = q_node.array("q")?;
-        if rows.len() < 2 {
-            return Err(q_node.error(Problem::TooFewRows { rows: rows.len() }));
-        }
-        let mut values = Vec::with_capacity(rows.len() * d);
-        for row in &rows {
-            let items = row.array("q row")?;
-            if items.len() != d {
-                return Err(row.error(Problem::WrongLength {
-                    field: "q row".into(),
-                    expected: d,
-                    got: items.len(),
-                }));
-            }
-            for it in items {
-                values.push(it.number("q value")?);
-            }
-        }
-        let t = match node.optional("t") {
-            Some(t_node) => {
-                let t = t_node.numbers("t")?;
-                if t.len() != rows.len() {
-                    return Err(t_node.error(Problem::WrongLength {
-                        field: "t".into(),
-                        expected: rows.len(),
-                        got: t.len(),
-                    }));
-                }
-                let items = t_node.array("t")?;
-                for k in 1..t.len() {
-                    if t[k] <= t[k - 1] {
-                        return Err(items[k].error(Problem::TimeNotIncreasing {
-                            previous: t[k - 1],
-                            value: t[k],
-                        }));
-                    }
-                }
-                t
-            }
-            // SPEC §1: t_k = k, k = 1…T
-            None => (1..=rows.len()).map(|k| k as f64).collect(),
-        };
-        let q = DMatrix::from_row_slice(rows.len(), d, &values);
-        let demo = Demonstration::new(name, t, q).map_err(|e| node.error(Problem::Invalid(e)))?;
-        demos.push(demo);
-    }
-    if demos.is_empty() {
-        return Err(list.error(Problem::WrongLength {
-            field: "demonstrations".into(),
-            expected: 1,
-            got: 0,
-        }));
-    }
-    Ok((dofs, demos))
 }
 
 /// Parses one file (JSON by its extension, otherwise CSV).
@@ -304,43 +209,10 @@ pub(crate) fn dataset_from_files(
         .map_err(|e| IoError::content(&first_file, Location::default(), Problem::Invalid(e)))
 }
 
-#[derive(Serialize)]
-struct DemosDoc<'a> {
-    format: &'static str,
-    version: u32,
-    dofs: &'a [String],
-    demonstrations: Vec<DemoDoc<'a>>,
-}
-
-#[derive(Serialize)]
-struct DemoDoc<'a> {
-    name: &'a str,
-    t: &'a [f64],
-    q: Vec<Vec<f64>>,
-}
-
-/// Writes a dataset as a `primos.demonstrations` JSON document.
-pub fn demos_to_json(dataset: &Dataset) -> Result<String> {
-    let doc = DemosDoc {
-        format: DEMOS_FORMAT,
-        version: DEMOS_VERSION,
-        dofs: dataset.dofs(),
-        demonstrations: dataset
-            .demos()
-            .iter()
-            .map(|d| DemoDoc {
-                name: d.name(),
-                t: d.t(),
-                q: super::rows(d.q()),
-            })
-            .collect(),
-    };
-    super::to_json("demonstrations", &doc, false)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::demos_json::demos_to_json;
 
     fn src(file: &str, text: &str) -> Source {
         Source {

@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use super::error::{Problem, Result};
+use super::error::Result;
 use super::schema::{Node, document, text};
 
 pub const END_EFFECTOR_FORMAT: &str = "primos-end-effector";
@@ -65,14 +65,7 @@ pub fn parse_end_effector(file: &str, bytes: &[u8]) -> Result<EndEffectorPaths> 
     for node in root.field("paths")?.array("paths")? {
         let name = node.field("name")?.string("name")?.to_string();
         let xyz_node = node.field("xyz")?;
-        let points = xyz_node.array("xyz")?;
-        if points.len() != t.len() {
-            return Err(xyz_node.error(Problem::WrongLength {
-                field: "xyz".into(),
-                expected: t.len(),
-                got: points.len(),
-            }));
-        }
+        let points = xyz_node.array_of_len("xyz", t.len())?;
         let xyz = points
             .iter()
             .map(|p| {

@@ -106,7 +106,12 @@ pub fn load_dataset(paths: &[PathBuf], columns: Option<&[String]>) -> Result<Dat
 
 /// Writes text to a file.
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|source| IoError::Write {
+    write_bytes(path, text.as_bytes())
+}
+
+/// Writes bytes (an image, a recording) to a file; a failure names it.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
+    std::fs::write(path, bytes).map_err(|source| IoError::Write {
         file: path.display().to_string(),
         source,
     })

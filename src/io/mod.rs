@@ -4,6 +4,7 @@
 pub mod checks;
 pub mod csv;
 pub mod demos;
+pub mod demos_json;
 pub mod end_effector;
 pub mod error;
 pub mod files;
@@ -13,7 +14,8 @@ mod schema;
 pub mod session;
 pub mod trajectories;
 
-pub use demos::{Source, dataset_from_sources, demos_to_json, parse_demos_json};
+pub use demos::{Source, dataset_from_sources};
+pub use demos_json::{demos_to_json, parse_demos_json};
 pub use end_effector::{EndEffectorPaths, end_effector_to_json, parse_end_effector};
 pub use error::{IoError, Location, Problem};
 pub use model::{model_to_json, parse_model};

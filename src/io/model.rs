@@ -86,13 +86,11 @@ pub(super) fn model_from_node(root: Node<'_>) -> Result<ProPrimos> {
     let mean_node = root.field("mean_weights")?;
     let mean_weights = mean_node.numbers("mean_weights")?;
     let dim = mean_weights.len();
-    if n.checked_mul(dofs.len()) != Some(dim) {
-        return Err(mean_node.error(Problem::WrongLength {
-            field: "mean_weights (basis n × DoFs)".into(),
-            expected: n.saturating_mul(dofs.len()),
-            got: dim,
-        }));
-    }
+    mean_node.expect_len(
+        "mean_weights (basis n × DoFs)",
+        n.saturating_mul(dofs.len()),
+        dim,
+    )?;
     let params =
         FitParams::new(n, Some(width), ridge).map_err(|e| basis.error(Problem::Invalid(e)))?;
     let comps_node = root.field("components")?;
@@ -104,14 +102,7 @@ pub(super) fn model_from_node(root: Node<'_>) -> Result<ProPrimos> {
         components.set_column(c, &DVector::from_vec(v));
     }
     let sigma_node = root.field("sigma_alpha")?;
-    let sigma_rows = sigma_node.array("sigma_alpha")?;
-    if sigma_rows.len() != nc {
-        return Err(sigma_node.error(Problem::WrongLength {
-            field: "sigma_alpha".into(),
-            expected: nc,
-            got: sigma_rows.len(),
-        }));
-    }
+    let sigma_rows = sigma_node.array_of_len("sigma_alpha", nc)?;
     let mut sigma = DMatrix::zeros(nc, nc);
     for (r, node) in sigma_rows.iter().enumerate() {
         let row = node.numbers_of_len("sigma_alpha[i]", nc)?;

@@ -105,17 +105,44 @@ impl<'a> Node<'a> {
         self.array(field)?.iter().map(|n| n.number(field)).collect()
     }
 
+    /// An array of exactly `len` items; `field` names it in the error ("q row", "state.used
+    /// (one per demonstration)").
+    pub fn array_of_len(&self, field: &str, len: usize) -> Result<Vec<Node<'a>>> {
+        let items = self.array(field)?;
+        self.expect_len(field, len, items.len())?;
+        Ok(items)
+    }
+
     /// An array of exactly `len` numbers.
     pub fn numbers_of_len(&self, field: &str, len: usize) -> Result<Vec<f64>> {
         let v = self.numbers(field)?;
-        if v.len() != len {
+        self.expect_len(field, len, v.len())?;
+        Ok(v)
+    }
+
+    /// An error at this node unless `got` is the `expected` length.
+    pub fn expect_len(&self, field: &str, expected: usize, got: usize) -> Result<()> {
+        if got != expected {
             return Err(self.error(Problem::WrongLength {
                 field: field.to_string(),
-                expected: len,
-                got: v.len(),
+                expected,
+                got,
             }));
         }
-        Ok(v)
+        Ok(())
+    }
+
+    /// A time axis (`"t"`): numbers, strictly increasing (SPEC §1); an error points at the
+    /// first one that is not after the one before it.
+    pub fn times(&self, field: &str) -> Result<Vec<f64>> {
+        let t = self.numbers(field)?;
+        if let Some(k) = crate::math::dataset::first_not_increasing(&t) {
+            return Err(self.array(field)?[k].error(Problem::TimeNotIncreasing {
+                previous: t[k - 1],
+                value: t[k],
+            }));
+        }
+        Ok(t)
     }
 
     pub fn strings(&self, field: &str) -> Result<Vec<String>> {

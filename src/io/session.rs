@@ -1,9 +1,9 @@
 //! What a session file (`primos.session`, version 1) holds for the layers below the editor: its
 //! demonstrations (an embedded `primos.demonstrations` document) or, without them, its model (an
 //! embedded `primos.model` document). The editor's state in it is read by the editor
-//! (`app::session`); errors here point at the session file's own lines and columns.
+//! (`app::apply::session`); errors here point at the session file's own lines and columns.
 
-use super::demos::{DEMOS_FORMAT, DEMOS_VERSION, demos_from_node};
+use super::demos_json::{DEMOS_FORMAT, DEMOS_VERSION, demos_from_node};
 use super::error::{Problem, Result};
 use super::model::{MODEL_FORMAT, MODEL_VERSION, model_from_node};
 use super::schema::{Node, check_header, document, text};
@@ -98,13 +98,11 @@ pub fn parse_session_data(file: &str, bytes: &[u8]) -> Result<SessionData> {
         let (dofs, demos) = demos_from_node(file, node)?;
         let dataset = Dataset::new(dofs, demos).map_err(|e| node.error(Problem::Invalid(e)))?;
         // one flag per demonstration
-        if used.len() != dataset.len() {
-            return Err(used_node.error(Problem::WrongLength {
-                field: "state.used (one per demonstration)".into(),
-                expected: dataset.len(),
-                got: used.len(),
-            }));
-        }
+        used_node.expect_len(
+            "state.used (one per demonstration)",
+            dataset.len(),
+            used.len(),
+        )?;
         return Ok(SessionData {
             file: file.to_string(),
             name,

@@ -8,7 +8,7 @@ use super::checks::{
     LimitsDoc, RobotDoc, RobotInfo, SamplingDoc, SamplingReport, TaskViaReport, parse_limits,
     parse_robot, parse_sampling, parse_task_vias,
 };
-use super::error::{Problem, Result};
+use super::error::Result;
 use super::schema::{Node, document, text};
 use crate::math::limits::LimitReport;
 
@@ -105,14 +105,8 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
     let root = Node::new(file, &json);
     let dofs = root.field("dofs")?.dof_names()?;
     let t_node = root.field("t")?;
-    let t = t_node.numbers("t")?;
     // a time axis, as in demonstrations: strictly increasing
-    if let Some(k) = (1..t.len()).find(|&k| t[k] <= t[k - 1]) {
-        return Err(t_node.array("t")?[k].error(Problem::TimeNotIncreasing {
-            previous: t[k - 1],
-            value: t[k],
-        }));
-    }
+    let t = t_node.times("t")?;
     let mut trajectories = Vec::new();
     for node in root.field("trajectories")?.array("trajectories")? {
         let name = node.field("name")?.string("name")?.to_string();
@@ -122,14 +116,7 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
             .transpose()?
             .map(DVector::from_vec);
         let q_node = node.field("q")?;
-        let rows = q_node.array("q")?;
-        if rows.len() != t.len() {
-            return Err(q_node.error(Problem::WrongLength {
-                field: "q".into(),
-                expected: t.len(),
-                got: rows.len(),
-            }));
-        }
+        let rows = q_node.array_of_len("q", t.len())?;
         let mut values = Vec::with_capacity(rows.len() * dofs.len());
         for row in rows {
             values.extend(row.numbers_of_len("q row", dofs.len())?);

@@ -12,7 +12,7 @@ pub enum MathError {
     #[error(
         "{0} basis functions are more than primos fits (at most {max}: each demonstration's \
          Gram matrix alone has n² entries)",
-        max = super::params::MAX_BASIS
+        max = crate::math::numeric::sizes::MAX_BASIS
     )]
     TooManyBasis(usize),
     #[error("the basis width must be a positive finite number (got {0})")]
@@ -34,8 +34,8 @@ pub enum MathError {
     #[error(
         "{what} would be {values} values, more than the {max} primos makes at once \
          ({max_mb} MB): ask for fewer",
-        max = super::trajectory::MAX_VALUES,
-        max_mb = super::trajectory::MAX_VALUES * 8 / 1_000_000
+        max = crate::math::numeric::sizes::MAX_VALUES,
+        max_mb = crate::math::numeric::sizes::MAX_VALUES * 8 / 1_000_000
     )]
     TooManyValues { what: String, values: usize },
     #[error("demonstration '{name}' has {got} DoF columns but the dataset has {expected}")]

@@ -1,39 +1,33 @@
 //! The math core: movement primitives and principal movements as in Tosatto, Stadtmüller and
 //! Peters. No UI, no filesystem, no threads required; compiles for `wasm32-unknown-unknown`.
+//!
+//! The folders follow the paper's pipeline, bottom to top: `numeric` (linear algebra, the RNG,
+//! size limits) → `data` (demonstrations, fit settings) → `fit` (basis, ridge, ProMP, PriMos,
+//! Pro-PriMos, CPCA) → `generate` (trajectories, Gaussians, conditioning, co-activation, limits)
+//! → `evaluate` (NRMSE, leave-one-out, the comparison, the inspector). Files name each other by
+//! their real paths and never import in a cycle (`module_cycles.py`); the re-exports below keep
+//! the short paths (`math::basis`, `math::ProMp`) for callers outside the core.
 
-pub mod analysis;
-pub mod basis;
-pub mod bound;
-pub mod coactivation;
-pub mod conditioning;
-pub mod cpca;
-pub mod dataset;
-pub mod downdate;
-pub mod envelope;
+pub mod data;
 pub mod error;
-pub mod evaluation;
-pub mod figures;
-pub mod gaussian;
-pub mod inspect;
-pub mod limits;
-pub mod linalg;
-pub mod loo;
-pub mod nrmse;
-pub(crate) mod parallel;
-pub mod params;
-pub mod per_dof;
-pub mod primos;
-pub mod pro_primos;
-pub mod promp;
-pub mod ridge;
-pub mod rng;
-pub mod synthetic;
-pub mod trajectory;
+pub mod evaluate;
+pub mod fit;
+pub mod generate;
+pub mod numeric;
 
-pub use dataset::{Dataset, Demonstration};
-pub use error::MathError;
-pub use gaussian::Gaussian;
-pub use params::FitParams;
-pub use primos::PrincipalMovements;
-pub use pro_primos::ProPrimos;
-pub use promp::ProMp;
+pub use self::data::{dataset, params, synthetic};
+pub use self::evaluate::{
+    analysis, bands, bound, envelope, evaluation, inspect, loo, nrmse, per_dof,
+};
+pub use self::fit::{basis, cpca, primos, pro_primos, promp, ridge};
+pub use self::generate::{coactivation, conditioning, gaussian, limits, trajectory};
+pub(crate) use self::numeric::parallel;
+pub use self::numeric::{downdate, linalg, rng, sizes};
+
+pub use self::data::dataset::{Dataset, Demonstration};
+pub use self::data::params::FitParams;
+pub use self::error::MathError;
+pub use self::fit::primos::PrincipalMovements;
+pub use self::fit::pro_primos::ProPrimos;
+pub use self::fit::promp::ProMp;
+pub use self::generate::gaussian::Gaussian;

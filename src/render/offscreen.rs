@@ -204,6 +204,64 @@ impl Offscreen {
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::BadSize { width, height, max });
         }
+        let targets = self.targets(width, height);
+        self.renderer.prepare(
+            &self.device,
+            &self.queue,
+            &Frame {
+                view_proj: camera.view_proj(width as f32 / height as f32),
+                world_from_link,
+                paths,
+            },
+        );
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        self.draw(&mut encoder, &targets);
+        let row = width * 4;
+        let padded =
+            row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("primos readback"),
+            size: (padded * height) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &targets.resolved,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(height),
+                },
+            },
+            targets.size,
+        );
+        self.queue.submit([encoder.finish()]);
+        let arrived = std::sync::Arc::new(std::sync::Mutex::new(None));
+        let tell = arrived.clone();
+        readback.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            if let Ok(mut a) = tell.lock() {
+                *a = Some(r);
+            }
+        });
+        Ok(PendingFrame {
+            buffer: readback,
+            width,
+            height,
+            padded,
+            arrived,
+        })
+    }
+
+    /// The textures of one frame: the resolved picture (copied out), the multisampled one
+    /// when MSAA is on, and the depth buffer.
+    fn targets(&self, width: u32, height: u32) -> FrameTargets {
         let size = wgpu::Extent3d {
             width,
             height,
@@ -241,99 +299,62 @@ impl Offscreen {
             self.sample_count,
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         );
-        let resolved_view = resolved.create_view(&Default::default());
-        let msaa_view = msaa.as_ref().map(|t| t.create_view(&Default::default()));
-        let depth_view = depth.create_view(&Default::default());
-
-        self.renderer.prepare(
-            &self.device,
-            &self.queue,
-            &Frame {
-                view_proj: camera.view_proj(width as f32 / height as f32),
-                world_from_link,
-                paths,
-            },
-        );
-        let mut encoder = self.device.create_command_encoder(&Default::default());
-        {
-            let (view, resolve_target) = match &msaa_view {
-                Some(m) => (m, Some(&resolved_view)),
-                None => (&resolved_view, None),
-            };
-            let [r, g, b] = BACKGROUND.map(|c| {
-                if c <= 0.04045 {
-                    c / 12.92
-                } else {
-                    ((c + 0.055) / 1.055).powf(2.4)
-                }
-            });
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("primos offscreen"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 1.0 }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            self.renderer.paint(&mut pass);
-        }
-        let row = width * 4;
-        let padded =
-            row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("primos readback"),
-            size: (padded * height) as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &resolved,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(padded),
-                    rows_per_image: Some(height),
-                },
-            },
+        FrameTargets {
             size,
-        );
-        self.queue.submit([encoder.finish()]);
-        let arrived = std::sync::Arc::new(std::sync::Mutex::new(None));
-        let tell = arrived.clone();
-        readback.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-            if let Ok(mut a) = tell.lock() {
-                *a = Some(r);
+            resolved_view: resolved.create_view(&Default::default()),
+            msaa_view: msaa.as_ref().map(|t| t.create_view(&Default::default())),
+            depth_view: depth.create_view(&Default::default()),
+            resolved,
+        }
+    }
+
+    /// The render pass: cleared to the background (linear), the robot and its lines drawn.
+    fn draw(&mut self, encoder: &mut wgpu::CommandEncoder, targets: &FrameTargets) {
+        let (view, resolve_target) = match &targets.msaa_view {
+            Some(m) => (m, Some(&targets.resolved_view)),
+            None => (&targets.resolved_view, None),
+        };
+        let [r, g, b] = BACKGROUND.map(|c| {
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
             }
         });
-        Ok(PendingFrame {
-            buffer: readback,
-            width,
-            height,
-            padded,
-            arrived,
-        })
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("primos offscreen"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 1.0 }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        self.renderer.paint(&mut pass);
     }
+}
+
+/// The textures one offscreen frame draws into.
+struct FrameTargets {
+    size: wgpu::Extent3d,
+    resolved: wgpu::Texture,
+    resolved_view: wgpu::TextureView,
+    msaa_view: Option<wgpu::TextureView>,
+    depth_view: wgpu::TextureView,
 }
 
 /// A frame on its way back from the GPU.

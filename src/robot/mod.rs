@@ -13,6 +13,7 @@ pub mod packages;
 pub mod panda;
 pub mod sample;
 pub mod task;
+pub mod urdf;
 
 pub use error::{RobotError, Warning};
 pub use mesh::{FileMeshes, MemoryMeshes, MeshSource, NoMeshes, TriMesh};

@@ -1,13 +1,13 @@
 //! A robot as a kinematic tree (SPEC §10): links with their visual shapes, joints with origin,
-//! axis, limits and mimic, parsed from URDF with `urdf-rs` and checked to be a single tree.
+//! axis, limits and mimic, checked to be a single tree. The description formats build it
+//! (`urdf`, like openrr/k keeps its URDF conversion apart from the joint and link model).
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use super::error::{Result, RobotError, Warning};
-use super::mesh::{MeshSource, TriMesh, load_mesh};
+use super::error::{Result, RobotError};
+use super::mesh::TriMesh;
 
 /// What kind of motion a joint allows. Floating and planar joints are treated as fixed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -112,231 +112,102 @@ pub fn pose(xyz: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
 }
 
 impl Robot {
-    /// Parses URDF text. Mesh files are read through `meshes`; a mesh that cannot be found or
-    /// read leaves that visual empty and adds a warning naming the file.
-    pub fn from_urdf(
+    /// A robot from its links and joints (a joint's `parent`/`child` index `links`), checked to
+    /// be a single tree: every link has at most one parent joint, one root, no cycle, no mimic
+    /// chain that loops. What every description format (URDF, skeletons) builds through.
+    pub fn assemble(
         file: &str,
-        text: &str,
-        meshes: &dyn MeshSource,
-    ) -> Result<(Self, Vec<Warning>)> {
-        // xacro macros left in: the file needs expanding (an expanded one may still declare
-        // the xacro namespace, so only its elements count)
-        if text.contains("<xacro:") {
-            return Err(RobotError::Xacro {
-                file: file.to_string(),
-            });
-        }
-        let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse {
-            file: file.to_string(),
-            reason: e.to_string(),
-        })?;
-        Self::from_parsed(file, &urdf, meshes)
-    }
-
-    fn from_parsed(
-        file: &str,
-        urdf: &urdf_rs::Robot,
-        meshes: &dyn MeshSource,
-    ) -> Result<(Self, Vec<Warning>)> {
+        name: String,
+        mut links: Vec<Link>,
+        joints: Vec<Joint>,
+    ) -> Result<Self> {
         let f = || file.to_string();
-        if urdf.links.is_empty() {
-            return Err(RobotError::NoLinks { file: f() });
-        }
-        let mut link_index = HashMap::new();
-        for (i, l) in urdf.links.iter().enumerate() {
-            if link_index.insert(l.name.as_str(), i).is_some() {
-                return Err(RobotError::DuplicateLink {
-                    file: f(),
-                    link: l.name.clone(),
-                });
-            }
-        }
-        // named materials defined at the top level
-        let named: HashMap<&str, [f32; 4]> = urdf
-            .materials
-            .iter()
-            .filter_map(|m| m.color.as_ref().map(|c| (m.name.as_str(), rgba(&c.rgba.0))))
-            .collect();
-        let mut warnings = Vec::new();
-        let mut mesh_cache: HashMap<String, Option<Arc<TriMesh>>> = HashMap::new();
-        let links = urdf
-            .links
-            .iter()
-            .map(|l| Link {
-                name: l.name.clone(),
-                visuals: l
-                    .visual
-                    .iter()
-                    .map(|v| visual(v, &named, meshes, &mut mesh_cache, &mut warnings))
-                    .collect(),
-                parent_joint: None,
-            })
-            .collect::<Vec<_>>();
-        let mut robot = Robot {
-            name: urdf.name.clone(),
-            links,
-            joints: Vec::with_capacity(urdf.joints.len()),
-            root: 0,
-            order: Vec::new(),
-        };
-        let mut joint_index = HashMap::new();
-        for (ji, j) in urdf.joints.iter().enumerate() {
-            if joint_index.insert(j.name.as_str(), ji).is_some() {
-                return Err(RobotError::DuplicateJoint {
-                    file: f(),
-                    joint: j.name.clone(),
-                });
-            }
-            let find = |role: &'static str, name: &str| {
-                link_index
-                    .get(name)
-                    .copied()
-                    .ok_or_else(|| RobotError::MissingLink {
-                        file: f(),
-                        joint: j.name.clone(),
-                        role,
-                        link: name.to_string(),
-                    })
-            };
-            let parent = find("parent", &j.parent.link)?;
-            let child = find("child", &j.child.link)?;
-            if let Some(prev) = robot.links[child].parent_joint {
+        for (ji, j) in joints.iter().enumerate() {
+            if let Some(prev) = links[j.child].parent_joint {
                 return Err(RobotError::TwoParents {
                     file: f(),
-                    link: j.child.link.clone(),
-                    first: urdf.joints[prev].name.clone(),
+                    link: links[j.child].name.clone(),
+                    first: joints[prev].name.clone(),
                     second: j.name.clone(),
                 });
             }
-            robot.links[child].parent_joint = Some(ji);
-            let kind = match j.joint_type {
-                urdf_rs::JointType::Revolute => JointKind::Revolute,
-                urdf_rs::JointType::Continuous => JointKind::Continuous,
-                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-                urdf_rs::JointType::Fixed
-                | urdf_rs::JointType::Floating
-                | urdf_rs::JointType::Planar
-                | urdf_rs::JointType::Spherical => JointKind::Fixed,
-            };
-            // NaN or ±inf in a joint's frame would turn every pose below it into NaN
-            for (what, values) in [
-                ("<origin xyz>", j.origin.xyz.0),
-                ("<origin rpy>", j.origin.rpy.0),
-                ("<axis xyz>", j.axis.xyz.0),
-            ] {
-                if values.iter().any(|v| !v.is_finite()) {
-                    return Err(RobotError::NotFinite {
-                        file: f(),
-                        joint: j.name.clone(),
-                        what,
-                        values: format!("{} {} {}", values[0], values[1], values[2]),
-                    });
-                }
-            }
-            let axis_v = Vector3::from(j.axis.xyz.0);
-            let axis = if kind.is_movable() {
-                Unit::try_new(axis_v, 1e-12).ok_or_else(|| RobotError::ZeroAxis {
-                    file: f(),
-                    joint: j.name.clone(),
-                })?
-            } else {
-                Unit::try_new(axis_v, 1e-12).unwrap_or(Vector3::x_axis())
-            };
-            let limits = matches!(kind, JointKind::Revolute | JointKind::Prismatic)
-                .then_some((j.limit.lower, j.limit.upper))
-                .filter(|(lo, hi)| lo.is_finite() && hi.is_finite() && lo <= hi);
-            let velocity =
-                (kind.is_movable() && j.limit.velocity.is_finite() && j.limit.velocity > 0.0)
-                    .then_some(j.limit.velocity);
-            robot.joints.push(Joint {
-                name: j.name.clone(),
-                kind,
-                parent,
-                child,
-                parent_from_joint: pose(j.origin.xyz.0, j.origin.rpy.0),
-                axis,
-                limits,
-                velocity,
-                mimic: None,
-            });
+            links[j.child].parent_joint = Some(ji);
         }
-        for (ji, j) in urdf.joints.iter().enumerate() {
-            if let Some(m) = &j.mimic {
-                let target = joint_index
-                    .get(m.joint.as_str())
-                    .copied()
-                    .filter(|&t| robot.joints[t].kind.is_movable() && t != ji)
-                    .ok_or_else(|| RobotError::BadMimic {
-                        file: f(),
-                        joint: j.name.clone(),
-                        target: m.joint.clone(),
-                    })?;
-                let (multiplier, offset) = (m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0));
-                if !(multiplier.is_finite() && offset.is_finite()) {
-                    return Err(RobotError::NotFinite {
-                        file: f(),
-                        joint: j.name.clone(),
-                        what: "<mimic multiplier offset>",
-                        values: format!("{multiplier} {offset}"),
-                    });
-                }
-                robot.joints[ji].mimic = Some(Mimic {
-                    joint: target,
-                    multiplier,
-                    offset,
-                });
-            }
-        }
-        let roots: Vec<usize> = (0..robot.links.len())
-            .filter(|&i| robot.links[i].parent_joint.is_none())
+        let mut robot = Robot {
+            name,
+            links,
+            joints,
+            root: 0,
+            order: Vec::new(),
+        };
+        robot.root = robot.single_root(file)?;
+        robot.order = robot.breadth_first(file)?;
+        robot.check_mimic_chains(file)?;
+        Ok(robot)
+    }
+
+    /// The one link without a parent joint.
+    fn single_root(&self, file: &str) -> Result<usize> {
+        let roots: Vec<usize> = (0..self.links.len())
+            .filter(|&i| self.links[i].parent_joint.is_none())
             .collect();
         match roots.len() {
-            0 => return Err(RobotError::Cycle { file: f() }),
-            1 => robot.root = roots[0],
-            count => {
-                return Err(RobotError::SeveralRoots {
-                    file: f(),
-                    count,
-                    roots: roots
-                        .iter()
-                        .map(|&i| robot.links[i].name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                });
-            }
+            0 => Err(RobotError::Cycle {
+                file: file.to_string(),
+            }),
+            1 => Ok(roots[0]),
+            count => Err(RobotError::SeveralRoots {
+                file: file.to_string(),
+                count,
+                roots: roots
+                    .iter()
+                    .map(|&i| self.links[i].name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            }),
         }
-        // breadth-first from the root; joints not reached sit on a cycle
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
-        for (ji, j) in robot.joints.iter().enumerate() {
+    }
+
+    /// The joints breadth-first from the root; joints not reached sit on a cycle.
+    fn breadth_first(&self, file: &str) -> Result<Vec<usize>> {
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); self.links.len()];
+        for (ji, j) in self.joints.iter().enumerate() {
             children[j.parent].push(ji);
         }
-        let mut queue = std::collections::VecDeque::from([robot.root]);
+        let mut order = Vec::with_capacity(self.joints.len());
+        let mut queue = std::collections::VecDeque::from([self.root]);
         while let Some(link) = queue.pop_front() {
             for &ji in &children[link] {
-                robot.order.push(ji);
-                queue.push_back(robot.joints[ji].child);
+                order.push(ji);
+                queue.push_back(self.joints[ji].child);
             }
         }
-        if robot.order.len() != robot.joints.len() {
-            return Err(RobotError::Cycle { file: f() });
+        if order.len() != self.joints.len() {
+            return Err(RobotError::Cycle {
+                file: file.to_string(),
+            });
         }
-        // a mimic chain must not loop: resolve targets that are themselves mimics
-        for ji in 0..robot.joints.len() {
+        Ok(order)
+    }
+
+    /// A mimic chain must not loop (targets that are themselves mimics are followed).
+    fn check_mimic_chains(&self, file: &str) -> Result<()> {
+        for ji in 0..self.joints.len() {
             let mut seen = 0;
             let mut cur = ji;
-            while let Some(m) = robot.joints[cur].mimic {
+            while let Some(m) = self.joints[cur].mimic {
                 cur = m.joint;
                 seen += 1;
-                if seen > robot.joints.len() {
+                if seen > self.joints.len() {
                     return Err(RobotError::BadMimic {
-                        file: f(),
-                        joint: robot.joints[ji].name.clone(),
-                        target: robot.joints[cur].name.clone(),
+                        file: file.to_string(),
+                        joint: self.joints[ji].name.clone(),
+                        target: self.joints[cur].name.clone(),
                     });
                 }
             }
         }
-        Ok((robot, warnings))
+        Ok(())
     }
 
     /// Index of a link by name.
@@ -356,56 +227,5 @@ impl Robot {
             .copied()
             .filter(|&j| self.joints[j].kind.is_movable() && self.joints[j].mimic.is_none())
             .collect()
-    }
-}
-
-fn rgba(c: &[f64; 4]) -> [f32; 4] {
-    [c[0] as f32, c[1] as f32, c[2] as f32, c[3] as f32]
-}
-
-fn visual(
-    v: &urdf_rs::Visual,
-    named: &HashMap<&str, [f32; 4]>,
-    meshes: &dyn MeshSource,
-    cache: &mut HashMap<String, Option<Arc<TriMesh>>>,
-    warnings: &mut Vec<Warning>,
-) -> Visual {
-    let material_color = v.material.as_ref().and_then(|m| {
-        m.color
-            .as_ref()
-            .map(|c| rgba(&c.rgba.0))
-            .or_else(|| named.get(m.name.as_str()).copied())
-    });
-    let shape = match &v.geometry {
-        urdf_rs::Geometry::Box { size } => Shape::Box { size: size.0 },
-        urdf_rs::Geometry::Cylinder { radius, length }
-        | urdf_rs::Geometry::Capsule { radius, length } => Shape::Cylinder {
-            radius: *radius,
-            length: *length,
-        },
-        urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
-        urdf_rs::Geometry::Mesh { filename, scale } => {
-            let scale = scale.map_or([1.0; 3], |s| s.0);
-            let key = format!("{filename}|{scale:?}");
-            let mesh = cache
-                .entry(key)
-                .or_insert_with(|| match load_mesh(meshes, filename, scale) {
-                    Ok(m) => Some(Arc::new(m)),
-                    Err(w) => {
-                        warnings.push(w);
-                        None
-                    }
-                })
-                .clone();
-            Shape::Mesh {
-                source: filename.clone(),
-                mesh,
-            }
-        }
-    };
-    Visual {
-        link_from_visual: pose(v.origin.xyz.0, v.origin.rpy.0),
-        shape,
-        color: material_color,
     }
 }

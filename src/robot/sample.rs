@@ -138,6 +138,53 @@ pub fn sample_on_robot(
         on.robot,
         on.mapping,
     )?;
+    let via_ee = task_via_reports(on, &conditioned, &mut warnings);
+    let dist = conditioned.distribution;
+    let grid = request.grid(model)?;
+    let bounds: Vec<DofBounds> = dof_bounds(on.robot, on.mapping);
+    let synth = model.synthesizer(grid.phases());
+    let mean = synth.trajectory(&model.weights(&dist.mean)?)?;
+    let doubts = mapping_doubts(on.robot, on.mapping, model.dofs(), &mean);
+    warnings.extend(doubts.iter().cloned());
+    let (mut out, sampling) = match (on.within_limits, request.count, &request.alpha) {
+        (Some(cap), Some(count), None) => {
+            let draws = draw_within(
+                &dist,
+                &mut Rng::new(request.seed),
+                count,
+                cap,
+                &bounds,
+                grid.t(),
+                |x| synth.trajectory(&model.weights(x)?),
+            )?;
+            let (alphas, sampling) = accepted_draws(draws, count, model, &doubts, &mut warnings)?;
+            (named_trajectories(model, &grid, alphas)?, Some(sampling))
+        }
+        _ => (
+            named_trajectories(model, &grid, request.alphas(model, &dist))?,
+            None,
+        ),
+    };
+    for tr in &mut out.trajectories {
+        tr.limits = Some(check(&bounds, grid.t(), &tr.q));
+    }
+    warnings.extend(outside_warning(&out, &bounds, model.dofs()));
+    out.robot = Some(super::mapping::robot_info(on.robot, on.mapping));
+    out.via_ee = via_ee;
+    out.sampling = sampling;
+    Ok(Sampled {
+        trajectories: out,
+        warnings,
+    })
+}
+
+/// The report of every task-space via-point, and a warning for each target the conditioned
+/// mean does not reach.
+fn task_via_reports(
+    on: &OnRobot<'_>,
+    conditioned: &crate::robot::task::TaskConditioning,
+    warnings: &mut Vec<String>,
+) -> Vec<TaskViaReport> {
     let via_ee: Vec<TaskViaReport> = on
         .task_vias
         .iter()
@@ -162,83 +209,66 @@ pub fn sample_on_robot(
             v.position[2]
         ));
     }
-    let dist = conditioned.distribution;
-    let grid = request.grid(model)?;
-    let bounds: Vec<DofBounds> = dof_bounds(on.robot, on.mapping);
-    let synth = model.synthesizer(grid.phases());
-    let mean = synth.trajectory(&model.weights(&dist.mean)?)?;
-    let doubts = mapping_doubts(on.robot, on.mapping, model.dofs(), &mean);
-    warnings.extend(doubts.iter().cloned());
-    let (mut out, sampling) = match (on.within_limits, request.count, &request.alpha) {
-        (Some(cap), Some(count), None) => {
-            let draws = draw_within(
-                &dist,
-                &mut Rng::new(request.seed),
-                count,
-                cap,
-                &bounds,
-                grid.t(),
-                |x| synth.trajectory(&model.weights(x)?),
-            )?;
-            if draws.accepted.is_empty() {
-                return Err(SampleError::NoneWithinLimits {
-                    attempts: draws.attempts,
-                    closest: draws
-                        .closest
-                        .map_or("was not drawn".into(), |r| describe(&r, model.dofs())),
-                    doubts: doubts.iter().map(|d| format!(". {d}")).collect(),
-                });
-            }
-            if draws.accepted.len() < count {
-                warnings.push(format!(
-                    "only {} of the {count} samples asked for stay within the limits after {} \
-                     draws (acceptance rate {:.3}); the file holds those",
-                    draws.accepted.len(),
-                    draws.attempts,
-                    draws.acceptance_rate()
-                ));
-            }
-            let sampling = SamplingReport {
-                requested: count,
-                accepted: draws.accepted.len(),
-                attempts: draws.attempts,
-            };
-            let alphas = draws
-                .accepted
-                .into_iter()
-                .enumerate()
-                .map(|(i, (x, _))| (sample_name(i), x))
-                .collect();
-            (named_trajectories(model, &grid, alphas)?, Some(sampling))
-        }
-        _ => (
-            named_trajectories(model, &grid, request.alphas(model, &dist))?,
-            None,
-        ),
-    };
-    for tr in &mut out.trajectories {
-        tr.limits = Some(check(&bounds, grid.t(), &tr.q));
+    via_ee
+}
+
+/// The draws within the limits, named, with the sampling report; none is an error naming the
+/// closest draw, fewer than `count` a warning.
+fn accepted_draws(
+    draws: crate::math::limits::Draws,
+    count: usize,
+    model: &ProPrimos,
+    doubts: &[String],
+    warnings: &mut Vec<String>,
+) -> Result<(Vec<(String, nalgebra::DVector<f64>)>, SamplingReport), SampleError> {
+    if draws.accepted.is_empty() {
+        return Err(SampleError::NoneWithinLimits {
+            attempts: draws.attempts,
+            closest: draws
+                .closest
+                .map_or("was not drawn".into(), |r| describe(&r, model.dofs())),
+            doubts: doubts.iter().map(|d| format!(". {d}")).collect(),
+        });
     }
-    let outside = out.outside_limits();
-    if !outside.is_empty() {
-        let worst = out
-            .trajectories
-            .iter()
-            .filter_map(|t| t.limits.as_ref())
-            .max_by(|a, b| a.severity(&bounds).total_cmp(&b.severity(&bounds)))
-            .map(|r| describe(r, model.dofs()))
-            .unwrap_or_default();
+    if draws.accepted.len() < count {
         warnings.push(format!(
-            "{} of {} trajectories leave a joint limit (the worst {worst}); see \"limits\" in the file",
-            outside.len(),
-            out.trajectories.len()
+            "only {} of the {count} samples asked for stay within the limits after {} \
+             draws (acceptance rate {:.3}); the file holds those",
+            draws.accepted.len(),
+            draws.attempts,
+            draws.acceptance_rate()
         ));
     }
-    out.robot = Some(super::mapping::robot_info(on.robot, on.mapping));
-    out.via_ee = via_ee;
-    out.sampling = sampling;
-    Ok(Sampled {
-        trajectories: out,
-        warnings,
-    })
+    let sampling = SamplingReport {
+        requested: count,
+        accepted: draws.accepted.len(),
+        attempts: draws.attempts,
+    };
+    let alphas = draws
+        .accepted
+        .into_iter()
+        .enumerate()
+        .map(|(i, (x, _))| (sample_name(i), x))
+        .collect();
+    Ok((alphas, sampling))
+}
+
+/// The warning when some trajectories leave a joint limit, naming the worst.
+fn outside_warning(out: &Trajectories, bounds: &[DofBounds], dofs: &[String]) -> Option<String> {
+    let outside = out.outside_limits();
+    if outside.is_empty() {
+        return None;
+    }
+    let worst = out
+        .trajectories
+        .iter()
+        .filter_map(|t| t.limits.as_ref())
+        .max_by(|a, b| a.severity(bounds).total_cmp(&b.severity(bounds)))
+        .map(|r| describe(r, dofs))
+        .unwrap_or_default();
+    Some(format!(
+        "{} of {} trajectories leave a joint limit (the worst {worst}); see \"limits\" in the file",
+        outside.len(),
+        out.trajectories.len()
+    ))
 }

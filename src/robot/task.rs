@@ -167,6 +167,197 @@ fn chain(
     a
 }
 
+/// The link's position and its linearisation A (3 × k) at one latent, per task via-point.
+type Linearisation = Vec<(Vector3<f64>, DMatrix<f64>)>;
+
+/// One task-space conditioning: the prior, the joint via-points' rows (linear, the same every
+/// iteration) and the task via-points with their basis rows; what an iteration needs — the
+/// linearisation, the MAP objective, the stacked observation — as methods.
+struct TaskProblem<'a> {
+    model: &'a LatentModel<'a>,
+    prior: &'a Gaussian,
+    task_vias: &'a [TaskVia],
+    robot: &'a Robot,
+    mapping: &'a [Option<usize>],
+    /// The joint via-points' rows: A x + offset observes y with `joint_noise`.
+    joint_a: DMatrix<f64>,
+    joint_offset: DVector<f64>,
+    joint_y: DVector<f64>,
+    joint_noise: DMatrix<f64>,
+    /// Φ(z) and ∂q/∂x of each task via-point.
+    phis: Vec<Vec<f64>>,
+    rows: Vec<DMatrix<f64>>,
+    metric: PriorMetric,
+}
+
+impl<'a> TaskProblem<'a> {
+    fn new(
+        model: &'a LatentModel<'a>,
+        prior: &'a Gaussian,
+        joint_vias: &[ViaPoint],
+        task_vias: &'a [TaskVia],
+        robot: &'a Robot,
+        mapping: &'a [Option<usize>],
+    ) -> Result<Self, TaskError> {
+        for v in task_vias {
+            if !(0.0..=1.0).contains(&v.phase) {
+                return Err(TaskError::BadPhase(v.phase));
+            }
+            if !(v.variance.is_finite() && v.variance >= 0.0) {
+                return Err(TaskError::BadVariance(v.variance));
+            }
+            if v.link >= robot.links.len() {
+                return Err(TaskError::UnknownLink { index: v.link });
+            }
+        }
+        let joint_obs = observe(model.basis, model.dofs, joint_vias)?;
+        let phis: Vec<Vec<f64>> = task_vias
+            .iter()
+            .map(|v| model.basis.eval(v.phase))
+            .collect();
+        let rows = phis.iter().map(|p| model.joint_rows(p)).collect();
+        Ok(Self {
+            joint_a: &joint_obs.psi * model.map,
+            joint_offset: &joint_obs.psi * model.offset,
+            joint_y: joint_obs.y,
+            joint_noise: joint_obs.noise,
+            phis,
+            rows,
+            metric: PriorMetric::new(prior)?,
+            model,
+            prior,
+            task_vias,
+            robot,
+            mapping,
+        })
+    }
+
+    /// The link positions and their linearisations at `x`.
+    fn linearise(
+        &self,
+        x: &DVector<f64>,
+        poses: &mut Vec<nalgebra::Isometry3<f64>>,
+    ) -> Linearisation {
+        let mut lin = Vec::with_capacity(self.task_vias.len());
+        for ((v, phi), dq) in self.task_vias.iter().zip(&self.phis).zip(&self.rows) {
+            let q = self.model.joints(self.robot, self.mapping, phi, x);
+            self.robot.forward_into(&q, poses);
+            let (pos, jac) = self.robot.position_jacobian_at(poses, v.link);
+            lin.push((pos, chain(&jac, dq, self.mapping)));
+        }
+        lin
+    }
+
+    /// Each target's distance from its link.
+    fn distances(&self, lin: &Linearisation) -> Vec<f64> {
+        lin.iter()
+            .zip(self.task_vias)
+            .map(|((p, _), v)| (p - v.target).norm())
+            .collect()
+    }
+
+    /// The MAP objective: the prior's metric, the joint vias' and the targets' squared
+    /// residuals over their variances.
+    fn objective(&self, x: &DVector<f64>, lin: &Linearisation) -> f64 {
+        let weight = |variance: f64| 1.0 / variance.max(MIN_VARIANCE);
+        let joints = &self.joint_a * x + &self.joint_offset - &self.joint_y;
+        let joint_cost: f64 = (0..joints.len())
+            .map(|r| joints[r] * joints[r] * weight(self.joint_noise[(r, r)]))
+            .sum();
+        let task_cost: f64 = lin
+            .iter()
+            .zip(self.task_vias)
+            .map(|((p, _), v)| (p - v.target).norm_squared() * weight(v.variance))
+            .sum();
+        self.metric.squared(x) + joint_cost + task_cost
+    }
+
+    /// The stacked observation linearised at `mean`: the joint rows, then x* = pos + A(x − μ)
+    /// per task via-point — (A, offset, y, noise).
+    fn stacked(
+        &self,
+        lin: &Linearisation,
+        mean: &DVector<f64>,
+    ) -> (DMatrix<f64>, DVector<f64>, DVector<f64>, DMatrix<f64>) {
+        let (jr, tr, k) = (
+            self.joint_a.nrows(),
+            3 * self.task_vias.len(),
+            self.prior.dim(),
+        );
+        let mut a = DMatrix::zeros(jr + tr, k);
+        let mut offset = DVector::zeros(jr + tr);
+        let mut y = DVector::zeros(jr + tr);
+        let mut noise = DMatrix::zeros(jr + tr, jr + tr);
+        a.rows_mut(0, jr).copy_from(&self.joint_a);
+        offset.rows_mut(0, jr).copy_from(&self.joint_offset);
+        y.rows_mut(0, jr).copy_from(&self.joint_y);
+        noise
+            .view_mut((0, 0), (jr, jr))
+            .copy_from(&self.joint_noise);
+        for (t, (v, (pos, at))) in self.task_vias.iter().zip(lin).enumerate() {
+            let r = jr + 3 * t;
+            a.rows_mut(r, 3).copy_from(at);
+            let o = pos - at * mean;
+            for i in 0..3 {
+                offset[r + i] = o[i];
+                y[r + i] = v.target[i];
+                noise[(r + i, r + i)] = v.variance;
+            }
+        }
+        (a, offset, y, noise)
+    }
+}
+
+/// Where an iteration stands: the estimate, its linearisation, distances and objective.
+struct Iterate {
+    estimate: Gaussian,
+    lin: Linearisation,
+    distances: Vec<f64>,
+    cost: f64,
+}
+
+/// What a line search found.
+enum Step {
+    /// A lower objective: iterate on.
+    Better(Iterate),
+    /// Lower by no more than round-off: kept, and the last step.
+    Last(Iterate),
+    /// No step along the way lowers it.
+    None,
+}
+
+impl TaskProblem<'_> {
+    /// The Gauss–Newton step `next` from `at`, halved until the objective falls.
+    fn line_search(
+        &self,
+        at: &Iterate,
+        next: &Gaussian,
+        poses: &mut Vec<nalgebra::Isometry3<f64>>,
+    ) -> Result<Step, TaskError> {
+        let mut step = 1.0;
+        for _ in 0..BACKTRACKS {
+            let mean = &at.estimate.mean + (&next.mean - &at.estimate.mean) * step;
+            let lin = self.linearise(&mean, poses);
+            let cost = self.objective(&mean, &lin);
+            if cost < at.cost {
+                let relative = (at.cost - cost) / at.cost.max(f64::MIN_POSITIVE);
+                let better = Iterate {
+                    distances: self.distances(&lin),
+                    estimate: Gaussian::new(mean, next.cov.clone())?,
+                    lin,
+                    cost,
+                };
+                return Ok(match relative > 1e-12 {
+                    true => Step::Better(better),
+                    false => Step::Last(better),
+                });
+            }
+            step *= 0.5;
+        }
+        Ok(Step::None)
+    }
+}
+
 /// Conditions `prior` (over the latent x of `model`) on joint via-points and task-space ones.
 pub fn condition_task(
     model: &LatentModel<'_>,
@@ -176,42 +367,15 @@ pub fn condition_task(
     robot: &Robot,
     mapping: &[Option<usize>],
 ) -> Result<TaskConditioning, TaskError> {
-    for v in task_vias {
-        if !(0.0..=1.0).contains(&v.phase) {
-            return Err(TaskError::BadPhase(v.phase));
-        }
-        if !(v.variance.is_finite() && v.variance >= 0.0) {
-            return Err(TaskError::BadVariance(v.variance));
-        }
-        if v.link >= robot.links.len() {
-            return Err(TaskError::UnknownLink { index: v.link });
-        }
-    }
-    // the joint rows are linear: the same every iteration
-    let joint_obs = observe(model.basis, model.dofs, joint_vias)?;
-    let joint_a = &joint_obs.psi * model.map;
-    let joint_offset = &joint_obs.psi * model.offset;
-    let phis: Vec<Vec<f64>> = task_vias
-        .iter()
-        .map(|v| model.basis.eval(v.phase))
-        .collect();
-    let rows: Vec<DMatrix<f64>> = phis.iter().map(|p| model.joint_rows(p)).collect();
-    let (jr, tr) = (joint_a.nrows(), 3 * task_vias.len());
-    let k = prior.dim();
+    let problem = TaskProblem::new(model, prior, joint_vias, task_vias, robot, mapping)?;
     let mut poses = Vec::new();
-    // the link position and its linearisation at x, for every task via
-    let linearise = |x: &DVector<f64>, poses: &mut Vec<_>| {
-        let mut lin = Vec::with_capacity(task_vias.len());
-        for ((v, phi), dq) in task_vias.iter().zip(&phis).zip(&rows) {
-            let q = model.joints(robot, mapping, phi, x);
-            robot.forward_into(&q, poses);
-            let (pos, jac) = robot.position_jacobian_at(poses, v.link);
-            lin.push((pos, chain(&jac, dq, mapping)));
-        }
-        lin
-    };
-    let mut estimate = prior.condition(&joint_a, &joint_offset, &joint_obs.y, &joint_obs.noise)?;
-    let mut lin = linearise(&estimate.mean, &mut poses);
+    let estimate = prior.condition(
+        &problem.joint_a,
+        &problem.joint_offset,
+        &problem.joint_y,
+        &problem.joint_noise,
+    )?;
+    let lin = problem.linearise(&estimate.mean, &mut poses);
     for (v, (_, a)) in task_vias.iter().zip(&lin) {
         if a.iter().all(|&x| x == 0.0) {
             return Err(TaskError::NotDriven {
@@ -219,95 +383,47 @@ pub fn condition_task(
             });
         }
     }
-    let distances = |lin: &[(Vector3<f64>, DMatrix<f64>)]| -> Vec<f64> {
-        lin.iter()
-            .zip(task_vias)
-            .map(|((p, _), v)| (p - v.target).norm())
-            .collect()
+    let mut at = Iterate {
+        distances: problem.distances(&lin),
+        cost: problem.objective(&estimate.mean, &lin),
+        estimate,
+        lin,
     };
-    // the MAP objective: the prior's metric, the joint vias' and the targets' squared
-    // residuals over their variances
-    let metric = PriorMetric::new(prior)?;
-    let weight = |variance: f64| 1.0 / variance.max(MIN_VARIANCE);
-    let objective = |x: &DVector<f64>, lin: &[(Vector3<f64>, DMatrix<f64>)]| -> f64 {
-        let joints = &joint_a * x + &joint_offset - &joint_obs.y;
-        let joint_cost: f64 = (0..jr)
-            .map(|r| joints[r] * joints[r] * weight(joint_obs.noise[(r, r)]))
-            .sum();
-        let task_cost: f64 = lin
-            .iter()
-            .zip(task_vias)
-            .map(|((p, _), v)| (p - v.target).norm_squared() * weight(v.variance))
-            .sum();
-        metric.squared(x) + joint_cost + task_cost
-    };
-    let mut best = distances(&lin);
-    let mut cost = objective(&estimate.mean, &lin);
     let mut iterations = 0;
     if task_vias.is_empty() {
         return Ok(TaskConditioning {
-            distribution: estimate,
-            distances: best,
+            distribution: at.estimate,
+            distances: at.distances,
             positions: Vec::new(),
             reached: Vec::new(),
             iterations,
         });
     }
-    while iterations < MAX_ITERATIONS && best.iter().any(|&d| d > TOLERANCE) {
-        // stacked observation: joint rows, then x* = pos + A(x − μ) per task via
-        let mut a = DMatrix::zeros(jr + tr, k);
-        let mut offset = DVector::zeros(jr + tr);
-        let mut y = DVector::zeros(jr + tr);
-        let mut noise = DMatrix::zeros(jr + tr, jr + tr);
-        a.rows_mut(0, jr).copy_from(&joint_a);
-        offset.rows_mut(0, jr).copy_from(&joint_offset);
-        y.rows_mut(0, jr).copy_from(&joint_obs.y);
-        noise.view_mut((0, 0), (jr, jr)).copy_from(&joint_obs.noise);
-        for (t, (v, (pos, at))) in task_vias.iter().zip(&lin).enumerate() {
-            let r = jr + 3 * t;
-            a.rows_mut(r, 3).copy_from(at);
-            let o = pos - at * &estimate.mean;
-            for i in 0..3 {
-                offset[r + i] = o[i];
-                y[r + i] = v.target[i];
-                noise[(r + i, r + i)] = v.variance;
-            }
-        }
+    while iterations < MAX_ITERATIONS && at.distances.iter().any(|&d| d > TOLERANCE) {
+        let (a, offset, y, noise) = problem.stacked(&at.lin, &at.estimate.mean);
         let next = prior.condition(&a, &offset, &y, &noise)?;
         iterations += 1;
         // next.mean is the Gauss–Newton step on the MAP objective; far from the linearisation
-        // the full step can overshoot: halve it until the objective falls; none of the steps
-        // helping means no longer improving
-        let mut step = 1.0;
-        let mut improved = false;
-        for _ in 0..BACKTRACKS {
-            let mean = &estimate.mean + (&next.mean - &estimate.mean) * step;
-            let next_lin = linearise(&mean, &mut poses);
-            let next_cost = objective(&mean, &next_lin);
-            if next_cost < cost {
-                let relative = (cost - next_cost) / cost.max(f64::MIN_POSITIVE);
-                estimate = Gaussian::new(mean, next.cov.clone())?;
-                best = distances(&next_lin);
-                lin = next_lin;
-                cost = next_cost;
-                improved = relative > 1e-12;
+        // the full step can overshoot: the line search halves it until the objective falls
+        match problem.line_search(&at, &next, &mut poses)? {
+            Step::Better(better) => at = better,
+            Step::Last(last) => {
+                at = last;
                 break;
             }
-            step *= 0.5;
-        }
-        if !improved {
-            break;
+            Step::None => break,
         }
     }
     Ok(TaskConditioning {
-        distribution: estimate,
-        reached: best
+        distribution: at.estimate,
+        reached: at
+            .distances
             .iter()
             .zip(task_vias)
             .map(|(&d, v)| d <= v.tolerance())
             .collect(),
-        distances: best,
-        positions: lin.into_iter().map(|(p, _)| p).collect(),
+        distances: at.distances,
+        positions: at.lin.into_iter().map(|(p, _)| p).collect(),
         iterations,
     })
 }

@@ -208,7 +208,7 @@ fn every_trajectory_on_show_is_checked_at_the_editor_duration() {
         names.len(),
         outside + usize::from(mean_out) + usize::from(current_out)
     );
-    let warning = crate::app::files::limits_warning(&exported).unwrap();
+    let warning = crate::app::apply::limits_warning(&exported).unwrap();
     assert!(
         warning.contains(&format!("{} of 32 trajectories", names.len())),
         "{warning}"

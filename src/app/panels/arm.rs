@@ -9,13 +9,10 @@ use crate::app::action::Action;
 use crate::app::editor::Editor;
 use crate::app::theme;
 use crate::app::view3d::RobotPaint;
+use crate::app::view3d::handle::{HandleDrag, ViewFrame, paint_handle};
+use crate::app::view3d::scene::scene_paths;
+use crate::render::OrbitCamera;
 use crate::render::geometry::robot_bounds;
-use crate::render::{OrbitCamera, Polyline};
-
-use super::handle::{HandleDrag, ViewFrame, paint_handle, target_lines};
-
-/// Sample paths drawn in 3D (more would hide the arm).
-const SHOWN_SAMPLE_PATHS: usize = 20;
 
 /// The arm panel's own state: the camera (persisted; `None` until the user has a view of their
 /// own, then the robot is framed) and a framing asked for.
@@ -40,23 +37,6 @@ impl ArmPanel {
         let robot = editor.robot();
         let poses = robot.forward(&editor.robot_pose());
         self.frame_request = Some(robot_bounds(robot, &poses));
-    }
-
-    /// The end-effector paths the view draws (what a snapshot of it must show too).
-    pub fn paths(editor: &Editor) -> Vec<Polyline> {
-        let mut paths = Vec::with_capacity(1 + SHOWN_SAMPLE_PATHS);
-        paths.push(Polyline {
-            points: editor.ee_current().to_vec(),
-            color: theme::current_path(),
-        });
-        for p in editor.ee_samples().iter().take(SHOWN_SAMPLE_PATHS) {
-            paths.push(Polyline {
-                points: p.clone(),
-                color: theme::sample_path(),
-            });
-        }
-        paths.extend(target_lines(editor));
-        paths
     }
 
     /// Where the view was drawn last frame (maps world points to the screen).
@@ -162,7 +142,7 @@ impl ArmPanel {
             view_proj: view.view_proj,
             robot,
             poses,
-            paths: Self::paths(editor),
+            paths: scene_paths(editor),
         }
         .paint(ui, rect);
         paint_handle(ui, &view, editor, self.drag.is_some());

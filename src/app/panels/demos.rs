@@ -207,20 +207,7 @@ impl DemosPanel {
         rows: &[Option<&DemoRow>],
         actions: &mut Vec<Action>,
     ) {
-        let nc = editor.model().component_count();
-        ui.horizontal(|ui| {
-            ui.label("α map:");
-            for (axis, value) in [("x", &mut self.map_axes.0), ("y", &mut self.map_axes.1)] {
-                *value = (*value).min(nc.saturating_sub(1));
-                egui::ComboBox::new(("α map axis", axis), format!("on {axis}"))
-                    .selected_text(format!("α{}", *value + 1))
-                    .show_ui(ui, |ui| {
-                        for c in 0..nc {
-                            ui.selectable_value(value, c, format!("α{}", c + 1));
-                        }
-                    });
-            }
-        });
+        self.map_axes_ui(ui, editor.model().component_count());
         let (cx, cy) = self.map_axes;
         let at = |a: &nalgebra::DVector<f64>| {
             [
@@ -247,7 +234,6 @@ impl DemosPanel {
         }
         let current = at(&editor.alpha());
         let samples: Vec<[f64; 2]> = editor.sample_alphas().iter().map(at).collect();
-        let selected = editor.selected_demo();
         let response = Plot::new("α map")
             .data_aspect(1.0)
             .x_axis_label(format!("α{}", cx + 1))
@@ -261,42 +247,13 @@ impl DemosPanel {
                             .radius(3.0),
                     );
                 }
-                for (i, a) in alphas.iter().enumerate() {
-                    let p = at(a);
-                    let (color, filled) = match rows.get(i).copied().flatten() {
-                        Some(r) => match r.loo_nrmse {
-                            Some(e) => (theme::error_scale((e - lo) / (hi - lo).max(1e-300)), true),
-                            None => (theme::UNSCORED, true),
-                        },
-                        None => (theme::UNSCORED, false),
-                    };
-                    let name = editor
-                        .dataset()
-                        .and_then(|d| d.demos().get(i))
-                        .map_or(String::new(), |d| d.name().to_string());
-                    pu.points(
-                        Points::new(name.clone(), vec![p])
-                            .color(color)
-                            .filled(filled)
-                            .radius(4.0),
-                    );
-                    if rows.get(i).copied().flatten().is_some_and(|r| r.outlier) {
-                        pu.points(
-                            Points::new(format!("{name} (outlier)"), vec![p])
-                                .color(theme::OUTLIER)
-                                .filled(false)
-                                .radius(8.0),
-                        );
-                    }
-                    if selected == Some(i) {
-                        pu.points(
-                            Points::new(format!("{name} (selected)"), vec![p])
-                                .color(theme::SELECTED)
-                                .filled(false)
-                                .radius(11.0),
-                        );
-                    }
-                }
+                demo_points(
+                    pu,
+                    editor,
+                    rows,
+                    &alphas.iter().map(at).collect::<Vec<_>>(),
+                    (lo, hi),
+                );
                 pu.points(
                     Points::new("sliders' α", vec![current])
                         .color(theme::CURRENT)
@@ -308,25 +265,95 @@ impl DemosPanel {
         let (transform, clicked) = response.inner;
         self.map_transform = Some(transform);
         if clicked && let Some(pos) = ui.input(|i| i.pointer.interact_pos()) {
-            let nearest = alphas
-                .iter()
-                .enumerate()
-                .map(|(i, a)| {
-                    let [x, y] = at(a);
-                    (
-                        i,
-                        transform
-                            .position_from_point(&PlotPoint::new(x, y))
-                            .distance(pos),
-                    )
-                })
-                .min_by(|a, b| a.1.total_cmp(&b.1));
-            match nearest {
-                Some((i, d)) if d <= PICK_RADIUS => actions.push(Action::SelectDemo(Some(i))),
-                _ => actions.push(Action::SelectDemo(None)),
-            }
+            let points: Vec<[f64; 2]> = alphas.iter().map(at).collect();
+            let picked = nearest(&transform, &points, pos).filter(|&(_, d)| d <= PICK_RADIUS);
+            actions.push(Action::SelectDemo(picked.map(|(i, _)| i)));
         }
     }
+
+    /// The two components the α map shows, each a combo box (clamped to the components).
+    fn map_axes_ui(&mut self, ui: &mut egui::Ui, nc: usize) {
+        ui.horizontal(|ui| {
+            ui.label("α map:");
+            for (axis, value) in [("x", &mut self.map_axes.0), ("y", &mut self.map_axes.1)] {
+                *value = (*value).min(nc.saturating_sub(1));
+                egui::ComboBox::new(("α map axis", axis), format!("on {axis}"))
+                    .selected_text(format!("α{}", *value + 1))
+                    .show_ui(ui, |ui| {
+                        for c in 0..nc {
+                            ui.selectable_value(value, c, format!("α{}", c + 1));
+                        }
+                    });
+            }
+        });
+    }
+}
+
+/// Each demonstration's α at `points` in the map: coloured by its held-out error within
+/// `(lo, hi)`, hollow when left out, ringed when an outlier or selected.
+fn demo_points(
+    pu: &mut egui_plot::PlotUi<'_>,
+    editor: &Editor,
+    rows: &[Option<&DemoRow>],
+    points: &[[f64; 2]],
+    (lo, hi): (f64, f64),
+) {
+    let selected = editor.selected_demo();
+    for (i, &p) in points.iter().enumerate() {
+        let (color, filled) = match rows.get(i).copied().flatten() {
+            Some(r) => match r.loo_nrmse {
+                Some(e) => (theme::error_scale((e - lo) / (hi - lo).max(1e-300)), true),
+                None => (theme::UNSCORED, true),
+            },
+            None => (theme::UNSCORED, false),
+        };
+        let name = editor
+            .dataset()
+            .and_then(|d| d.demos().get(i))
+            .map_or(String::new(), |d| d.name().to_string());
+        pu.points(
+            Points::new(name.clone(), vec![p])
+                .color(color)
+                .filled(filled)
+                .radius(4.0),
+        );
+        if rows.get(i).copied().flatten().is_some_and(|r| r.outlier) {
+            pu.points(
+                Points::new(format!("{name} (outlier)"), vec![p])
+                    .color(theme::OUTLIER)
+                    .filled(false)
+                    .radius(8.0),
+            );
+        }
+        if selected == Some(i) {
+            pu.points(
+                Points::new(format!("{name} (selected)"), vec![p])
+                    .color(theme::SELECTED)
+                    .filled(false)
+                    .radius(11.0),
+            );
+        }
+    }
+}
+
+/// The point nearest to the screen position `pos`, with its distance in pixels.
+fn nearest(
+    transform: &PlotTransform,
+    points: &[[f64; 2]],
+    pos: egui::Pos2,
+) -> Option<(usize, f32)> {
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, &[x, y])| {
+            (
+                i,
+                transform
+                    .position_from_point(&PlotPoint::new(x, y))
+                    .distance(pos),
+            )
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
 /// Progress of the held-out errors, or why there are no scores.

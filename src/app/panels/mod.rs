@@ -9,7 +9,6 @@ pub mod data;
 pub mod demos;
 pub mod export;
 pub mod fit;
-pub mod handle;
 pub mod menu;
 pub mod playback;
 pub mod robot;

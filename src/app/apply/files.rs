@@ -1,0 +1,304 @@
+//! Files in and out of the editor, the same way natively and in a browser: whatever arrives — a
+//! dialog's pick, a drop, bytes from the web — becomes [`Picked`] files, sorted by kind
+//! (demonstrations, a saved model, a URDF with its meshes); exports go through `save_text`. These
+//! are the file actions' handlers: a bad file is an error for [`PrimosApp::apply`] to show, and
+//! the session stays as it was.
+
+use crate::app::PrimosApp;
+use crate::app::action::{ExportKind, FileKind, Picked};
+use crate::app::editor::Editor;
+use crate::app::error::{AppError, Feedback, Outcome};
+#[cfg(not(target_arch = "wasm32"))]
+use crate::app::platform::dialogs;
+use crate::app::robot_ref::{EmbeddedRobot, PickedThenDisk, RobotRef};
+use crate::io::Source;
+use crate::robot::MemoryMeshes;
+
+/// Mesh extensions a robot pick may carry.
+const MESH_EXTENSIONS: [&str; 3] = ["stl", "dae", "obj"];
+
+impl PrimosApp {
+    /// Loads what the user gave: a URDF (with any meshes picked alongside), a saved model, or
+    /// demonstration files.
+    pub(crate) fn open_files(&mut self, files: Vec<Picked>) -> Outcome {
+        if files.is_empty() {
+            return Ok(Feedback::Quiet);
+        }
+        if let Some(urdf) = files
+            .iter()
+            .position(|f| matches!(f.extension().as_str(), "urdf" | "xacro"))
+        {
+            return self.open_robot(&files, urdf);
+        }
+        // a session embeds a model or demonstrations: recognise it first
+        if files.len() == 1 && crate::io::session::is_session(&files[0].bytes) {
+            let dir = files[0].path.as_deref().and_then(std::path::Path::parent);
+            return self.open_session(&files[0].name, &files[0].bytes, dir);
+        }
+        if files.len() == 1 && files[0].is_model() {
+            return self.load_model(&files[0].name, &files[0].bytes);
+        }
+        if let Some(f) = files
+            .iter()
+            .find(|f| MESH_EXTENSIONS.contains(&f.extension().as_str()))
+        {
+            return Err(AppError::LoneMesh {
+                file: f.name.clone(),
+            });
+        }
+        let sources: Vec<Source> = files
+            .into_iter()
+            .map(|f| Source {
+                file: f.name,
+                bytes: f.bytes,
+            })
+            .collect();
+        self.load_sources(&sources)
+    }
+
+    /// Replaces the demonstrations (keeps the session when the files are bad).
+    fn load_sources(&mut self, sources: &[Source]) -> Outcome {
+        let dataset = crate::io::demos::dataset_from_every_source(sources).map_err(|errors| {
+            AppError::Files {
+                total: sources.len(),
+                errors,
+            }
+        })?;
+        let name = match sources {
+            [one] => one.file.clone(),
+            many => format!("{} files", many.len()),
+        };
+        let editor = Editor::new(
+            dataset,
+            name,
+            self.editor.robot().clone(),
+            self.fit_settings(),
+        )
+        .map_err(AppError::Fit)?;
+        self.install_editor(editor);
+        Ok(Feedback::Clear)
+    }
+
+    fn open_robot(&mut self, files: &[Picked], urdf: usize) -> Outcome {
+        let file = &files[urdf];
+        let mut meshes = MemoryMeshes::default();
+        for f in files
+            .iter()
+            .filter(|f| MESH_EXTENSIONS.contains(&f.extension().as_str()))
+        {
+            meshes
+                .files
+                .insert(f.file_name().to_string(), f.bytes.clone());
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        let disk = file.path.as_ref().map(|path| {
+            let dir = path.parent().unwrap_or(std::path::Path::new(""));
+            crate::robot::FileMeshes::new(dir, &self.state.robot.package_paths())
+        });
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(path) = &file.path
+            && meshes.files.is_empty()
+        {
+            // on disk alone: package:// and relative paths resolve around the file
+            let package_paths = self.state.robot.package_paths();
+            let loaded = crate::robot::load_urdf_found(path, &package_paths)?;
+            let source = RobotRef::urdf(path, &package_paths);
+            return Ok(self.install_loaded(loaded, source));
+        }
+        let text = std::str::from_utf8(&file.bytes).map_err(|_| AppError::NotText {
+            file: file.name.clone(),
+        })?;
+        // meshes picked together first, then (natively) what the URDF's folder and the package
+        // paths hold; the session embeds every mesh read
+        let source = PickedThenDisk {
+            picked: &meshes,
+            #[cfg(not(target_arch = "wasm32"))]
+            disk: disk.as_ref().map(|d| d as &dyn crate::robot::MeshSource),
+            #[cfg(target_arch = "wasm32")]
+            disk: None,
+        };
+        let (robot, warnings, mut embedded) = EmbeddedRobot::load(&file.name, text, &source)?;
+        embedded.name = file.file_name().to_string();
+        Ok(self.install_robot(robot, &warnings, RobotRef::Embedded(embedded)))
+    }
+
+    /// Replaces the session by a saved model (SPEC model file); keeps it when the file is bad.
+    fn load_model(&mut self, name: &str, bytes: &[u8]) -> Outcome {
+        let model = crate::io::parse_model(name, bytes)?;
+        let editor = Editor::from_model(model, name.to_string(), self.editor.robot().clone())
+            .map_err(|source| AppError::Model {
+                file: name.to_string(),
+                source,
+            })?;
+        self.install_editor(editor);
+        Ok(Feedback::Clear)
+    }
+
+    /// Files or folders on disk: folders expand to their CSV/JSON files (SPEC §1).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(crate) fn open_paths(&mut self, paths: &[std::path::PathBuf]) -> Outcome {
+        let expanded = crate::io::files::expand_paths(paths)?;
+        let files = expanded
+            .into_iter()
+            .map(|path| {
+                let source = crate::io::files::read_source(&path)?;
+                Ok(Picked {
+                    name: source.file,
+                    path: Some(path),
+                    bytes: source.bytes,
+                })
+            })
+            .collect::<Result<Vec<_>, AppError>>()?;
+        self.open_files(files)
+    }
+
+    /// A URDF on disk, with folders for its `package://` meshes.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(crate) fn open_robot_file(
+        &mut self,
+        urdf: &std::path::Path,
+        package_paths: &[std::path::PathBuf],
+    ) -> Outcome {
+        let loaded = crate::robot::load_urdf_found(urdf, package_paths)?;
+        let source = RobotRef::urdf(urdf, package_paths);
+        Ok(self.install_loaded(loaded, source))
+    }
+
+    /// Asks for files of a kind and loads them: at once natively, through the inbox on the web.
+    pub(crate) fn pick_files(&mut self, kind: FileKind) -> Outcome {
+        let (what, extensions) = kind.filter();
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            match dialogs::pick_files(what, extensions) {
+                Some(paths) => self.open_paths(&paths),
+                None => Ok(Feedback::Quiet),
+            }
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let inbox = self.inbox.clone();
+            let ctx = self.ctx.clone();
+            let dialog = rfd::AsyncFileDialog::new().add_filter(what, extensions);
+            wasm_bindgen_futures::spawn_local(async move {
+                if let Some(handles) = dialog.pick_files().await {
+                    let mut files = Vec::with_capacity(handles.len());
+                    for h in handles {
+                        files.push(Picked::from_bytes(h.file_name(), h.read().await));
+                    }
+                    crate::app::platform::web::deliver(
+                        &inbox,
+                        ctx.as_ref(),
+                        crate::app::action::Action::OpenFiles(files),
+                    );
+                }
+            });
+            Ok(Feedback::Quiet)
+        }
+    }
+
+    /// Asks for a folder of demonstrations (native).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(crate) fn pick_folder(&mut self) -> Outcome {
+        match dialogs::pick_folder() {
+            Some(dir) => self.open_paths(&[dir]),
+            None => Ok(Feedback::Quiet),
+        }
+    }
+
+    /// Saves a binary export: a save dialog natively, a download of type `mime` in a browser.
+    pub(crate) fn save_bytes(&mut self, default_name: &str, bytes: &[u8], mime: &str) -> Outcome {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let _ = mime;
+            if let Some(path) = dialogs::save_file(default_name, None) {
+                crate::io::files::write_bytes(&path, bytes)?;
+            }
+            Ok(Feedback::Quiet)
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            crate::app::platform::web::download(default_name, bytes, mime).map_err(|reason| {
+                AppError::Download {
+                    file: default_name.to_string(),
+                    reason,
+                }
+            })?;
+            Ok(Feedback::Quiet)
+        }
+    }
+
+    /// Saves the session: natively where the user picks (URDF paths then relative to that
+    /// folder where they can be), a download in the browser.
+    pub(crate) fn save_session(&mut self) -> Outcome {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            if let Some(path) = dialogs::save_file("session.json", Some(FileKind::Session)) {
+                let text = self.session_text_in(path.parent())?;
+                crate::io::files::write_text(&path, &text)?;
+            }
+            Ok(Feedback::Quiet)
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let text = self.session_text()?;
+            self.save_text("session.json", text)
+        }
+    }
+
+    /// Saves a text export: a save dialog natively, a download in the browser.
+    pub(crate) fn save_text(&mut self, default_name: &str, text: String) -> Outcome {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            if let Some(path) = dialogs::save_file(default_name, None) {
+                crate::io::files::write_text(&path, &text)?;
+            }
+            Ok(Feedback::Quiet)
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            self.save_bytes(default_name, text.as_bytes(), "application/json")
+        }
+    }
+}
+
+impl PrimosApp {
+    /// Writes one export (SPEC §9) where the user picks; warns (does not refuse) when exported
+    /// trajectories leave the robot's limits.
+    pub(crate) fn export(&mut self, kind: ExportKind) -> Outcome {
+        let (steps, duration) = (self.state.export.steps, self.editor.duration());
+        let mut warning = None;
+        let (file, text) = match kind {
+            ExportKind::Trajectories => {
+                let trajectories = self.editor.export_trajectories(steps, duration)?;
+                warning = limits_warning(&trajectories);
+                (
+                    "trajectories.json",
+                    crate::io::trajectories_to_json(&trajectories)?,
+                )
+            }
+            ExportKind::EndEffector => (
+                "end_effector.json",
+                crate::io::end_effector_to_json(
+                    &self.editor.export_end_effector(steps, duration)?,
+                )?,
+            ),
+            ExportKind::Model => ("model.json", crate::io::model_to_json(self.editor.model())?),
+        };
+        let saved = self.save_text(file, text)?;
+        Ok(warning.map_or(saved, Feedback::Notice))
+    }
+}
+
+/// What an export of `t` should tell the user about the robot's limits (`None`: all within).
+pub fn limits_warning(t: &crate::io::Trajectories) -> Option<String> {
+    let outside = t.outside_limits();
+    (!outside.is_empty()).then(|| {
+        format!(
+            "{} of {} trajectories of this export leave a joint limit of the robot ({}): the \
+             file's \"limits\" say where",
+            outside.len(),
+            t.trajectories.len(),
+            outside.join(", ")
+        )
+    })
+}

@@ -1,0 +1,28 @@
+//! What the 3D view draws besides the robot, in one place for the view, its snapshots and the
+//! recordings alike: the end-effector path of the current trajectory, those of the first
+//! samples, and the task-space targets.
+
+use crate::app::editor::Editor;
+use crate::app::theme;
+use crate::app::view3d::handle::target_lines;
+use crate::render::Polyline;
+
+/// Sample paths drawn in 3D (more would hide the arm).
+pub const SHOWN_SAMPLE_PATHS: usize = 20;
+
+/// The end-effector paths the view draws (what a snapshot or a recording of it shows too).
+pub fn scene_paths(editor: &Editor) -> Vec<Polyline> {
+    let mut paths = Vec::with_capacity(1 + SHOWN_SAMPLE_PATHS);
+    paths.push(Polyline {
+        points: editor.ee_current().to_vec(),
+        color: theme::current_path(),
+    });
+    for p in editor.ee_samples().iter().take(SHOWN_SAMPLE_PATHS) {
+        paths.push(Polyline {
+            points: p.clone(),
+            color: theme::sample_path(),
+        });
+    }
+    paths.extend(target_lines(editor));
+    paths
+}

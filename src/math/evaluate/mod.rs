@@ -1,0 +1,12 @@
+//! Measuring a model: the NRMSE (SPEC §7), leave-one-out, the subspace bound, the demonstration
+//! inspector, envelopes, the paper's comparison (SPEC §8 `eval`) and the variance-band figures.
+
+pub mod analysis;
+pub mod bands;
+pub mod bound;
+pub mod envelope;
+pub mod evaluation;
+pub mod inspect;
+pub mod loo;
+pub mod nrmse;
+pub mod per_dof;

@@ -1,0 +1,464 @@
+//! Session files: what the editor saves it reopens — the same editable state, the same
+//! trajectories bit for bit — with demonstrations, with a model alone, with a URDF by path; a
+//! newer or damaged file is reported and the session stays.
+
+use crate::common::editor::harness;
+use eframe::egui;
+use egui_kittest::kittest::Queryable;
+use nalgebra::Vector3;
+use primos::app::action::Picked;
+use primos::app::{Action, PrimosApp};
+
+fn open(h: &mut egui_kittest::Harness<'_, PrimosApp>, name: &str, text: &str) {
+    h.state_mut()
+        .apply(Action::OpenFiles(vec![Picked::from_bytes(
+            name,
+            text.as_bytes().to_vec(),
+        )]));
+}
+
+/// Edits of every kind.
+fn edit(app: &mut PrimosApp) {
+    for action in [
+        Action::SetSlider {
+            component: 0,
+            value: 1.2,
+        },
+        Action::AddVia {
+            dof: 3,
+            phase: 0.4,
+            value: -1.9,
+        },
+        Action::DrawSamples {
+            count: 6,
+            seed: Some(4),
+        },
+        Action::SetDuration(6.0),
+        Action::SetUsed {
+            demo: 2,
+            used: false,
+        },
+        Action::SetPhase(0.3),
+    ] {
+        app.apply(action);
+    }
+    let target = app.editor().handle_position().unwrap() + Vector3::new(0.0, 0.01, 0.0);
+    app.apply(Action::PlaceTaskVia {
+        phase: 0.3,
+        target: target.into(),
+    });
+    assert_eq!(app.message(), None);
+}
+
+#[test]
+fn a_saved_session_reopens_bit_for_bit() {
+    let mut h = harness();
+    edit(h.state_mut());
+    let app = h.state();
+    let text = app.session_text().unwrap();
+    assert!(text.contains("\"format\": \"primos.session\""));
+    let (state, q, samples) = (
+        app.editor().edit_state(),
+        app.editor().current().clone(),
+        app.editor().samples().to_vec(),
+    );
+    let camera = app.state().arm.camera;
+    let mut other = harness();
+    open(&mut other, "session.json", &text);
+    let app = other.state();
+    assert_eq!(app.message(), None);
+    assert_eq!(app.editor().edit_state(), state);
+    assert_eq!(app.editor().current(), &q);
+    assert_eq!(app.editor().samples(), &samples[..]);
+    assert_eq!(app.editor().phase(), 0.3);
+    assert_eq!(app.state().arm.camera, camera);
+    assert_eq!(app.editor().dataset_name(), "built-in pouring set");
+    // and saved again, the same text
+    assert_eq!(app.session_text().unwrap(), text);
+}
+
+#[test]
+fn a_model_session_and_a_robot_by_path_reopen() {
+    let mut h = harness();
+    let model = primos::io::model_to_json(h.state().editor().model()).unwrap();
+    open(&mut h, "model.json", &model);
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/panda_primitive.urdf");
+    h.state_mut().apply(Action::OpenRobotFile {
+        urdf: urdf.into(),
+        package_paths: Vec::new(),
+    });
+    h.state_mut().apply(Action::SetSlider {
+        component: 1,
+        value: -0.7,
+    });
+    assert!(h.state().editor().dataset().is_none());
+    let text = h.state().session_text().unwrap();
+    assert!(text.contains("panda_primitive.urdf"));
+    let mut other = harness();
+    open(&mut other, "session.json", &text);
+    let app = other.state();
+    assert_eq!(app.message(), None);
+    assert!(app.editor().dataset().is_none());
+    assert_eq!(app.editor().edit_state(), h.state().editor().edit_state());
+    assert_eq!(app.editor().current(), h.state().editor().current());
+}
+
+/// A binary STL of one triangle (not UTF-8: the embedding must carry bytes).
+fn binary_stl(size: f32) -> Vec<u8> {
+    let mut b = vec![0xFFu8; 80];
+    b.extend(1u32.to_le_bytes());
+    for v in [
+        0.0, 0.0, 1.0, 0.0, 0.0, 0.0, size, 0.0, 0.0, 0.0, size, 0.0f32,
+    ] {
+        b.extend(v.to_le_bytes());
+    }
+    b.extend([0, 0]);
+    b
+}
+
+const MESHED_ARM: &str = r#"<robot name="meshed"><link name="base">
+    <visual><geometry><mesh filename="package://arm/meshes/base.stl"/></geometry></visual></link>
+  <link name="tip"><visual><geometry><mesh filename="package://arm/meshes/tip.stl"/></geometry></visual></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="tip"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="2"/></joint>
+</robot>"#;
+
+#[test]
+fn a_robot_picked_as_files_is_embedded_and_reopens_anywhere() {
+    let mut h = harness();
+    let (base, tip) = (binary_stl(0.2), binary_stl(0.05));
+    h.state_mut().apply(Action::OpenFiles(vec![
+        Picked::from_bytes("arm.urdf", MESHED_ARM.as_bytes().to_vec()),
+        Picked::from_bytes("base.stl", base.clone()),
+        Picked::from_bytes("tip.stl", tip.clone()),
+        Picked::from_bytes("unused.stl", binary_stl(9.0)),
+    ]));
+    assert_eq!(h.state().message(), None);
+    assert_eq!(h.state().editor().robot().name, "meshed");
+    edit_sliders(h.state_mut());
+    let text = h.state().session_text().unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let embedded = &doc["robot"]["embedded"];
+    assert_eq!(embedded["name"], "arm.urdf");
+    assert_eq!(embedded["urdf"], MESHED_ARM);
+    // the meshes the URDF used, as base64 of their bytes (decoded here by hand)
+    let meshes = embedded["meshes"].as_object().unwrap();
+    assert_eq!(meshes.len(), 2, "{meshes:?}");
+    assert_eq!(decode_base64(meshes["base.stl"].as_str().unwrap()), base);
+    assert_eq!(decode_base64(meshes["tip.stl"].as_str().unwrap()), tip);
+    let mut other = harness();
+    open(&mut other, "session.json", &text);
+    let app = other.state();
+    assert_eq!(app.message(), None);
+    let (a, b) = (app.editor().robot(), h.state().editor().robot());
+    assert_eq!(a.name, "meshed");
+    for (la, lb) in a.links.iter().zip(&b.links) {
+        assert_eq!(bounds(la), bounds(lb));
+        assert!(bounds(la).is_some(), "{} has its mesh", la.name);
+    }
+    assert_eq!(app.editor().edit_state(), h.state().editor().edit_state());
+    assert_eq!(app.editor().current(), h.state().editor().current());
+    // a damaged embedding is an error naming the session, which stays
+    let bad = text.replacen(meshes["tip.stl"].as_str().unwrap(), "not*base64", 1);
+    open(&mut other, "bad.json", &bad);
+    let msg = other.state().message().unwrap().to_string();
+    assert!(msg.contains("bad.json") && msg.contains("base64"), "{msg}");
+    assert_eq!(other.state().editor().robot().name, "meshed");
+}
+
+fn edit_sliders(app: &mut PrimosApp) {
+    app.apply(Action::SetSlider {
+        component: 0,
+        value: 0.8,
+    });
+}
+
+fn bounds(link: &primos::robot::Link) -> Option<([f32; 3], [f32; 3])> {
+    link.visuals.iter().find_map(|v| match &v.shape {
+        primos::robot::Shape::Mesh { mesh: Some(m), .. } => m.bounds(),
+        _ => None,
+    })
+}
+
+/// RFC 4648 base64, decoded independently of the crate the editor uses.
+fn decode_base64(text: &str) -> Vec<u8> {
+    const ALPHABET: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = Vec::new();
+    let (mut acc, mut bits) = (0u32, 0);
+    for c in text.bytes().take_while(|&c| c != b'=') {
+        let v = ALPHABET.iter().position(|&a| a == c).unwrap() as u32;
+        acc = (acc << 6) | v;
+        bits += 6;
+        if bits >= 8 {
+            bits -= 8;
+            out.push((acc >> bits) as u8);
+            acc &= (1 << bits) - 1;
+        }
+    }
+    out
+}
+
+#[test]
+fn a_robot_by_path_is_saved_relative_to_the_session_and_moves_with_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let lab = tmp.path().join("lab");
+    std::fs::create_dir_all(lab.join("robots")).unwrap();
+    std::fs::create_dir_all(lab.join("sessions")).unwrap();
+    let urdf = lab.join("robots/arm.urdf");
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/assets/panda_primitive.urdf"),
+        &urdf,
+    )
+    .unwrap();
+    let mut h = harness();
+    h.state_mut().apply(Action::OpenPaths(vec![urdf.clone()]));
+    assert_eq!(h.state().message(), None);
+    edit_sliders(h.state_mut());
+    // as given when no folder is known; relative to the session's folder when saved there
+    let absolute = h.state().session_text().unwrap();
+    assert!(absolute.contains(&format!("{:?}", urdf.display().to_string())));
+    let text = h
+        .state()
+        .session_text_in(Some(&lab.join("sessions")))
+        .unwrap();
+    assert!(text.contains("\"urdf\": \"../robots/arm.urdf\""), "{text}");
+    std::fs::write(lab.join("sessions/s.json"), &text).unwrap();
+    // the lab moves: the session still finds its robot
+    let moved = tmp.path().join("moved");
+    std::fs::rename(&lab, &moved).unwrap();
+    let mut other = harness();
+    other
+        .state_mut()
+        .apply(Action::OpenPaths(vec![moved.join("sessions/s.json")]));
+    let app = other.state();
+    assert_eq!(app.message(), None);
+    assert_eq!(app.editor().robot().name, h.state().editor().robot().name);
+    assert_eq!(app.editor().current(), h.state().editor().current());
+    // saved again somewhere else, the path is relative to the new place (not the old one)
+    let deeper = moved.join("runs/today");
+    std::fs::create_dir_all(&deeper).unwrap();
+    let again = app.session_text_in(Some(&deeper)).unwrap();
+    assert!(
+        again.contains("\"urdf\": \"../../robots/arm.urdf\""),
+        "{again}"
+    );
+    // opened from elsewhere (no folder), the relative path is not found: the data and edits
+    // open on the built-in Panda, and the message says why
+    let mut third = harness();
+    open(&mut third, "s.json", &text);
+    let msg = third.state().message().unwrap().to_string();
+    assert!(
+        msg.contains("arm.urdf") && msg.contains("built-in Panda"),
+        "{msg}"
+    );
+    assert_eq!(
+        third.state().editor().edit_state(),
+        h.state().editor().edit_state()
+    );
+    // a relative path with nothing in common with the session's folder is saved absolute
+    let given = primos::app::robot_ref::RobotRef::Urdf {
+        urdf: "robots/arm.urdf".into(),
+        package_paths: vec![],
+    };
+    let primos::app::robot_ref::RobotRef::Urdf { urdf, .. } =
+        given.relative_to(std::path::Path::new("/"))
+    else {
+        panic!()
+    };
+    assert!(std::path::Path::new(&urdf).is_absolute(), "{urdf}");
+}
+
+#[test]
+fn newer_or_damaged_sessions_are_reported_and_the_session_stays() {
+    let mut h = harness();
+    edit(h.state_mut());
+    let text = h.state().session_text().unwrap();
+    let mut other = harness();
+    other.state_mut().apply(Action::SetSlider {
+        component: 2,
+        value: 0.5,
+    });
+    let before = other.state().editor().edit_state();
+    let newer = text.replacen("\"version\": 1", "\"version\": 2", 1);
+    open(&mut other, "newer.json", &newer);
+    let msg = other.state().message().unwrap().to_string();
+    assert!(msg.contains("newer") && msg.contains("newer.json"), "{msg}");
+    assert_eq!(other.state().editor().edit_state(), before);
+    let cut = &text[..text.len() / 2];
+    open(&mut other, "cut.json", cut);
+    let msg = other.state().message().unwrap().to_string();
+    assert!(msg.contains("cut.json") && msg.contains("line"), "{msg}");
+    assert_eq!(other.state().editor().edit_state(), before);
+}
+
+#[test]
+fn the_command_line_takes_a_session_as_data_and_as_a_model() {
+    use crate::common::{primos, stderr};
+    let mut h = harness();
+    edit(h.state_mut());
+    let dir = tempfile::tempdir().unwrap();
+    let session = dir.path().join("s.json");
+    std::fs::write(&session, h.state().session_text().unwrap()).unwrap();
+    let s = session.to_str().unwrap();
+    // as data: the demonstrations the session's fit used (one of the 16 was left out)
+    let out = primos(&["eval", s]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let eval: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(eval["demos"], 15);
+    // as a model: its data fitted with its settings — the editor's model
+    let t = dir.path().join("t.json");
+    let out = primos(&["sample", s, "--steps", "11", "-o", t.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let file = primos::io::parse_trajectories("t.json", &std::fs::read(&t).unwrap()).unwrap();
+    let m = h.state().editor().model();
+    let phases: Vec<f64> = (0..11).map(|k| k as f64 / 10.0).collect();
+    let mean = m.weights(&m.alpha_distribution().mean).unwrap();
+    let want = m.synthesizer(&phases).trajectory(&mean).unwrap();
+    let got = &file.trajectories[0].q;
+    assert!(
+        (got - &want).abs().max() < 1e-9,
+        "{}",
+        (got - &want).abs().max()
+    );
+}
+
+/// The example session `dist/` ships (`web/examples/`): the built-in pouring set with one
+/// via-point, as the editor saves it.
+fn example_session() -> String {
+    let mut h = harness();
+    let app = h.state_mut();
+    let q = app.editor().current();
+    let (dof, phase) = (1, 0.6);
+    let k = (phase * (q.nrows() - 1) as f64).round() as usize;
+    let value = ((q[(k, dof)] + 0.3) * 100.0).round() / 100.0;
+    app.apply(Action::AddVia { dof, phase, value });
+    app.apply(Action::SetPhase(phase));
+    assert_eq!(app.message(), None);
+    app.session_text().unwrap()
+}
+
+const EXAMPLE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/web/examples/pouring.session.json"
+);
+
+#[test]
+fn the_example_session_is_what_the_editor_saves() {
+    let text = example_session();
+    if std::env::var_os("PRIMOS_BLESS").is_some() {
+        std::fs::write(EXAMPLE, &text).unwrap();
+    }
+    let shipped = std::fs::read_to_string(EXAMPLE).unwrap();
+    assert!(
+        shipped == text,
+        "web/examples/pouring.session.json is not what the editor saves now: \
+         PRIMOS_BLESS=1 cargo test --test it session:: rewrites it"
+    );
+}
+
+#[test]
+fn the_example_session_opens_from_the_menu() {
+    let mut h = harness();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label_contains("Example session").click();
+    h.run();
+    let app = h.state();
+    assert_eq!(app.message(), None);
+    assert_eq!(app.editor().dataset_name(), "built-in pouring set");
+    assert_eq!(app.editor().vias().len(), 1);
+    assert_eq!(app.editor().phase(), 0.6);
+    // natively it comes from the binary, not from a link
+    assert_eq!(app.link(), None);
+}
+
+#[test]
+fn a_session_from_a_link_keeps_the_link_and_a_failed_fetch_says_its_status() {
+    use primos::app::action::Fetched;
+    let mut h = harness();
+    let link = "http://lab.example/primos/index.html?open=runs%2Fs.json";
+    h.state_mut().apply(Action::OpenFetched(Fetched {
+        link: link.into(),
+        url: "http://lab.example/primos/runs/s.json".into(),
+        result: Ok(example_session().into_bytes()),
+    }));
+    assert_eq!(h.state().message(), None);
+    assert_eq!(h.state().editor().vias().len(), 1);
+    assert_eq!(h.state().link(), Some(link));
+    // File → Copy link puts it on the clipboard and says so
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Copy link").click();
+    h.step();
+    let copied = h
+        .output()
+        .platform_output
+        .commands
+        .iter()
+        .any(|c| matches!(c, egui::OutputCommand::CopyText(t) if t == link));
+    assert!(copied, "{:?}", h.output().platform_output.commands);
+    assert!(h.state().message().unwrap().contains(link));
+    h.run();
+    // a missing file: its URL and status, and the session stays
+    let before = h.state().editor().edit_state();
+    h.state_mut().apply(Action::OpenFetched(Fetched {
+        link: "http://lab.example/primos/index.html?open=gone.json".into(),
+        url: "http://lab.example/primos/gone.json".into(),
+        result: Err("HTTP 404 Not Found".into()),
+    }));
+    let msg = h.state().message().unwrap().to_string();
+    assert_eq!(
+        msg,
+        "could not open http://lab.example/primos/gone.json: HTTP 404 Not Found"
+    );
+    assert_eq!(h.state().editor().edit_state(), before);
+    assert_eq!(h.state().link(), Some(link));
+    // other data: no link any more, and Copy link says why
+    h.state_mut().apply(Action::LoadBuiltinSet);
+    assert_eq!(h.state().link(), None);
+    h.state_mut().apply(Action::CopyLink);
+    assert!(
+        h.state()
+            .message()
+            .unwrap()
+            .contains("not opened from a link")
+    );
+}
+
+#[test]
+fn a_session_with_settings_no_fit_takes_or_a_flag_per_demonstration_off_is_refused_naming_it() {
+    let text = std::fs::read_to_string(EXAMPLE).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert!(primos::io::session::parse_session_data("s.json", text.as_bytes()).is_ok());
+    let refused = |doc: &serde_json::Value| {
+        let pretty = serde_json::to_string_pretty(doc).unwrap();
+        primos::io::session::parse_session_data("s.json", pretty.as_bytes())
+            .unwrap_err()
+            .to_string()
+    };
+    let used = doc["state"]["used"].as_array().unwrap().len();
+    doc["state"]["used"].as_array_mut().unwrap().pop();
+    let e = refused(&doc);
+    assert!(
+        e.starts_with("s.json: line ")
+            && e.contains(&format!(
+                "\"state.used (one per demonstration)\" has {} value(s) but {used} are expected",
+                used - 1
+            )),
+        "{e}"
+    );
+    doc["state"]["used"]
+        .as_array_mut()
+        .unwrap()
+        .push(true.into());
+    doc["state"]["settings"]["basis"] = 0.into();
+    let e = refused(&doc);
+    assert!(
+        e.starts_with("s.json: line ")
+            && e.contains("the number of basis functions must be at least 1 (got 0)"),
+        "{e}"
+    );
+    doc["state"]["settings"]["basis"] = 20.into();
+    doc["state"]["settings"]["ridge"] = (-1.0).into();
+    assert!(refused(&doc).contains("ridge"), "{}", refused(&doc));
+}
