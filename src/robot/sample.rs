@@ -212,6 +212,9 @@ fn task_via_reports(
     via_ee
 }
 
+/// Latents with the names of the trajectories they make.
+type NamedAlphas = Vec<(String, nalgebra::DVector<f64>)>;
+
 /// The draws within the limits, named, with the sampling report; none is an error naming the
 /// closest draw, fewer than `count` a warning.
 fn accepted_draws(
@@ -220,7 +223,7 @@ fn accepted_draws(
     model: &ProPrimos,
     doubts: &[String],
     warnings: &mut Vec<String>,
-) -> Result<(Vec<(String, nalgebra::DVector<f64>)>, SamplingReport), SampleError> {
+) -> Result<(NamedAlphas, SamplingReport), SampleError> {
     if draws.accepted.is_empty() {
         return Err(SampleError::NoneWithinLimits {
             attempts: draws.attempts,

@@ -77,6 +77,10 @@ fn via_points_pull_the_trajectory_and_follow_a_drag() {
 #[test]
 fn export_reads_back_with_the_same_numbers() {
     let mut h = harness();
+    // at the model's own duration the export's time stamps are the editor's grid (the
+    // built-in example opens slower, at a duration its mean keeps within the limits)
+    let recorded = h.state().editor().model().duration();
+    h.state_mut().editor_mut().set_duration(recorded);
     h.state_mut().editor_mut().set_slider(1, -1.0).unwrap();
     h.state_mut().editor_mut().draw_samples(3, 5).unwrap();
     let app = h.state();

@@ -68,6 +68,9 @@ pub const STEPS: usize = 200;
 /// Shortest and longest duration of the movement (time modulation), seconds.
 pub const DURATION_RANGE: std::ops::RangeInclusive<f64> = 0.1..=600.0;
 
+/// The steps of a duration the editor picks by itself (seconds).
+pub const DURATION_STEP: f64 = 0.5;
+
 /// A number no other state of any editor has had: what caches key on to know that the
 /// demonstrations or the samples they drew have changed.
 pub(crate) fn fresh_revision() -> u64 {
@@ -148,10 +151,32 @@ pub struct Editor {
 }
 
 impl Editor {
-    /// The editor on the built-in pouring set and a robot.
+    /// The editor on the built-in pouring set and a robot, at a duration the mean movement
+    /// can keep: the recorded pourings tilt the wrist quickly (at their own 4 s, the mean
+    /// moves panda_joint7 at 1.35× its velocity limit), and the first movement a user sees
+    /// should be one the robot can play.
     pub fn builtin(robot: Arc<Robot>, settings: FitSettings) -> Result<Self, MathError> {
         let dataset = pouring_dataset(POURING_DEMOS)?;
-        Self::new(dataset, "built-in pouring set".into(), robot, settings)
+        let mut editor = Self::new(dataset, "built-in pouring set".into(), robot, settings)?;
+        editor.set_duration(editor.feasible_duration());
+        Ok(editor)
+    }
+
+    /// The shortest duration, from the current one up in steps of [`DURATION_STEP`], at which
+    /// the current movement keeps within every velocity limit of the robot (its velocities
+    /// scale with 1/duration); the current duration when it already does, or when it leaves a
+    /// position range (no duration mends that).
+    pub fn feasible_duration(&self) -> f64 {
+        let report = self.current_limits();
+        let Some(fastest) = report.fastest() else {
+            return self.duration;
+        };
+        if !report.position.is_empty() {
+            return self.duration;
+        }
+        let needed = self.duration * fastest.ratio();
+        let stepped = (needed / DURATION_STEP).ceil() * DURATION_STEP;
+        stepped.clamp(self.duration, *DURATION_RANGE.end())
     }
 
     /// Fits a dataset.

@@ -252,3 +252,46 @@ fn the_edit_state_restores_every_edit_bit_for_bit() {
     assert_eq!(e.current(), &edited_q);
     assert_eq!(e.samples(), &edited_samples[..]);
 }
+
+#[test]
+fn the_built_in_example_opens_at_a_duration_its_mean_can_keep() {
+    let e = editor();
+    let recorded = e.dataset().unwrap().mean_duration();
+    // at the pourings' own duration the mean is too fast for the wrist…
+    let (rows, dofs) = (e.current().nrows(), e.current().ncols());
+    let bounds = e.dof_bounds().to_vec();
+    let times = |d: f64| -> Vec<f64> {
+        (0..rows)
+            .map(|k| d * k as f64 / (rows - 1) as f64)
+            .collect()
+    };
+    let at_recorded = check(&bounds, &times(recorded), e.current());
+    let fastest = at_recorded
+        .fastest()
+        .expect("too fast at the recorded duration");
+    assert_eq!(
+        e.robot().joints[e.mapping()[fastest.dof].unwrap()].name,
+        "panda_joint7"
+    );
+    assert!(fastest.ratio() > 1.3, "{}", fastest.ratio());
+    // …so the editor opens at the next half second that keeps every limit, checked here by
+    // finite differences against the URDF's own numbers
+    let d = e.duration();
+    assert_eq!(d, (recorded * fastest.ratio() / 0.5).ceil() * 0.5);
+    assert!(e.current_limits().within(), "{:?}", e.current_limits());
+    let t = times(d);
+    for (j, b) in bounds.iter().enumerate().take(dofs) {
+        for k in 0..rows {
+            let q = e.current()[(k, j)];
+            if let Some((lo, hi)) = b.range {
+                assert!(lo <= q && q <= hi, "DoF {j} at {q}");
+            }
+            if let (Some(v), true) = (b.velocity, k + 1 < rows) {
+                let speed = (e.current()[(k + 1, j)] - q).abs() / (t[k + 1] - t[k]);
+                assert!(speed <= v, "DoF {j} at {speed} rad/s (limit {v})");
+            }
+        }
+    }
+    // and half a second less would not
+    assert!(!check(&bounds, &times(d - 0.5), e.current()).within());
+}
