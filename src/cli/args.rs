@@ -211,6 +211,19 @@ pub fn parse_count(s: &str) -> Result<usize, String> {
     }
 }
 
+/// The most draws `--within-limits` may be asked to make: about ten seconds of work here.
+pub const MAX_ATTEMPTS: usize = 1_000_000;
+
+/// Parses `--max-attempts`: a count of 1 to [`MAX_ATTEMPTS`].
+pub fn parse_attempts(s: &str) -> Result<usize, String> {
+    match parse_count(s)? {
+        n if n > MAX_ATTEMPTS => Err(format!(
+            "{n} draws is more than {MAX_ATTEMPTS}, the most --max-attempts makes"
+        )),
+        n => Ok(n),
+    }
+}
+
 /// Parses `--size WIDTHxHEIGHT` (pixels, each between 16 and 8192): of images and windows.
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s

@@ -80,6 +80,8 @@ struct FrontPoint {
 
 #[derive(Serialize)]
 struct ExperimentDoc<'a> {
+    /// "primos.experiment": what the file is, when it lands among demonstrations.
+    format: &'static str,
     evaluation: &'a Evaluation,
     /// CPCA points that no other grid point beats with as few parameters.
     cpca_front: Vec<FrontPoint>,
@@ -99,16 +101,26 @@ fn front(points: impl IntoIterator<Item = (usize, f64)>) -> Vec<FrontPoint> {
         .collect()
 }
 
+/// The files `experiment` writes into its folder.
+const EXPERIMENT_FILES: [&str; 5] = [
+    "experiment.json",
+    "fig3.svg",
+    "fig3.png",
+    "components.svg",
+    "components.png",
+];
+
 pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     let params = a.data.params()?;
+    a.data.refuse_output_folder(&a.out)?;
     let dataset = a.data.load()?;
+    // none of the files it will write may be one it read
+    let outputs: Vec<PathBuf> = EXPERIMENT_FILES.iter().map(|f| a.out.join(f)).collect();
+    crate::io::files::refuse_inputs_as_outputs(outputs.iter().map(PathBuf::as_path))?;
     let dataset = a.prep.apply(dataset)?;
     let (report, per_demo) = compare(a, &dataset, &params)?;
 
-    std::fs::create_dir_all(&a.out).map_err(|source| crate::io::IoError::Write {
-        file: a.out.display().to_string(),
-        source,
-    })?;
+    crate::io::files::create_output_dir(&a.out)?;
     let cpca_front = front(report.cpca.iter().map(|r| (r.params, r.nrmse)));
     let primos: Vec<(usize, f64)> = report.primos.iter().map(|r| (r.params, r.nrmse)).collect();
     let comparison = a.reference.map(|r| {
@@ -116,6 +128,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         super::reference::compare(r, &primos, &cpca)
     });
     let doc = ExperimentDoc {
+        format: "primos.experiment",
         evaluation: &report,
         cpca_front: cpca_front.clone(),
         reference: comparison,

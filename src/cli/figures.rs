@@ -128,9 +128,23 @@ fn chosen(
     Ok(by_spread.into_iter().take(2).map(|(j, _)| j).collect())
 }
 
+/// The files `figures` writes into its folder.
+const FIGURES_FILES: [&str; 6] = [
+    "variance.json",
+    "samples.json",
+    "variance.svg",
+    "variance.png",
+    "samples.svg",
+    "samples.png",
+];
+
 pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
     let params = a.data.params()?;
+    a.data.refuse_output_folder(&a.out)?;
     let dataset = a.data.load()?;
+    // none of the files it will write may be one it read
+    let outputs: Vec<std::path::PathBuf> = FIGURES_FILES.iter().map(|f| a.out.join(f)).collect();
+    crate::io::files::refuse_inputs_as_outputs(outputs.iter().map(|p| p.as_path()))?;
     if a.steps < 2 {
         return Err(CliError::Usage("--steps must be at least 2".into()));
     }
@@ -149,10 +163,7 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
     let drawn: Vec<String> = dofs.iter().map(|&j| names[j].clone()).collect();
     let (envelope, sampled) = sample_methods(&models, &dataset, &grid, a.samples, a.seed)?;
 
-    std::fs::create_dir_all(&a.out).map_err(|source| crate::io::IoError::Write {
-        file: a.out.display().to_string(),
-        source,
-    })?;
+    crate::io::files::create_output_dir(&a.out)?;
     let variance = VarianceDoc {
         format: "primos.variance",
         dofs: drawn.clone(),

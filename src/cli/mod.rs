@@ -198,38 +198,18 @@ impl DataArgs {
         })
     }
 
-    /// Refuses an output file that is one of the demonstrations' files (`fit d.csv -o d.csv`).
+    /// Refuses an output file that is one of the demonstrations' files (`fit d.csv -o d.csv`,
+    /// or a hard link to one), before any is read.
     fn refuse_overwriting(&self, output: &std::path::Path) -> Result<(), CliError> {
         let inputs = crate::io::files::expand_paths(&self.data)?;
-        refuse_overwriting(output, inputs.iter().map(PathBuf::as_path))
+        Ok(crate::io::files::refuse_output_over(output, &inputs)?)
     }
-}
 
-/// Refuses to write `output` over one of `inputs` (the same file, however named).
-fn refuse_overwriting<'a>(
-    output: &std::path::Path,
-    inputs: impl IntoIterator<Item = &'a std::path::Path>,
-) -> Result<(), CliError> {
-    let Ok(out) = output.canonicalize() else {
-        return Ok(()); // not there yet: nothing to lose
-    };
-    match inputs
-        .into_iter()
-        .find(|p| p.canonicalize().is_ok_and(|p| p == out))
-    {
-        Some(p) => Err(CliError::Usage(format!(
-            "the output {} is the input {}: primos does not write over what it reads{}",
-            output.display(),
-            p.display(),
-            if p.extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("json"))
-            {
-                " (a file primos wrote? keep outputs out of the demonstrations' folder)"
-            } else {
-                ""
-            }
-        ))),
-        None => Ok(()),
+    /// Refuses an output folder that is the demonstrations' folder, before any is read.
+    fn refuse_output_folder(&self, dir: &std::path::Path) -> Result<(), CliError> {
+        Ok(crate::io::files::refuse_data_folder_as_output(
+            dir, &self.data,
+        )?)
     }
 }
 

@@ -56,7 +56,8 @@ pub(super) fn plot_error(file: &Path, e: impl std::fmt::Display) -> CliError {
     }
 }
 
-/// Draws with an SVG or a PNG backend depending on the extension.
+/// Draws with an SVG or a PNG backend depending on the extension, in memory, then writes the
+/// file through the one writer (never over an input, atomically).
 pub(super) fn with_backend(
     file: &Path,
     draw: impl Fn(DrawingArea<SVGBackend, Shift>) -> Result<(), String>,
@@ -66,13 +67,35 @@ pub(super) fn with_backend(
     let is_svg = file
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    if is_svg {
-        let root = SVGBackend::new(file, SIZE).into_drawing_area();
-        draw(root).map_err(|e| plot_error(file, e))
+    let bytes = if is_svg {
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+            draw(root).map_err(|e| plot_error(file, e))?;
+        }
+        svg.into_bytes()
     } else {
-        let root = BitMapBackend::new(file, SIZE).into_drawing_area();
-        draw_png(root).map_err(|e| plot_error(file, e))
-    }
+        let (w, h) = SIZE;
+        let mut rgb = vec![0u8; w as usize * h as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
+            draw_png(root).map_err(|e| plot_error(file, e))?;
+        }
+        png_bytes(&rgb, SIZE).map_err(|e| plot_error(file, e))?
+    };
+    Ok(crate::io::files::write_bytes(file, &bytes)?)
+}
+
+/// An RGB picture as PNG bytes.
+fn png_bytes(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, png::EncodingError> {
+    let mut out = Vec::new();
+    let mut encoder = png::Encoder::new(&mut out, w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header()?;
+    writer.write_image_data(rgb)?;
+    writer.finish()?;
+    Ok(out)
 }
 
 type Chart<'a, DB, X, Y> = ChartContext<'a, DB, Cartesian2d<X, Y>>;

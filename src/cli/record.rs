@@ -53,7 +53,14 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
         t.last().copied().unwrap_or(0.0),
     );
     let mapping = map_dofs(&trajectories.dofs, &robot);
-    let poses: Vec<Vec<f64>> = frame_times(t0, t1, fps)
+    let times = frame_times(t0, t1, fps)?;
+    let (w, h) = a.size();
+    crate::render::recording::check_recording_size(times.len(), w, h)?;
+    // none of the files it will write may be one it read (before the long rendering)
+    if let Some(gif) = gif {
+        crate::io::files::refuse_inputs_as_outputs([gif.as_path()])?;
+    }
+    let poses: Vec<Vec<f64>> = times
         .into_iter()
         .map(|time| pose_at(&robot, &mapping, t, &chosen.q, time))
         .collect();
@@ -96,13 +103,7 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
         write_bytes(gif, &encode_gif(&images, fps)?)?;
     }
     if let Some(dir) = frames_dir {
-        std::fs::create_dir_all(dir).map_err(|e| crate::render::offscreen::RenderError::Write {
-            file: dir.display().to_string(),
-            reason: e.to_string(),
-        })?;
-        for (k, image) in images.iter().enumerate() {
-            write_bytes(&dir.join(format!("frame_{k:04}.png")), &image.to_png()?)?;
-        }
+        write_frames(dir, &images)?;
     }
     eprintln!(
         "primos: {} frames at {fps} fps ({:.2} s of '{}')",
@@ -110,5 +111,28 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
         t1 - t0,
         chosen.name
     );
+    Ok(())
+}
+
+/// Writes the frames as `frame_0000.png`, … into `dir`: every one encoded first, none over an
+/// input, and when writing one fails (a full disk) the frames this run wrote are removed again.
+fn write_frames(dir: &Path, images: &[crate::render::offscreen::Image]) -> Result<(), CliError> {
+    let files: Vec<std::path::PathBuf> = (0..images.len())
+        .map(|k| dir.join(format!("frame_{k:04}.png")))
+        .collect();
+    crate::io::files::refuse_inputs_as_outputs(files.iter().map(|f| f.as_path()))?;
+    let pngs = images
+        .iter()
+        .map(|image| image.to_png())
+        .collect::<Result<Vec<_>, _>>()?;
+    crate::io::files::create_output_dir(dir)?;
+    for (k, (file, png)) in files.iter().zip(&pngs).enumerate() {
+        if let Err(e) = write_bytes(file, png) {
+            for written in &files[..k] {
+                let _ = std::fs::remove_file(written);
+            }
+            return Err(e.into());
+        }
+    }
     Ok(())
 }

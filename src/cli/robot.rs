@@ -54,6 +54,18 @@ pub struct FkArgs {
 pub fn fk(a: &FkArgs) -> Result<(), CliError> {
     let (robot, q) = a.robot.load()?;
     let poses = robot.forward(&q);
+    // the given joint values may still carry a link past any number: named, never null
+    if let Some((link, _)) = robot
+        .links
+        .iter()
+        .zip(&poses)
+        .find(|(_, p)| p.translation.vector.iter().any(|v| !v.is_finite()))
+    {
+        return Err(CliError::Usage(format!(
+            "the pose of link '{}' at these joint values is not a finite number",
+            link.name
+        )));
+    }
     let entries: Vec<String> = robot
         .links
         .iter()
@@ -131,6 +143,10 @@ pub struct RenderArgs {
 #[cfg(feature = "render")]
 pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     let (robot, q) = a.robot.load()?;
+    if let Some(output) = &a.output {
+        // not over the URDF or a mesh it read, checked before rendering
+        crate::io::files::refuse_inputs_as_outputs([output.as_path()])?;
+    }
     let (w, h) = a.size;
     let image = crate::render::offscreen::render_robot(&robot, &q, w, h)?;
     let png = image.to_png()?;

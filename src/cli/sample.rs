@@ -67,8 +67,9 @@ pub struct SampleArgs {
     /// --count are found or --max-attempts draws.
     #[arg(long, requires_all = ["urdf", "count"])]
     within_limits: bool,
-    /// The most draws --within-limits makes. Default: 100 per sample asked for, at least 1000.
-    #[arg(long, value_name = "N", requires = "within_limits", value_parser = super::args::parse_count)]
+    /// The most draws --within-limits makes, 1 to 1 000 000 (each synthesises and checks a whole
+    /// trajectory). Default: 100 per sample asked for, at least 1000.
+    #[arg(long, value_name = "N", requires = "within_limits", value_parser = super::args::parse_attempts)]
     max_attempts: Option<usize>,
     /// Number of time steps T of the output grid.
     #[arg(long, value_name = "T", default_value_t = DEFAULT_STEPS)]
@@ -85,7 +86,7 @@ pub struct SampleArgs {
 }
 
 pub fn run(a: &SampleArgs) -> Result<(), CliError> {
-    super::refuse_overwriting(&a.output, [a.model.as_path()])?;
+    crate::io::files::refuse_output_over(&a.output, std::slice::from_ref(&a.model))?;
     let src = crate::io::files::read_source(&a.model)?;
     let model = if crate::io::session::is_session(&src.bytes) {
         // a session stands for its fit: its data with its settings, or its model

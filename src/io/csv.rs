@@ -92,7 +92,7 @@ impl Columns {
             return Err(err(
                 Location::line(line),
                 Problem::MissingHeader {
-                    first: names.join(","),
+                    first: shown_cell(&names.join(",")),
                 },
             ));
         }
@@ -104,11 +104,17 @@ impl Columns {
                     Problem::EmptyColumnName { column: i + 1 },
                 ));
             }
+            if n.contains(['\n', '\r']) {
+                return Err(err(
+                    Location::at(line, i + 1),
+                    Problem::LineBreakInName { column: i + 1 },
+                ));
+            }
             if let Some(&j) = seen.get(n.as_str()) {
                 return Err(err(
                     Location::at(line, i + 1),
                     Problem::DuplicateColumn {
-                        name: n.clone(),
+                        name: shown_cell(n),
                         first: j + 1,
                         second: i + 1,
                     },
@@ -169,7 +175,10 @@ fn read_rows(
         let cell = |i: usize| -> Result<f64> {
             let problem_cell = || {
                 let raw = rec.get(i).unwrap_or_default().trim_ascii();
-                (shown_cell(&String::from_utf8_lossy(raw)), names[i].clone())
+                (
+                    shown_cell(&String::from_utf8_lossy(raw)),
+                    shown_cell(&names[i]),
+                )
             };
             let v: f64 = rec
                 .text(i)

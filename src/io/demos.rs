@@ -1,9 +1,11 @@
 //! Datasets of demonstrations from CSV and JSON files (SPEC §1): DoFs matched by name across
 //! files (order of the first file), `--columns` selection, sessions read as their used data.
 
+use std::collections::HashMap;
+
 use super::csv::parse_csv;
 use super::demos_json::{parse_demos_json, stem};
-use super::error::{IoError, Location, Problem, Result};
+use super::error::{IoError, Location, Problem, Result, name_list};
 use crate::math::{Dataset, Demonstration};
 
 /// A file's name and contents: what the browser hands us, and what the CLI reads from disk.
@@ -130,31 +132,43 @@ pub(crate) fn dataset_from_files(
     };
     let dofs = first.dofs.clone();
     let first_file = first.file.clone();
+    // names to columns: matching stays linear in the DoFs (a file of 10⁵ columns)
+    let index: HashMap<&str, usize> = dofs
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n.as_str(), i))
+        .collect();
     let mut demos = Vec::new();
     for f in files {
         if f.dofs == dofs {
             demos.extend(f.demos);
             continue;
         }
+        let here: HashMap<&str, usize> = f
+            .dofs
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.as_str(), i))
+            .collect();
         let mut order = Vec::with_capacity(dofs.len());
         let missing: Vec<&str> = dofs
             .iter()
-            .filter(|n| !f.dofs.contains(n))
+            .filter(|n| !here.contains_key(n.as_str()))
             .map(String::as_str)
             .collect();
         let extra: Vec<&str> = f
             .dofs
             .iter()
-            .filter(|n| !dofs.contains(n))
+            .filter(|n| !index.contains_key(n.as_str()))
             .map(String::as_str)
             .collect();
         if !missing.is_empty() || !extra.is_empty() {
             let mut details = Vec::new();
             if !missing.is_empty() {
-                details.push(format!("missing {}", missing.join(", ")));
+                details.push(format!("missing {}", name_list(missing)));
             }
             if !extra.is_empty() {
-                details.push(format!("extra {}", extra.join(", ")));
+                details.push(format!("extra {}", name_list(extra)));
             }
             return Err(IoError::content(
                 &f.file,
@@ -166,7 +180,7 @@ pub(crate) fn dataset_from_files(
             ));
         }
         for n in &dofs {
-            order.push(f.dofs.iter().position(|m| m == n).unwrap_or_default());
+            order.push(here.get(n.as_str()).copied().unwrap_or_default());
         }
         let identity = order.iter().enumerate().all(|(i, &j)| i == j);
         for d in f.demos {
@@ -177,8 +191,9 @@ pub(crate) fn dataset_from_files(
         None => (dofs, demos),
         Some(cols) => {
             let mut idx = Vec::with_capacity(cols.len());
+            let mut asked: HashMap<&str, usize> = HashMap::with_capacity(cols.len());
             for (ci, c) in cols.iter().enumerate() {
-                if let Some(j) = cols[..ci].iter().position(|n| n == c) {
+                if let Some(&j) = asked.get(c.as_str()) {
                     return Err(IoError::content(
                         "--columns",
                         Location::default(),
@@ -189,13 +204,14 @@ pub(crate) fn dataset_from_files(
                         },
                     ));
                 }
-                let Some(i) = dofs.iter().position(|n| n == c) else {
+                asked.insert(c.as_str(), ci);
+                let Some(&i) = index.get(c.as_str()) else {
                     return Err(IoError::content(
                         &first_file,
                         Location::default(),
                         Problem::UnknownColumn {
                             name: c.clone(),
-                            available: dofs.join(", "),
+                            available: name_list(dofs.iter().map(String::as_str)),
                         },
                     ));
                 };

@@ -70,11 +70,7 @@ pub(super) fn demos_from_node(
         demos.push(demo);
     }
     if demos.is_empty() {
-        return Err(list.error(Problem::WrongLength {
-            field: "demonstrations".into(),
-            expected: 1,
-            got: 0,
-        }));
+        return Err(list.error(Problem::NoDemonstrations));
     }
     Ok((dofs, demos))
 }

@@ -57,6 +57,10 @@ pub enum Problem {
     },
     #[error("\"dofs\" is empty: at least one DoF is needed")]
     NoDofs,
+    #[error("\"demonstrations\" has no demonstrations: at least one is needed")]
+    NoDemonstrations,
+    #[error("the name of column {column} holds a line break (a quoted header cell across lines?)")]
+    LineBreakInName { column: usize },
     #[error("DoF {entry} of \"dofs\" has no name")]
     EmptyDofName { entry: usize },
     #[error("the DoF name '{name}' appears twice in \"dofs\" (entries {first} and {second})")]
@@ -152,6 +156,28 @@ fn format_hint(found: &str, expected: &str) -> &'static str {
     }
 }
 
+/// Names for a message, each quoted at most 40 characters, at most 12 of them ("…, and 99 988
+/// more"): a file of 10⁵ columns must not make a message of megabytes.
+pub fn name_list<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
+    const MOST: usize = 12;
+    let names: Vec<&str> = names.into_iter().collect();
+    let mut shown: Vec<String> = names
+        .iter()
+        .take(MOST)
+        .map(|n| {
+            let mut s: String = n.chars().take(40).collect();
+            if n.chars().nth(40).is_some() {
+                s.push('…');
+            }
+            s
+        })
+        .collect();
+    if names.len() > MOST {
+        shown.push(format!("and {} more", names.len() - MOST));
+    }
+    shown.join(", ")
+}
+
 /// Every error of the io layer.
 #[derive(Debug, Error)]
 #[non_exhaustive]
@@ -170,6 +196,18 @@ pub enum IoError {
     },
     #[error("cannot write the {what} as JSON: {reason}")]
     Serialize { what: &'static str, reason: String },
+    #[error("{file}: not a regular file (a folder, a device or a pipe): primos reads files")]
+    NotAFile { file: String },
+    #[error("{file}: larger than {max} bytes, more than primos reads from one file")]
+    TooLarge { file: String, max: u64 },
+    #[error(
+        "the output {output} is the input {input}: primos does not write over what it reads{hint}"
+    )]
+    OverInput {
+        output: String,
+        input: String,
+        hint: &'static str,
+    },
     #[error("{file}{location}: {problem}")]
     Content {
         file: String,

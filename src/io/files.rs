@@ -1,20 +1,161 @@
-//! Dataset arguments on disk (SPEC §1): a folder means every `*.csv` and `*.json` in it, sorted by
-//! file name, except `contexts.csv`; files are read as given.
+//! Files on disk. Dataset arguments (SPEC §1): a folder means every `*.csv` and `*.json` in it,
+//! sorted by file name, except `contexts.csv`; files are read as given.
+//!
+//! Nothing is lost: every file primos reads goes through [`read_file`], which takes regular files
+//! only, at most [`MAX_FILE_BYTES`], and notes the file's identity (device and inode, so a hard
+//! link or another spelling of the path is the same file); every file primos writes goes
+//! through [`write_bytes`], which refuses a target that is one of those inputs and writes
+//! atomically — a temporary file in the same folder, flushed and synced, then renamed over the
+//! target, so a failure (a full disk) leaves the old file as it was.
 
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use super::demos::{Source, dataset_from_files, is_contexts_file, parse_file};
 use super::error::{IoError, Location, Problem, Result};
 use crate::math::Dataset;
 
-/// Reads a file into a [`Source`].
-pub fn read_source(path: &Path) -> Result<Source> {
+/// The most bytes one input file may hold: 2 GiB, more than any recording of demonstrations,
+/// a model or a robot; an endless file (`/dev/zero`) stops there instead of exhausting memory.
+pub const MAX_FILE_BYTES: u64 = 2 << 30;
+
+/// A file's identity on disk: (device, inode) where the system has them, else its canonical
+/// path.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+struct FileId(u64, u64, Option<PathBuf>);
+
+impl FileId {
+    #[cfg(unix)]
+    fn of(meta: &std::fs::Metadata, _path: &Path) -> Self {
+        use std::os::unix::fs::MetadataExt;
+        Self(meta.dev(), meta.ino(), None)
+    }
+
+    #[cfg(not(unix))]
+    fn of(_meta: &std::fs::Metadata, path: &Path) -> Self {
+        Self(
+            0,
+            0,
+            Some(path.canonicalize().unwrap_or_else(|_| path.to_path_buf())),
+        )
+    }
+}
+
+/// Every file this process has read, with the name it was read by: what no output may replace.
+static INPUTS: Mutex<Vec<(FileId, String)>> = Mutex::new(Vec::new());
+
+/// Opens `path` for reading: a regular file (not a folder, a device or a pipe) of at most
+/// [`MAX_FILE_BYTES`], noted as an input.
+fn open_input(path: &Path) -> Result<std::fs::File> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| IoError::Read {
+    let read_error = |source| IoError::Read {
         file: file.clone(),
         source,
-    })?;
-    Ok(Source { file, bytes })
+    };
+    let f = std::fs::File::open(path).map_err(read_error)?;
+    let meta = f.metadata().map_err(read_error)?;
+    if !meta.is_file() {
+        return Err(IoError::NotAFile { file });
+    }
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(IoError::TooLarge {
+            file,
+            max: MAX_FILE_BYTES,
+        });
+    }
+    if let Ok(mut inputs) = INPUTS.lock() {
+        let id = FileId::of(&meta, path);
+        if !inputs
+            .iter()
+            .any(|(known, name)| *known == id && *name == file)
+        {
+            inputs.push((id, file));
+        }
+    }
+    Ok(f)
+}
+
+/// Reads the whole of `f` into `bytes` (cleared first), refusing more than [`MAX_FILE_BYTES`]
+/// however long the file claims to be (it may grow while read).
+fn read_capped(f: std::fs::File, path: &Path, bytes: &mut Vec<u8>) -> Result<()> {
+    bytes.clear();
+    f.take(MAX_FILE_BYTES + 1)
+        .read_to_end(bytes)
+        .map_err(|source| IoError::Read {
+            file: path.display().to_string(),
+            source,
+        })?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(IoError::TooLarge {
+            file: path.display().to_string(),
+            max: MAX_FILE_BYTES,
+        });
+    }
+    Ok(())
+}
+
+/// Reads an input file: a regular file of at most [`MAX_FILE_BYTES`], noted so that no output
+/// replaces it.
+pub fn read_file(path: &Path) -> Result<Vec<u8>> {
+    let f = open_input(path)?;
+    let mut bytes = Vec::new();
+    read_capped(f, path, &mut bytes)?;
+    Ok(bytes)
+}
+
+/// [`read_file`] as text.
+pub fn read_text(path: &Path) -> Result<String> {
+    String::from_utf8(read_file(path)?).map_err(|_| {
+        IoError::content(
+            &path.display().to_string(),
+            Location::default(),
+            Problem::NotUtf8,
+        )
+    })
+}
+
+/// Reads a file into a [`Source`].
+pub fn read_source(path: &Path) -> Result<Source> {
+    Ok(Source {
+        file: path.display().to_string(),
+        bytes: read_file(path)?,
+    })
+}
+
+/// The input `path` is, if it is one: the name it was read by. An input counts while it is
+/// still there as it was read (a deleted file's inode may be given to a new one).
+fn input_at(path: &Path) -> Option<String> {
+    let meta = std::fs::metadata(path).ok()?;
+    let id = FileId::of(&meta, path);
+    let inputs = INPUTS.lock().ok()?;
+    inputs
+        .iter()
+        .filter(|(known, _)| *known == id)
+        .find(|(_, name)| {
+            let read = Path::new(name);
+            std::fs::metadata(read).is_ok_and(|m| FileId::of(&m, read) == id)
+        })
+        .map(|(_, name)| name.clone())
+}
+
+/// Refuses every one of `outputs` that is a file this process read (the same file however
+/// named: another path, a link); call it before long work with every file a command will write.
+pub fn refuse_inputs_as_outputs<'a>(outputs: impl IntoIterator<Item = &'a Path>) -> Result<()> {
+    for output in outputs {
+        if let Some(input) = input_at(output) {
+            return Err(IoError::OverInput {
+                output: output.display().to_string(),
+                hint: if input.to_ascii_lowercase().ends_with(".json") {
+                    " (a file primos wrote? keep outputs out of the demonstrations' folder)"
+                } else {
+                    ""
+                },
+                input,
+            });
+        }
+    }
+    Ok(())
 }
 
 thread_local! {
@@ -23,12 +164,9 @@ thread_local! {
     static BUFFER: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// Reads the whole file into `bytes` (cleared first, its capacity kept).
-fn read_into(path: &Path, bytes: &mut Vec<u8>) -> std::io::Result<()> {
-    use std::io::Read;
-    bytes.clear();
-    std::fs::File::open(path)?.read_to_end(bytes)?;
-    Ok(())
+/// Reads an input file into `bytes` (cleared first, its capacity kept), like [`read_file`].
+fn read_into(path: &Path, bytes: &mut Vec<u8>) -> Result<()> {
+    read_capped(open_input(path)?, path, bytes)
 }
 
 /// `true` for a file of demonstrations a folder contributes (SPEC §1).
@@ -92,10 +230,7 @@ pub fn load_dataset(paths: &[PathBuf], columns: Option<&[String]>) -> Result<Dat
     let files = crate::math::parallel::map(&paths, |p| {
         BUFFER.with_borrow_mut(|bytes| {
             let file = p.display().to_string();
-            read_into(p, bytes).map_err(|source| IoError::Read {
-                file: file.clone(),
-                source,
-            })?;
+            read_into(p, bytes)?;
             parse_file(&file, bytes)
         })
     })
@@ -109,10 +244,164 @@ pub fn write_text(path: &Path, text: &str) -> Result<()> {
     write_bytes(path, text.as_bytes())
 }
 
-/// Writes bytes (an image, a recording) to a file; a failure names it.
+/// Writes bytes (a model, an image, a recording) to a file: never over a file this process
+/// read, and atomically (the old file stays whole when writing fails); a failure names it.
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
-    std::fs::write(path, bytes).map_err(|source| IoError::Write {
+    refuse_inputs_as_outputs([path])?;
+    write_atomic(path, bytes, |f, b| f.write_all(b)).map_err(|source| IoError::Write {
         file: path.display().to_string(),
         source,
     })
+}
+
+/// Writes `bytes` to a temporary file beside `path` with `write`, syncs it and renames it over
+/// `path` (keeping the old file's permissions); on any failure the temporary file is removed
+/// and `path` is as it was.
+fn write_atomic(
+    path: &Path,
+    bytes: &[u8],
+    write: impl FnOnce(&mut std::fs::File, &[u8]) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let name = path.file_name().ok_or_else(|| {
+        std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path names no file")
+    })?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = dir.join(format!(
+        ".{}.primos-{}-{n}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let written = (|| {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
+        if let Ok(old) = std::fs::metadata(path) {
+            f.set_permissions(old.permissions())?;
+        }
+        write(&mut f, bytes)?;
+        f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
+}
+
+/// Refuses `output` when it is one of `inputs` — by identity, so a hard link or another
+/// spelling of the path is the same file — before any of them is read (a long run then fails
+/// at once rather than at the end).
+pub fn refuse_output_over(output: &Path, inputs: &[PathBuf]) -> Result<()> {
+    let Ok(out) = std::fs::metadata(output) else {
+        return Ok(()); // not there yet: nothing to lose
+    };
+    let out = FileId::of(&out, output);
+    match inputs
+        .iter()
+        .find(|p| std::fs::metadata(p).is_ok_and(|m| FileId::of(&m, p) == out))
+    {
+        Some(p) => {
+            let input = p.display().to_string();
+            Err(IoError::OverInput {
+                output: output.display().to_string(),
+                hint: if input.to_ascii_lowercase().ends_with(".json") {
+                    " (a file primos wrote? keep outputs out of the demonstrations' folder)"
+                } else {
+                    ""
+                },
+                input,
+            })
+        }
+        None => Ok(()),
+    }
+}
+
+/// Creates a folder for outputs (and its parents); a failure names it.
+pub fn create_output_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|source| IoError::Write {
+        file: dir.display().to_string(),
+        source,
+    })
+}
+
+/// Refuses an output folder that holds demonstrations this process read from it (`experiment
+/// DATA --out DATA`: its next run would read the outputs as data).
+pub fn refuse_data_folder_as_output(dir: &Path, data: &[PathBuf]) -> Result<()> {
+    let Ok(out) = dir.canonicalize() else {
+        return Ok(()); // not there yet
+    };
+    // a folder argument only: a file given by name is guarded by its identity when written
+    for p in data.iter().filter(|p| p.is_dir()) {
+        if p.canonicalize().is_ok_and(|f| f == out) {
+            return Err(IoError::OverInput {
+                output: dir.display().to_string(),
+                input: p.display().to_string(),
+                hint: " (the folder of the demonstrations: the next run would read the outputs as data)",
+            });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_write_that_fails_midway_leaves_the_old_file_and_no_temporary_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("keep.json");
+        std::fs::write(&target, b"{\"old\":1}").unwrap();
+        // a full disk: the first bytes go out, then the device refuses
+        let failed = write_atomic(&target, &[b'x'; 100_000], |f, b| {
+            f.write_all(&b[..65_536])?;
+            Err(std::io::Error::other("No space left on device"))
+        });
+        assert!(failed.is_err());
+        assert_eq!(std::fs::read(&target).unwrap(), b"{\"old\":1}");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["keep.json"]);
+        // and a write that works replaces it whole
+        write_atomic(&target, b"new", |f, b| f.write_all(b)).unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn an_input_is_refused_as_an_output_by_identity() {
+        let dir = tempfile::tempdir().unwrap();
+        let data = dir.path().join("demo.csv");
+        std::fs::write(&data, "t,a\n0,1\n1,2\n").unwrap();
+        let link = dir.path().join("out.json");
+        std::fs::hard_link(&data, &link).unwrap();
+        read_file(&data).unwrap();
+        let e = write_bytes(&link, b"{}").unwrap_err().to_string();
+        assert!(e.contains("is the input") && e.contains("demo.csv"), "{e}");
+        assert_eq!(std::fs::read(&data).unwrap(), b"t,a\n0,1\n1,2\n");
+        // another file is written as asked
+        write_bytes(&dir.path().join("other.json"), b"{}").unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn only_regular_files_are_read() {
+        let e = read_file(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert!(
+            e.contains("/dev/zero") && e.contains("not a regular file"),
+            "{e}"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let e = read_file(dir.path()).unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{e}");
+    }
 }

@@ -238,6 +238,10 @@ pub fn named_trajectories(
         .into_iter()
         .map(|(name, alpha)| {
             let q = synth.trajectory(&model.weights(&alpha)?)?;
+            // an α of 1e308 (or a model's extreme numbers) overflows: never written as null
+            if q.iter().any(|v| !v.is_finite()) {
+                return Err(crate::math::MathError::TrajectoryOverflow { name });
+            }
             Ok(NamedTrajectory {
                 name,
                 alpha: Some(alpha),

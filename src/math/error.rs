@@ -52,6 +52,27 @@ pub enum MathError {
     },
     #[error("demonstration '{name}': time is not strictly increasing at frame {frame}")]
     TimeNotIncreasing { name: String, frame: usize },
+    #[error(
+        "demonstration '{name}': value {value:e} at frame {frame}, DoF '{dof}' is larger than 1e100 in magnitude: its squares would overflow (rescale the data, e.g. to other units)"
+    )]
+    TooLarge {
+        name: String,
+        frame: usize,
+        dof: String,
+        value: f64,
+    },
+    #[error(
+        "the trajectory '{name}' is not a finite number at some step: its α or the model's numbers are too large to compute with"
+    )]
+    TrajectoryOverflow { name: String },
+    #[error(
+        "a duration of {duration:e} s over {steps} steps gives time stamps that are not strictly increasing: use a longer duration"
+    )]
+    GridNotIncreasing { duration: f64, steps: usize },
+    #[error(
+        "demonstration '{name}': its time runs from {first:e} to {last:e} s, a span too long to compute with"
+    )]
+    TimeSpanOverflow { name: String, first: f64, last: f64 },
     #[error("demonstration '{name}': value at frame {frame}, DoF '{dof}' is not a finite number")]
     NotFinite {
         name: String,
@@ -105,8 +126,8 @@ pub enum MathError {
     BadDof { index: usize, dofs: usize },
     #[error("activations must lie in [0, 1] and not both be 0 (got {a1}, {a2})")]
     BadActivation { a1: f64, a2: f64 },
-    #[error("a covariance or value is not a finite number")]
-    NonFiniteResult,
+    #[error("{what} is not a finite number: a value too large to compute with (it overflowed)")]
+    NonFiniteResult { what: &'static str },
 }
 
 pub type Result<T, E = MathError> = std::result::Result<T, E>;

@@ -28,6 +28,19 @@ pub enum RenderError {
     Write { file: String, reason: String },
     #[error("cannot encode the image: {0}")]
     Encode(String),
+    #[error(
+        "a recording of {seconds} s at {fps} fps would be more than {max} frames: record a shorter movement or fewer frames per second"
+    )]
+    TooManyFrames { seconds: f64, fps: f64, max: usize },
+    #[error(
+        "a recording of {frames} frames × {width}×{height} pixels is more than {max} pixels in all: use a smaller size or a shorter movement"
+    )]
+    TooManyPixels {
+        frames: usize,
+        width: u32,
+        height: u32,
+        max: u64,
+    },
 }
 
 /// An RGBA8 image, rows top to bottom.

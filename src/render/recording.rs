@@ -22,12 +22,41 @@ const PALETTE_FRAMES: usize = 8;
 /// NeuQuant's sampling factor: 1 looks at every pixel, 30 at every 30th (faster, coarser).
 const PALETTE_SAMPLING: i32 = 10;
 
+/// The most frames one recording holds: 36 000, 20 minutes at 30 fps (every frame is kept until
+/// the GIF is encoded). A longer span is a typo's zeros, refused before anything is allocated.
+pub const MAX_FRAMES: usize = 36_000;
+/// The most pixels of all the frames of one recording together: 2·10⁹ (8 GB as RGBA).
+pub const MAX_RECORDING_PIXELS: u64 = 2_000_000_000;
+
 /// The times of a recording at `fps` over `[t0, t1]`: t0, t0 + 1/fps, …, up to t1 (at least
-/// one frame).
-pub fn frame_times(t0: f64, t1: f64, fps: f64) -> Vec<f64> {
-    let span = (t1 - t0).max(0.0);
-    let count = (span * fps + 1e-9).floor() as usize + 1;
-    (0..count).map(|k| t0 + k as f64 / fps).collect()
+/// one frame); more than [`MAX_FRAMES`] (or a span that is not a number of seconds) is refused.
+pub fn frame_times(t0: f64, t1: f64, fps: f64) -> Result<Vec<f64>, RenderError> {
+    let span = t1 - t0;
+    let frames = span.max(0.0) * fps;
+    if !(frames.is_finite() && frames < MAX_FRAMES as f64) {
+        return Err(RenderError::TooManyFrames {
+            seconds: span,
+            fps,
+            max: MAX_FRAMES,
+        });
+    }
+    let count = (frames + 1e-9).floor() as usize + 1;
+    Ok((0..count).map(|k| t0 + k as f64 / fps).collect())
+}
+
+/// Refuses a recording of `frames` frames of `width`×`height` past [`MAX_RECORDING_PIXELS`],
+/// naming each factor.
+pub fn check_recording_size(frames: usize, width: u32, height: u32) -> Result<(), RenderError> {
+    let pixels = (frames as u64).saturating_mul(u64::from(width) * u64::from(height));
+    if pixels > MAX_RECORDING_PIXELS {
+        return Err(RenderError::TooManyPixels {
+            frames,
+            width,
+            height,
+            max: MAX_RECORDING_PIXELS,
+        });
+    }
+    Ok(())
 }
 
 /// The trajectory `q` (rows at `t`, DoFs driving joints through `mapping`) at `time`, linear
@@ -158,9 +187,22 @@ mod tests {
 
     #[test]
     fn frame_times_cover_the_span_at_the_rate() {
-        assert_eq!(frame_times(0.0, 1.0, 4.0), vec![0.0, 0.25, 0.5, 0.75, 1.0]);
-        assert_eq!(frame_times(0.0, 0.9, 2.0), vec![0.0, 0.5]);
-        assert_eq!(frame_times(2.0, 2.0, 30.0), vec![2.0]);
+        assert_eq!(
+            frame_times(0.0, 1.0, 4.0).unwrap(),
+            vec![0.0, 0.25, 0.5, 0.75, 1.0]
+        );
+        assert_eq!(frame_times(0.0, 0.9, 2.0).unwrap(), vec![0.0, 0.5]);
+        assert_eq!(frame_times(2.0, 2.0, 30.0).unwrap(), vec![2.0]);
+        // a span of 10⁹ s, or of ±1e308 (inf), would have aborted on allocation
+        for (t0, t1) in [(0.0, 1e9), (-1e308, 1e308), (0.0, f64::INFINITY)] {
+            let e = frame_times(t0, t1, 30.0).unwrap_err().to_string();
+            assert!(e.contains("36000 frames"), "{e}");
+        }
+        assert!(check_recording_size(1000, 640, 480).is_ok());
+        let e = check_recording_size(30_000, 4096, 4096)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("30000 frames × 4096×4096 pixels"), "{e}");
     }
 
     #[test]

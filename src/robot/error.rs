@@ -6,6 +6,21 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum RobotError {
+    /// Reading the file (not a regular file, too large, unreadable, not UTF-8).
+    #[error(transparent)]
+    Io(#[from] crate::io::IoError),
+    #[error(
+        "{file}: line {line}: the XML nests deeper than {max} elements, past what primos reads (a generated or damaged file?)"
+    )]
+    TooDeep {
+        file: String,
+        line: usize,
+        max: usize,
+    },
+    #[error(
+        "{file}: the pose of link '{link}' is not a finite number (the joint origins above it add up past any number)"
+    )]
+    NotFinitePose { file: String, link: String },
     #[error("{file}: cannot read it: {source}")]
     Read {
         file: String,

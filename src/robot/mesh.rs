@@ -130,14 +130,9 @@ impl MeshSource for FileMeshes {
                 if let Some(root) = &c.root {
                     self.found_roots.borrow_mut().insert(root.clone());
                 }
-                return std::fs::read(&c.path)
+                return crate::io::files::read_file(&c.path)
                     .map(|b| (c.path.display().to_string(), b))
-                    .map_err(|e| {
-                        Warning(format!(
-                            "mesh '{uri}': cannot read {}: {e}",
-                            c.path.display()
-                        ))
-                    });
+                    .map_err(|e| Warning(format!("mesh '{uri}': {e}")));
             }
         }
         let looked = if candidates.is_empty() {
@@ -193,6 +188,16 @@ pub fn parse_mesh(name: &str, bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, 
         None => (Asset::default(), None),
     };
     let bytes = neutral.as_deref().unwrap_or(bytes);
+    // COLLADA's parser recurses per element: refuse a document nested past the limit (this
+    // mesh only, with a warning) before it can overflow the stack
+    if looks_collada
+        && let Some(line) = super::xml_depth::too_deep(bytes, super::xml_depth::MAX_XML_DEPTH)
+    {
+        return Err(Warning(format!(
+            "mesh '{name}' could not be read: line {line}: its XML nests deeper than {} elements",
+            super::xml_depth::MAX_XML_DEPTH
+        )));
+    }
     let loader = mesh_loader::Loader::default();
     let scene = std::panic::catch_unwind(|| loader.load_from_slice(bytes, name))
         .map_err(|_| {

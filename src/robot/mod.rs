@@ -14,6 +14,7 @@ pub mod panda;
 pub mod sample;
 pub mod task;
 pub mod urdf;
+pub mod xml_depth;
 
 pub use error::{RobotError, Warning};
 pub use mesh::{FileMeshes, MemoryMeshes, MeshSource, NoMeshes, TriMesh};
@@ -70,9 +71,6 @@ pub fn load_urdf_kinematics(path: &std::path::Path) -> Result<Robot, RobotError>
 
 fn read_urdf(path: &std::path::Path) -> Result<(String, String), RobotError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| RobotError::Read {
-        file: file.clone(),
-        source,
-    })?;
+    let text = crate::io::files::read_text(path)?;
     Ok((file, text))
 }

@@ -143,7 +143,25 @@ impl Robot {
         robot.root = robot.single_root(file)?;
         robot.order = robot.breadth_first(file)?;
         robot.check_mimic_chains(file)?;
+        robot.check_finite_poses(file)?;
         Ok(robot)
+    }
+
+    /// Finite origins can still overflow as they add up (three joints at 1e308): every link
+    /// must have a finite pose with the joints at 0.
+    fn check_finite_poses(&self, file: &str) -> Result<()> {
+        let poses = self.forward(&vec![0.0; self.joints.len()]);
+        for (link, pose) in self.links.iter().zip(&poses) {
+            let finite = pose.translation.vector.iter().all(|v| v.is_finite())
+                && pose.rotation.coords.iter().all(|v| v.is_finite());
+            if !finite {
+                return Err(RobotError::NotFinitePose {
+                    file: file.to_string(),
+                    link: link.name.clone(),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// The one link without a parent joint.

@@ -105,7 +105,7 @@ fn absolute(p: &Path) -> PathBuf {
 
 /// The `<name>` in `dir/package.xml`, when there is one.
 fn package_xml_name(dir: &Path) -> Option<String> {
-    let text = std::fs::read_to_string(dir.join("package.xml")).ok()?;
+    let text = crate::io::files::read_text(&dir.join("package.xml")).ok()?;
     let start = text.find("<name>")? + "<name>".len();
     let end = start + text[start..].find("</name>")?;
     let name = text[start..end].trim();

@@ -60,6 +60,10 @@ pub enum SampleError {
         /// Mapping doubts ([`mapping_doubts`]), each led by ". ".
         doubts: String,
     },
+    #[error(
+        "the limits of '{trajectory}' cannot be checked: its velocities are past any number (its values are too large to compute with, or its time steps too short to divide by: a longer --duration?)"
+    )]
+    VelocityOverflow { trajectory: String },
 }
 
 /// What a trajectories file says of a task-space via-point and where the mean put its link.
@@ -84,6 +88,15 @@ pub fn task_via_report(
     }
 }
 
+/// `x` with `decimals` decimals, in scientific notation past a million (no 300-digit numbers).
+fn number(x: f64, decimals: usize) -> String {
+    if x.abs() >= 1e6 {
+        format!("{x:.decimals$e}")
+    } else {
+        format!("{x:.decimals$}")
+    }
+}
+
 /// A report in words: "leaves the range of d3 by 0.12 at t = 1.2 s; moves d4 at 1.4× its
 /// velocity limit at t = 0.8 s".
 pub fn describe(report: &LimitReport, dofs: &[String]) -> String {
@@ -95,18 +108,18 @@ pub fn describe(report: &LimitReport, dofs: &[String]) -> String {
         .max_by(|a, b| a.excess.total_cmp(&b.excess))
     {
         parts.push(format!(
-            "leaves the range of {} by {:.3} at t = {:.2} s",
+            "leaves the range of {} by {} at t = {} s",
             name(e.dof),
-            e.excess,
-            e.t
+            number(e.excess, 3),
+            number(e.t, 2)
         ));
     }
     if let Some(e) = report.fastest() {
         parts.push(format!(
-            "moves {} at {:.2}× its velocity limit at t = {:.2} s",
+            "moves {} at {}× its velocity limit at t = {} s",
             name(e.dof),
-            e.ratio(),
-            e.t
+            number(e.ratio(), 2),
+            number(e.t, 2)
         ));
     }
     if parts.is_empty() {
@@ -166,7 +179,19 @@ pub fn sample_on_robot(
         ),
     };
     for tr in &mut out.trajectories {
-        tr.limits = Some(check(&bounds, grid.t(), &tr.q));
+        let report = check(&bounds, grid.t(), &tr.q);
+        // an excess past any number would be written as null: refused in words instead
+        if report
+            .position
+            .iter()
+            .chain(&report.velocity)
+            .any(|e| !e.excess.is_finite())
+        {
+            return Err(SampleError::VelocityOverflow {
+                trajectory: tr.name.clone(),
+            });
+        }
+        tr.limits = Some(report);
     }
     warnings.extend(outside_warning(&out, &bounds, model.dofs()));
     out.robot = Some(super::mapping::robot_info(on.robot, on.mapping));

@@ -10,6 +10,7 @@ use nalgebra::{Unit, Vector3};
 use super::error::{Result, RobotError, Warning};
 use super::mesh::{MeshSource, TriMesh, load_mesh};
 use super::model::{Joint, JointKind, Link, Mimic, Robot, Shape, Visual, pose};
+use super::xml_depth::{MAX_XML_DEPTH, too_deep};
 
 impl Robot {
     /// Parses URDF text. Mesh files are read through `meshes`; a mesh that cannot be found or
@@ -26,6 +27,15 @@ impl Robot {
                 file: file.to_string(),
             });
         }
+        // the parser recurses per element: a document nested past the limit would overflow
+        // the stack, so it is refused before parsing
+        if let Some(line) = too_deep(text.as_bytes(), MAX_XML_DEPTH) {
+            return Err(RobotError::TooDeep {
+                file: file.to_string(),
+                line,
+                max: MAX_XML_DEPTH,
+            });
+        }
         let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse {
             file: file.to_string(),
             reason: e.to_string(),
@@ -33,6 +43,9 @@ impl Robot {
         from_parsed(file, &urdf, meshes)
     }
 }
+
+/// The largest magnitude of a mesh's `scale` drawn (a mesh a million times its size is a typo).
+const MAX_MESH_SCALE: f64 = 1e6;
 
 fn from_parsed(
     file: &str,
@@ -92,7 +105,7 @@ fn links(urdf: &urdf_rs::Robot, meshes: &dyn MeshSource) -> (Vec<Link>, Vec<Warn
             visuals: l
                 .visual
                 .iter()
-                .map(|v| visual(v, &named, meshes, &mut mesh_cache, &mut warnings))
+                .map(|v| visual(&l.name, v, &named, meshes, &mut mesh_cache, &mut warnings))
                 .collect(),
             parent_joint: None,
         })
@@ -206,6 +219,7 @@ fn rgba(c: &[f64; 4]) -> [f32; 4] {
 }
 
 fn visual(
+    link: &str,
     v: &urdf_rs::Visual,
     named: &HashMap<&str, [f32; 4]>,
     meshes: &dyn MeshSource,
@@ -228,6 +242,24 @@ fn visual(
         urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
         urdf_rs::Geometry::Mesh { filename, scale } => {
             let scale = scale.map_or([1.0; 3], |s| s.0);
+            // a scale of NaN, inf or 1e300 would make the mesh vanish (or fill the view): said
+            if scale
+                .iter()
+                .any(|s| !s.is_finite() || s.abs() > MAX_MESH_SCALE)
+            {
+                warnings.push(Warning(format!(
+                    "link '{link}': mesh '{filename}' has scale {} {} {}, which primos does not draw (a finite scale up to {MAX_MESH_SCALE:e} is)",
+                    scale[0], scale[1], scale[2]
+                )));
+                return Visual {
+                    link_from_visual: pose(v.origin.xyz.0, v.origin.rpy.0),
+                    shape: Shape::Mesh {
+                        source: filename.clone(),
+                        mesh: None,
+                    },
+                    color: material_color,
+                };
+            }
             let key = format!("{filename}|{scale:?}");
             let mesh = cache
                 .entry(key)

@@ -14,6 +14,8 @@ mod degenerate;
 mod editor;
 #[cfg(feature = "editor")]
 mod editor_robot;
+#[cfg(all(feature = "cli", feature = "render"))]
+mod nothing_lost;
 #[cfg(feature = "editor")]
 mod panels;
 mod properties;

@@ -114,7 +114,9 @@ impl Editor {
             })?;
         let s = pinv * (&target - &self.distribution.mean);
         if s.iter().any(|v| !v.is_finite()) {
-            return Err(MathError::NonFiniteResult);
+            return Err(MathError::NonFiniteResult {
+                what: "the sliders of the demonstration's α",
+            });
         }
         self.sliders = s.iter().copied().collect();
         self.update_trajectory()?;

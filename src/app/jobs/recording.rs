@@ -47,7 +47,7 @@ impl RecordingJob {
         let times: Vec<f64> = (0..steps)
             .map(|k| editor.duration() * k as f64 / (steps.max(2) - 1) as f64)
             .collect();
-        let poses = frame_times(0.0, editor.duration(), FPS)
+        let poses = frame_times(0.0, editor.duration(), FPS)?
             .into_iter()
             .map(|t| pose_at(&robot, editor.mapping(), &times, editor.current(), t))
             .collect();

@@ -148,7 +148,7 @@ fn write_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Str
     }
     .to_png()
     .map_err(|e| e.to_string())?;
-    std::fs::write(path, png).map_err(|e| format!("{}: cannot write it: {e}", path.display()))
+    crate::io::files::write_bytes(path, &png).map_err(|e| e.to_string())
 }
 
 /// Opens the editor window.

@@ -13,6 +13,11 @@ pub struct Demonstration {
     q: DMatrix<f64>,
 }
 
+/// The largest magnitude a demonstration's value may have: 1e100. The fit and the errors sum
+/// squares of values over every frame; past about 1e150 they overflow to infinity and every
+/// NRMSE and eigenvalue would be `null`, so larger values are refused in words instead.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
 /// The first index k whose time is not after the one before it (t_k ≤ t_{k−1}, or NaN), if
 /// any: the one definition of a strictly increasing time axis that every reader checks.
 pub fn first_not_increasing(t: &[f64]) -> Option<usize> {
@@ -51,6 +56,15 @@ impl Demonstration {
                 name,
                 frame,
                 dof: format!("#{dof}"),
+            });
+        }
+        // phases divide by the span: it must be a number of seconds too
+        let span = t[t.len() - 1] - t[0];
+        if !span.is_finite() {
+            return Err(MathError::TimeSpanOverflow {
+                name,
+                first: t[0],
+                last: t[t.len() - 1],
             });
         }
         Ok(Self { name, t, q })
@@ -117,6 +131,18 @@ impl Dataset {
                     name: d.name.clone(),
                     expected: dofs.len(),
                     got: d.q.ncols(),
+                });
+            }
+        }
+        // squares of larger values overflow (NRMSE, PCA): refused in words, naming the DoF
+        for d in &demos {
+            if let Some(idx) = d.q.iter().position(|v| v.abs() > MAX_MAGNITUDE) {
+                let (frame, dof) = (idx % d.q.nrows(), idx / d.q.nrows());
+                return Err(MathError::TooLarge {
+                    name: d.name.clone(),
+                    frame,
+                    dof: dofs[dof].clone(),
+                    value: d.q[(frame, dof)],
                 });
             }
         }

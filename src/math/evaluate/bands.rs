@@ -52,7 +52,7 @@ pub struct Band {
 /// (one ProMP and one PCA for all of them) for both figures.
 pub struct Models {
     promp: ProMp,
-    /// F with F Fᵀ = Σ_ω (Eq. 3).
+    /// F with F Fᵀ = Σ_ω (Eq. 4).
     factor: DMatrix<f64>,
     primos: Vec<(usize, ProPrimos)>,
 }
@@ -74,7 +74,7 @@ impl Models {
     }
 }
 
-/// Mean ± σ of the ProMP (Eq. 4) and of Pro-PriMos for each n_c in `components` (Eq. 11), on
+/// Mean ± σ of the ProMP (Eq. 3) and of Pro-PriMos for each n_c in `components` (Eqs. 8–10), on
 /// the phases `grid`, without observation noise.
 pub fn variance_bands(models: &Models, grid: &[f64]) -> Result<Vec<Band>> {
     let synth = Synthesizer::new(models.promp.basis(), grid, models.promp.dofs());

@@ -120,15 +120,18 @@ impl ProPrimos {
         if !(p.duration.is_finite() && p.duration > 0.0) {
             return Err(MathError::BadDuration(p.duration));
         }
-        if p.mean_weights
-            .iter()
-            .chain(p.components.iter())
-            .any(|v| !v.is_finite())
-        {
-            return Err(MathError::NonFiniteResult);
+        if p.mean_weights.iter().any(|v| !v.is_finite()) {
+            return Err(MathError::NonFiniteResult {
+                what: "the model's mean weights",
+            });
+        }
+        if p.components.iter().any(|v| !v.is_finite()) {
+            return Err(MathError::NonFiniteResult {
+                what: "the model's principal movements",
+            });
         }
         let alpha = Gaussian::new(p.mu_alpha, p.sigma_alpha)?;
-        Ok(Self {
+        let model = Self {
             basis: RbfBasis::new(&p.params),
             params: p.params,
             dofs: p.dofs,
@@ -140,7 +143,28 @@ impl ProPrimos {
             noise_var: p.noise_var,
             duration: p.duration,
             demos: p.demos,
-        })
+        };
+        model.check_usable()?;
+        Ok(model)
+    }
+
+    /// Finite numbers can still overflow when used (a basis width of 1e160, components of
+    /// 1e308): the mean movement and its ±σ band on a few phases must come out finite, or the
+    /// model is refused in words rather than writing `null` trajectories later.
+    fn check_usable(&self) -> Result<()> {
+        let synth = self.synthesizer(&crate::math::fit::basis::uniform_phases(11));
+        let (mean, std) = self.band(&self.alpha, &synth)?;
+        if mean.iter().any(|v| !v.is_finite()) {
+            return Err(MathError::NonFiniteResult {
+                what: "the model's mean movement (its basis width or weights are too large to compute with)",
+            });
+        }
+        if std.iter().any(|v| !v.is_finite()) {
+            return Err(MathError::NonFiniteResult {
+                what: "the model's spread (its covariance or principal movements are too large to compute with)",
+            });
+        }
+        Ok(())
     }
 
     /// The stored parts (inverse of [`Self::from_parts`]).
@@ -252,7 +276,7 @@ impl ProPrimos {
         &self.components * alpha.sampling_factor()
     }
 
-    /// Trajectory mean and ±1σ per step and DoF (Eq. 11) on a synthesizer's grid.
+    /// Trajectory mean and ±1σ per step and DoF (Eqs. 8–10) on a synthesizer's grid.
     pub fn band(
         &self,
         alpha: &Gaussian,

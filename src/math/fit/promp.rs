@@ -44,7 +44,7 @@ pub struct ProMp {
 }
 
 impl ProMp {
-    /// Fits Eq. 2 for every demonstration (in parallel natively) and takes the mean of Eq. 3.
+    /// Fits Eq. 2 for every demonstration (in parallel natively) and takes the mean of Eq. 4.
     /// Demonstrations recorded on the same phases share one Φ and ΦᵀΦ.
     pub fn fit(dataset: &Dataset, params: &FitParams) -> Result<Self> {
         let basis = RbfBasis::new(params);
@@ -136,7 +136,7 @@ impl ProMp {
     pub fn fits(&self) -> &[DemoFit] {
         &self.fits
     }
-    /// μ_ω (Eq. 3).
+    /// μ_ω (Eq. 4).
     pub fn mean(&self) -> &DVector<f64> {
         &self.mean
     }
@@ -150,13 +150,13 @@ impl ProMp {
         x
     }
 
-    /// A factor F of Σ_ω with F Fᵀ = Σ_ω (Eq. 3): the centred weights over √m, (n·d)×m — what
+    /// A factor F of Σ_ω with F Fᵀ = Σ_ω (Eq. 4): the centred weights over √m, (n·d)×m — what
     /// sampling ω = μ_ω + Fε and the ±σ bands need, without forming Σ_ω.
     pub fn covariance_factor(&self) -> DMatrix<f64> {
         self.centred_weights() / (self.fits.len() as f64).sqrt()
     }
 
-    /// Σ_ω = (1/m) Σ (ω_i − μ_ω)(ω_i − μ_ω)ᵀ (Eq. 3, population). O((n·d)²·m): computed on demand.
+    /// Σ_ω = (1/m) Σ (ω_i − μ_ω)(ω_i − μ_ω)ᵀ (Eq. 4, population). O((n·d)²·m): computed on demand.
     pub fn covariance(&self) -> DMatrix<f64> {
         let x = self.centred_weights();
         let mut cov = crate::math::numeric::linalg::outer_gram(&x);

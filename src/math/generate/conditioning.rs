@@ -27,7 +27,9 @@ impl ViaPoint {
             return Err(MathError::BadVariance(variance));
         }
         if values.iter().any(|(_, v)| !v.is_finite()) {
-            return Err(MathError::NonFiniteResult);
+            return Err(MathError::NonFiniteResult {
+                what: "a via-point's value",
+            });
         }
         Ok(Self {
             phase,

@@ -59,8 +59,15 @@ impl Gaussian {
                 got: cov.len(),
             });
         }
-        if mean.iter().chain(cov.iter()).any(|v| !v.is_finite()) {
-            return Err(MathError::NonFiniteResult);
+        if mean.iter().any(|v| !v.is_finite()) {
+            return Err(MathError::NonFiniteResult {
+                what: "the distribution's mean",
+            });
+        }
+        if cov.iter().any(|v| !v.is_finite()) {
+            return Err(MathError::NonFiniteResult {
+                what: "the distribution's covariance",
+            });
         }
         Ok(Self { mean, cov })
     }
@@ -112,7 +119,12 @@ impl Gaussian {
         let mean = &self.mean + &k * innovation;
         let mut cov = &self.cov - &k * sa.transpose();
         symmetrize(&mut cov);
-        Self::new(mean, cov)
+        Self::new(mean, cov).map_err(|e| match e {
+            MathError::NonFiniteResult { .. } => MathError::NonFiniteResult {
+                what: "the distribution conditioned on the via-points (a via-point's value or variance too large?)",
+            },
+            e => e,
+        })
     }
 
     /// A factor L with L Lᵀ = Σ⁺, Σ⁺ = Σ with negative eigenvalues clipped to 0:

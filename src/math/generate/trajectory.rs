@@ -46,7 +46,10 @@ impl TimeGrid {
             return Err(MathError::BadDuration(duration));
         }
         let phases = uniform_phases(steps);
-        let t = phases.iter().map(|z| duration * z).collect();
+        let t: Vec<f64> = phases.iter().map(|z| duration * z).collect();
+        if crate::math::data::dataset::first_not_increasing(&t).is_some() {
+            return Err(MathError::GridNotIncreasing { duration, steps });
+        }
         Ok(Self { t, phases })
     }
 

@@ -1,0 +1,508 @@
+//! Nothing lost, nothing crashes: the hostile inputs of an outside audit, each built here as
+//! small as it can be. Every case checks the exit code, the words, and that every input (and
+//! every old output) is byte for byte as it was.
+
+use std::path::{Path, PathBuf};
+
+use proptest::prelude::*;
+
+use crate::common::{primos, stderr, write_demos};
+
+/// The bytes of every file under `dir`, to compare before and after a command.
+fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push((p.clone(), std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Runs `args`; asserts exit code 2, the words, and that nothing under `dir` changed.
+fn refused(dir: &Path, args: &[&str], words: &[&str]) -> String {
+    let before = snapshot(dir);
+    let out = primos(args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    for w in words {
+        assert!(err.contains(w), "{args:?}: {err:?} lacks {w:?}");
+    }
+    assert!(err.len() < 2000, "a message of {} bytes", err.len());
+    assert_eq!(snapshot(dir), before, "{args:?} changed a file");
+    err
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A two-link URDF (with a mesh `part.stl` beside it when `mesh`), written into `dir`.
+fn write_urdf(dir: &Path, mesh: bool) -> PathBuf {
+    let visual = if mesh {
+        r#"<visual><geometry><mesh filename="part.stl"/></geometry></visual>"#
+    } else {
+        r#"<visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>"#
+    };
+    let urdf = format!(
+        r#"<robot name="two"><link name="base">{visual}</link><link name="tip"/>
+<joint name="j1" type="revolute"><parent link="base"/><child link="tip"/>
+<origin xyz="0 0 0.5"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+</robot>"#
+    );
+    let path = dir.join("r.urdf");
+    std::fs::write(&path, urdf).unwrap();
+    if mesh {
+        // a binary STL of one triangle
+        let mut stl = vec![0u8; 80];
+        stl.extend(1u32.to_le_bytes());
+        for v in [
+            0.0f32, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0,
+        ] {
+            stl.extend(v.to_le_bytes());
+        }
+        stl.extend([0, 0]);
+        std::fs::write(dir.join("part.stl"), stl).unwrap();
+    }
+    path
+}
+
+/// A model fitted to a small family, written to `dir/model.json`.
+fn write_model(dir: &Path) -> PathBuf {
+    let data = dir.join("data");
+    std::fs::create_dir(&data).unwrap();
+    write_demos(&data, 5);
+    let model = dir.join("model.json");
+    let out = primos(&["fit", s(&data), "--components", "2", "-o", s(&model)]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    model
+}
+
+#[test]
+fn outputs_are_never_an_input_however_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let urdf = write_urdf(d, true);
+    // render over the URDF, over the mesh it read
+    refused(
+        d,
+        &["render", s(&urdf), "-o", s(&urdf)],
+        &["is the input", "r.urdf"],
+    );
+    let mesh = d.join("part.stl");
+    refused(
+        d,
+        &["render", s(&urdf), "-o", s(&mesh)],
+        &["is the input", "part.stl"],
+    );
+    // a recording over the trajectories it plays
+    let model = write_model(d);
+    let traj = d.join("t.json");
+    let out = primos(&["sample", s(&model), "-o", s(&traj)]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    refused(
+        d,
+        &[
+            "render",
+            s(&urdf),
+            "--trajectory",
+            s(&traj),
+            "--gif",
+            s(&traj),
+        ],
+        &["is the input", "t.json"],
+    );
+    // sample over the URDF it maps onto
+    refused(
+        d,
+        &["sample", s(&model), "--urdf", s(&urdf), "-o", s(&urdf)],
+        &["is the input", "r.urdf"],
+    );
+    // a hard link to a demonstration
+    let data = d.join("data");
+    let link = d.join("out.json");
+    std::fs::hard_link(data.join("demo_002.csv"), &link).unwrap();
+    refused(
+        d,
+        &["fit", s(&data), "-o", s(&link)],
+        &["is the input", "demo_002.csv"],
+    );
+}
+
+#[test]
+fn folder_outputs_are_checked_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let data = d.join("data");
+    std::fs::create_dir(&data).unwrap();
+    write_demos(&data, 5);
+    // experiment into its own data folder: the next run would read experiment.json as data
+    refused(
+        d,
+        &[
+            "experiment",
+            s(&data),
+            "--out",
+            s(&data),
+            "--no-loo",
+            "--max-components",
+            "2",
+        ],
+        &["is the input", "next run would read the outputs"],
+    );
+    // figures and experiment reading their own output back
+    let f = d.join("f");
+    let out = primos(&["figures", s(&data), "--out", s(&f), "--samples", "3"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let variance = f.join("variance.json");
+    let words = primos(&["figures", s(&variance), "--out", s(&f)]);
+    assert_eq!(words.status.code(), Some(2));
+    assert!(
+        stderr(&words).contains("a file primos wrote"),
+        "{}",
+        stderr(&words)
+    );
+    let e = d.join("e");
+    let out = primos(&[
+        "experiment",
+        s(&data),
+        "--out",
+        s(&e),
+        "--no-loo",
+        "--max-components",
+        "2",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    // experiment.json now says what it is when read as data
+    let err = refused(
+        d,
+        &["experiment", s(&e.join("experiment.json")), "--out", s(&e)],
+        &["primos.experiment", "a file primos wrote"],
+    );
+    assert!(!err.contains("missing member"), "{err}");
+}
+
+#[test]
+fn deep_xml_is_refused_before_the_parser_recurses() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let deep = format!(
+        "<robot name=\"deep\"><link name=\"a\"/>{}{}</robot>",
+        "<x>".repeat(20_000),
+        "</x>".repeat(20_000)
+    );
+    let urdf = d.join("deep.urdf");
+    std::fs::write(&urdf, deep).unwrap();
+    refused(
+        d,
+        &["fk", s(&urdf)],
+        &["deep.urdf", "nests deeper than 1000"],
+    );
+    // a COLLADA mesh nested that deep costs only the mesh, with a warning
+    let dae = format!(
+        "<?xml version=\"1.0\"?><COLLADA>{}{}</COLLADA>",
+        "<extra>".repeat(30_000),
+        "</extra>".repeat(30_000)
+    );
+    std::fs::write(d.join("part.dae"), dae).unwrap();
+    let small = d.join("small.urdf");
+    std::fs::write(
+        &small,
+        r#"<robot name="s"><link name="a"><visual><geometry><mesh filename="part.dae"/></geometry></visual></link></robot>"#,
+    )
+    .unwrap();
+    let out = primos(&["fk", s(&small)]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("nests deeper than 1000"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn endless_and_odd_files_are_refused() {
+    let out = primos(&["eval", "/dev/zero"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("/dev/zero: not a regular file"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn allocations_are_bounded_in_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let urdf = write_urdf(d, false);
+    // a trajectory over 10⁹ s would ask for 240 GB of frames
+    let traj = d.join("long.json");
+    std::fs::write(
+        &traj,
+        r#"{"format":"primos.trajectories","version":1,"dofs":["j1"],"t":[0,1,1e9],
+        "trajectories":[{"name":"mean","alpha":null,"q":[[0],[0.5],[0]]}]}"#,
+    )
+    .unwrap();
+    let gif = d.join("long.gif");
+    refused(
+        d,
+        &[
+            "render",
+            s(&urdf),
+            "--trajectory",
+            s(&traj),
+            "--gif",
+            s(&gif),
+        ],
+        &["1000000000 s at 30 fps", "36000 frames"],
+    );
+    // a cap on draws, said
+    let model = write_model(d);
+    refused(
+        d,
+        &[
+            "sample",
+            s(&model),
+            "--urdf",
+            s(&urdf),
+            "--count",
+            "2",
+            "--within-limits",
+            "--max-attempts",
+            "1000000000",
+            "-o",
+            s(&d.join("x.json")),
+        ],
+        &["1000000", "--max-attempts"],
+    );
+}
+
+#[test]
+fn wide_files_are_read_and_matched() {
+    // 20 000 columns in 3 files, the second in another order: matching by name stays linear
+    let dir = tempfile::tempdir().unwrap();
+    let names: Vec<String> = (0..20_000).map(|j| format!("c{j}")).collect();
+    for (i, order) in [false, true, false].iter().enumerate() {
+        let mut cols = names.clone();
+        if *order {
+            cols.reverse();
+        }
+        let mut text = cols.join(",");
+        for r in 0..3 {
+            text.push('\n');
+            let row: Vec<String> = (0..cols.len())
+                .map(|j| format!("{}", (r * j + i) % 7))
+                .collect();
+            text.push_str(&row.join(","));
+        }
+        std::fs::write(dir.path().join(format!("w{i}.csv")), text).unwrap();
+    }
+    let out = primos(&[
+        "eval",
+        s(dir.path()),
+        "--columns",
+        "c0,c19999",
+        "--components",
+        "1",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    // a header name of a megabyte is quoted shortly
+    let long = "n".repeat(1 << 20);
+    let file = dir.path().join("long.csv");
+    std::fs::write(&file, format!("t,{long},{long}\n0,1,2\n1,2,3\n")).unwrap();
+    let err = refused(dir.path(), &["eval", s(&file)], &["appears twice"]);
+    assert!(err.len() < 500, "{err}");
+    // a quoted header name across lines is named as such
+    let file = dir.path().join("break.csv");
+    std::fs::write(&file, "t,\"a\nb\"\n0,1\n1,2\n").unwrap();
+    refused(dir.path(), &["eval", s(&file)], &["line break"]);
+}
+
+#[test]
+fn results_are_numbers_or_refused_in_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // values whose squares overflow
+    let big = d.join("big.csv");
+    std::fs::write(&big, "t,a\n0,1e155\n1,-1e155\n2,3e155\n").unwrap();
+    refused(
+        d,
+        &["eval", s(&big)],
+        &["value 1e155", "DoF 'a'", "overflow"],
+    );
+    // a model whose width overflows when used
+    let model = write_model(d);
+    let text = std::fs::read_to_string(&model).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["basis"]["width"] = serde_json::json!(1e160);
+    let wide = d.join("wide.json");
+    std::fs::write(&wide, v.to_string()).unwrap();
+    refused(
+        d,
+        &["sample", s(&wide), "-o", s(&d.join("x.json"))],
+        &["wide.json", "too large to compute with"],
+    );
+    // a duration whose grid does not increase
+    refused(
+        d,
+        &[
+            "sample",
+            s(&model),
+            "--duration",
+            "5e-324",
+            "--steps",
+            "5",
+            "-o",
+            s(&d.join("x.json")),
+        ],
+        &["not strictly increasing", "longer duration"],
+    );
+    // an α whose movement on the robot is huge: numbers in words, never null, never 300 digits
+    let urdf = write_urdf(d, false);
+    let x = d.join("x.json");
+    let out = primos(&[
+        "sample",
+        s(&model),
+        "--alpha",
+        "1e300,1e300",
+        "--urdf",
+        s(&urdf),
+        "-o",
+        s(&x),
+    ]);
+    let err = stderr(&out);
+    assert!(!err.contains("00000000000000000000"), "{err}");
+    match out.status.code() {
+        Some(0) => {
+            let text = std::fs::read_to_string(&x).unwrap();
+            assert!(!text.contains("\"excess\":null"), "{text}");
+            assert!(err.contains("e30"), "{err}");
+        }
+        _ => assert!(err.contains("past any number"), "{err}"),
+    }
+    let out = primos(&[
+        "sample",
+        s(&model),
+        "--alpha",
+        "1e308,1e308",
+        "--urdf",
+        s(&urdf),
+        "-o",
+        s(&x),
+    ]);
+    let err = stderr(&out);
+    assert!(!err.contains("00000000000000000000"), "{err}");
+    if out.status.success() {
+        let text = std::fs::read_to_string(&x).unwrap();
+        assert!(!text.contains("\"excess\":null"), "{text}");
+    } else {
+        assert!(err.contains("past any number"), "{err}");
+    }
+    // a via-point value that overflows the conditioning, named
+    refused(
+        d,
+        &[
+            "sample",
+            s(&model),
+            "--via",
+            "z=0.5,shoulder=1e308",
+            "-o",
+            s(&d.join("x.json")),
+        ],
+        &["via-point"],
+    );
+    // joint origins that add up past any number, named by link
+    let urdf = d.join("far.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="far"><link name="a"/><link name="b"/><link name="c"/>
+<joint name="j1" type="fixed"><parent link="a"/><child link="b"/><origin xyz="1e308 1e308 1e308"/></joint>
+<joint name="j2" type="fixed"><parent link="b"/><child link="c"/><origin xyz="1e308 1e308 1e308"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    refused(
+        d,
+        &["fk", s(&urdf)],
+        &["far.urdf", "link 'c'", "not a finite number"],
+    );
+    // a mesh scale that would make it vanish, said with the link and the mesh
+    let odd = d.join("odd.urdf");
+    std::fs::write(
+        &odd,
+        r#"<robot name="odd"><link name="a"><visual><geometry><mesh filename="m.stl" scale="nan 1 1"/></geometry></visual></link></robot>"#,
+    )
+    .unwrap();
+    let out = primos(&["fk", s(&odd)]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("link 'a': mesh 'm.stl' has scale NaN"),
+        "{}",
+        stderr(&out)
+    );
+    // an empty demonstrations list says so
+    let empty = d.join("empty.json");
+    std::fs::write(
+        &empty,
+        r#"{"format":"primos.demonstrations","version":1,"dofs":["a"],"demonstrations":[]}"#,
+    )
+    .unwrap();
+    refused(d, &["eval", s(&empty)], &["has no demonstrations"]);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    /// Random command lines over the commands that write, their outputs aimed at inputs
+    /// (by path, by another spelling, by a hard link) or at other files: no input ever
+    /// changes, and a command fails exactly when its output is one of its inputs.
+    #[test]
+    fn no_written_path_is_ever_an_input(command in 0usize..3, target in 0usize..4) {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let model = write_model(d);
+        let data = d.join("data");
+        let demo = data.join("demo_001.csv");
+        let demo2 = data.join("demo_002.csv");
+        let link = d.join("link.json");
+        std::fs::hard_link(&demo, &link).unwrap();
+        let output: PathBuf = match target {
+            0 => demo.clone(),
+            1 => link.clone(),
+            2 => d.join(".").join("model.json"),
+            _ => d.join("new.json"),
+        };
+        let (out, inputs) = match command {
+            0 => {
+                let inputs: Vec<PathBuf> = snapshot(&data).into_iter().map(|(p, _)| p).collect();
+                (vec!["fit", s(&data)], inputs)
+            }
+            1 => (vec!["sample", s(&model)], vec![model.clone()]),
+            _ => (
+                vec!["fit", s(&demo), s(&demo2)],
+                vec![demo.clone(), demo2.clone()],
+            ),
+        };
+        let before: Vec<Vec<u8>> = inputs.iter().map(|p| std::fs::read(p).unwrap()).collect();
+        let mut args = out;
+        args.extend(["-o", s(&output)]);
+        let run = primos(&args);
+        let after: Vec<Vec<u8>> = inputs.iter().map(|p| std::fs::read(p).unwrap()).collect();
+        prop_assert!(after == before, "{:?} changed an input", args);
+        let is_input = match target {
+            0 | 1 => command != 1, // demo_001.csv (and its link) is an input of fit
+            2 => command == 1,     // the model is sample's input
+            _ => false,
+        };
+        prop_assert_eq!(run.status.success(), !is_input, "{:?}: {}", args, stderr(&run));
+    }
+}
