@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 
 use super::error::{IoError, Location, Problem, Result};
 use crate::math::Demonstration;
-use crate::math::dataset::first_not_increasing;
+use crate::math::data::time::first_not_increasing;
 
 /// One parsed CSV file: its DoF names (file order) and the demonstration.
 #[derive(Debug, Clone, PartialEq)]

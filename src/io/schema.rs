@@ -136,7 +136,7 @@ impl<'a> Node<'a> {
     /// first one that is not after the one before it.
     pub fn times(&self, field: &str) -> Result<Vec<f64>> {
         let t = self.numbers(field)?;
-        if let Some(k) = crate::math::dataset::first_not_increasing(&t) {
+        if let Some(k) = crate::math::data::time::first_not_increasing(&t) {
             return Err(self.array(field)?[k].error(Problem::TimeNotIncreasing {
                 previous: t[k - 1],
                 value: t[k],

@@ -3,6 +3,7 @@
 
 use nalgebra::DMatrix;
 
+use crate::math::data::time::first_not_increasing;
 use crate::math::error::{MathError, Result};
 
 /// One recorded movement: time stamps t₁ < … < t_T and values q (T×d, a column per DoF).
@@ -17,12 +18,6 @@ pub struct Demonstration {
 /// squares of values over every frame; past about 1e150 they overflow to infinity and every
 /// NRMSE and eigenvalue would be `null`, so larger values are refused in words instead.
 pub const MAX_MAGNITUDE: f64 = 1e100;
-
-/// The first index k whose time is not after the one before it (t_k ≤ t_{k−1}, or NaN), if
-/// any: the one definition of a strictly increasing time axis that every reader checks.
-pub fn first_not_increasing(t: &[f64]) -> Option<usize> {
-    (1..t.len()).find(|&k| t[k].partial_cmp(&t[k - 1]) != Some(std::cmp::Ordering::Greater))
-}
 
 impl Demonstration {
     /// Checks the invariants of SPEC §1: ≥ 2 frames, one time stamp per row, strictly

@@ -4,3 +4,4 @@
 pub mod dataset;
 pub mod params;
 pub mod synthetic;
+pub mod time;

@@ -47,7 +47,7 @@ impl TimeGrid {
         }
         let phases = uniform_phases(steps);
         let t: Vec<f64> = phases.iter().map(|z| duration * z).collect();
-        if crate::math::data::dataset::first_not_increasing(&t).is_some() {
+        if crate::math::data::time::first_not_increasing(&t).is_some() {
             return Err(MathError::GridNotIncreasing { duration, steps });
         }
         Ok(Self { t, phases })
