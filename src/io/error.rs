@@ -6,6 +6,7 @@ use std::fmt;
 use thiserror::Error;
 
 use crate::math::MathError;
+use crate::math::error::shown;
 
 /// Where in a file a problem is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -69,7 +70,7 @@ pub enum Problem {
         first: usize,
         second: usize,
     },
-    #[error("\"{field}\" is {value}: a variance cannot be negative")]
+    #[error("\"{field}\" is {}: a variance cannot be negative", shown(.value))]
     NegativeVariance { field: String, value: f64 },
     #[error("\"{field}\" is not symmetric: [{row}][{column}] is {a} but [{column}][{row}] is {b}")]
     NotSymmetric {
@@ -93,7 +94,11 @@ pub enum Problem {
         "'{cell}' in column '{column_name}' is not a finite number (NaN and infinity are not allowed)"
     )]
     NotFinite { cell: String, column_name: String },
-    #[error("time is not strictly increasing: {value} comes after {previous}")]
+    #[error(
+        "time is not strictly increasing: {} comes after {}",
+        shown(.value),
+        shown(.previous)
+    )]
     TimeNotIncreasing { previous: f64, value: f64 },
     #[error("the DoF names differ from those of {first_file}: {details}")]
     DofMismatch { first_file: String, details: String },

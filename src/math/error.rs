@@ -131,3 +131,29 @@ pub enum MathError {
 }
 
 pub type Result<T, E = MathError> = std::result::Result<T, E>;
+
+/// A number for a message: as Rust writes it, but in scientific notation past a million or
+/// below 1e-4 (a hand-edited 1e300 is not three hundred digits).
+pub fn shown(x: &f64) -> String {
+    let a = x.abs();
+    if a.is_finite() && a != 0.0 && !(1e-4..1e6).contains(&a) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(shown(&-1e308), "-1e308");
+        assert_eq!(shown(&2.5e-7), "2.5e-7");
+        assert_eq!(shown(&0.05), "0.05");
+        assert_eq!(shown(&-1.0), "-1");
+        assert_eq!(shown(&0.0), "0");
+        assert_eq!(shown(&f64::INFINITY), "inf");
+    }
+}
