@@ -421,45 +421,40 @@ fn globals_binding(
     (bgl, globals, bind_group)
 }
 
-/// The lit, instanced triangle meshes of the links (`shaders/robot.wgsl`).
-fn mesh_pipeline(
+/// What differs between the two pipelines: their shader, vertex buffers, primitives and
+/// whether they write depth.
+struct PipelineSpec<'a> {
+    label: &'static str,
+    shader_label: &'static str,
+    shader: &'static str,
+    buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+    primitive: wgpu::PrimitiveState,
+    depth_write: bool,
+}
+
+/// A render pipeline of `spec` into `target`, with the globals' `layout`.
+fn pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     target: Target,
+    spec: PipelineSpec<'_>,
 ) -> wgpu::RenderPipeline {
     let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("robot.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/robot.wgsl").into()),
+        label: Some(spec.shader_label),
+        source: wgpu::ShaderSource::Wgsl(spec.shader.into()),
     });
-    let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
-    let inst_attrs = wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4];
     let color = target.color();
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("primos meshes"),
+        label: Some(spec.label),
         layout: Some(layout),
         vertex: wgpu::VertexState {
             module: &shader,
             entry_point: Some("vs_main"),
             compilation_options: Default::default(),
-            buffers: &[
-                Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<MeshVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &mesh_attrs,
-                }),
-                Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<Instance>() as u64,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &inst_attrs,
-                }),
-            ],
+            buffers: spec.buffers,
         },
-        primitive: wgpu::PrimitiveState {
-            topology: wgpu::PrimitiveTopology::TriangleList,
-            cull_mode: None,
-            ..Default::default()
-        },
-        depth_stencil: Some(depth(true)),
+        primitive: spec.primitive,
+        depth_stencil: Some(depth(spec.depth_write)),
         multisample: target.multisample(),
         fragment: Some(wgpu::FragmentState {
             module: &shader,
@@ -472,44 +467,63 @@ fn mesh_pipeline(
     })
 }
 
+/// The lit, instanced triangle meshes of the links (`shaders/robot.wgsl`).
+fn mesh_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    target: Target,
+) -> wgpu::RenderPipeline {
+    let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+    let inst_attrs = wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4];
+    let buffers = [
+        Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<MeshVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &mesh_attrs,
+        }),
+        Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<Instance>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &inst_attrs,
+        }),
+    ];
+    let spec = PipelineSpec {
+        label: "primos meshes",
+        shader_label: "robot.wgsl",
+        shader: include_str!("../../shaders/robot.wgsl"),
+        buffers: &buffers,
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_write: true,
+    };
+    pipeline(device, layout, target, spec)
+}
+
 /// The ground grid and the paths, as line lists (`shaders/lines.wgsl`).
 fn line_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     target: Target,
 ) -> wgpu::RenderPipeline {
-    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("lines.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/lines.wgsl").into()),
-    });
     let line_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
-    let color = target.color();
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("primos lines"),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module: &shader,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<LineVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &line_attrs,
-            })],
-        },
+    let buffers = [Some(wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<LineVertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &line_attrs,
+    })];
+    let spec = PipelineSpec {
+        label: "primos lines",
+        shader_label: "lines.wgsl",
+        shader: include_str!("../../shaders/lines.wgsl"),
+        buffers: &buffers,
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::LineList,
             ..Default::default()
         },
-        depth_stencil: Some(depth(false)),
-        multisample: target.multisample(),
-        fragment: Some(wgpu::FragmentState {
-            module: &shader,
-            entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
-            targets: &color,
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+        depth_write: false,
+    };
+    pipeline(device, layout, target, spec)
 }
