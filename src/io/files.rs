@@ -42,12 +42,13 @@ impl FileId {
     }
 }
 
-/// Every file this process has read, with the name it was read by: what no output may replace.
-static INPUTS: Mutex<Vec<(FileId, String)>> = Mutex::new(Vec::new());
+/// Every file this process has read, with the name it was read by: what no output may replace
+/// (a set: 10 000 files are noted in linear time).
+static INPUTS: Mutex<Option<std::collections::HashSet<(FileId, String)>>> = Mutex::new(None);
 
 /// Opens `path` for reading: a regular file (not a folder, a device or a pipe) of at most
-/// [`MAX_FILE_BYTES`], noted as an input.
-fn open_input(path: &Path) -> Result<std::fs::File> {
+/// [`MAX_FILE_BYTES`], noted as an input; with the length it has now.
+fn open_input(path: &Path) -> Result<(std::fs::File, u64)> {
     let file = path.display().to_string();
     let read_error = |source| IoError::Read {
         file: file.clone(),
@@ -66,26 +67,38 @@ fn open_input(path: &Path) -> Result<std::fs::File> {
     }
     if let Ok(mut inputs) = INPUTS.lock() {
         let id = FileId::of(&meta, path);
-        if !inputs
-            .iter()
-            .any(|(known, name)| *known == id && *name == file)
-        {
-            inputs.push((id, file));
-        }
+        inputs
+            .get_or_insert_with(Default::default)
+            .insert((id, file));
     }
-    Ok(f)
+    Ok((f, meta.len()))
 }
 
 /// Reads the whole of `f` into `bytes` (cleared first), refusing more than [`MAX_FILE_BYTES`]
 /// however long the file claims to be (it may grow while read).
-fn read_capped(f: std::fs::File, path: &Path, bytes: &mut Vec<u8>) -> Result<()> {
+fn read_capped((mut f, len): (std::fs::File, u64), path: &Path, bytes: &mut Vec<u8>) -> Result<()> {
+    let read_error = |source| IoError::Read {
+        file: path.display().to_string(),
+        source,
+    };
+    // the length it has: read in one go (as std's read_to_end does for a file), not in chunks
+    let len = len.min(MAX_FILE_BYTES) as usize;
     bytes.clear();
-    f.take(MAX_FILE_BYTES + 1)
+    bytes.resize(len, 0);
+    let mut filled = 0;
+    while filled < len {
+        match f.read(&mut bytes[filled..]) {
+            Ok(0) => break,
+            Ok(n) => filled += n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(read_error(e)),
+        }
+    }
+    bytes.truncate(filled);
+    // a file that grew while read: the rest, up to the cap
+    f.take(MAX_FILE_BYTES + 1 - filled as u64)
         .read_to_end(bytes)
-        .map_err(|source| IoError::Read {
-            file: path.display().to_string(),
-            source,
-        })?;
+        .map_err(read_error)?;
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(IoError::TooLarge {
             file: path.display().to_string(),
@@ -130,6 +143,7 @@ fn input_at(path: &Path) -> Option<String> {
     let id = FileId::of(&meta, path);
     let inputs = INPUTS.lock().ok()?;
     inputs
+        .as_ref()?
         .iter()
         .filter(|(known, _)| *known == id)
         .find(|(_, name)| {

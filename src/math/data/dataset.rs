@@ -130,8 +130,12 @@ impl Dataset {
             }
         }
         // squares of larger values overflow (NRMSE, PCA): refused in words, naming the DoF
-        for d in &demos {
-            if let Some(idx) = d.q.iter().position(|v| v.abs() > MAX_MAGNITUDE) {
+        let (value_std, largest) = two_pass_std(&demos);
+        if largest > MAX_MAGNITUDE {
+            for d in &demos {
+                let Some(idx) = d.q.iter().position(|v| v.abs() > MAX_MAGNITUDE) else {
+                    continue;
+                };
                 let (frame, dof) = (idx % d.q.nrows(), idx / d.q.nrows());
                 return Err(MathError::TooLarge {
                     name: d.name.clone(),
@@ -141,7 +145,6 @@ impl Dataset {
                 });
             }
         }
-        let value_std = two_pass_std(&demos);
         let dof_spreads = dof_spreads(&demos, dofs.len());
         Ok(Self {
             dofs,
@@ -317,14 +320,20 @@ fn dof_spreads(demos: &[Demonstration], d: usize) -> (Vec<f64>, Vec<Option<f64>>
 
 /// Population standard deviation of every value of `demos`, in two passes for accuracy.
 /// Each pass sums per demonstration (in parallel where threads exist), then in order.
-fn two_pass_std(demos: &[Demonstration]) -> f64 {
+/// The population std of every value, and the largest magnitude among them (found in the
+/// first pass, which reads every value anyway).
+fn two_pass_std(demos: &[Demonstration]) -> (f64, f64) {
     let count: usize = demos.iter().map(|d| d.q.len()).sum();
-    let sums = crate::math::numeric::parallel::map(demos, |d| d.q.iter().sum::<f64>());
-    let mean = sums.iter().sum::<f64>() / count as f64;
+    let sums = crate::math::numeric::parallel::map(demos, |d| {
+        let largest = d.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        (d.q.iter().sum::<f64>(), largest)
+    });
+    let largest = sums.iter().fold(0.0f64, |m, s| m.max(s.1));
+    let mean = sums.iter().map(|s| s.0).sum::<f64>() / count as f64;
     let squares = crate::math::numeric::parallel::map(demos, |d| {
         d.q.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>()
     });
-    (squares.iter().sum::<f64>() / count as f64).sqrt()
+    ((squares.iter().sum::<f64>() / count as f64).sqrt(), largest)
 }
 
 #[cfg(test)]
