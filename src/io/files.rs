@@ -291,16 +291,18 @@ fn write_atomic(
         std::process::id()
     ));
     let written = (|| {
-        let mut f = std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)?;
-        if let Ok(old) = std::fs::metadata(path) {
-            f.set_permissions(old.permissions())?;
+        {
+            // closed at the end of this block, before the rename
+            let mut f = std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&tmp)?;
+            if let Ok(old) = std::fs::metadata(path) {
+                f.set_permissions(old.permissions())?;
+            }
+            write(&mut f, bytes)?;
+            f.sync_all()?;
         }
-        write(&mut f, bytes)?;
-        f.sync_all()?;
-        drop(f);
         std::fs::rename(&tmp, path)
     })();
     if written.is_err() {
