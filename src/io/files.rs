@@ -153,20 +153,26 @@ fn input_at(path: &Path) -> Option<String> {
         .map(|(_, name)| name.clone())
 }
 
+/// The refusal of `output`, which is the input `input` (named as it was read); a JSON input
+/// may be a file primos wrote into the demonstrations' folder.
+fn over_input(output: &Path, input: String) -> IoError {
+    IoError::OverInput {
+        output: output.display().to_string(),
+        hint: if input.to_ascii_lowercase().ends_with(".json") {
+            " (a file primos wrote? keep outputs out of the demonstrations' folder)"
+        } else {
+            ""
+        },
+        input,
+    }
+}
+
 /// Refuses every one of `outputs` that is a file this process read (the same file however
 /// named: another path, a link); call it before long work with every file a command will write.
 pub fn refuse_inputs_as_outputs<'a>(outputs: impl IntoIterator<Item = &'a Path>) -> Result<()> {
     for output in outputs {
         if let Some(input) = input_at(output) {
-            return Err(IoError::OverInput {
-                output: output.display().to_string(),
-                hint: if input.to_ascii_lowercase().ends_with(".json") {
-                    " (a file primos wrote? keep outputs out of the demonstrations' folder)"
-                } else {
-                    ""
-                },
-                input,
-            });
+            return Err(over_input(output, input));
         }
     }
     Ok(())
@@ -325,15 +331,7 @@ pub fn refuse_output_over(output: &Path, inputs: &[PathBuf]) -> Result<()> {
     {
         Some(p) => {
             let input = p.display().to_string();
-            Err(IoError::OverInput {
-                output: output.display().to_string(),
-                hint: if input.to_ascii_lowercase().ends_with(".json") {
-                    " (a file primos wrote? keep outputs out of the demonstrations' folder)"
-                } else {
-                    ""
-                },
-                input,
-            })
+            Err(over_input(output, input))
         }
         None => Ok(()),
     }
