@@ -197,6 +197,14 @@ pub fn parse_name(s: &str) -> Result<String, String> {
     }
 }
 
+/// `--episodes LIST`: episode indices and inclusive ranges.
+pub fn parse_episodes(s: &str) -> Result<crate::io::EpisodeSet, String> {
+    crate::io::EpisodeSet::parse(s).map_err(|e| match e {
+        crate::io::IoError::Content { problem, .. } => problem.to_string(),
+        other => other.to_string(),
+    })
+}
+
 /// A finite number (`sample --alpha`): NaN and ±inf would be written out as nulls.
 pub fn parse_finite(s: &str) -> Result<f64, String> {
     finite(s.trim()).ok_or_else(|| format!("{s:?} is not a finite number"))

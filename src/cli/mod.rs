@@ -69,8 +69,11 @@ pub(crate) fn print_stdout(text: &str) -> Result<(), CliError> {
     long_about = "Principal movements (Tosatto, Stadtmüller, Peters): fit a ProMP to demonstrations, reduce its \
                   weights to a few principal movements by PCA, and generate, sample and condition movements with a \
                   handful of numbers α.\n\nDemonstrations are CSV files (a header row; a column `t` or `time` in \
-                  seconds, every other column a degree of freedom) or primos JSON files. A folder means every \
-                  .csv and .json file in it, sorted by name (a contexts.csv, in a folder or a list, is skipped).\n\nRun `primos` without a command to \
+                  seconds, every other column a degree of freedom), primos JSON files, LeRobot datasets (v2.1, v3.0: \
+                  a folder with meta/info.json; each episode a demonstration) or ROS 2 bags (a rosbag2 folder or \
+                  an .mcap file: the sensor_msgs/msg/JointState messages of one topic). A folder means every \
+                  .csv, .json and .mcap file and every bag folder in it, sorted by name (a contexts.csv, in a \
+                  folder or a list, is skipped).\n\nRun `primos` without a command to \
                   open the interactive editor.",
     after_help = "Examples:\n  primos eval ../shared/datasets/mocap_walk --loo\n  primos fit demos/ --components 5 -o model.json\n  primos sample model.json --count 10 --seed 1 -o samples.json\n  primos experiment demos/ --out results/"
 )]
@@ -161,7 +164,8 @@ impl PrepArgs {
 /// Options shared by every command that reads demonstrations.
 #[derive(Args, Debug, Clone)]
 pub struct DataArgs {
-    /// Demonstration files (.csv, .json) or folders of them.
+    /// Demonstration files (.csv, .json, .mcap) or folders of them, LeRobot dataset folders
+    /// (meta/info.json) and ROS 2 bag folders (metadata.yaml).
     #[arg(required = true, value_name = "DATA")]
     data: Vec<PathBuf>,
     /// Number of basis functions n.
@@ -181,6 +185,38 @@ pub struct DataArgs {
     /// demonstration's name).
     #[arg(long, value_name = "NAMES", value_delimiter = ',', value_parser = args::parse_name)]
     exclude: Option<Vec<String>>,
+    #[command(flatten)]
+    formats: FormatArgs,
+}
+
+/// The LeRobot and ROS 2 bag readers' choices (SPEC §11).
+#[derive(Args, Debug, Clone, Default)]
+pub struct FormatArgs {
+    /// LeRobot: the float vector feature read as the values (default observation.state; e.g.
+    /// action).
+    #[arg(long, value_name = "KEY", value_parser = args::parse_name)]
+    lerobot_key: Option<String>,
+    /// LeRobot: only these episodes (comma-separated indices or ranges: 0-9,15).
+    #[arg(long, value_name = "LIST", value_parser = args::parse_episodes)]
+    episodes: Option<crate::io::EpisodeSet>,
+    /// LeRobot: only the episodes of this task (its text, exactly).
+    #[arg(long, value_name = "TEXT")]
+    task: Option<String>,
+    /// ROS 2 bags: the topic of the sensor_msgs/msg/JointState messages (default: the only
+    /// JointState topic).
+    #[arg(long, value_name = "NAME", value_parser = args::parse_name)]
+    topic: Option<String>,
+}
+
+impl FormatArgs {
+    pub(crate) fn options(&self) -> crate::io::ReadOptions {
+        crate::io::ReadOptions {
+            lerobot_key: self.lerobot_key.clone(),
+            episodes: self.episodes.clone(),
+            task: self.task.clone(),
+            topic: self.topic.clone(),
+        }
+    }
 }
 
 impl DataArgs {
@@ -191,7 +227,11 @@ impl DataArgs {
     }
 
     fn load(&self) -> Result<crate::math::Dataset, CliError> {
-        let dataset = crate::io::files::load_dataset(&self.data, self.columns.as_deref())?;
+        let dataset = crate::io::files::load_dataset_with(
+            &self.data,
+            self.columns.as_deref(),
+            &self.formats.options(),
+        )?;
         Ok(match &self.exclude {
             Some(names) => dataset.excluding(names)?,
             None => dataset,

@@ -6,6 +6,8 @@ use std::collections::HashMap;
 use super::csv::parse_csv;
 use super::demos_json::{parse_demos_json, stem};
 use super::error::{IoError, Location, Problem, Result, name_list};
+use super::folder::{Folder, MemoryFolder};
+use super::read_options::ReadOptions;
 use crate::math::{Dataset, Demonstration};
 
 /// A file's name and contents: what the browser hands us, and what the CLI reads from disk.
@@ -16,19 +18,23 @@ pub struct Source {
     pub bytes: Vec<u8>,
 }
 
-/// Demonstrations of one file with their DoF names.
-pub(crate) struct FileDemos {
-    file: String,
-    dofs: Vec<String>,
-    demos: Vec<Demonstration>,
+/// Demonstrations of one file (or one dataset folder) with their DoF names.
+pub struct FileDemos {
+    pub(crate) file: String,
+    pub(crate) dofs: Vec<String>,
+    pub(crate) demos: Vec<Demonstration>,
 }
 
 fn is_json(file: &str) -> bool {
     file.to_ascii_lowercase().ends_with(".json")
 }
 
-/// Parses one file (JSON by its extension, otherwise CSV).
-pub(crate) fn parse_file(file: &str, bytes: &[u8]) -> Result<FileDemos> {
+/// Parses one file: a bag (`.mcap`; `.db3` and `.bag` refused in words), JSON by its
+/// extension, otherwise CSV.
+pub(crate) fn parse_file(file: &str, bytes: &[u8], options: &ReadOptions) -> Result<FileDemos> {
+    if super::rosbag::is_bag_file(file) {
+        return super::rosbag::read_mcap_bag(file, bytes, options.topic.as_deref());
+    }
     if is_json(file) && super::session::is_session(bytes) {
         // a session: the demonstrations its fit used
         let session = super::session::parse_session_data(file, bytes)?;
@@ -87,13 +93,88 @@ fn demonstration_sources(sources: &[Source]) -> Result<Vec<&Source>> {
     }
 }
 
+/// Parses a dataset folder: a LeRobot dataset or a rosbag2 bag (SPEC §11).
+pub(crate) fn parse_folder(folder: &dyn Folder, options: &ReadOptions) -> Result<FileDemos> {
+    if super::lerobot::is_lerobot(folder) {
+        super::lerobot::read_lerobot(folder, options)
+    } else if super::rosbag::is_bag_folder(folder) {
+        super::rosbag::read_bag_folder(folder, options.topic.as_deref())
+    } else {
+        Err(IoError::content(
+            folder.name(),
+            Location::default(),
+            Problem::EmptyFolder,
+        ))
+    }
+}
+
+/// What sources make: a file, or a dataset folder among them.
+enum Item<'a> {
+    File(&'a Source),
+    Folder(MemoryFolder),
+}
+
+/// Sources as files and dataset folders: the files under a `…/meta/info.json` make a LeRobot
+/// dataset and those beside a `…/metadata.yaml` a bag, by their paths (a browser keeps a picked
+/// folder's relative paths); every other source is a file of its own.
+fn items<'a>(sources: &[&'a Source]) -> Vec<Item<'a>> {
+    let root_of = |file: &str| -> Option<String> {
+        let f = file.replace('\\', "/");
+        if f == super::lerobot::INFO || f.ends_with(&format!("/{}", super::lerobot::INFO)) {
+            return Some(f[..f.len() - super::lerobot::INFO.len()].to_string());
+        }
+        let name = super::rosbag::METADATA;
+        (f == name || f.ends_with(&format!("/{name}")))
+            .then(|| f[..f.len() - name.len()].to_string())
+    };
+    let mut roots: Vec<String> = sources.iter().filter_map(|s| root_of(&s.file)).collect();
+    // the longest first: a folder inside another dataset belongs to the inner one
+    roots.sort_by_key(|r| std::cmp::Reverse(r.len()));
+    let mut folders: Vec<(String, Vec<(String, Vec<u8>)>)> =
+        roots.iter().map(|r| (r.clone(), Vec::new())).collect();
+    let mut out = Vec::new();
+    for s in sources {
+        let f = s.file.replace('\\', "/");
+        match folders.iter_mut().find(|(r, _)| f.starts_with(r.as_str())) {
+            Some((root, files)) => files.push((f[root.len()..].to_string(), s.bytes.clone())),
+            None => out.push(Item::File(s)),
+        }
+    }
+    for (root, files) in folders.into_iter().rev() {
+        let name = match root.trim_end_matches('/') {
+            "" => "the dataset",
+            r => r,
+        };
+        out.push(Item::Folder(MemoryFolder::new(name, files)));
+    }
+    out
+}
+
+fn parse_item(item: &Item, options: &ReadOptions) -> Result<FileDemos> {
+    match item {
+        Item::File(s) => parse_file(&s.file, &s.bytes, options),
+        Item::Folder(f) => parse_folder(f, options),
+    }
+}
+
 /// Builds one dataset from several files: DoFs matched by name in the first file's order, then
 /// restricted to `columns` (in the order given) when present. A `contexts.csv` among them is
 /// left out.
 pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> Result<Dataset> {
+    dataset_from_sources_with(sources, columns, &ReadOptions::default())
+}
+
+/// [`dataset_from_sources`] with the LeRobot and bag readers' options; the files of a dataset
+/// folder are grouped by their paths (see [`items`]).
+pub fn dataset_from_sources_with(
+    sources: &[Source],
+    columns: Option<&[String]>,
+    options: &ReadOptions,
+) -> Result<Dataset> {
     let sources = demonstration_sources(sources)?;
+    let items = items(&sources);
     // files parse independently: in parallel where threads exist
-    let files = crate::math::parallel::map(&sources, |s| parse_file(&s.file, &s.bytes))
+    let files = crate::math::parallel::map(&items, |i| parse_item(i, options))
         .into_iter()
         .collect::<Result<Vec<_>>>()?;
     dataset_from_files(files, columns)
@@ -101,9 +182,13 @@ pub fn dataset_from_sources(sources: &[Source], columns: Option<&[String]>) -> R
 
 /// [`dataset_from_sources`] that reads every file before it fails, and gives every bad file's
 /// error (the editor lists them all), not only the first.
-pub fn dataset_from_every_source(sources: &[Source]) -> std::result::Result<Dataset, Vec<IoError>> {
+pub fn dataset_from_every_source(
+    sources: &[Source],
+    options: &ReadOptions,
+) -> std::result::Result<Dataset, Vec<IoError>> {
     let sources = demonstration_sources(sources).map_err(|e| vec![e])?;
-    let parsed = crate::math::parallel::map(&sources, |s| parse_file(&s.file, &s.bytes));
+    let items = items(&sources);
+    let parsed = crate::math::parallel::map(&items, |i| parse_item(i, options));
     let mut files = Vec::with_capacity(parsed.len());
     let mut errors = Vec::new();
     for p in parsed {

@@ -148,6 +148,43 @@ pub enum Problem {
     OnlyContexts,
     #[error("{0}")]
     Invalid(MathError),
+    #[error("'{item}': {why}")]
+    BadList { item: String, why: String },
+    #[error("not a readable Parquet file: {0}")]
+    Parquet(String),
+    #[error("not a readable MCAP file: {0}")]
+    Mcap(String),
+    /// A table's or a bag's contents, in words.
+    #[error("{0}")]
+    Table(String),
+    #[error(
+        "there is no float vector feature '{key}' (the float vector features: {available}); \
+         name one with --lerobot-key"
+    )]
+    UnknownFeature { key: String, available: String },
+    #[error("codebase_version '{found}' is not a LeRobot version primos reads (v2.1, v3.0)")]
+    LeRobotVersion { found: String },
+    #[error("no episode is left to read: {why}")]
+    NoEpisodes { why: String },
+    #[error(
+        "a ROS 2 bag in SQLite storage: primos reads MCAP bags. Convert it first: \
+         `ros2 bag convert -i BAG -o out.yaml` (out.yaml: output_bags: [{{uri: BAG_mcap, \
+         storage_id: mcap}}]) or `mcap convert FILE.db3 FILE.mcap`"
+    )]
+    SqliteBag,
+    #[error(
+        "a ROS 1 bag: primos reads ROS 2 bags (MCAP). Convert it first: \
+         `mcap convert FILE.bag FILE.mcap` or `rosbags-convert --src FILE.bag --dst FOLDER`"
+    )]
+    Ros1Bag,
+    #[error("there is no sensor_msgs/msg/JointState topic (the topics: {topics})")]
+    NoJointState { topics: String },
+    #[error("there are several JointState topics ({topics}): name one with --topic")]
+    SeveralJointState { topics: String },
+    #[error("--topic names '{topic}', which is not a JointState topic here (the topics: {topics})")]
+    UnknownTopic { topic: String, topics: String },
+    #[error("message {message}: {why}")]
+    Message { message: usize, why: String },
 }
 
 /// A word on a file of primos's own where demonstrations were expected: a model or samples

@@ -12,8 +12,10 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use super::demos::{Source, dataset_from_files, is_contexts_file, parse_file};
+use super::demos::{Source, dataset_from_files, is_contexts_file, parse_file, parse_folder};
 use super::error::{IoError, Location, Problem, Result};
+use super::folder::Folder;
+use super::read_options::ReadOptions;
 use crate::math::Dataset;
 
 /// The most bytes one input file may hold: 2 GiB, more than any recording of demonstrations,
@@ -189,10 +191,113 @@ fn read_into(path: &Path, bytes: &mut Vec<u8>) -> Result<()> {
     read_capped(open_input(path)?, path, bytes)
 }
 
-/// `true` for a file of demonstrations a folder contributes (SPEC §1).
+/// `true` for a file of demonstrations a folder contributes (SPEC §1, §11: bags too).
 fn is_demonstration_file(name: &std::ffi::OsStr) -> bool {
     let name = name.to_str().unwrap_or_default().to_ascii_lowercase();
-    (name.ends_with(".csv") || name.ends_with(".json")) && !is_contexts_file(&name)
+    (name.ends_with(".csv") || name.ends_with(".json") || crate::io::rosbag::is_bag_file(&name))
+        && !is_contexts_file(&name)
+}
+
+/// A folder on disk read as a [`Folder`]: every file through [`read_file`] (noted as an input).
+pub struct DiskFolder {
+    root: PathBuf,
+    name: String,
+}
+
+impl DiskFolder {
+    pub fn new(root: &Path) -> Self {
+        Self {
+            root: root.to_path_buf(),
+            name: root.display().to_string(),
+        }
+    }
+    fn entries(&self, rel: &str, folders: bool) -> Vec<String> {
+        let Ok(entries) = std::fs::read_dir(self.root.join(rel)) else {
+            return Vec::new();
+        };
+        let mut names: Vec<String> = entries
+            .filter_map(|e| e.ok())
+            .filter(|e| e.path().is_dir() == folders)
+            .filter_map(|e| e.file_name().to_str().map(str::to_string))
+            .collect();
+        names.sort();
+        names
+    }
+}
+
+impl Folder for DiskFolder {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn read(&self, rel: &str) -> Result<Vec<u8>> {
+        read_file(&self.root.join(rel))
+    }
+    fn has(&self, rel: &str) -> bool {
+        self.root.join(rel).is_file()
+    }
+    fn files_in(&self, rel: &str) -> Vec<String> {
+        self.entries(rel, false)
+    }
+    fn folders_in(&self, rel: &str) -> Vec<String> {
+        self.entries(rel, true)
+    }
+}
+
+/// `true` for a folder that is one dataset of SPEC §11 (a LeRobot dataset, a rosbag2 bag).
+pub fn is_dataset_folder(path: &Path) -> bool {
+    path.join(crate::io::lerobot::INFO).is_file()
+        || path.join(crate::io::rosbag::METADATA).is_file()
+}
+
+/// One input of a command: a file, or a dataset folder (SPEC §11).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Input {
+    File(PathBuf),
+    Folder(PathBuf),
+}
+
+/// Expands DATA into inputs: a dataset folder is one; another folder gives its demonstration
+/// files and the dataset folders in it (sorted by name).
+pub fn expand_inputs(paths: &[PathBuf]) -> Result<Vec<Input>> {
+    let mut out = Vec::new();
+    let mut plain = Vec::new();
+    for p in paths {
+        if p.is_dir() && is_dataset_folder(p) {
+            out.push(Input::Folder(p.clone()));
+            continue;
+        }
+        if p.is_dir() {
+            let subfolders: Vec<PathBuf> = std::fs::read_dir(p)
+                .map(|entries| {
+                    let mut dirs: Vec<PathBuf> = entries
+                        .filter_map(|e| e.ok())
+                        .map(|e| e.path())
+                        .filter(|d| d.is_dir() && is_dataset_folder(d))
+                        .collect();
+                    dirs.sort();
+                    dirs
+                })
+                .unwrap_or_default();
+            if !subfolders.is_empty() {
+                let files = expand_paths(std::slice::from_ref(p)).unwrap_or_default();
+                let mut all: Vec<Input> = files.into_iter().map(Input::File).collect();
+                all.extend(subfolders.into_iter().map(Input::Folder));
+                all.sort_by(|a, b| input_path(a).file_name().cmp(&input_path(b).file_name()));
+                out.extend(all);
+                continue;
+            }
+        }
+        plain.push(p.clone());
+        out.extend(expand_paths(&plain)?.into_iter().map(Input::File));
+        plain.clear();
+    }
+    Ok(out)
+}
+
+fn input_path(i: &Input) -> &Path {
+    match i {
+        Input::File(p) | Input::Folder(p) => p,
+    }
 }
 
 /// Expands folders into their demonstration files (sorted by file name); a `contexts.csv` in a
@@ -244,15 +349,25 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
 
 /// Loads a dataset from files and folders, restricted to `columns` when given.
 pub fn load_dataset(paths: &[PathBuf], columns: Option<&[String]>) -> Result<Dataset> {
+    load_dataset_with(paths, columns, &ReadOptions::default())
+}
+
+/// [`load_dataset`] with the LeRobot and bag readers' options (SPEC §11).
+pub fn load_dataset_with(
+    paths: &[PathBuf],
+    columns: Option<&[String]>,
+    options: &ReadOptions,
+) -> Result<Dataset> {
     // many small files: read them in parallel where threads exist
     // each file is read and parsed in one step, its bytes dropped before the next
-    let paths = expand_paths(paths)?;
-    let files = crate::math::parallel::map(&paths, |p| {
-        BUFFER.with_borrow_mut(|bytes| {
+    let inputs = expand_inputs(paths)?;
+    let files = crate::math::parallel::map(&inputs, |input| match input {
+        Input::File(p) => BUFFER.with_borrow_mut(|bytes| {
             let file = p.display().to_string();
             read_into(p, bytes)?;
-            parse_file(&file, bytes)
-        })
+            parse_file(&file, bytes, options)
+        }),
+        Input::Folder(p) => parse_folder(&DiskFolder::new(p), options),
     })
     .into_iter()
     .collect::<Result<Vec<_>>>()?;

@@ -1,6 +1,8 @@
-//! Files in and out (SPEC §1 and §9): CSV and JSON demonstrations, model and trajectory JSON.
+//! Files in and out (SPEC §1, §9, §11): CSV and JSON demonstrations, LeRobot datasets and ROS 2
+//! bags, model and trajectory JSON.
 //! Parsing works on bytes (the browser has no filesystem); `files` adds paths and folders.
 
+pub mod cdr;
 pub mod checks;
 pub mod csv;
 pub mod demos;
@@ -8,17 +10,25 @@ pub mod demos_json;
 pub mod end_effector;
 pub mod error;
 pub mod files;
+pub mod folder;
 pub mod json;
+pub mod lerobot;
+pub mod mcap_file;
 pub mod model;
+pub mod parquet_table;
+pub mod read_options;
+pub mod rosbag;
 mod schema;
 pub mod session;
 pub mod trajectories;
 
-pub use demos::{Source, dataset_from_sources};
+pub use demos::{Source, dataset_from_sources, dataset_from_sources_with};
 pub use demos_json::{demos_to_json, parse_demos_json};
 pub use end_effector::{EndEffectorPaths, end_effector_to_json, parse_end_effector};
 pub use error::{IoError, Location, Problem};
+pub use folder::{Folder, MemoryFolder};
 pub use model::{model_to_json, parse_model};
+pub use read_options::{EpisodeSet, ReadOptions};
 pub use trajectories::{
     NamedTrajectory, SampleRequest, Trajectories, parse_trajectories, sample_trajectories,
     trajectories_to_json,

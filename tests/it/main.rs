@@ -14,6 +14,7 @@ mod degenerate;
 mod editor;
 #[cfg(feature = "editor")]
 mod editor_robot;
+mod formats;
 #[cfg(all(feature = "cli", feature = "render"))]
 mod nothing_lost;
 #[cfg(feature = "editor")]

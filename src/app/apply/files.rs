@@ -58,11 +58,13 @@ impl PrimosApp {
 
     /// Replaces the demonstrations (keeps the session when the files are bad).
     fn load_sources(&mut self, sources: &[Source]) -> Outcome {
-        let dataset = crate::io::demos::dataset_from_every_source(sources).map_err(|errors| {
-            AppError::Files {
-                total: sources.len(),
-                errors,
-            }
+        let dataset = crate::io::demos::dataset_from_every_source(
+            sources,
+            &crate::io::ReadOptions::default(),
+        )
+        .map_err(|errors| AppError::Files {
+            total: sources.len(),
+            errors,
         })?;
         let name = match sources {
             [one] => one.file.clone(),

@@ -12,6 +12,8 @@ pub struct Demonstration {
     name: String,
     t: Vec<f64>,
     q: DMatrix<f64>,
+    /// What the demonstration shows in words (a LeRobot episode's task), when the data say.
+    task: Option<String>,
 }
 
 /// The largest magnitude a demonstration's value may have: 1e100. The fit and the errors sum
@@ -62,7 +64,23 @@ impl Demonstration {
                 last: t[t.len() - 1],
             });
         }
-        Ok(Self { name, t, q })
+        Ok(Self {
+            name,
+            t,
+            q,
+            task: None,
+        })
+    }
+
+    /// The same demonstration with a task in words (a LeRobot episode's task string).
+    pub fn with_task(mut self, task: Option<String>) -> Self {
+        self.task = task;
+        self
+    }
+
+    /// The task in words, when the data gave one.
+    pub fn task(&self) -> Option<&str> {
+        self.task.as_deref()
     }
 
     /// The demonstration's name (file name or JSON name).
@@ -95,6 +113,7 @@ impl Demonstration {
             name: self.name.clone(),
             t: self.t.clone(),
             q,
+            task: self.task.clone(),
         }
     }
 }
@@ -244,6 +263,7 @@ impl Dataset {
                 q: DMatrix::from_fn(demo.q.nrows(), d, |r, j| {
                     (demo.q[(r, j)] - mean[j]) / scale[j]
                 }),
+                task: demo.task.clone(),
             })
             .collect();
         Self::new(self.dofs.clone(), demos)
@@ -276,7 +296,7 @@ impl Dataset {
                     let column = demo.q.column(j);
                     crate::math::fit::basis::value_at_phase(&z, column.as_slice(), grid[k])
                 });
-                Demonstration::new(demo.name.clone(), t, q)
+                Ok(Demonstration::new(demo.name.clone(), t, q)?.with_task(demo.task.clone()))
             })
             .collect::<Result<Vec<_>>>()?;
         Self::new(self.dofs.clone(), demos)

@@ -37,6 +37,9 @@ pub const OUTLIER_SCORE: f64 = 3.5;
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DemoRow {
     pub name: String,
+    /// The demonstration's task in words (a LeRobot episode's), when the data gave one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub task: Option<String>,
     pub frames: usize,
     pub duration: f64,
     /// Training error e_i.
@@ -155,6 +158,7 @@ impl Inspection {
             .map(|((demo, a), (e, mahalanobis))| {
                 Ok(DemoRow {
                     name: demo.name().to_string(),
+                    task: demo.task().map(str::to_string),
                     frames: demo.frames(),
                     duration: demo.duration(),
                     nrmse: e[0].nrmse(std, &dataset)?,

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 #[cfg(feature = "editor")]
 pub mod editor;
+pub mod formats;
 use std::process::{Command, Output};
 
 /// The folder of real datasets (`../shared/datasets` next to the checkout, or

@@ -1,0 +1,166 @@
+//! The messages of an MCAP file (SPEC §11): its records framed here and parsed by the `mcap`
+//! crate, its chunks (uncompressed, lz4 or zstd) decompressed in pure Rust (`lz4_flex`,
+//! `ruzstd`), so the same reader runs natively and in a browser. Only the messages of channels
+//! a caller wants are kept.
+
+use std::collections::BTreeMap;
+use std::io::Read;
+
+use mcap::records::{Record, op};
+
+/// A channel: its topic, the schema's name (the message type) and the message encoding.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Channel {
+    pub topic: String,
+    pub schema: String,
+    pub encoding: String,
+}
+
+/// What a file holds: every channel, and the messages (log time, bytes) of the wanted ones.
+#[derive(Debug, Default)]
+pub struct Contents {
+    pub channels: BTreeMap<u16, Channel>,
+    pub messages: BTreeMap<u16, Vec<(u64, Vec<u8>)>>,
+}
+
+/// Reads the channels of `bytes` and the messages of those `wanted` accepts; the error says in
+/// words what is wrong (a truncated file, a damaged record, an unknown compression).
+pub fn read_mcap(bytes: &[u8], wanted: impl Fn(&Channel) -> bool) -> Result<Contents, String> {
+    let body = bytes
+        .strip_prefix(mcap::MAGIC)
+        .ok_or_else(|| "it does not start with the MCAP magic bytes".to_string())?;
+    let mut contents = Contents::default();
+    let mut schemas: BTreeMap<u16, String> = BTreeMap::new();
+    let mut footer = false;
+    let rest = records(body, &mut |opcode, record| {
+        if opcode == op::FOOTER {
+            footer = true;
+            return Ok(true);
+        }
+        visit(opcode, record, &mut schemas, &mut contents, &wanted)?;
+        Ok(false)
+    })?;
+    if !footer {
+        return Err("the file ends early, before its footer (cut off while copying?)".into());
+    }
+    if rest != mcap::MAGIC {
+        return Err("the file does not end with the MCAP magic bytes (cut off?)".into());
+    }
+    Ok(contents)
+}
+
+/// Calls `each` on every record of `bytes` (opcode, body) until it returns `true`; gives back
+/// what follows the last record read.
+fn records<'a>(
+    mut bytes: &'a [u8],
+    each: &mut dyn FnMut(u8, &'a [u8]) -> Result<bool, String>,
+) -> Result<&'a [u8], String> {
+    while !bytes.is_empty() {
+        let Some((head, rest)) = bytes.split_at_checked(9) else {
+            return Err("the file ends in the middle of a record (cut off?)".into());
+        };
+        let len = u64::from_le_bytes(head[1..9].try_into().unwrap_or([0; 8]));
+        let Some((record, rest)) = usize::try_from(len)
+            .ok()
+            .and_then(|len| rest.split_at_checked(len))
+        else {
+            return Err(format!(
+                "a record says it is {len} bytes long, more than the {} left (cut off?)",
+                rest.len()
+            ));
+        };
+        bytes = rest;
+        if each(head[0], record)? {
+            break;
+        }
+    }
+    Ok(bytes)
+}
+
+fn visit(
+    opcode: u8,
+    record: &[u8],
+    schemas: &mut BTreeMap<u16, String>,
+    contents: &mut Contents,
+    wanted: &dyn Fn(&Channel) -> bool,
+) -> Result<(), String> {
+    if !matches!(opcode, op::SCHEMA | op::CHANNEL | op::MESSAGE | op::CHUNK) {
+        return Ok(()); // indexes, statistics, attachments: not needed
+    }
+    let parsed =
+        mcap::parse_record(opcode, record).map_err(|e| format!("a damaged record: {e}"))?;
+    match parsed {
+        Record::Schema { header, .. } => {
+            schemas.insert(header.id, header.name);
+        }
+        Record::Channel(c) => {
+            let channel = Channel {
+                topic: c.topic,
+                schema: schemas.get(&c.schema_id).cloned().unwrap_or_default(),
+                encoding: c.message_encoding,
+            };
+            if wanted(&channel) {
+                contents.messages.entry(c.id).or_default();
+            }
+            contents.channels.insert(c.id, channel);
+        }
+        Record::Message { header, data } => {
+            if let Some(list) = contents.messages.get_mut(&header.channel_id) {
+                list.push((header.log_time, data.into_owned()));
+            }
+        }
+        Record::Chunk { header, data } => {
+            let inner = decompress(&header.compression, &data, header.uncompressed_size)?;
+            records(&inner, &mut |opcode, record| {
+                visit(opcode, record, schemas, contents, wanted).map(|()| false)
+            })?;
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// A chunk's records: `data` decompressed by `compression` ("" for none, "lz4", "zstd"), which
+/// must give `size` bytes.
+fn decompress(compression: &str, data: &[u8], size: u64) -> Result<Vec<u8>, String> {
+    let out = match compression {
+        "" => data.to_vec(),
+        "lz4" => read_all(lz4_flex::frame::FrameDecoder::new(data), size, "lz4")?,
+        "zstd" => zstd(data, size)?,
+        other => {
+            return Err(format!(
+                "a chunk is compressed with '{other}'; primos reads lz4, zstd or none"
+            ));
+        }
+    };
+    if out.len() as u64 != size {
+        return Err(format!(
+            "a chunk decompresses to {} bytes but says {size}",
+            out.len()
+        ));
+    }
+    Ok(out)
+}
+
+/// Every byte `reader` gives, at most `size` + 1 (a chunk that says less than it holds is
+/// caught by the caller, and memory grows only with what really decompresses).
+fn read_all(reader: impl Read, size: u64, what: &str) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    reader
+        .take(size.saturating_add(1))
+        .read_to_end(&mut out)
+        .map_err(|e| format!("a {what} chunk does not decompress: {e}"))?;
+    Ok(out)
+}
+
+/// zstd frames one after another (a chunk may hold several).
+pub(crate) fn zstd(mut data: &[u8], size: u64) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    while !data.is_empty() && (out.len() as u64) <= size {
+        let decoder = ruzstd::decoding::StreamingDecoder::new(&mut data)
+            .map_err(|e| format!("a zstd chunk does not decompress: {e}"))?;
+        let left = size.saturating_add(1) - out.len() as u64;
+        out.extend(read_all(decoder, left.saturating_sub(1), "zstd")?);
+    }
+    Ok(out)
+}
