@@ -2,6 +2,7 @@
 //! Every error is printed once, in plain words, on stderr, with exit code 2.
 
 mod args;
+mod convert;
 #[cfg(feature = "editor")]
 mod editor;
 mod eval;
@@ -97,6 +98,9 @@ enum Command {
     /// The paper's other figures: mean ± 2σ of chosen DoFs for Pro-PriMos against the ProMP,
     /// and their samples beside each other against the demonstrations' envelope (JSON, SVG, PNG).
     Figures(figures::FiguresArgs),
+    /// Write any demonstrations (CSV, JSON, LeRobot, ROS 2 bags) as a folder of CSV files, one per
+    /// demonstration, or as one primos.demonstrations JSON file.
+    Convert(convert::ConvertArgs),
     /// Forward kinematics of a URDF: the world position of every link, as JSON.
     Fk(robot::FkArgs),
     /// Draw a URDF robot headless (software rendering works) and write a PNG image, or record it
@@ -280,6 +284,7 @@ pub fn main() -> ExitCode {
         Some(Command::Sample(a)) => sample::run(&a),
         Some(Command::Experiment(a)) => experiment::run(&a),
         Some(Command::Figures(a)) => figures::run(&a),
+        Some(Command::Convert(a)) => convert::run(&a),
         Some(Command::Fk(a)) => robot::fk(&a),
         #[cfg(feature = "render")]
         Some(Command::Render(a)) => match a.trajectory() {

@@ -15,6 +15,33 @@ pub struct CsvDemo {
     pub demo: Demonstration,
 }
 
+/// A demonstration as CSV text primos (and any CSV reader) reads back exactly: a header `t`
+/// and the DoF names (quoted where they hold a comma, a quote or a line break), then a row per
+/// frame, every number in its shortest form that parses back to the same bits.
+pub fn demo_to_csv(dofs: &[String], demo: &crate::math::Demonstration) -> String {
+    use std::fmt::Write;
+    let cell = |name: &str| match name.contains([',', '"', '\n', '\r']) {
+        true => format!("\"{}\"", name.replace('"', "\"\"")),
+        false => name.to_string(),
+    };
+    let mut out = String::with_capacity(demo.frames() * (dofs.len() + 1) * 20);
+    out.push('t');
+    for d in dofs {
+        out.push(',');
+        out.push_str(&cell(d));
+    }
+    out.push('\n');
+    let q = demo.q();
+    for (r, t) in demo.t().iter().enumerate() {
+        let _ = write!(out, "{t}");
+        for j in 0..q.ncols() {
+            let _ = write!(out, ",{}", q[(r, j)]);
+        }
+        out.push('\n');
+    }
+    out
+}
+
 /// Reads one CSV demonstration; `file` names it in errors, `name` becomes the demonstration name.
 pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);

@@ -66,8 +66,12 @@ pub(super) fn demos_from_node(
             None => (1..=rows.len()).map(|k| k as f64).collect(),
         };
         let q = DMatrix::from_row_slice(rows.len(), d, &values);
+        let task = match node.optional("task") {
+            Some(n) => Some(n.string("task")?.to_string()),
+            None => None,
+        };
         let demo = Demonstration::new(name, t, q).map_err(|e| node.error(Problem::Invalid(e)))?;
-        demos.push(demo);
+        demos.push(demo.with_task(task));
     }
     if demos.is_empty() {
         return Err(list.error(Problem::NoDemonstrations));
@@ -85,6 +89,8 @@ struct DemosDoc<'a> {
 #[derive(Serialize)]
 struct DemoDoc<'a> {
     name: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    task: Option<&'a str>,
     t: &'a [f64],
     q: Vec<Vec<f64>>,
 }
@@ -100,6 +106,7 @@ pub fn demos_to_json(dataset: &Dataset) -> Result<String> {
             .iter()
             .map(|d| DemoDoc {
                 name: d.name(),
+                task: d.task(),
                 t: d.t(),
                 q: super::rows(d.q()),
             })

@@ -1,4 +1,5 @@
 //! Which trajectory DoF drives which joint (SPEC §10): exact name, then case-insensitive name,
+//! then the name without a `.pos` suffix (LeRobot's `shoulder_pan.pos` drives `shoulder_pan`),
 //! then — when no name matched at all — the order of the robot's movable joints. Always
 //! overridable by the user.
 
@@ -15,14 +16,24 @@ pub fn map_dofs(dofs: &[String], robot: &Robot) -> Vec<Option<usize>> {
             used[j] = true;
         }
     }
-    for (d, name) in dofs.iter().enumerate() {
-        if map[d].is_none()
-            && let Some(&j) = active
-                .iter()
-                .find(|&&j| !used[j] && robot.joints[j].name.eq_ignore_ascii_case(name))
-        {
-            map[d] = Some(j);
-            used[j] = true;
+    let plain = |name: &str| -> String {
+        let lower = name.to_ascii_lowercase();
+        match lower.strip_suffix(".pos") {
+            Some(s) if !s.is_empty() => s.to_string(),
+            _ => lower,
+        }
+    };
+    for strip in [false, true] {
+        for (d, name) in dofs.iter().enumerate() {
+            let name = if strip { plain(name) } else { name.clone() };
+            if map[d].is_none()
+                && let Some(&j) = active
+                    .iter()
+                    .find(|&&j| !used[j] && robot.joints[j].name.eq_ignore_ascii_case(&name))
+            {
+                map[d] = Some(j);
+                used[j] = true;
+            }
         }
     }
     if map.iter().all(Option::is_none) {

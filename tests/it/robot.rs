@@ -325,6 +325,17 @@ fn dof_names_map_to_joints() {
             None
         ]
     );
+    // LeRobot's names: a `.pos` suffix dropped, after the exact names
+    let dofs = vec![
+        "panda_joint3.pos".to_string(),
+        "Panda_Joint5.POS".to_string(),
+        "panda_joint3".to_string(),
+    ];
+    let m = map_dofs(&dofs, &robot);
+    assert_eq!(
+        names(&m),
+        vec![None, Some("panda_joint5".into()), Some("panda_joint3".into())]
+    );
     // display poses are clamped to the limits, mimics follow
     let dofs = vec![
         "panda_joint4".to_string(),
