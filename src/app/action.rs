@@ -23,7 +23,10 @@ impl FileKind {
     /// The dialog's filter: a name and the extensions.
     pub fn filter(self) -> (&'static str, &'static [&'static str]) {
         match self {
-            Self::Demonstrations => ("demonstrations (CSV, JSON)", &["csv", "json", "txt", "tsv"]),
+            Self::Demonstrations => (
+                "demonstrations (CSV, JSON, ROS 2 bags)",
+                &["csv", "json", "txt", "tsv", "mcap"],
+            ),
             Self::Model => ("primos model (JSON)", &["json"]),
             Self::Session => ("primos session (JSON)", &["json"]),
             Self::Robot => ("URDF and meshes", &["urdf", "xacro", "stl", "dae", "obj"]),
@@ -216,9 +219,22 @@ pub struct Fetched {
     pub url: String,
     /// The file's bytes, or why there are none (`HTTP 404 Not Found`, a network error).
     pub result: Result<Vec<u8>, String>,
+    /// For a dataset's `meta/info.json` (SPEC §11): every file it names, by its path relative to
+    /// the dataset (the metadata among them); empty for a file of its own.
+    pub files: Vec<(String, Vec<u8>)>,
 }
 
 impl Fetched {
+    /// The name of the dataset folder a `…/NAME/meta/info.json` URL names (`dataset` else).
+    pub(crate) fn dataset_name(&self) -> String {
+        let path = self.url.split(['?', '#']).next().unwrap_or(&self.url);
+        path.strip_suffix(crate::io::lerobot::INFO)
+            .and_then(|base| base.trim_end_matches('/').rsplit('/').next())
+            .filter(|n| !n.is_empty())
+            .unwrap_or("dataset")
+            .to_string()
+    }
+
     /// The file name the URL ends in (its path's last part), else the URL.
     pub(crate) fn file_name(&self) -> String {
         let path = self.url.split(['?', '#']).next().unwrap_or(&self.url);
@@ -243,6 +259,7 @@ mod tests {
             link: String::new(),
             url: url.into(),
             result: Ok(Vec::new()),
+            files: Vec::new(),
         };
         assert_eq!(
             f("http://lab/p/examples/s.json?x=1#y").file_name(),

@@ -25,10 +25,12 @@ pub struct ConvertArgs {
 fn file_name(name: &str, taken: &mut HashSet<String>) -> String {
     let base: String = name
         .chars()
-        .map(|c| match c.is_alphanumeric() || matches!(c, '-' | '_' | '.') {
-            true => c,
-            false => '_',
-        })
+        .map(
+            |c| match c.is_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                true => c,
+                false => '_',
+            },
+        )
         .collect();
     let base = match base.trim_start_matches('.') {
         "" => "demonstration".to_string(),

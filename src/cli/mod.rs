@@ -245,7 +245,14 @@ impl DataArgs {
     /// Refuses an output file that is one of the demonstrations' files (`fit d.csv -o d.csv`,
     /// or a hard link to one), before any is read.
     fn refuse_overwriting(&self, output: &std::path::Path) -> Result<(), CliError> {
-        let inputs = crate::io::files::expand_paths(&self.data)?;
+        // a dataset folder's files are noted as they are read, and refused when written
+        let inputs: Vec<PathBuf> = crate::io::files::expand_inputs(&self.data)?
+            .into_iter()
+            .filter_map(|i| match i {
+                crate::io::files::Input::File(p) => Some(p),
+                crate::io::files::Input::Folder(_) => None,
+            })
+            .collect();
         Ok(crate::io::files::refuse_output_over(output, &inputs)?)
     }
 

@@ -128,7 +128,7 @@ pub fn encode_joint_state(
     struct W(Vec<u8>);
     impl W {
         fn align(&mut self, size: usize) {
-            while (self.0.len() - 4) % size != 0 {
+            while !(self.0.len() - 4).is_multiple_of(size) {
                 self.0.push(0);
             }
         }
@@ -197,10 +197,13 @@ mod tests {
         assert_eq!(js.stamp_ns, -1_000_000_000 + 3);
         assert_eq!(js.name, ["a", "bb"]);
         assert_eq!(js.position, [0.25, -2.0]);
-        // every truncation is an error, never a panic
-        for n in 0..le.len() - 12 {
+        // every truncation before the positions' end is an error, never a panic (velocity and
+        // effort are not read: without them the message ends 8 bytes later, their two counts)
+        let short = encode_joint_state(-1, 3, "base", &["a", "bb"], &[0.25, -2.0], &[]);
+        for n in 0..short.len() - 8 {
             assert!(decode_joint_state(&le[..n]).is_err(), "{n}");
         }
+        assert!(decode_joint_state(&le[..short.len() - 8]).is_ok());
         let mut wrong = le.clone();
         wrong[1] = 9;
         assert!(decode_joint_state(&wrong).unwrap_err().contains("not CDR"));

@@ -108,6 +108,9 @@ pub(crate) fn parse_folder(folder: &dyn Folder, options: &ReadOptions) -> Result
     }
 }
 
+/// A file of a dataset folder: its path relative to the folder, its bytes.
+type RelativeFile = (String, Vec<u8>);
+
 /// What sources make: a file, or a dataset folder among them.
 enum Item<'a> {
     File(&'a Source),
@@ -130,7 +133,7 @@ fn items<'a>(sources: &[&'a Source]) -> Vec<Item<'a>> {
     let mut roots: Vec<String> = sources.iter().filter_map(|s| root_of(&s.file)).collect();
     // the longest first: a folder inside another dataset belongs to the inner one
     roots.sort_by_key(|r| std::cmp::Reverse(r.len()));
-    let mut folders: Vec<(String, Vec<(String, Vec<u8>)>)> =
+    let mut folders: Vec<(String, Vec<RelativeFile>)> =
         roots.iter().map(|r| (r.clone(), Vec::new())).collect();
     let mut out = Vec::new();
     for s in sources {
@@ -363,7 +366,12 @@ mod tests {
         let ds = dataset_from_sources(&sources, None).unwrap();
         assert_eq!(ds.len(), 1);
         assert_eq!(ds.demos()[0].name(), "a");
-        assert_eq!(dataset_from_every_source(&sources).unwrap().len(), 1);
+        assert_eq!(
+            dataset_from_every_source(&sources, &Default::default())
+                .unwrap()
+                .len(),
+            1
+        );
         // a file that only looks alike is read
         let e = dataset_from_sources(&[src("my_contexts.csv", contexts)], None).unwrap_err();
         assert!(e.to_string().contains("is not a number"), "{e}");
@@ -376,7 +384,7 @@ mod tests {
             "run/contexts.csv: a file named contexts.csv holds contexts, not a demonstration: \
              give the demonstrations too"
         );
-        let errors = dataset_from_every_source(&sources[..1]).unwrap_err();
+        let errors = dataset_from_every_source(&sources[..1], &Default::default()).unwrap_err();
         assert_eq!(errors.len(), 1);
     }
 

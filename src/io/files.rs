@@ -259,37 +259,43 @@ pub enum Input {
 /// Expands DATA into inputs: a dataset folder is one; another folder gives its demonstration
 /// files and the dataset folders in it (sorted by name).
 pub fn expand_inputs(paths: &[PathBuf]) -> Result<Vec<Input>> {
+    let has_bags = |p: &PathBuf| {
+        std::fs::read_dir(p).is_ok_and(|entries| {
+            entries
+                .filter_map(|e| e.ok())
+                .any(|e| e.path().is_dir() && is_dataset_folder(&e.path()))
+        })
+    };
+    let folders = |p: &PathBuf| p.is_dir() && (is_dataset_folder(p) || has_bags(p));
+    if !paths.iter().any(folders) {
+        // files and plain folders alone: as SPEC §1 says
+        return Ok(expand_paths(paths)?.into_iter().map(Input::File).collect());
+    }
     let mut out = Vec::new();
-    let mut plain = Vec::new();
     for p in paths {
         if p.is_dir() && is_dataset_folder(p) {
             out.push(Input::Folder(p.clone()));
-            continue;
-        }
-        if p.is_dir() {
-            let subfolders: Vec<PathBuf> = std::fs::read_dir(p)
-                .map(|entries| {
-                    let mut dirs: Vec<PathBuf> = entries
+        } else if p.is_dir() {
+            // a folder of bags (and files): each bag folder one input, sorted with the files
+            let mut all: Vec<Input> = expand_paths(std::slice::from_ref(p))
+                .unwrap_or_default()
+                .into_iter()
+                .map(Input::File)
+                .collect();
+            if let Ok(entries) = std::fs::read_dir(p) {
+                all.extend(
+                    entries
                         .filter_map(|e| e.ok())
                         .map(|e| e.path())
                         .filter(|d| d.is_dir() && is_dataset_folder(d))
-                        .collect();
-                    dirs.sort();
-                    dirs
-                })
-                .unwrap_or_default();
-            if !subfolders.is_empty() {
-                let files = expand_paths(std::slice::from_ref(p)).unwrap_or_default();
-                let mut all: Vec<Input> = files.into_iter().map(Input::File).collect();
-                all.extend(subfolders.into_iter().map(Input::Folder));
-                all.sort_by(|a, b| input_path(a).file_name().cmp(&input_path(b).file_name()));
-                out.extend(all);
-                continue;
+                        .map(Input::Folder),
+                );
             }
+            all.sort_by(|a, b| input_path(a).file_name().cmp(&input_path(b).file_name()));
+            out.extend(all);
+        } else if !is_contexts_file(&p.display().to_string()) {
+            out.push(Input::File(p.clone()));
         }
-        plain.push(p.clone());
-        out.extend(expand_paths(&plain)?.into_iter().map(Input::File));
-        plain.clear();
     }
     Ok(out)
 }

@@ -59,6 +59,16 @@ impl MemoryFolder {
         }
     }
 
+    /// Adds (or replaces) the file at `rel`.
+    pub fn insert(&mut self, rel: String, bytes: Vec<u8>) {
+        self.files.insert(rel, bytes);
+    }
+
+    /// Its files by relative path, in path order.
+    pub fn into_files(self) -> Vec<(String, Vec<u8>)> {
+        self.files.into_iter().collect()
+    }
+
     /// The entries directly in `rel`: (name, is a folder).
     fn entries(&self, rel: &str) -> impl Iterator<Item = (&str, bool)> {
         let prefix = match rel {

@@ -65,21 +65,14 @@ pub fn read_lerobot(folder: &dyn Folder, options: &ReadOptions) -> Result<FileDe
     let info = read_info(folder, options.lerobot_key())?;
     let all = match info.version {
         Version::V2 => episodes_v2(folder)?,
-        Version::V3 => episodes_v3(folder, &info)?,
+        Version::V3 => episodes_v3(folder, &info, false)?.0,
     };
     let episodes = select(folder, all, options)?;
     let key = options.lerobot_key();
     let demos = match info.version {
         Version::V2 => {
             let read = crate::math::parallel::map(&episodes, |e| {
-                let rel = fill(
-                    &info.data_path,
-                    &[
-                        ("episode_chunk", e.index / info.chunks_size.max(1)),
-                        ("episode_index", e.index),
-                        ("chunk_index", e.index / info.chunks_size.max(1)),
-                    ],
-                );
+                let rel = data_paths(&info, std::slice::from_ref(e)).remove(0);
                 let table = ParquetFile::open(&folder.shown(&rel), folder.read(&rel)?)?;
                 let (t, values) = time_and_values(&table, key)?;
                 demonstration(table.file(), e, &t, &values, 0..t.len(), &info.dofs)
@@ -275,14 +268,25 @@ fn episodes_v2(folder: &dyn Folder) -> Result<Vec<Episode>> {
 }
 
 /// v3.0's episodes: the rows of `meta/episodes/chunk-CCC/file-FFF.parquet`, file after file
-/// (the file index wrapping at `chunks_size` into the next chunk) until `total_episodes`.
-fn episodes_v3(folder: &dyn Folder, info: &Info) -> Result<Vec<Episode>> {
+/// (the file index wrapping at `chunks_size` into the next chunk) until `total_episodes`. With
+/// `stop_at_missing`, a file that is not there ends the list and is given back (what a browser
+/// fetches next); otherwise reading it fails in words.
+fn episodes_v3(
+    folder: &dyn Folder,
+    info: &Info,
+    stop_at_missing: bool,
+) -> Result<(Vec<Episode>, Option<String>)> {
     let mut episodes = Vec::new();
     let (mut chunk, mut file) = (0u64, 0u64);
     loop {
         let rel = format!("meta/episodes/chunk-{chunk:03}/file-{file:03}.parquet");
-        if info.total_episodes.is_none() && !folder.has(&rel) && !episodes.is_empty() {
-            break;
+        if !folder.has(&rel) {
+            if info.total_episodes.is_none() && !episodes.is_empty() {
+                break;
+            }
+            if stop_at_missing {
+                return Ok((episodes, Some(rel)));
+            }
         }
         let table = ParquetFile::open(&folder.shown(&rel), folder.read(&rel)?)?;
         let column = |name: &str| -> Result<Vec<i64>> {
@@ -320,7 +324,57 @@ fn episodes_v3(folder: &dyn Folder, info: &Info) -> Result<Vec<Episode>> {
             (chunk, file) = (chunk + 1, 0);
         }
     }
-    Ok(episodes)
+    Ok((episodes, None))
+}
+
+/// The relative paths of the data files that hold `episodes`, each once, in order.
+fn data_paths(info: &Info, episodes: &[Episode]) -> Vec<String> {
+    let mut paths: Vec<String> = Vec::new();
+    for e in episodes {
+        let chunk = e.index / info.chunks_size.max(1);
+        let rel = match info.version {
+            Version::V2 => fill(
+                &info.data_path,
+                &[
+                    ("episode_chunk", chunk),
+                    ("episode_index", e.index),
+                    ("chunk_index", chunk),
+                ],
+            ),
+            Version::V3 => fill(
+                &info.data_path,
+                &[("chunk_index", e.data.0), ("file_index", e.data.1)],
+            ),
+        };
+        if !paths.contains(&rel) {
+            paths.push(rel);
+        }
+    }
+    paths
+}
+
+/// The files a reader of `folder` needs next that it does not have (none when it has all it
+/// reads): what a browser fetches, by the metadata's names, round after round, with no folder
+/// listing. A round's answer may depend on the files of the one before (the episodes' list).
+pub fn wanted_files(folder: &dyn Folder, options: &ReadOptions) -> Result<Vec<String>> {
+    const EPISODES_V2: &str = "meta/episodes.jsonl";
+    if !folder.has(INFO) {
+        return Ok(vec![INFO.to_string()]);
+    }
+    let info = read_info(folder, options.lerobot_key())?;
+    let all = match info.version {
+        Version::V2 if !folder.has(EPISODES_V2) => return Ok(vec![EPISODES_V2.to_string()]),
+        Version::V2 => episodes_v2(folder)?,
+        Version::V3 => match episodes_v3(folder, &info, true)? {
+            (_, Some(missing)) => return Ok(vec![missing]),
+            (all, None) => all,
+        },
+    };
+    let episodes = select(folder, all, options)?;
+    Ok(data_paths(&info, &episodes)
+        .into_iter()
+        .filter(|p| !folder.has(p))
+        .collect())
 }
 
 /// The episodes `--episodes` and `--task` keep, by index; an error when none is left.
@@ -421,12 +475,9 @@ fn read_v3(
     for e in episodes {
         by_file.entry(e.data).or_default().push(e);
     }
-    let files: Vec<(&(u64, u64), &Vec<&Episode>)> = by_file.iter().collect();
-    let read = crate::math::parallel::map(&files, |((chunk, file), wanted)| {
-        let rel = fill(
-            &info.data_path,
-            &[("chunk_index", *chunk), ("file_index", *file)],
-        );
+    let files: Vec<&Vec<&Episode>> = by_file.values().collect();
+    let read = crate::math::parallel::map(&files, |wanted| {
+        let rel = data_paths(info, &[wanted[0].clone()]).remove(0);
         let table = ParquetFile::open(&folder.shown(&rel), folder.read(&rel)?)?;
         let index = table.ints("episode_index")?.ok_or_else(|| {
             content(

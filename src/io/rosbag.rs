@@ -18,6 +18,9 @@ use super::folder::{Folder, join};
 use super::mcap_file::{Channel, read_mcap};
 use crate::math::Demonstration;
 
+/// A message as read: its log time and CDR bytes.
+type Raw = (u64, Vec<u8>);
+
 /// The message type read.
 pub const JOINT_STATE: &str = "sensor_msgs/msg/JointState";
 
@@ -195,7 +198,7 @@ fn demonstration(
 ) -> Result<FileDemos> {
     // each file read once: the messages of every JointState topic kept until one is chosen
     let mut channels: Vec<Channel> = Vec::new();
-    let mut kept: Vec<(&str, String, Vec<(u64, Vec<u8>)>)> = Vec::new();
+    let mut kept: Vec<(&str, String, Vec<Raw>)> = Vec::new();
     for (file, bytes) in files {
         let contents = read_mcap(bytes, |c| c.schema == JOINT_STATE)
             .map_err(|why| content(file, Problem::Mcap(why)))?;
@@ -208,7 +211,7 @@ fn demonstration(
     }
     let topic = choose_topic(shown, &channels, topic)?.to_string();
     let mut decoded = Vec::new();
-    let mut per_file: Vec<(&str, Vec<(u64, Vec<u8>)>)> = Vec::new();
+    let mut per_file: Vec<(&str, Vec<Raw>)> = Vec::new();
     for (file, t, list) in kept {
         if t != topic {
             continue;

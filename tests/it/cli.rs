@@ -900,3 +900,110 @@ fn requests_that_would_lose_files_or_exhaust_memory_are_refused_in_words() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn lerobot_and_bags_evaluate_like_the_same_csv_and_convert_both_ways() {
+    use crate::common::formats::*;
+    let dir = tempfile::tempdir().unwrap();
+    let eps = episodes(6, 50, 3);
+    let names = ["shoulder_pan.pos", "elbow_flex.pos", "gripper.pos"];
+    let set = dir.path().join("set");
+    write_lerobot_v30(
+        &set,
+        &serde_json::json!(names),
+        &eps,
+        4,
+        10,
+        parquet::basic::Compression::SNAPPY,
+    );
+    let csv = dir.path().join("csv");
+    std::fs::create_dir_all(&csv).unwrap();
+    for e in &eps {
+        std::fs::write(
+            csv.join(format!("episode_{:06}.csv", e.index)),
+            episode_csv(e, &names),
+        )
+        .unwrap();
+    }
+    let eval = |data: &std::path::Path, extra: &[&str]| {
+        let mut args = vec!["eval", data.to_str().unwrap(), "--basis", "8", "--per-demo"];
+        args.extend(extra);
+        let out = primos(&args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        json(&stdout(&out))
+    };
+    let (a, b) = (eval(&set, &[]), eval(&csv, &[]));
+    assert_eq!(a["promp_nrmse"], b["promp_nrmse"]);
+    assert_eq!(a["primos"], b["primos"]);
+    let rows = a["per_demo"].as_array().unwrap();
+    assert_eq!(rows[1]["task"], "place");
+    assert_eq!(rows[1]["nrmse"], b["per_demo"][1]["nrmse"]);
+    assert!(b["per_demo"][1].get("task").is_none());
+    // --episodes and --task choose some
+    let some = eval(&set, &["--episodes", "0-1,4", "--task", "pick"]);
+    let chosen: Vec<&str> = some["per_demo"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(chosen, ["episode_000000", "episode_000004"]);
+    // convert: to CSV files, which evaluate alike; to JSON, which keeps the tasks
+    let out_csv = dir.path().join("converted");
+    let out = primos(&[
+        "convert",
+        set.to_str().unwrap(),
+        "-o",
+        out_csv.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(out_csv.join("episode_000005.csv").is_file());
+    assert_eq!(eval(&out_csv, &[])["primos"], b["primos"]);
+    let out_json = dir.path().join("set.json");
+    let out = primos(&[
+        "convert",
+        set.to_str().unwrap(),
+        "-o",
+        out_json.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let back = eval(&out_json, &[]);
+    assert_eq!(back["primos"], b["primos"]);
+    assert_eq!(back["per_demo"][1]["task"], "place");
+    // a bag folder converts too; a damaged input exits 2 with the file named
+    let bags = dir.path().join("bags");
+    write_bag_folder(
+        &bags.join("run_1"),
+        &write_mcap(
+            &[("/joint_states", &joint_messages(90, &["j1", "j2"], 0.0))],
+            Some(mcap::Compression::Lz4),
+        ),
+    );
+    write_bag_folder(
+        &bags.join("run_2"),
+        &write_mcap(
+            &[("/joint_states", &joint_messages(70, &["j1", "j2"], 0.3))],
+            None,
+        ),
+    );
+    let out_bags = dir.path().join("bags.json");
+    let out = primos(&[
+        "convert",
+        bags.to_str().unwrap(),
+        "-o",
+        out_bags.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let doc = json(&std::fs::read_to_string(&out_bags).unwrap());
+    assert_eq!(doc["demonstrations"][1]["name"], "run_2");
+    let cut = bags.join("run_2/run_2_0.mcap");
+    let bytes = std::fs::read(&cut).unwrap();
+    std::fs::write(&cut, &bytes[..bytes.len() - 40]).unwrap();
+    let out = primos(&["eval", bags.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("run_2_0.mcap: not a readable MCAP file"),
+        "{}",
+        stderr(&out)
+    );
+}

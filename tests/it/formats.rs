@@ -462,3 +462,68 @@ fn bad_bags_are_errors_in_words() {
         "{e}"
     );
 }
+
+/// What a browser does with `?open=…/meta/info.json`: fetch the files the metadata names, round
+/// after round, with no folder listing; then read them from memory, as from disk.
+fn fetch_rounds(set: &Path, options: &ReadOptions) -> (Vec<String>, primos::io::MemoryFolder) {
+    let mut fetched: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut order = Vec::new();
+    loop {
+        let folder = primos::io::MemoryFolder::new("set", fetched.clone());
+        let wanted = primos::io::lerobot::wanted_files(&folder, options).unwrap();
+        if wanted.is_empty() {
+            return (order, folder);
+        }
+        for rel in wanted {
+            fetched.push((rel.clone(), std::fs::read(set.join(&rel)).unwrap()));
+            order.push(rel);
+        }
+    }
+}
+
+#[test]
+fn a_browser_fetches_only_the_files_the_metadata_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let eps = episodes(7, 20, 3);
+    let v30 = dir.path().join("v30");
+    write_lerobot_v30(&v30, &names(), &eps, 3, 3, Compression::SNAPPY);
+    let options = ReadOptions {
+        episodes: Some(EpisodeSet::parse("4").unwrap()),
+        ..Default::default()
+    };
+    let (order, folder) = fetch_rounds(&v30, &options);
+    assert_eq!(
+        order,
+        [
+            "meta/info.json",
+            "meta/episodes/chunk-000/file-000.parquet",
+            "meta/episodes/chunk-000/file-001.parquet",
+            "meta/episodes/chunk-000/file-002.parquet",
+            "data/chunk-000/file-001.parquet",
+        ]
+    );
+    let from_memory =
+        primos::io::dataset_from_sources_with(&folder_sources(&folder, &order), None, &options)
+            .unwrap();
+    same_data(
+        &from_memory,
+        &load(std::slice::from_ref(&v30), &options).unwrap(),
+    );
+    let v21 = dir.path().join("v21");
+    write_lerobot_v21(&v21, &names(), &eps, Compression::SNAPPY);
+    let (order, _) = fetch_rounds(&v21, &ReadOptions::default());
+    assert_eq!(order[..2], ["meta/info.json", "meta/episodes.jsonl"]);
+    assert_eq!(order.len(), 2 + 7);
+}
+
+/// The fetched files as sources named under a dataset folder, as the page hands them over.
+fn folder_sources(folder: &primos::io::MemoryFolder, order: &[String]) -> Vec<primos::io::Source> {
+    use primos::io::Folder;
+    order
+        .iter()
+        .map(|rel| primos::io::Source {
+            file: format!("my_set/{rel}"),
+            bytes: folder.read(rel).unwrap(),
+        })
+        .collect()
+}

@@ -334,7 +334,11 @@ fn dof_names_map_to_joints() {
     let m = map_dofs(&dofs, &robot);
     assert_eq!(
         names(&m),
-        vec![None, Some("panda_joint5".into()), Some("panda_joint3".into())]
+        vec![
+            None,
+            Some("panda_joint5".into()),
+            Some("panda_joint3".into())
+        ]
     );
     // display poses are clamped to the limits, mimics follow
     let dofs = vec![

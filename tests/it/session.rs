@@ -381,6 +381,7 @@ fn a_session_from_a_link_keeps_the_link_and_a_failed_fetch_says_its_status() {
         link: link.into(),
         url: "http://lab.example/primos/runs/s.json".into(),
         result: Ok(example_session().into_bytes()),
+        files: Vec::new(),
     }));
     assert_eq!(h.state().message(), None);
     assert_eq!(h.state().editor().vias().len(), 1);
@@ -405,6 +406,7 @@ fn a_session_from_a_link_keeps_the_link_and_a_failed_fetch_says_its_status() {
         link: "http://lab.example/primos/index.html?open=gone.json".into(),
         url: "http://lab.example/primos/gone.json".into(),
         result: Err("HTTP 404 Not Found".into()),
+        files: Vec::new(),
     }));
     let msg = h.state().message().unwrap().to_string();
     assert_eq!(
@@ -461,4 +463,81 @@ fn a_session_with_settings_no_fit_takes_or_a_flag_per_demonstration_off_is_refus
     doc["state"]["settings"]["basis"] = 20.into();
     doc["state"]["settings"]["ridge"] = (-1.0).into();
     assert!(refused(&doc).contains("ridge"), "{}", refused(&doc));
+}
+
+#[test]
+fn lerobot_sets_and_bags_open_from_disk_and_from_a_link_with_their_tasks() {
+    use crate::common::formats::*;
+    use primos::app::action::Fetched;
+    let dir = tempfile::tempdir().unwrap();
+    let eps = episodes(5, 30, 3);
+    let names = serde_json::json!(["a.pos", "b.pos", "c.pos"]);
+    let set = dir.path().join("so101_pick");
+    write_lerobot_v30(
+        &set,
+        &names,
+        &eps,
+        2,
+        10,
+        parquet::basic::Compression::SNAPPY,
+    );
+    let mut h = harness();
+    h.state_mut().apply(Action::OpenPaths(vec![set.clone()]));
+    assert_eq!(h.state().message(), None);
+    assert_eq!(h.state().editor().dataset().unwrap().len(), 5);
+    // the Demonstrations tab shows each episode's task
+    h.get_by_label("Demonstrations").click();
+    h.run_steps(12);
+    assert!(h.query_by_label("task").is_some());
+    assert!(h.query_all_by_label("place").count() >= 2);
+    // the same set fetched by a page from its meta/info.json: opened from the files it named
+    let mut files = Vec::new();
+    for rel in [
+        "meta/info.json",
+        "meta/episodes/chunk-000/file-000.parquet",
+        "data/chunk-000/file-000.parquet",
+        "data/chunk-000/file-001.parquet",
+        "data/chunk-000/file-002.parquet",
+    ] {
+        files.push((rel.to_string(), std::fs::read(set.join(rel)).unwrap()));
+    }
+    let mut h = harness();
+    h.state_mut().apply(Action::OpenFetched(Fetched {
+        link: "http://lab/primos/?open=sets/so101_pick/meta/info.json".into(),
+        url: "http://lab/primos/sets/so101_pick/meta/info.json".into(),
+        result: Ok(Vec::new()),
+        files: files.clone(),
+    }));
+    assert_eq!(h.state().message(), None);
+    let ds = h.state().editor().dataset().unwrap();
+    assert_eq!(ds.len(), 5);
+    assert_eq!(ds.demos()[1].task(), Some("place"));
+    // a file the metadata names, missing: the file named, the session kept
+    let before = h.state().editor().edit_state();
+    files.pop();
+    h.state_mut().apply(Action::OpenFetched(Fetched {
+        link: String::new(),
+        url: "http://lab/primos/sets/so101_pick/meta/info.json".into(),
+        result: Ok(Vec::new()),
+        files,
+    }));
+    let msg = h.state().message().unwrap().to_string();
+    assert!(
+        msg.contains("so101_pick/data/chunk-000/file-002.parquet"),
+        "{msg}"
+    );
+    assert_eq!(h.state().editor().edit_state(), before);
+    // a bag on disk, picked as a file
+    let bag = dir.path().join("take.mcap");
+    std::fs::write(
+        &bag,
+        write_mcap(
+            &[("/joint_states", &joint_messages(80, &["j1", "j2"], 0.0))],
+            None,
+        ),
+    )
+    .unwrap();
+    h.state_mut().apply(Action::OpenPaths(vec![bag]));
+    assert_eq!(h.state().message(), None);
+    assert_eq!(h.state().editor().dataset().unwrap().dofs(), ["j1", "j2"]);
 }

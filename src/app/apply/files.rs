@@ -70,6 +70,12 @@ impl PrimosApp {
             [one] => one.file.clone(),
             many => format!("{} files", many.len()),
         };
+        self.install_dataset(dataset, name)
+    }
+
+    /// Replaces the demonstrations by `dataset`, named `name` (the session stays when its fit
+    /// fails).
+    fn install_dataset(&mut self, dataset: crate::math::Dataset, name: String) -> Outcome {
         let editor = Editor::new(
             dataset,
             name,
@@ -136,9 +142,23 @@ impl PrimosApp {
         Ok(Feedback::Clear)
     }
 
-    /// Files or folders on disk: folders expand to their CSV/JSON files (SPEC §1).
+    /// Files or folders on disk: folders expand to their CSV/JSON files (SPEC §1); a LeRobot
+    /// dataset or a bag folder (SPEC §11), or a folder of bags, is read from disk as it is.
     #[cfg(not(target_arch = "wasm32"))]
     pub(crate) fn open_paths(&mut self, paths: &[std::path::PathBuf]) -> Outcome {
+        use crate::io::files::{Input, expand_inputs, load_dataset_with};
+        if expand_inputs(paths)?
+            .iter()
+            .any(|i| matches!(i, Input::Folder(_)))
+        {
+            let options = crate::io::ReadOptions::default();
+            let dataset = load_dataset_with(paths, None, &options)?;
+            let name = match paths {
+                [one] => one.display().to_string(),
+                many => format!("{} folders", many.len()),
+            };
+            return self.install_dataset(dataset, name);
+        }
         let expanded = crate::io::files::expand_paths(paths)?;
         let files = expanded
             .into_iter()

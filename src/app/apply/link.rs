@@ -23,11 +23,23 @@ impl PrimosApp {
     /// Opens what a link fetched, like a picked file; the link is kept for *Copy link*.
     pub(crate) fn open_fetched(&mut self, fetched: Fetched) -> Outcome {
         let name = fetched.file_name();
+        let root = fetched.dataset_name();
         let bytes = fetched.result.map_err(|reason| AppError::Fetch {
             url: fetched.url.clone(),
             reason,
         })?;
-        let said = self.open_files(vec![Picked::from_bytes(name, bytes)])?;
+        let said = match fetched.files.is_empty() {
+            true => self.open_files(vec![Picked::from_bytes(name, bytes)])?,
+            // a dataset: its files under its folder's name, as a picked folder keeps them
+            false => {
+                let files = fetched
+                    .files
+                    .into_iter()
+                    .map(|(rel, bytes)| Picked::from_bytes(format!("{root}/{rel}"), bytes))
+                    .collect();
+                self.open_files(files)?
+            }
+        };
         self.link = Some(fetched.link);
         Ok(said)
     }

@@ -165,8 +165,17 @@ pub fn start() {
                 options,
                 Box::new(move |cc| {
                     let app = PrimosApp::from_creation_context(cc, 1)?;
-                    if let Some(path) = &open {
-                        open_link(path, &app.inbox, Some(&cc.egui_ctx));
+                    match &open {
+                        // a LeRobot dataset: the files its metadata names
+                        Some(path) if path.ends_with(crate::io::lerobot::INFO) => {
+                            crate::app::platform::web::open_dataset_link(
+                                path,
+                                &app.inbox,
+                                Some(&cc.egui_ctx),
+                            )
+                        }
+                        Some(path) => open_link(path, &app.inbox, Some(&cc.egui_ctx)),
+                        None => {}
                     }
                     if wants_selftest {
                         expose_record_hook(&app.inbox, &cc.egui_ctx);

@@ -135,12 +135,17 @@ impl DemosPanel {
             return;
         };
         let order = self.order(editor, rows);
+        // a LeRobot set's episodes say their task: a column for it, when any does
+        let tasks = dataset.demos().iter().any(|d| d.task().is_some());
         egui::Grid::new("demonstrations")
             .striped(true)
-            .num_columns(8)
+            .num_columns(8 + usize::from(tasks))
             .show(ui, |ui| {
                 self.header(ui, "use", SortBy::Order);
                 self.header(ui, "name", SortBy::Name);
+                if tasks {
+                    ui.label("task");
+                }
                 self.header(ui, "frames", SortBy::Frames);
                 self.header(ui, "duration", SortBy::Duration);
                 self.header(ui, "training", SortBy::Training);
@@ -170,6 +175,9 @@ impl DemosPanel {
                     let selected = editor.selected_demo() == Some(i);
                     if ui.selectable_label(selected, demo.name()).clicked() {
                         actions.push(Action::SelectDemo((!selected).then_some(i)));
+                    }
+                    if tasks {
+                        ui.label(demo.task().unwrap_or("—"));
                     }
                     ui.label(demo.frames().to_string());
                     ui.label(format!("{:.2} s", demo.duration()));

@@ -118,7 +118,51 @@ pub fn open_link(path: &str, inbox: &Inbox, ctx: Option<&eframe::egui::Context>)
     let (inbox, ctx) = (inbox.clone(), ctx.cloned());
     wasm_bindgen_futures::spawn_local(async move {
         let result = fetch(&url).await;
-        let fetched = Fetched { link, url, result };
+        let fetched = Fetched {
+            link,
+            url,
+            result,
+            files: Vec::new(),
+        };
+        deliver(&inbox, ctx.as_ref(), Action::OpenFetched(fetched));
+    });
+}
+
+/// Fetches a LeRobot dataset by its `meta/info.json` (relative to the page): round after round
+/// the files its metadata names (no folder listing), then opens them at the next frame.
+pub fn open_dataset_link(path: &str, inbox: &Inbox, ctx: Option<&eframe::egui::Context>) {
+    use crate::io::folder::MemoryFolder;
+    let (url, link) = link_for(path);
+    let base = url
+        .split(['?', '#'])
+        .next()
+        .unwrap_or(&url)
+        .strip_suffix(crate::io::lerobot::INFO)
+        .unwrap_or(&url)
+        .to_string();
+    let (inbox, ctx) = (inbox.clone(), ctx.cloned());
+    wasm_bindgen_futures::spawn_local(async move {
+        let mut folder = MemoryFolder::default();
+        let options = crate::io::ReadOptions::default();
+        let result = 'rounds: loop {
+            // a metadata error is the reader's to say, with the files fetched so far
+            let wanted = crate::io::lerobot::wanted_files(&folder, &options).unwrap_or_default();
+            if wanted.is_empty() {
+                break Ok(Vec::new());
+            }
+            for rel in wanted {
+                match fetch(&format!("{base}{rel}")).await {
+                    Ok(bytes) => folder.insert(rel, bytes),
+                    Err(e) => break 'rounds Err(format!("{rel}: {e}")),
+                }
+            }
+        };
+        let fetched = Fetched {
+            link,
+            url,
+            result,
+            files: folder.into_files(),
+        };
         deliver(&inbox, ctx.as_ref(), Action::OpenFetched(fetched));
     });
 }
