@@ -6,6 +6,10 @@
 //! - `primos experiment mocap_143 --reference paper-fig3b` (the paper's own MoCap set: 42 × ~720
 //!   × 62, full CPCA grid, leave-one-out, the figures), when `../shared` has it.
 //!
+//! - SPEC §11: `primos eval` on a LeRobot v3.0 set of 1 000 episodes × 400 frames × 14 DoF (one
+//!   Parquet file, snappy) against the same data as 1 000 CSV files, and on 200 ROS 2 bags × 2 000
+//!   JointState messages × 9 joints (zstd chunks).
+//!
 //! The 10 000 files are written once into a temporary folder (deterministic). Run:
 //! `cargo bench --bench cli`.
 
@@ -15,6 +19,11 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use primos::math::rng::Rng;
+
+/// The formats' fixtures of the tests (written by the `parquet` and `mcap` crates' writers).
+#[path = "../tests/it/common/formats.rs"]
+#[allow(dead_code)]
+mod formats;
 
 fn primos(args: &[&Path]) {
     let out = Command::new(env!("CARGO_BIN_EXE_primos"))
@@ -103,5 +112,58 @@ fn cli(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, cli);
+/// SPEC §11's readers against CSV, whole process.
+fn readers(c: &mut Criterion) {
+    use formats::*;
+    let eval = Path::new("eval");
+    let dir = tempfile::tempdir().unwrap();
+    let names: Vec<String> = (0..14).map(|j| format!("joint_{j}.pos")).collect();
+    let eps = episodes(1000, 400, 14);
+    let set = dir.path().join("lerobot");
+    write_lerobot_v30(
+        &set,
+        &serde_json::json!(names),
+        &eps,
+        1000,
+        1000,
+        parquet::basic::Compression::SNAPPY,
+    );
+    let csv = dir.path().join("csv");
+    std::fs::create_dir_all(&csv).unwrap();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    for e in &eps {
+        std::fs::write(
+            csv.join(format!("episode_{:06}.csv", e.index)),
+            episode_csv(e, &refs),
+        )
+        .unwrap();
+    }
+    drop(eps);
+    let bags = dir.path().join("bags");
+    let joints: Vec<String> = (0..9).map(|j| format!("j{j}")).collect();
+    let joints: Vec<&str> = joints.iter().map(String::as_str).collect();
+    for b in 0..200 {
+        let msgs = joint_messages(2000, &joints, b as f64 * 0.01);
+        let bytes = write_mcap(&[("/joint_states", &msgs)], Some(mcap::Compression::Zstd));
+        std::fs::create_dir_all(&bags).unwrap();
+        std::fs::write(bags.join(format!("take_{b:03}.mcap")), bytes).unwrap();
+    }
+    let mut group = c.benchmark_group("readers");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(20));
+    group.bench_function(
+        "eval LeRobot v3.0 1 000 episodes × 400 × 14 (one parquet)",
+        |b| b.iter(|| primos(&[eval, &set])),
+    );
+    group.bench_function("eval the same 1 000 episodes as CSV files", |b| {
+        b.iter(|| primos(&[eval, &csv]))
+    });
+    group.bench_function(
+        "eval 200 bags × 2 000 JointState × 9 joints (zstd)",
+        |b| b.iter(|| primos(&[eval, &bags])),
+    );
+    group.finish();
+}
+
+criterion_group!(benches, cli, readers);
 criterion_main!(benches);

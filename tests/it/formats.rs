@@ -527,3 +527,67 @@ fn folder_sources(folder: &primos::io::MemoryFolder, order: &[String]) -> Vec<pr
         })
         .collect()
 }
+
+/// Every file under `dir`, by its path relative to it, sorted.
+fn tree(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let rel = p
+                    .strip_prefix(dir)
+                    .unwrap()
+                    .to_str()
+                    .unwrap()
+                    .replace('\\', "/");
+                out.push((rel, std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The browser test opens a LeRobot set and a bag a lab serves (`web/test/fixtures/`): they are
+/// what the writers here make, byte for byte (`PRIMOS_BLESS=1` writes them again).
+#[test]
+fn the_browser_tests_fixtures_are_what_the_writers_make() {
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/test/fixtures");
+    let made = tempfile::tempdir().unwrap();
+    write_lerobot_v30(
+        &made.path().join("so101_pick"),
+        &serde_json::json!(NAMES),
+        &episodes(4, 30, 3),
+        3,
+        10,
+        Compression::SNAPPY,
+    );
+    let msgs = joint_messages(60, &["j1", "j2"], 0.0);
+    std::fs::write(
+        made.path().join("take.mcap"),
+        write_mcap(&[("/joint_states", &msgs)], Some(mcap::Compression::Lz4)),
+    )
+    .unwrap();
+    if std::env::var_os("PRIMOS_BLESS").is_some() {
+        let _ = std::fs::remove_dir_all(&fixtures);
+        for (rel, bytes) in tree(made.path()) {
+            let p = fixtures.join(rel);
+            std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+            std::fs::write(p, bytes).unwrap();
+        }
+    }
+    assert_eq!(
+        tree(&fixtures),
+        tree(made.path()),
+        "web/test/fixtures differ from what the writers make: rerun with PRIMOS_BLESS=1"
+    );
+    // and they read: the set's four episodes, the bag's 60 messages
+    let set = load(&[fixtures.join("so101_pick")], &ReadOptions::default()).unwrap();
+    assert_eq!(set.len(), 4);
+    let bag = load(&[fixtures.join("take.mcap")], &ReadOptions::default()).unwrap();
+    assert_eq!(bag.demos()[0].frames(), 60);
+}

@@ -10,8 +10,9 @@
 import { chromium } from "playwright-core";
 import { execFileSync } from "node:child_process";
 import { createServer } from "node:http";
-import { mkdirSync, readFileSync, writeFileSync, existsSync, statSync } from "node:fs";
-import { extname, join, resolve } from "node:path";
+import { cpSync, mkdirSync, readFileSync, writeFileSync, existsSync, statSync } from "node:fs";
+import { dirname, extname, join, resolve } from "node:path";
+import { fileURLToPath } from "node:url";
 
 const [distArg, primosArg, outArg] = process.argv.slice(2);
 if (!distArg || !primosArg || !outArg) {
@@ -366,6 +367,23 @@ try {
   check(dMean <= 1e-9 && dCurrent <= 1e-9,
     `the linked session's trajectories are native primos sample's on that session ` +
     `(largest difference: conditioned mean ${dMean}, current ${dCurrent})`);
+  // SPEC §11 in the browser: a LeRobot set by its meta/info.json (the page fetches the files the
+  // metadata names) and a ROS 2 bag (lz4 chunks), as a lab serves them (web/test/fixtures)
+  cpSync(join(dirname(fileURLToPath(import.meta.url)), "fixtures"), labDir, { recursive: true });
+  const nativeEval = (path) =>
+    JSON.parse(execFileSync(primos, ["eval", join(labDir, path), "--per-demo"], { encoding: "utf8" }));
+  const lerobot = await openLink("lab/so101_pick/meta/info.json");
+  const lerobotT = JSON.parse(lerobot.state.trajectories);
+  const lerobotNative = nativeEval("so101_pick");
+  check(lerobot.state.message === null && lerobot.state.name.includes("so101_pick") &&
+    lerobotT.dofs.join(",") === "shoulder_pan.pos,elbow_flex.pos,gripper.pos" &&
+    lerobotNative.demos === 4 && lerobotNative.per_demo[1].task === "place",
+    `?open=lab/so101_pick/meta/info.json opens the LeRobot set (${lerobotT.dofs.length} DoFs; ` +
+    `native: ${lerobotNative.demos} episodes, message: ${lerobot.state.message})`);
+  const bag = await openLink("lab/take.mcap");
+  const bagT = JSON.parse(bag.state.trajectories);
+  check(bag.state.message === null && bagT.dofs.join(",") === "j1,j2" && nativeEval("take.mcap").demos === 1,
+    `?open=lab/take.mcap opens the ROS 2 bag (lz4 chunks): DoFs ${bagT.dofs.join(", ")}`);
   const missing = await openLink("lab/missing.json");
   check(String(missing.state.message).includes(`${origin}/lab/missing.json: HTTP 404`) &&
     missing.state.name === "built-in pouring set",

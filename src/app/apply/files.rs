@@ -66,9 +66,19 @@ impl PrimosApp {
             total: sources.len(),
             errors,
         })?;
-        let name = match sources {
-            [one] => one.file.clone(),
-            many => format!("{} files", many.len()),
+        // a dataset folder's files are named after the folder (`so101_pick/meta/info.json`)
+        let roots: Vec<&str> = sources
+            .iter()
+            .filter_map(|s| {
+                s.file
+                    .strip_suffix(crate::io::lerobot::INFO)
+                    .or_else(|| s.file.strip_suffix(crate::io::rosbag::METADATA))
+            })
+            .collect();
+        let name = match (sources, roots.as_slice()) {
+            ([one], _) => one.file.clone(),
+            (_, [root]) if !root.is_empty() => root.trim_end_matches('/').to_string(),
+            (many, _) => format!("{} files", many.len()),
         };
         self.install_dataset(dataset, name)
     }
