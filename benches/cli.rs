@@ -116,37 +116,41 @@ fn cli(c: &mut Criterion) {
 fn readers(c: &mut Criterion) {
     use formats::*;
     let eval = Path::new("eval");
-    let dir = tempfile::tempdir().unwrap();
-    let names: Vec<String> = (0..14).map(|j| format!("joint_{j}.pos")).collect();
-    let eps = episodes(1000, 400, 14);
-    let set = dir.path().join("lerobot");
-    write_lerobot_v30(
-        &set,
-        &serde_json::json!(names),
-        &eps,
-        1000,
-        1000,
-        parquet::basic::Compression::SNAPPY,
-    );
-    let csv = dir.path().join("csv");
-    std::fs::create_dir_all(&csv).unwrap();
-    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    for e in &eps {
-        std::fs::write(
-            csv.join(format!("episode_{:06}.csv", e.index)),
-            episode_csv(e, &refs),
-        )
-        .unwrap();
-    }
-    drop(eps);
-    let bags = dir.path().join("bags");
-    let joints: Vec<String> = (0..9).map(|j| format!("j{j}")).collect();
-    let joints: Vec<&str> = joints.iter().map(String::as_str).collect();
-    for b in 0..200 {
-        let msgs = joint_messages(2000, &joints, b as f64 * 0.01);
-        let bytes = write_mcap(&[("/joint_states", &msgs)], Some(mcap::Compression::Zstd));
+    // written once into target/bench-fixtures/readers (kept for profiling: `perf record
+    // target/release/primos eval target/bench-fixtures/readers/lerobot`)
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench-fixtures/readers");
+    let (set, csv, bags) = (dir.join("lerobot"), dir.join("csv"), dir.join("bags"));
+    if !dir.join("done").is_file() {
+        let _ = std::fs::remove_dir_all(&dir);
+        let names: Vec<String> = (0..14).map(|j| format!("joint_{j}.pos")).collect();
+        let eps = episodes(1000, 400, 14);
+        write_lerobot_v30(
+            &set,
+            &serde_json::json!(names),
+            &eps,
+            1000,
+            1000,
+            parquet::basic::Compression::SNAPPY,
+        );
+        std::fs::create_dir_all(&csv).unwrap();
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        for e in &eps {
+            std::fs::write(
+                csv.join(format!("episode_{:06}.csv", e.index)),
+                episode_csv(e, &refs),
+            )
+            .unwrap();
+        }
+        drop(eps);
+        let joints: Vec<String> = (0..9).map(|j| format!("j{j}")).collect();
+        let joints: Vec<&str> = joints.iter().map(String::as_str).collect();
         std::fs::create_dir_all(&bags).unwrap();
-        std::fs::write(bags.join(format!("take_{b:03}.mcap")), bytes).unwrap();
+        for b in 0..200 {
+            let msgs = joint_messages(2000, &joints, b as f64 * 0.01);
+            let bytes = write_mcap(&[("/joint_states", &msgs)], Some(mcap::Compression::Zstd));
+            std::fs::write(bags.join(format!("take_{b:03}.mcap")), bytes).unwrap();
+        }
+        std::fs::write(dir.join("done"), b"").unwrap();
     }
     let mut group = c.benchmark_group("readers");
     group.sample_size(10);

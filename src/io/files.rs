@@ -232,6 +232,12 @@ impl Folder for DiskFolder {
     fn read(&self, rel: &str) -> Result<Vec<u8>> {
         read_file(&self.root.join(rel))
     }
+    fn parquet(&self, rel: &str) -> Result<crate::io::parquet_table::ParquetFile> {
+        // its footer now, each column chunk asked for when read: never the whole file at once
+        let path = self.root.join(rel);
+        let (f, _) = open_input(&path)?;
+        crate::io::parquet_table::ParquetFile::open_file(&path.display().to_string(), f)
+    }
     fn has(&self, rel: &str) -> bool {
         self.root.join(rel).is_file()
     }

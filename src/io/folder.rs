@@ -20,6 +20,11 @@ pub trait Folder: Sync {
     /// The folders directly in the folder `rel` ("" for the top), names only, sorted.
     fn folders_in(&self, rel: &str) -> Vec<String>;
 
+    /// The Parquet file at `rel` (a folder on disk reads only the column chunks asked for).
+    fn parquet(&self, rel: &str) -> Result<super::parquet_table::ParquetFile> {
+        super::parquet_table::ParquetFile::open(&self.shown(rel), self.read(rel)?)
+    }
+
     /// `rel` as shown in messages: the folder's name, then the relative path.
     fn shown(&self, rel: &str) -> String {
         match rel {

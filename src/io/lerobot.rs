@@ -13,7 +13,7 @@ use serde_json::Value;
 use super::demos::FileDemos;
 use super::error::{IoError, Location, Problem, Result, name_list};
 use super::folder::Folder;
-use super::parquet_table::{Lists, ParquetFile};
+use super::parquet_table::ParquetFile;
 use super::read_options::ReadOptions;
 use crate::math::Demonstration;
 
@@ -73,11 +73,16 @@ pub fn read_lerobot(folder: &dyn Folder, options: &ReadOptions) -> Result<FileDe
         Version::V2 => {
             let read = crate::math::parallel::map(&episodes, |e| {
                 let rel = data_paths(&info, std::slice::from_ref(e)).remove(0);
-                let table = ParquetFile::open(&folder.shown(&rel), folder.read(&rel)?)?;
-                let (t, values) = time_and_values(&table, key)?;
-                demonstration(table.file(), e, &t, &values, 0..t.len(), &info.dofs)
+                let table = folder.parquet(&rel)?;
+                let t = times(&table)?;
+                let rows = 0..t.len();
+                demonstrations(&table, key, &t, &[(e, rows)], &info.dofs)
             });
-            read.into_iter().collect::<Result<Vec<_>>>()?
+            let mut demos = Vec::with_capacity(episodes.len());
+            for r in read {
+                demos.extend(r?);
+            }
+            demos
         }
         Version::V3 => read_v3(folder, &info, &episodes, key)?,
     };
@@ -288,7 +293,7 @@ fn episodes_v3(
                 return Ok((episodes, Some(rel)));
             }
         }
-        let table = ParquetFile::open(&folder.shown(&rel), folder.read(&rel)?)?;
+        let table = folder.parquet(&rel)?;
         let column = |name: &str| -> Result<Vec<i64>> {
             table.ints(name)?.ok_or_else(|| {
                 content(
@@ -412,55 +417,77 @@ fn select(folder: &dyn Folder, all: Vec<Episode>, options: &ReadOptions) -> Resu
     Ok(kept)
 }
 
-/// A table's `timestamp` and feature `key` columns.
-fn time_and_values(table: &ParquetFile, key: &str) -> Result<(Vec<f64>, Lists<f64>)> {
-    let missing = |name: &str| {
-        content(
-            table.file().to_string(),
-            Problem::Table(format!(
-                "there is no column '{name}' (the columns: {})",
-                name_list(table.names().iter().map(String::as_str))
-            )),
-        )
-    };
+fn missing_column(table: &ParquetFile, name: &str) -> IoError {
+    content(
+        table.file().to_string(),
+        Problem::Table(format!(
+            "there is no column '{name}' (the columns: {})",
+            name_list(table.names().iter().map(String::as_str))
+        )),
+    )
+}
+
+/// A table's `timestamp` column, one time per row.
+fn times(table: &ParquetFile) -> Result<Vec<f64>> {
     let t = table
         .float_lists("timestamp")?
-        .ok_or_else(|| missing("timestamp"))?;
+        .ok_or_else(|| missing_column(table, "timestamp"))?;
     if t.values.len() != t.rows() {
         return Err(content(
             table.file().to_string(),
             Problem::Table("the column 'timestamp' holds lists, not one time per row".into()),
         ));
     }
-    let values = table.float_lists(key)?.ok_or_else(|| missing(key))?;
-    Ok((t.values, values))
+    Ok(t.values)
 }
 
-/// Episode `e`'s demonstration from `rows` of a table's time and values.
-fn demonstration(
-    file: &str,
-    e: &Episode,
+/// The demonstrations of `episodes` (each with its rows of the table, runs that do not
+/// overlap) from the times `t` and feature `key`, read a row group at a time: each episode's
+/// values go into its matrix as they come, so the feature's column is never held whole.
+fn demonstrations(
+    table: &ParquetFile,
+    key: &str,
     t: &[f64],
-    values: &Lists<f64>,
-    rows: std::ops::Range<usize>,
+    episodes: &[(&Episode, std::ops::Range<usize>)],
     dofs: &[String],
-) -> Result<Demonstration> {
-    let name = format!("episode_{:06}", e.index);
+) -> Result<Vec<Demonstration>> {
     let d = dofs.len();
-    let at = |problem| content(format!("{file} ({name})"), problem);
-    for r in rows.clone() {
-        if values.row(r).len() != d {
-            return Err(at(Problem::Table(format!(
-                "row {r} has {} values but the feature has {d} names",
-                values.row(r).len()
-            ))));
+    let mut order: Vec<&(&Episode, std::ops::Range<usize>)> = episodes.iter().collect();
+    order.sort_by_key(|(_, rows)| rows.start);
+    let name_of = |e: &Episode| format!("episode_{:06}", e.index);
+    let at = |e: &Episode, problem| content(format!("{} ({})", table.file(), name_of(e)), problem);
+    let mut demos = Vec::with_capacity(order.len());
+    let (mut k, mut buffer) = (0usize, Vec::new());
+    let found = table.for_each_row(key, |row, values| {
+        while k < order.len() && order[k].1.end <= row {
+            k += 1;
         }
+        let Some(&&(e, ref rows)) = order.get(k).filter(|(_, rows)| rows.contains(&row)) else {
+            return Ok(()); // a row of an episode not chosen
+        };
+        if values.len() != d {
+            return Err(at(
+                e,
+                Problem::Table(format!(
+                    "row {row} has {} values but the feature has {d} names",
+                    values.len()
+                )),
+            ));
+        }
+        buffer.extend_from_slice(values);
+        if row + 1 == rows.end {
+            let q = DMatrix::from_row_slice(rows.len(), d, &buffer);
+            buffer.clear();
+            let demo = Demonstration::new(name_of(e), t[rows.clone()].to_vec(), q)
+                .map_err(|err| at(e, Problem::Invalid(err)))?;
+            demos.push(demo.with_task(e.task.clone()));
+        }
+        Ok(())
+    })?;
+    if !found {
+        return Err(missing_column(table, key));
     }
-    let flat = &values.values[values.offsets[rows.start]..values.offsets[rows.end]];
-    let q = DMatrix::from_row_slice(rows.len(), d, flat);
-    Demonstration::new(name.clone(), t[rows].to_vec(), q)
-        .map(|demo| demo.with_task(e.task.clone()))
-        .map_err(|err| at(Problem::Invalid(err)))
+    Ok(demos)
 }
 
 /// v3.0: each data file that holds a chosen episode, read once, its rows split by
@@ -478,14 +505,11 @@ fn read_v3(
     let files: Vec<&Vec<&Episode>> = by_file.values().collect();
     let read = crate::math::parallel::map(&files, |wanted| {
         let rel = data_paths(info, &[wanted[0].clone()]).remove(0);
-        let table = ParquetFile::open(&folder.shown(&rel), folder.read(&rel)?)?;
-        let index = table.ints("episode_index")?.ok_or_else(|| {
-            content(
-                table.file().to_string(),
-                Problem::Table("there is no column 'episode_index'".into()),
-            )
-        })?;
-        let (t, values) = time_and_values(&table, key)?;
+        let table = folder.parquet(&rel)?;
+        let index = table
+            .ints("episode_index")?
+            .ok_or_else(|| missing_column(&table, "episode_index"))?;
+        let t = times(&table)?;
         // each episode's rows are one run of the file
         let mut runs: BTreeMap<i64, std::ops::Range<usize>> = BTreeMap::new();
         let mut start = 0;
@@ -503,7 +527,7 @@ fn read_v3(
                 start = r;
             }
         }
-        wanted
+        let chosen = wanted
             .iter()
             .map(|e| {
                 let rows = i64::try_from(e.index)
@@ -518,9 +542,10 @@ fn read_v3(
                             )),
                         )
                     })?;
-                demonstration(table.file(), e, &t, &values, rows, &info.dofs)
+                Ok((*e, rows))
             })
-            .collect::<Result<Vec<_>>>()
+            .collect::<Result<Vec<_>>>()?;
+        demonstrations(&table, key, &t, &chosen, &info.dofs)
     });
     let mut demos = Vec::with_capacity(episodes.len());
     for r in read {

@@ -11,13 +11,14 @@ use parquet::schema::types::ColumnDescPtr;
 
 use super::error::{IoError, Location, Problem, Result};
 
-/// An open Parquet file (its bytes held until it is dropped).
+/// An open Parquet file: its bytes in memory, or a file on disk read a column chunk at a time
+/// (only the columns asked for are ever read).
 pub struct ParquetFile {
     file: String,
-    reader: SerializedFileReader<Bytes>,
+    reader: Box<dyn FileReader>,
 }
 
-/// Lists of numbers, one per row: row `r` is `values[offsets[r]..offsets[r + 1]]`.
+/// Lists of values, one per row: row `r` is `values[offsets[r]..offsets[r + 1]]`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Lists<T> {
     pub offsets: Vec<usize>,
@@ -35,12 +36,8 @@ impl<T> Lists<T> {
     }
 }
 
-/// A leaf column's values with its levels, row group after row group.
-struct Leaf<T> {
-    values: Vec<T>,
-    def: Vec<i16>,
-    rep: Vec<i16>,
-}
+/// The typed reader of a column, from the untyped one (`None`: another type).
+type Typed<T> = fn(ColumnReader) -> Option<ColumnReaderImpl<T>>;
 
 impl ParquetFile {
     /// Opens `bytes` as Parquet; an error names `file`.
@@ -49,7 +46,18 @@ impl ParquetFile {
             .map_err(|e| problem(file, Problem::Parquet(e.to_string())))?;
         Ok(Self {
             file: file.to_string(),
-            reader,
+            reader: Box::new(reader),
+        })
+    }
+
+    /// Opens a Parquet file on disk (already opened for reading), named `file` in errors: its
+    /// footer now, each column chunk when it is read.
+    pub fn open_file(file: &str, f: std::fs::File) -> Result<Self> {
+        let reader = SerializedFileReader::new(f)
+            .map_err(|e| problem(file, Problem::Parquet(e.to_string())))?;
+        Ok(Self {
+            file: file.to_string(),
+            reader: Box::new(reader),
         })
     }
 
@@ -105,6 +113,13 @@ impl ParquetFile {
                 "the column '{name}' is a group of several columns, not numbers"
             )));
         }
+        if let Some((_, desc)) = &first
+            && desc.max_rep_level() > 1
+        {
+            return Err(self.bad(format!(
+                "the column '{name}' is a list of lists; primos reads values or lists of values"
+            )));
+        }
         Ok(first)
     }
 
@@ -112,34 +127,35 @@ impl ParquetFile {
         problem(&self.file, Problem::Table(why))
     }
 
-    /// Every level and value of leaf `index`, over every row group.
-    fn read_leaf<T: DataType>(
+    /// Calls `each(row, values)` for every row of leaf `index` (a flat column: one value per
+    /// row; a list column: the row's list), row group after row group: no more than one row
+    /// group's values are held. A null value is an error naming its row.
+    fn visit<T: DataType, U>(
         &self,
-        index: usize,
-        typed: impl Fn(ColumnReader) -> Option<ColumnReaderImpl<T>>,
-    ) -> Result<Leaf<T::T>> {
-        let mut leaf = Leaf {
-            values: Vec::new(),
-            def: Vec::new(),
-            rep: Vec::new(),
-        };
+        name: &str,
+        (index, desc): &(usize, ColumnDescPtr),
+        typed: Typed<T>,
+        convert: impl Fn(&T::T) -> Result<U>,
+        mut each: impl FnMut(usize, &[U]) -> Result<()>,
+    ) -> Result<()> {
+        let (max_def, max_rep) = (desc.max_def_level(), desc.max_rep_level());
+        let info = desc.self_type().get_basic_info();
+        let optional_element = info.has_repetition() && info.repetition() == Repetition::OPTIONAL;
         let parquet =
             |e: parquet::errors::ParquetError| problem(&self.file, Problem::Parquet(e.to_string()));
+        let (mut raw, mut def, mut rep) = (Vec::new(), Vec::new(), Vec::new());
+        let mut values: Vec<U> = Vec::new();
+        let mut row = 0usize;
         for g in 0..self.reader.metadata().num_row_groups() {
             let group = self.reader.get_row_group(g).map_err(parquet)?;
             let rows = usize::try_from(group.metadata().num_rows()).unwrap_or(0);
-            let column = group.get_column_reader(index).map_err(parquet)?;
-            let mut column = typed(column)
+            let mut column = typed(group.get_column_reader(*index).map_err(parquet)?)
                 .ok_or_else(|| self.bad("a column's type differs from its schema".into()))?;
+            (raw.clear(), def.clear(), rep.clear());
             let mut read = 0;
             while read < rows {
                 let (records, _, _) = column
-                    .read_records(
-                        rows - read,
-                        Some(&mut leaf.def),
-                        Some(&mut leaf.rep),
-                        &mut leaf.values,
-                    )
+                    .read_records(rows - read, Some(&mut def), Some(&mut rep), &mut raw)
                     .map_err(parquet)?;
                 if records == 0 {
                     return Err(self.bad(format!(
@@ -148,191 +164,214 @@ impl ParquetFile {
                 }
                 read += records;
             }
+            values.clear();
+            values.reserve(raw.len());
+            for v in &raw {
+                values.push(convert(v)?);
+            }
+            // the group's rows from its levels: a row starts at repetition level 0, a value is
+            // there at the full definition level
+            let levels = if max_def == 0 && max_rep == 0 {
+                raw.len()
+            } else {
+                def.len().max(rep.len())
+            };
+            let (mut start, mut next) = (0usize, 0usize);
+            for i in 0..levels {
+                let d = if max_def == 0 { 0 } else { def[i] };
+                let r = if max_rep == 0 { 0 } else { rep[i] };
+                if r == 0 && i > 0 {
+                    each(row, &values[start..next])?;
+                    (row, start) = (row + 1, next);
+                }
+                if d < max_def && (max_rep == 0 || (optional_element && d == max_def - 1)) {
+                    return Err(self.bad(format!(
+                        "the column '{name}' has a null (missing) value in row {row}"
+                    )));
+                }
+                if d == max_def {
+                    next += 1;
+                }
+            }
+            if levels > 0 {
+                each(row, &values[start..next])?;
+                row += 1;
+            }
+            if next != values.len() {
+                return Err(self.bad(format!("the column '{name}' has inconsistent levels")));
+            }
         }
-        Ok(leaf)
-    }
-
-    /// The rows of a leaf as lists: a flat column is lists of one value; a list column (repetition
-    /// level 1) one list per row. A null value is an error naming the row.
-    fn lists<T: Clone>(&self, name: &str, desc: &ColumnDescPtr, leaf: Leaf<T>) -> Result<Lists<T>> {
-        let (max_def, max_rep) = (desc.max_def_level(), desc.max_rep_level());
-        if max_rep > 1 {
+        if row != self.rows() {
             return Err(self.bad(format!(
-                "the column '{name}' is a list of lists; primos reads numbers or lists of numbers"
+                "the column '{name}' has {row} rows, the file {}",
+                self.rows()
             )));
         }
-        let optional_element = desc.self_type().get_basic_info().has_repetition()
-            && desc.self_type().get_basic_info().repetition() == Repetition::OPTIONAL;
-        let levels = leaf.def.len().max(leaf.values.len());
-        let mut offsets = Vec::with_capacity(if max_rep == 0 { levels + 1 } else { 64 });
-        let mut next = 0usize;
-        offsets.push(0);
-        for i in 0..levels {
-            let def = if max_def == 0 { 0 } else { leaf.def[i] };
-            let rep = if max_rep == 0 { 0 } else { leaf.rep[i] };
-            if rep == 0 && i > 0 {
-                offsets.push(next);
-            }
-            let null_value =
-                def < max_def && (max_rep == 0 || (optional_element && def == max_def - 1));
-            if null_value {
-                return Err(self.bad(format!(
-                    "the column '{name}' has a null (missing) value in row {}",
-                    offsets.len()
-                )));
-            }
-            if def == max_def {
-                next += 1;
-            }
+        Ok(())
+    }
+
+    /// [`Self::visit`] for numbers of any type (int32, int64, float, double), as f64.
+    fn visit_numbers(
+        &self,
+        name: &str,
+        leaf: &(usize, ColumnDescPtr),
+        each: impl FnMut(usize, &[f64]) -> Result<()>,
+    ) -> Result<()> {
+        match leaf.1.physical_type() {
+            Physical::FLOAT => self.visit::<parquet::data_type::FloatType, f64>(
+                name,
+                leaf,
+                |c| match c {
+                    ColumnReader::FloatColumnReader(r) => Some(r),
+                    _ => None,
+                },
+                |v| Ok(f64::from(*v)),
+                each,
+            ),
+            Physical::DOUBLE => self.visit::<parquet::data_type::DoubleType, f64>(
+                name,
+                leaf,
+                |c| match c {
+                    ColumnReader::DoubleColumnReader(r) => Some(r),
+                    _ => None,
+                },
+                |v| Ok(*v),
+                each,
+            ),
+            Physical::INT32 => self.visit::<parquet::data_type::Int32Type, f64>(
+                name,
+                leaf,
+                |c| match c {
+                    ColumnReader::Int32ColumnReader(r) => Some(r),
+                    _ => None,
+                },
+                |v| Ok(f64::from(*v)),
+                each,
+            ),
+            Physical::INT64 => self.visit::<parquet::data_type::Int64Type, f64>(
+                name,
+                leaf,
+                |c| match c {
+                    ColumnReader::Int64ColumnReader(r) => Some(r),
+                    _ => None,
+                },
+                |v| Ok(*v as f64),
+                each,
+            ),
+            other => Err(self.bad(format!(
+                "the column '{name}' holds {other} values, not numbers"
+            ))),
         }
-        if levels > 0 {
-            offsets.push(next);
-        }
-        if next != leaf.values.len() {
-            return Err(self.bad(format!("the column '{name}' has inconsistent levels")));
-        }
-        Ok(Lists {
-            offsets,
-            values: leaf.values,
-        })
+    }
+
+    /// Calls `each(row, values)` for every row of the numeric column `name` (flat or lists),
+    /// its values as f64, a row group at a time; `false` when there is no such column.
+    pub fn for_each_row(
+        &self,
+        name: &str,
+        each: impl FnMut(usize, &[f64]) -> Result<()>,
+    ) -> Result<bool> {
+        let Some(leaf) = self.leaf(name)? else {
+            return Ok(false);
+        };
+        self.visit_numbers(name, &leaf, each).map(|()| true)
     }
 
     /// The numbers of column `name` (int32, int64, float, double; flat or lists) as f64 lists,
     /// `None` when there is no such column.
     pub fn float_lists(&self, name: &str) -> Result<Option<Lists<f64>>> {
-        let Some((index, desc)) = self.leaf(name)? else {
-            return Ok(None);
+        let mut lists = Lists {
+            offsets: vec![0],
+            values: Vec::new(),
         };
-        let lists = match desc.physical_type() {
-            Physical::FLOAT => {
-                let leaf = self.read_leaf::<parquet::data_type::FloatType>(index, |c| match c {
-                    ColumnReader::FloatColumnReader(r) => Some(r),
-                    _ => None,
-                })?;
-                let l = self.lists(name, &desc, leaf)?;
-                Lists {
-                    offsets: l.offsets,
-                    values: l.values.into_iter().map(f64::from).collect(),
-                }
-            }
-            Physical::DOUBLE => {
-                let leaf =
-                    self.read_leaf::<parquet::data_type::DoubleType>(index, |c| match c {
-                        ColumnReader::DoubleColumnReader(r) => Some(r),
-                        _ => None,
-                    })?;
-                self.lists(name, &desc, leaf)?
-            }
-            Physical::INT32 | Physical::INT64 => {
-                let l = self.int_lists(name, index, &desc)?;
-                Lists {
-                    offsets: l.offsets,
-                    values: l.values.into_iter().map(|v| v as f64).collect(),
-                }
-            }
-            other => {
-                return Err(self.bad(format!(
-                    "the column '{name}' holds {other} values, not numbers"
-                )));
-            }
-        };
-        self.check_rows(name, &lists)?;
-        Ok(Some(lists))
+        let found = self.for_each_row(name, |_, row| {
+            lists.values.extend_from_slice(row);
+            lists.offsets.push(lists.values.len());
+            Ok(())
+        })?;
+        Ok(found.then_some(lists))
     }
 
-    fn int_lists(&self, name: &str, index: usize, desc: &ColumnDescPtr) -> Result<Lists<i64>> {
-        Ok(match desc.physical_type() {
-            Physical::INT32 => {
-                let leaf = self.read_leaf::<parquet::data_type::Int32Type>(index, |c| match c {
+    /// The whole numbers of the flat column `name`, one per row; `None` when there is none.
+    pub fn ints(&self, name: &str) -> Result<Option<Vec<i64>>> {
+        let Some(leaf) = self.leaf(name)? else {
+            return Ok(None);
+        };
+        let mut out = Vec::with_capacity(self.rows());
+        let mut one = |row: usize, v: &[i64]| match v {
+            [v] => {
+                out.push(*v);
+                Ok(())
+            }
+            _ => Err(self.bad(format!(
+                "the column '{name}' holds {} values in row {row} where one is expected",
+                v.len()
+            ))),
+        };
+        match leaf.1.physical_type() {
+            Physical::INT32 => self.visit::<parquet::data_type::Int32Type, i64>(
+                name,
+                &leaf,
+                |c| match c {
                     ColumnReader::Int32ColumnReader(r) => Some(r),
                     _ => None,
-                })?;
-                let l = self.lists(name, desc, leaf)?;
-                Lists {
-                    offsets: l.offsets,
-                    values: l.values.into_iter().map(i64::from).collect(),
-                }
-            }
-            Physical::INT64 => {
-                let leaf = self.read_leaf::<parquet::data_type::Int64Type>(index, |c| match c {
+                },
+                |v| Ok(i64::from(*v)),
+                &mut one,
+            )?,
+            Physical::INT64 => self.visit::<parquet::data_type::Int64Type, i64>(
+                name,
+                &leaf,
+                |c| match c {
                     ColumnReader::Int64ColumnReader(r) => Some(r),
                     _ => None,
-                })?;
-                self.lists(name, desc, leaf)?
-            }
+                },
+                |v| Ok(*v),
+                &mut one,
+            )?,
             other => {
                 return Err(self.bad(format!(
                     "the column '{name}' holds {other} values, not whole numbers"
                 )));
             }
-        })
-    }
-
-    /// The whole numbers of the flat column `name`, one per row; `None` when there is none.
-    pub fn ints(&self, name: &str) -> Result<Option<Vec<i64>>> {
-        let Some((index, desc)) = self.leaf(name)? else {
-            return Ok(None);
-        };
-        let lists = self.int_lists(name, index, &desc)?;
-        self.check_rows(name, &lists)?;
-        self.flat(name, lists).map(Some)
+        }
+        Ok(Some(out))
     }
 
     /// The strings of column `name` (flat: one list of one per row; a list column: a list per
     /// row); `None` when there is none.
     pub fn string_lists(&self, name: &str) -> Result<Option<Lists<String>>> {
-        let Some((index, desc)) = self.leaf(name)? else {
+        let Some(leaf) = self.leaf(name)? else {
             return Ok(None);
         };
-        if desc.physical_type() != Physical::BYTE_ARRAY {
+        if leaf.1.physical_type() != Physical::BYTE_ARRAY {
             return Err(self.bad(format!("the column '{name}' does not hold text")));
         }
-        let leaf = self.read_leaf::<parquet::data_type::ByteArrayType>(index, |c| match c {
-            ColumnReader::ByteArrayColumnReader(r) => Some(r),
-            _ => None,
-        })?;
-        let values = leaf
-            .values
-            .iter()
-            .map(|b: &ByteArray| {
+        let mut lists = Lists {
+            offsets: vec![0],
+            values: Vec::new(),
+        };
+        self.visit::<parquet::data_type::ByteArrayType, String>(
+            name,
+            &leaf,
+            |c| match c {
+                ColumnReader::ByteArrayColumnReader(r) => Some(r),
+                _ => None,
+            },
+            |b: &ByteArray| {
                 std::str::from_utf8(b.data())
                     .map(str::to_string)
                     .map_err(|_| {
                         self.bad(format!("the column '{name}' holds text that is not UTF-8"))
                     })
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let lists = self.lists(
-            name,
-            &desc,
-            Leaf {
-                values,
-                def: leaf.def,
-                rep: leaf.rep,
+            },
+            |_, row| {
+                lists.values.extend_from_slice(row);
+                lists.offsets.push(lists.values.len());
+                Ok(())
             },
         )?;
-        self.check_rows(name, &lists)?;
         Ok(Some(lists))
-    }
-
-    fn check_rows<T>(&self, name: &str, lists: &Lists<T>) -> Result<()> {
-        match lists.rows() == self.rows() {
-            true => Ok(()),
-            false => Err(self.bad(format!(
-                "the column '{name}' has {} rows, the file {}",
-                lists.rows(),
-                self.rows()
-            ))),
-        }
-    }
-
-    fn flat<T: Clone>(&self, name: &str, lists: Lists<T>) -> Result<Vec<T>> {
-        if lists.values.len() != lists.rows() {
-            return Err(self.bad(format!(
-                "the column '{name}' holds lists where one value per row is expected"
-            )));
-        }
-        Ok(lists.values)
     }
 }
 
