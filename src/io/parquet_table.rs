@@ -151,7 +151,9 @@ impl ParquetFile {
             let rows = usize::try_from(group.metadata().num_rows()).unwrap_or(0);
             let mut column = typed(group.get_column_reader(*index).map_err(parquet)?)
                 .ok_or_else(|| self.bad("a column's type differs from its schema".into()))?;
-            (raw.clear(), def.clear(), rep.clear());
+            raw.clear();
+            def.clear();
+            rep.clear();
             let mut read = 0;
             while read < rows {
                 let (records, _, _) = column
