@@ -38,6 +38,8 @@ pub enum CliError {
     Robot(#[from] crate::robot::RobotError),
     #[error(transparent)]
     Sample(#[from] crate::robot::sample::SampleError),
+    #[error(transparent)]
+    Units(#[from] crate::robot::units::UnitsError),
     #[cfg(feature = "render")]
     #[error(transparent)]
     Render(#[from] crate::render::offscreen::RenderError),

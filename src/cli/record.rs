@@ -53,6 +53,15 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
         t.last().copied().unwrap_or(0.0),
     );
     let mapping = map_dofs(&trajectories.dofs, &robot);
+    // the data's units onto the joints (--units)
+    let q = match a.units() {
+        Some(spec) => {
+            let units = crate::robot::units::parse_units(spec, &trajectories.dofs)?;
+            crate::robot::units::Conversion::new(&units, &trajectories.dofs, &robot, &mapping)?
+                .matrix_to_robot(&chosen.q)
+        }
+        None => chosen.q.clone(),
+    };
     let times = frame_times(t0, t1, fps)?;
     let (w, h) = a.size();
     crate::render::recording::check_recording_size(times.len(), w, h)?;
@@ -62,13 +71,13 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
     }
     let poses: Vec<Vec<f64>> = times
         .into_iter()
-        .map(|time| pose_at(&robot, &mapping, t, &chosen.q, time))
+        .map(|time| pose_at(&robot, &mapping, t, &q, time))
         .collect();
     let paths = if a.draws_path() {
         let ee = robot.end_effector();
-        let points = (0..chosen.q.nrows())
+        let points = (0..q.nrows())
             .map(|k| {
-                let q = pose_at(&robot, &mapping, t, &chosen.q, t[k.min(t.len() - 1)]);
+                let q = pose_at(&robot, &mapping, t, &q, t[k.min(t.len() - 1)]);
                 robot.forward(&q)[ee]
                     .translation
                     .vector

@@ -137,6 +137,11 @@ pub struct RenderArgs {
     /// Draw the end effector's path along the whole movement.
     #[arg(long)]
     path: bool,
+    /// The trajectory's units on the joints: one for every DoF (rad, deg, range) or
+    /// "DOF=UNIT,…" (others rad); range maps LeRobot's −100…100 (0…100 for a gripper) onto the
+    /// joint's lower…upper.
+    #[arg(long, value_name = "UNITS", requires = "trajectory")]
+    units: Option<String>,
 }
 
 /// Draws the posed robot headless and writes a PNG (`--trajectory` records instead: `record`).
@@ -182,5 +187,8 @@ impl RenderArgs {
     }
     pub(super) fn draws_path(&self) -> bool {
         self.path
+    }
+    pub(super) fn units(&self) -> Option<&str> {
+        self.units.as_deref()
     }
 }

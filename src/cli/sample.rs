@@ -63,6 +63,12 @@ pub struct SampleArgs {
         allow_hyphen_values = true
     )]
     via_ee: Vec<String>,
+    /// The model's units on the joints: one for every DoF (rad, deg, range) or "DOF=UNIT,…"
+    /// (others rad); range maps LeRobot's −100…100 (0…100 for a gripper) onto the joint's
+    /// lower…upper. Task-space via-points and limits then see the joints' values; the
+    /// trajectories written stay in the model's units.
+    #[arg(long, value_name = "UNITS", requires = "urdf")]
+    units: Option<String>,
     /// Keep only samples within every position and velocity limit of the robot, drawing until
     /// --count are found or --max-attempts draws.
     #[arg(long, requires_all = ["urdf", "count"])]
@@ -129,9 +135,17 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
                 .iter()
                 .map(|s| parse_via_ee(s, &robot))
                 .collect::<Result<Vec<_>, _>>()?;
+            let conversion = match &a.units {
+                Some(spec) => {
+                    let units = crate::robot::units::parse_units(spec, model.dofs())?;
+                    crate::robot::units::Conversion::new(&units, model.dofs(), &robot, &mapping)?
+                }
+                None => crate::robot::units::Conversion::identity(model.dofs().len()),
+            };
             let on = OnRobot {
                 robot: &robot,
                 mapping: &mapping,
+                conversion: &conversion,
                 task_vias: &task_vias,
                 within_limits: a.within_limits.then(|| {
                     a.max_attempts

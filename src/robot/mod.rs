@@ -13,6 +13,7 @@ pub mod packages;
 pub mod panda;
 pub mod sample;
 pub mod task;
+pub mod units;
 pub mod urdf;
 pub mod xml_depth;
 

@@ -31,6 +31,8 @@ pub struct OnRobot<'a> {
     pub task_vias: &'a [TaskVia],
     /// `Some(cap)`: keep only samples within every limit, drawing at most `cap`.
     pub within_limits: Option<usize>,
+    /// How each DoF's values drive its joint (`--units`; identity: radians).
+    pub conversion: &'a super::units::Conversion,
 }
 
 /// The trajectories and what the user should be told about them.
@@ -136,17 +138,27 @@ pub fn sample_on_robot(
     request: &SampleRequest,
     on: &OnRobot<'_>,
 ) -> Result<Sampled, SampleError> {
+    // the robot sees the joints' units: the latent model's weights and the joint via-points
+    // converted (the latent α, and so every trajectory, stay the data's)
+    let n = model.basis().len();
+    let (offset, map) = on
+        .conversion
+        .weights_to_robot(model.mean_weights(), model.components(), n);
     let latent = LatentModel {
         basis: model.basis(),
         dofs: model.dofs().len(),
-        offset: model.mean_weights(),
-        map: model.components(),
+        offset: &offset,
+        map: &map,
+    };
+    let joint_vias = match on.conversion.is_identity() {
+        true => request.vias.clone(),
+        false => on.conversion.vias_to_robot(&request.vias),
     };
     let mut warnings = Vec::new();
     let conditioned = condition_task(
         &latent,
         model.alpha_distribution(),
-        &request.vias,
+        &joint_vias,
         on.task_vias,
         on.robot,
         on.mapping,
@@ -154,10 +166,24 @@ pub fn sample_on_robot(
     let via_ee = task_via_reports(on, &conditioned, &mut warnings);
     let dist = conditioned.distribution;
     let grid = request.grid(model)?;
-    let bounds: Vec<DofBounds> = dof_bounds(on.robot, on.mapping);
+    let bounds: Vec<DofBounds> = on
+        .conversion
+        .bounds_to_data(dof_bounds(on.robot, on.mapping));
     let synth = model.synthesizer(grid.phases());
     let mean = synth.trajectory(&model.weights(&dist.mean)?)?;
-    let doubts = mapping_doubts(on.robot, on.mapping, model.dofs(), &mean);
+    let mut doubts = mapping_doubts(
+        on.robot,
+        on.mapping,
+        model.dofs(),
+        &on.conversion.matrix_to_robot(&mean),
+    );
+    doubts.extend(super::units::not_radians(
+        on.robot,
+        on.mapping,
+        model.dofs(),
+        &mean,
+        on.conversion,
+    ));
     warnings.extend(doubts.iter().cloned());
     let (mut out, sampling) = match (on.within_limits, request.count, &request.alpha) {
         (Some(cap), Some(count), None) => {

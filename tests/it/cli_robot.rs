@@ -343,3 +343,195 @@ fn a_recording_plays_the_trajectory_as_a_gif_or_pngs() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("1 to 100 frames per second"));
 }
+
+/// An SO-101-like arm: its joints named like LeRobot's motors, limits in radians.
+const SO101_LIKE: &str = r#"<robot name="so101_like">
+  <link name="base"/><link name="shoulder"/><link name="upper_arm"/><link name="jaw"/><link name="tip"/>
+  <joint name="shoulder_pan" type="revolute"><parent link="base"/><child link="shoulder"/>
+    <origin xyz="0 0 0.05"/><axis xyz="0 0 1"/><limit lower="-1.9" upper="1.9" effort="5" velocity="20"/></joint>
+  <joint name="elbow_flex" type="revolute"><parent link="shoulder"/><child link="upper_arm"/>
+    <origin xyz="0.1 0 0.02"/><axis xyz="0 1 0"/><limit lower="-1.7" upper="1.6" effort="5" velocity="20"/></joint>
+  <joint name="gripper" type="revolute"><parent link="upper_arm"/><child link="jaw"/>
+    <origin xyz="0.12 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="1.7" effort="5" velocity="20"/></joint>
+  <joint name="tip_joint" type="fixed"><parent link="jaw"/><child link="tip"/><origin xyz="0.03 0.02 0"/></joint>
+</robot>"#;
+
+#[test]
+fn lerobot_ranges_drive_an_so101_by_name_and_reach_a_task_target_through_the_units() {
+    use crate::common::formats::*;
+    let dir = tempfile::tempdir().unwrap();
+    let names = ["shoulder_pan.pos", "elbow_flex.pos", "gripper.pos"];
+    let set = dir.path().join("set");
+    write_lerobot_v21(
+        &set,
+        &serde_json::json!(names),
+        &episodes(8, 60, 3),
+        parquet::basic::Compression::SNAPPY,
+    );
+    let urdf = dir.path().join("so101.urdf");
+    std::fs::write(&urdf, SO101_LIKE).unwrap();
+    let model = dir.path().join("model.json");
+    let out = primos(&[
+        "fit",
+        set.to_str().unwrap(),
+        "--components",
+        "3",
+        "-o",
+        model.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let path = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let sample = |extra: &[&str], out_name: &str| {
+        let mut args = vec![
+            "sample",
+            model.to_str().unwrap(),
+            "--urdf",
+            urdf.to_str().unwrap(),
+            "--steps",
+            "101",
+        ];
+        args.extend(extra);
+        let o = path(out_name);
+        args.extend(["-o", o.as_str()]);
+        let out = primos(&args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        (
+            serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(&o).unwrap())
+                .unwrap(),
+            stderr(&out),
+        )
+    };
+    // the names match once `.pos` is dropped; without --units the values cannot be radians
+    let (plain, said) = sample(&[], "plain.json");
+    assert_eq!(
+        plain["robot"]["joints"],
+        serde_json::json!(["shoulder_pan", "elbow_flex", "gripper"])
+    );
+    assert!(
+        said.contains("cannot be radians on 'shoulder_pan'"),
+        "{said}"
+    );
+    // in range units: −100…100 within the joints' limits, no such warning
+    let (ranged, said) = sample(&["--units", "range"], "ranged.json");
+    assert!(!said.contains("cannot be radians"), "{said}");
+    let mean = &ranged["trajectories"][0];
+    assert_eq!(
+        mean["q"], plain["trajectories"][0]["q"],
+        "the trajectories stay in the data's units"
+    );
+    assert!(
+        mean["limits"]["position"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|e| e["dof"] != "shoulder_pan.pos")
+    );
+    // the joint values an independent computation gives: lower + (v + 100)/200·(upper − lower)
+    let (robot, _) =
+        primos::robot::Robot::from_urdf("so101.urdf", SO101_LIKE, &primos::robot::mesh::NoMeshes)
+            .unwrap();
+    let limits = [(-1.9, 1.9), (-1.7, 1.6), (0.0, 1.7)];
+    let tip_at = |row: &serde_json::Value| {
+        let mut q = vec![0.0; robot.joints.len()];
+        for (d, (lo, hi)) in limits.iter().enumerate() {
+            let v = row[d].as_f64().unwrap();
+            let scaled = if d == 2 {
+                lo + v / 100.0 * (hi - lo)
+            } else {
+                lo + (v + 100.0) / 200.0 * (hi - lo)
+            };
+            q[robot
+                .joint(["shoulder_pan", "elbow_flex", "gripper"][d])
+                .unwrap()] = scaled;
+        }
+        robot.forward(&q)[robot.link("tip").unwrap()]
+            .translation
+            .vector
+    };
+    // a target the model can reach: where another of its movements (α = (1, 0, 0)) puts the tip
+    let (other, _) = sample(&["--units", "range", "--alpha", "1,0,0"], "other.json");
+    let target = tip_at(&other["trajectories"][0]["q"][50]);
+    assert!(
+        (target - tip_at(&mean["q"][50])).norm() > 0.003,
+        "the target is away from the mean"
+    );
+    let spec = format!(
+        "phase=0.5,x={},y={},z={},link=tip,var=1e-8",
+        target.x, target.y, target.z
+    );
+    let (via, said) = sample(&["--units", "range", "--via-ee", &spec], "via.json");
+    let reached = tip_at(&via["trajectories"][0]["q"][50]);
+    assert!(
+        (reached - target).norm() < 1e-3,
+        "{said}: {} m from the target",
+        (reached - target).norm()
+    );
+    // a unit word it does not know: exit 2, in words
+    let out = primos(&[
+        "sample",
+        model.to_str().unwrap(),
+        "--urdf",
+        urdf.to_str().unwrap(),
+        "--units",
+        "gripper.pos=percent",
+        "-o",
+        &path("x.json"),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("'percent' is not a unit"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn a_recording_in_degrees_with_units_deg_plays_as_the_same_in_radians() {
+    if common::offscreen().is_none() {
+        return;
+    }
+    let c = Case::new();
+    let (out, _) = c.sample(&["--steps", "11", "--duration", "1"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let (t, t_deg) = (c.path("t.json"), c.path("t_deg.json"));
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&t).unwrap()).unwrap();
+    for tr in doc["trajectories"].as_array_mut().unwrap() {
+        for row in tr["q"].as_array_mut().unwrap() {
+            for v in row.as_array_mut().unwrap() {
+                *v = serde_json::json!(v.as_f64().unwrap().to_degrees());
+            }
+        }
+    }
+    std::fs::write(&t_deg, doc.to_string()).unwrap();
+    let record = |traj: &str, extra: &[&str], gif: &str| {
+        let out = primos(
+            &[
+                &[
+                    "render",
+                    URDF,
+                    "--trajectory",
+                    traj,
+                    "--gif",
+                    gif,
+                    "--fps",
+                    "5",
+                    "--size",
+                    "64x48",
+                ],
+                extra,
+            ]
+            .concat(),
+        );
+        assert!(out.status.success(), "{}", stderr(&out));
+        gif_frames(&std::fs::read(gif).unwrap()).2
+    };
+    let radians = record(&t, &[], &c.path("rad.gif"));
+    let degrees = record(&t_deg, &["--units", "deg"], &c.path("deg.gif"));
+    let raw = record(&t_deg, &[], &c.path("raw.gif"));
+    assert_eq!(radians, degrees);
+    assert_ne!(
+        radians, raw,
+        "without --units the degrees drive the joints as radians"
+    );
+}
