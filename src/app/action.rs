@@ -132,6 +132,11 @@ pub enum Action {
         dof: usize,
         joint: Option<usize>,
     },
+    /// The unit of a DoF's values on its joint (rad, deg, LeRobot's range).
+    SetUnit {
+        dof: usize,
+        unit: crate::robot::units::Unit,
+    },
     AutoMapping,
     /// Frame the robot in the 3D view.
     FrameCamera,

@@ -17,6 +17,8 @@ pub enum AppError {
     Robot(#[from] RobotError),
     #[error(transparent)]
     Math(#[from] MathError),
+    #[error(transparent)]
+    Units(#[from] crate::robot::units::UnitsError),
     #[error("recording: {0}")]
     Render(#[from] crate::render::offscreen::RenderError),
     #[error("could not fit with these settings: {0}")]

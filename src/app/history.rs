@@ -45,6 +45,7 @@ impl Gesture {
             | Action::SetTaskLink { .. }
             | Action::SetWithinLimits(_)
             | Action::SetMapping { .. }
+            | Action::SetUnit { .. }
             | Action::AutoMapping
             | Action::SlidersToDemo(_) => Self::Single,
             // not edits: files, views, playback, exports, jobs and the history itself
@@ -226,6 +227,7 @@ mod tests {
             within_limits: false,
             duration: 4.0,
             mapping: Vec::new(),
+            units: Vec::new(),
         }
     }
 

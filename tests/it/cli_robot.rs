@@ -344,18 +344,6 @@ fn a_recording_plays_the_trajectory_as_a_gif_or_pngs() {
     assert!(stderr(&out).contains("1 to 100 frames per second"));
 }
 
-/// An SO-101-like arm: its joints named like LeRobot's motors, limits in radians.
-const SO101_LIKE: &str = r#"<robot name="so101_like">
-  <link name="base"/><link name="shoulder"/><link name="upper_arm"/><link name="jaw"/><link name="tip"/>
-  <joint name="shoulder_pan" type="revolute"><parent link="base"/><child link="shoulder"/>
-    <origin xyz="0 0 0.05"/><axis xyz="0 0 1"/><limit lower="-1.9" upper="1.9" effort="5" velocity="20"/></joint>
-  <joint name="elbow_flex" type="revolute"><parent link="shoulder"/><child link="upper_arm"/>
-    <origin xyz="0.1 0 0.02"/><axis xyz="0 1 0"/><limit lower="-1.7" upper="1.6" effort="5" velocity="20"/></joint>
-  <joint name="gripper" type="revolute"><parent link="upper_arm"/><child link="jaw"/>
-    <origin xyz="0.12 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="1.7" effort="5" velocity="20"/></joint>
-  <joint name="tip_joint" type="fixed"><parent link="jaw"/><child link="tip"/><origin xyz="0.03 0.02 0"/></joint>
-</robot>"#;
-
 #[test]
 fn lerobot_ranges_drive_an_so101_by_name_and_reach_a_task_target_through_the_units() {
     use crate::common::formats::*;
@@ -369,7 +357,7 @@ fn lerobot_ranges_drive_an_so101_by_name_and_reach_a_task_target_through_the_uni
         parquet::basic::Compression::SNAPPY,
     );
     let urdf = dir.path().join("so101.urdf");
-    std::fs::write(&urdf, SO101_LIKE).unwrap();
+    std::fs::write(&urdf, common::SO101_LIKE).unwrap();
     let model = dir.path().join("model.json");
     let out = primos(&[
         "fit",
@@ -427,9 +415,12 @@ fn lerobot_ranges_drive_an_so101_by_name_and_reach_a_task_target_through_the_uni
             .all(|e| e["dof"] != "shoulder_pan.pos")
     );
     // the joint values an independent computation gives: lower + (v + 100)/200·(upper − lower)
-    let (robot, _) =
-        primos::robot::Robot::from_urdf("so101.urdf", SO101_LIKE, &primos::robot::mesh::NoMeshes)
-            .unwrap();
+    let (robot, _) = primos::robot::Robot::from_urdf(
+        "so101.urdf",
+        common::SO101_LIKE,
+        &primos::robot::mesh::NoMeshes,
+    )
+    .unwrap();
     let limits = [(-1.9, 1.9), (-1.7, 1.6), (0.0, 1.7)];
     let tip_at = |row: &serde_json::Value| {
         let mut q = vec![0.0; robot.joints.len()];

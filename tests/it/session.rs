@@ -541,3 +541,77 @@ fn lerobot_sets_and_bags_open_from_disk_and_from_a_link_with_their_tasks() {
     assert_eq!(h.state().message(), None);
     assert_eq!(h.state().editor().dataset().unwrap().dofs(), ["j1", "j2"]);
 }
+
+#[test]
+fn units_per_dof_drive_the_arm_undo_and_stay_in_the_session() {
+    use crate::common::formats::*;
+    use primos::robot::units::Unit;
+    let dir = tempfile::tempdir().unwrap();
+    let names = ["shoulder_pan.pos", "elbow_flex.pos", "gripper.pos"];
+    let set = dir.path().join("set");
+    write_lerobot_v21(
+        &set,
+        &serde_json::json!(names),
+        &episodes(6, 40, 3),
+        parquet::basic::Compression::SNAPPY,
+    );
+    let urdf = dir.path().join("so101.urdf");
+    std::fs::write(&urdf, crate::common::SO101_LIKE).unwrap();
+    let mut h = harness();
+    h.state_mut().apply(Action::OpenPaths(vec![set]));
+    h.state_mut().apply(Action::OpenRobotFile {
+        urdf: urdf.clone(),
+        package_paths: Vec::new(),
+    });
+    assert_eq!(h.state().message(), None);
+    // LeRobot's ranges are no radians: the mapping panel says so
+    h.run_steps(4);
+    h.get_by_label("Joint mapping (3 of 3 DoFs drive a joint)")
+        .click();
+    h.run_steps(4);
+    assert!(
+        h.query_by_label_contains("cannot be radians on 'shoulder_pan'")
+            .is_some()
+    );
+    let before = h.state().editor().edit_state();
+    for dof in 0..3 {
+        h.state_mut().apply(Action::SetUnit {
+            dof,
+            unit: Unit::Range,
+        });
+    }
+    assert_eq!(h.state().message(), None);
+    let e = h.state().editor();
+    assert_eq!(e.units(), [Unit::Range; 3]);
+    // the pose: lower + (v + 100)/200·(upper − lower), the gripper's 0…100 onto 0…1.7
+    let frame = e.frame_at(e.phase());
+    let pose = e.robot_pose();
+    let robot = e.robot();
+    let on = |name: &str| pose[robot.joint(name).unwrap()];
+    let expect = |v: f64, lo: f64, hi: f64| (lo + (v + 100.0) / 200.0 * (hi - lo)).clamp(lo, hi);
+    assert!((on("shoulder_pan") - expect(frame[0], -1.9, 1.9)).abs() < 1e-12);
+    assert!((on("elbow_flex") - expect(frame[1], -1.7, 1.6)).abs() < 1e-12);
+    assert!((on("gripper") - (frame[2] / 100.0 * 1.7).clamp(0.0, 1.7)).abs() < 1e-12);
+    // the limits the plots shade are the joints' in the data's units
+    assert_eq!(e.dof_bounds()[0].range, Some((-100.0, 100.0)));
+    // a session keeps the units; undo goes back to radians, one step per change
+    let text = h.state().session_text().unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        doc["state"]["units"],
+        serde_json::json!(["range", "range", "range"])
+    );
+    let mut other = harness();
+    open(&mut other, "session.json", &text);
+    assert_eq!(other.state().message(), None);
+    assert_eq!(other.state().editor().units(), [Unit::Range; 3]);
+    assert_eq!(
+        other.state().editor().robot_pose(),
+        h.state().editor().robot_pose()
+    );
+    for _ in 0..3 {
+        h.state_mut().apply(Action::Undo);
+    }
+    assert_eq!(h.state().editor().edit_state(), before);
+    assert_eq!(h.state().editor().units(), [Unit::Rad; 3]);
+}

@@ -200,6 +200,11 @@ impl PrimosApp {
         quiet(self.editor.set_mapping(dof, joint))
     }
 
+    pub(super) fn set_unit(&mut self, dof: usize, unit: crate::robot::units::Unit) -> Outcome {
+        self.editor.set_unit(dof, unit)?;
+        Ok(Feedback::Quiet)
+    }
+
     pub(super) fn auto_mapping(&mut self) -> Outcome {
         quiet(self.editor.auto_mapping())
     }

@@ -111,6 +111,7 @@ impl PrimosApp {
             Action::SetPhase(p) => self.set_phase(p),
             Action::SetDuration(d) => self.set_duration(d),
             Action::SetMapping { dof, joint } => self.set_mapping(dof, joint),
+            Action::SetUnit { dof, unit } => self.set_unit(dof, unit),
             Action::AutoMapping => self.auto_mapping(),
             Action::FrameCamera => self.frame_camera(),
             Action::Export(kind) => self.export(kind),

@@ -7,7 +7,6 @@ use nalgebra::{DMatrix, DVector};
 use super::Editor;
 use crate::math::MathError;
 use crate::math::inspect::Inspection;
-use crate::robot::mapping::pose_from_frame;
 
 impl Editor {
     /// Which demonstrations the fit uses (dataset order; empty without demonstrations).
@@ -157,6 +156,6 @@ impl Editor {
         let frame: Vec<f64> = (0..q.ncols())
             .map(|d| q[(k - 1, d)] * (1.0 - f) + q[(k, d)] * f)
             .collect();
-        Some(pose_from_frame(&self.robot, &self.mapping, &frame))
+        Some(self.pose(&frame))
     }
 }

@@ -146,6 +146,50 @@ impl Editor {
         Ok(())
     }
 
+    /// Sets the unit of DoF `dof`'s values on its joint (out-of-range indices are ignored); a
+    /// range on a joint without limits is refused and nothing changes.
+    pub fn set_unit(
+        &mut self,
+        dof: usize,
+        unit: crate::robot::units::Unit,
+    ) -> Result<(), crate::app::error::AppError> {
+        if dof >= self.units.len() {
+            return Ok(());
+        }
+        let mut units = self.units.clone();
+        units[dof] = unit;
+        let conversion =
+            crate::robot::units::Conversion::new(&units, &self.dofs, &self.robot, &self.mapping)?;
+        (self.units, self.conversion) = (units, conversion);
+        Ok(self.mapping_changed()?)
+    }
+
+    /// The conversion again from the units, for a new mapping or robot: a DoF in range units
+    /// whose joint now has no limits goes back to radians.
+    pub(super) fn refresh_conversion(&mut self) {
+        use crate::robot::units::{Conversion, Unit};
+        for d in 0..self.units.len() {
+            let limited = self.mapping[d]
+                .and_then(|j| self.robot.joints.get(j))
+                .is_some_and(|j| j.limits.is_some());
+            if self.units[d] == Unit::Range && !limited {
+                self.units[d] = Unit::Rad;
+            }
+        }
+        self.conversion = Conversion::new(&self.units, &self.dofs, &self.robot, &self.mapping)
+            .unwrap_or_else(|_| Conversion::identity(self.dofs.len()));
+    }
+
+    /// The robot's joint values for a frame of the data's values: through the units, then the
+    /// mapping (clamped to the limits, mimics applied).
+    pub(super) fn pose(&self, frame: &[f64]) -> Vec<f64> {
+        pose_from_frame(
+            &self.robot,
+            &self.mapping,
+            &self.conversion.frame_to_robot(frame),
+        )
+    }
+
     /// The automatic mapping again (SPEC §10).
     pub fn auto_mapping(&mut self) -> Result<(), MathError> {
         self.mapping = map_dofs(&self.dofs, &self.robot);
@@ -154,6 +198,7 @@ impl Editor {
 
     /// What depends on the mapping: the paths, the limits, the task-space conditioning.
     fn mapping_changed(&mut self) -> Result<(), MathError> {
+        self.refresh_conversion();
         self.refresh_limits();
         if self.task.vias.is_empty() {
             self.refresh_paths();
@@ -246,9 +291,8 @@ impl Editor {
 
     /// Joint values of the robot at the playback phase.
     pub fn robot_pose(&self) -> Vec<f64> {
-        self.replay_pose().unwrap_or_else(|| {
-            pose_from_frame(&self.robot, &self.mapping, &self.frame_at(self.phase))
-        })
+        self.replay_pose()
+            .unwrap_or_else(|| self.pose(&self.frame_at(self.phase)))
     }
 
     /// Path of the robot's end effector along a trajectory (world positions, every other step).
@@ -275,7 +319,7 @@ impl Editor {
                     .iter_mut()
                     .zip(trajectory.row(k).iter())
                     .for_each(|(f, v)| *f = *v);
-                let q = pose_from_frame(&self.robot, &self.mapping, &frame);
+                let q = self.pose(&frame);
                 self.robot.forward_into(&q, &mut poses);
                 let p = poses[ee].translation.vector;
                 [p.x, p.y, p.z]

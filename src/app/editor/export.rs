@@ -8,7 +8,6 @@ use super::Editor;
 use crate::io::{EndEffectorPaths, NamedTrajectory, Trajectories};
 use crate::math::MathError;
 use crate::math::trajectory::TimeGrid;
-use crate::robot::limits::check_limits;
 use crate::robot::mapping::robot_info;
 use crate::robot::sample::task_via_report;
 
@@ -62,7 +61,11 @@ impl Editor {
             .into_iter()
             .map(|(name, alpha)| {
                 let q = synth.trajectory(&self.model.weights(&alpha)?)?;
-                let limits = Some(check_limits(&self.robot, &self.mapping, grid.t(), &q));
+                let limits = Some(crate::math::limits::check(
+                    &self.limits.bounds,
+                    grid.t(),
+                    &q,
+                ));
                 Ok(NamedTrajectory {
                     name,
                     alpha: Some(alpha),

@@ -52,7 +52,9 @@ impl Editor {
 
     /// The bounds again (a new robot or mapping) and every check (also a new duration).
     pub(super) fn refresh_limits(&mut self) {
-        self.limits.bounds = dof_bounds(&self.robot, &self.mapping);
+        self.limits.bounds = self
+            .conversion
+            .bounds_to_data(dof_bounds(&self.robot, &self.mapping));
         self.check_current_limits();
         self.check_sample_limits();
     }

@@ -132,6 +132,10 @@ pub struct Editor {
     robot: Arc<Robot>,
     /// For each DoF, the robot joint it drives (`None`: unmapped).
     mapping: Vec<Option<usize>>,
+    /// For each DoF, the unit its values are in on its joint (SPEC §11: `--units`).
+    units: Vec<crate::robot::units::Unit>,
+    /// The affine map of each DoF onto its joint, from the units, the mapping and the robot.
+    conversion: crate::robot::units::Conversion,
     /// End-effector path of the current trajectory (world, every other grid step).
     ee_current: Vec<[f32; 3]>,
     /// The principal movement drawn in the plots: component c and Ψ(ω̄ ± Ω_c).
@@ -282,6 +286,8 @@ impl Editor {
             phase: 0.0,
             synth,
             grid,
+            units: vec![crate::robot::units::Unit::Rad; mapping.len()],
+            conversion: crate::robot::units::Conversion::identity(mapping.len()),
             robot,
             mapping,
             ee_current: Vec::new(),
@@ -435,6 +441,16 @@ impl Editor {
     /// For each DoF, the robot joint it drives.
     pub fn mapping(&self) -> &[Option<usize>] {
         &self.mapping
+    }
+
+    /// For each DoF, the unit of its values on its joint.
+    pub fn units(&self) -> &[crate::robot::units::Unit] {
+        &self.units
+    }
+
+    /// For each DoF, its affine map onto its joint (identity: radians).
+    pub fn conversion(&self) -> &crate::robot::units::Conversion {
+        &self.conversion
     }
 
     /// End-effector path of the current trajectory (world).

@@ -42,6 +42,10 @@ pub struct EditState {
     pub duration: f64,
     /// Per DoF, the joint it drives, by name.
     pub mapping: Vec<Option<String>>,
+    /// Per DoF, the unit of its values on its joint (`rad`, `deg`, `range`; a session without
+    /// them: radians).
+    #[serde(default)]
+    pub units: Vec<String>,
 }
 
 impl Editor {
@@ -82,6 +86,7 @@ impl Editor {
                         .map(|j| j.name.clone())
                 })
                 .collect(),
+            units: self.units.iter().map(|u| u.name().to_string()).collect(),
         }
     }
 
@@ -103,6 +108,7 @@ impl Editor {
         }
         let condition = refit
             || state.mapping != now.mapping
+            || state.units != now.units
             || state.vias != now.vias
             || state.task_vias != now.task_vias;
         if condition {
@@ -111,6 +117,13 @@ impl Editor {
                 .iter()
                 .map(|name| name.as_deref().and_then(|n| self.robot.joint(n)))
                 .chain(std::iter::repeat(None))
+                .take(self.dofs.len())
+                .collect();
+            self.units = state
+                .units
+                .iter()
+                .map(|u| crate::robot::units::Unit::parse(u).unwrap_or_default())
+                .chain(std::iter::repeat(crate::robot::units::Unit::Rad))
                 .take(self.dofs.len())
                 .collect();
             self.vias = state
@@ -145,6 +158,7 @@ impl Editor {
         self.samples.drawn = state.samples;
         self.set_duration(state.duration);
         if condition {
+            self.refresh_conversion();
             self.refresh_limits();
             if state.samples.is_none() {
                 self.clear_samples();

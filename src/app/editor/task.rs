@@ -45,12 +45,19 @@ impl Editor {
             };
             return Ok((dist, Vec::new()));
         }
+        // the robot sees the joints' units (the latent α stays the data's)
+        let (offset, map) = self.conversion.weights_to_robot(
+            self.model.mean_weights(),
+            self.model.components(),
+            self.model.basis().len(),
+        );
         let latent = LatentModel {
             basis: self.model.basis(),
             dofs: self.dofs.len(),
-            offset: self.model.mean_weights(),
-            map: self.model.components(),
+            offset: &offset,
+            map: &map,
         };
+        let joint_vias = self.conversion.vias_to_robot(&self.vias);
         let TaskConditioning {
             distribution,
             distances,
@@ -60,7 +67,7 @@ impl Editor {
         } = condition_task(
             &latent,
             prior,
-            &self.vias,
+            &joint_vias,
             &self.task.vias,
             &self.robot,
             &self.mapping,

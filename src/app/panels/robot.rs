@@ -57,6 +57,38 @@ impl RobotPanel {
     }
 }
 
+/// The unit of a DoF's values on its joint, chosen from the three (SPEC §11).
+fn unit_ui(ui: &mut egui::Ui, editor: &Editor, dof: usize, actions: &mut Vec<Action>) {
+    use crate::robot::units::Unit;
+    let current = editor.units().get(dof).copied().unwrap_or_default();
+    egui::ComboBox::from_id_salt(("unit", dof))
+        .selected_text(current.name())
+        .show_ui(ui, |ui| {
+            for (unit, hint) in [
+                (
+                    Unit::Rad,
+                    "radians (metres on a prismatic joint): the URDF's own unit",
+                ),
+                (Unit::Deg, "degrees"),
+                (
+                    Unit::Range,
+                    "LeRobot's normalised range: −100…100 onto the joint's limits (0…100 for a \
+                     gripper)",
+                ),
+            ] {
+                if ui
+                    .selectable_label(current == unit, unit.name())
+                    .on_hover_text(hint)
+                    .clicked()
+                {
+                    actions.push(Action::SetUnit { dof, unit });
+                }
+            }
+        })
+        .response
+        .on_hover_text("the unit of this DoF's values, converted on the way to the robot only");
+}
+
 /// The DoF → joint table, the joints nothing drives, *Automatic mapping*.
 fn mapping_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
     let robot = editor.robot();
@@ -67,11 +99,12 @@ fn mapping_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
         .max_height(220.0)
         .show(ui, |ui| {
             egui::Grid::new("mapping grid")
-                .num_columns(3)
+                .num_columns(4)
                 .striped(true)
                 .show(ui, |ui| {
                     ui.strong("DoF");
                     ui.strong("URDF joint");
+                    ui.strong("unit");
                     ui.strong("value");
                     ui.end_row();
                     for (dof, name) in editor.dof_names().iter().enumerate() {
@@ -96,8 +129,12 @@ fn mapping_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
                             })
                             .response
                             .labelled_by(l.id);
+                        unit_ui(ui, editor, dof, actions);
                         let v = frame.get(dof).copied().unwrap_or(0.0);
-                        if current.is_some() {
+                        let on_joint = editor.conversion().to_robot(dof, v);
+                        if current.is_some() && on_joint != v {
+                            ui.label(format!("{v:.3} → {on_joint:.3}"));
+                        } else if current.is_some() {
                             ui.label(format!("{v:.3}"));
                         } else {
                             ui.weak(format!("{v:.3} (not shown)"));
@@ -116,6 +153,16 @@ fn mapping_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
             "joints no DoF drives stay at 0: {}",
             idle.join(", ")
         ));
+    }
+    // values no revolute joint takes as radians: the unit is probably another
+    for doubt in crate::robot::units::not_radians(
+        robot,
+        editor.mapping(),
+        editor.dof_names(),
+        editor.current(),
+        editor.conversion(),
+    ) {
+        ui.colored_label(crate::app::theme::LIMIT, doubt);
     }
     if ui.button("Automatic mapping").clicked() {
         actions.push(Action::AutoMapping);

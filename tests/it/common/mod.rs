@@ -73,3 +73,15 @@ pub fn offscreen() -> Option<primos::render::offscreen::Offscreen> {
         Err(e) => panic!("{e}"),
     }
 }
+
+/// An SO-101-like arm: its joints named like LeRobot's motors, limits in radians.
+pub const SO101_LIKE: &str = r#"<robot name="so101_like">
+  <link name="base"/><link name="shoulder"/><link name="upper_arm"/><link name="jaw"/><link name="tip"/>
+  <joint name="shoulder_pan" type="revolute"><parent link="base"/><child link="shoulder"/>
+    <origin xyz="0 0 0.05"/><axis xyz="0 0 1"/><limit lower="-1.9" upper="1.9" effort="5" velocity="20"/></joint>
+  <joint name="elbow_flex" type="revolute"><parent link="shoulder"/><child link="upper_arm"/>
+    <origin xyz="0.1 0 0.02"/><axis xyz="0 1 0"/><limit lower="-1.7" upper="1.6" effort="5" velocity="20"/></joint>
+  <joint name="gripper" type="revolute"><parent link="upper_arm"/><child link="jaw"/>
+    <origin xyz="0.12 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="1.7" effort="5" velocity="20"/></joint>
+  <joint name="tip_joint" type="fixed"><parent link="jaw"/><child link="tip"/><origin xyz="0.03 0.02 0"/></joint>
+</robot>"#;
