@@ -6,9 +6,10 @@ use std::collections::HashMap;
 use super::csv::parse_csv;
 use super::demos_json::{parse_demos_json, stem};
 use super::error::{IoError, Location, Problem, Result, name_list};
+pub use super::file_demos::FileDemos;
 use super::folder::{Folder, MemoryFolder};
 use super::read_options::ReadOptions;
-use crate::math::{Dataset, Demonstration};
+use crate::math::Dataset;
 
 /// A file's name and contents: what the browser hands us, and what the CLI reads from disk.
 #[derive(Debug, Clone)]
@@ -18,12 +19,6 @@ pub struct Source {
     pub bytes: Vec<u8>,
 }
 
-/// Demonstrations of one file (or one dataset folder) with their DoF names.
-pub struct FileDemos {
-    pub(crate) file: String,
-    pub(crate) dofs: Vec<String>,
-    pub(crate) demos: Vec<Demonstration>,
-}
 
 fn is_json(file: &str) -> bool {
     file.to_ascii_lowercase().ends_with(".json")

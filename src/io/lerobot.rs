@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use nalgebra::DMatrix;
 use serde_json::Value;
 
-use super::demos::FileDemos;
+use super::file_demos::FileDemos;
 use super::error::{IoError, Location, Problem, Result, name_list};
 use super::folder::Folder;
 use super::parquet_table::ParquetFile;

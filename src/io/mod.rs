@@ -9,6 +9,7 @@ pub mod demos;
 pub mod demos_json;
 pub mod end_effector;
 pub mod error;
+pub mod file_demos;
 pub mod files;
 pub mod folder;
 pub mod json;
