@@ -19,7 +19,6 @@ pub struct Source {
     pub bytes: Vec<u8>,
 }
 
-
 fn is_json(file: &str) -> bool {
     file.to_ascii_lowercase().ends_with(".json")
 }

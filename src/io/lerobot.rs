@@ -10,8 +10,8 @@ use std::collections::BTreeMap;
 use nalgebra::DMatrix;
 use serde_json::Value;
 
-use super::file_demos::FileDemos;
 use super::error::{IoError, Location, Problem, Result, name_list};
+use super::file_demos::FileDemos;
 use super::folder::Folder;
 use super::parquet_table::ParquetFile;
 use super::read_options::ReadOptions;

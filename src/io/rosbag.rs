@@ -12,8 +12,8 @@ use std::collections::HashMap;
 use nalgebra::DMatrix;
 
 use super::cdr::decode_joint_state;
-use super::file_demos::FileDemos;
 use super::error::{IoError, Location, Problem, Result, name_list};
+use super::file_demos::FileDemos;
 use super::folder::{Folder, join};
 use super::mcap_file::{Channel, read_mcap};
 use crate::math::Demonstration;

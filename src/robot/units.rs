@@ -93,6 +93,19 @@ pub fn parse_units(spec: &str, dofs: &[String]) -> Result<Vec<Unit>, UnitsError>
     Ok(units)
 }
 
+/// The joint DoF `d` drives, if any.
+fn driven<'a>(
+    robot: &'a Robot,
+    mapping: &[Option<usize>],
+    d: usize,
+) -> Option<&'a super::model::Joint> {
+    mapping
+        .get(d)
+        .copied()
+        .flatten()
+        .and_then(|j| robot.joints.get(j))
+}
+
 /// Each DoF's affine map onto its joint: joint = scale·value + offset.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Conversion {
@@ -119,12 +132,7 @@ impl Conversion {
     ) -> Result<Self, UnitsError> {
         let mut c = Self::identity(dofs.len());
         for (d, unit) in units.iter().enumerate().take(dofs.len()) {
-            let Some(joint) = mapping
-                .get(d)
-                .copied()
-                .flatten()
-                .and_then(|j| robot.joints.get(j))
-            else {
+            let Some(joint) = driven(robot, mapping, d) else {
                 continue;
             };
             let (a, b) = match unit {
@@ -242,12 +250,7 @@ pub fn not_radians(
 ) -> Vec<String> {
     let mut out = Vec::new();
     for (d, name) in dofs.iter().enumerate().take(q.ncols()) {
-        let Some(joint) = mapping
-            .get(d)
-            .copied()
-            .flatten()
-            .and_then(|j| robot.joints.get(j))
-        else {
+        let Some(joint) = driven(robot, mapping, d) else {
             continue;
         };
         if !matches!(

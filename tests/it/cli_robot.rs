@@ -346,18 +346,8 @@ fn a_recording_plays_the_trajectory_as_a_gif_or_pngs() {
 
 #[test]
 fn lerobot_ranges_drive_an_so101_by_name_and_reach_a_task_target_through_the_units() {
-    use crate::common::formats::*;
     let dir = tempfile::tempdir().unwrap();
-    let names = ["shoulder_pan.pos", "elbow_flex.pos", "gripper.pos"];
-    let set = dir.path().join("set");
-    write_lerobot_v21(
-        &set,
-        &serde_json::json!(names),
-        &episodes(8, 60, 3),
-        parquet::basic::Compression::SNAPPY,
-    );
-    let urdf = dir.path().join("so101.urdf");
-    std::fs::write(&urdf, common::SO101_LIKE).unwrap();
+    let (set, urdf) = crate::common::so101_set(dir.path(), 8, 60);
     let model = dir.path().join("model.json");
     let out = primos(&[
         "fit",

@@ -530,24 +530,18 @@ fn folder_sources(folder: &primos::io::MemoryFolder, order: &[String]) -> Vec<pr
 
 /// Every file under `dir`, by its path relative to it, sorted.
 fn tree(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                let rel = p
-                    .strip_prefix(dir)
-                    .unwrap()
-                    .to_str()
-                    .unwrap()
-                    .replace('\\', "/");
-                out.push((rel, std::fs::read(&p).unwrap()));
-            }
-        }
-    }
+    let mut out: Vec<(String, Vec<u8>)> = crate::common::files_under(dir)
+        .into_iter()
+        .map(|(p, bytes)| {
+            let rel = p
+                .strip_prefix(dir)
+                .unwrap()
+                .to_str()
+                .unwrap()
+                .replace('\\', "/");
+            (rel, bytes)
+        })
+        .collect();
     out.sort();
     out
 }

@@ -8,27 +8,9 @@ use proptest::prelude::*;
 
 use crate::common::{primos, stderr, write_demos};
 
-/// The bytes of every file under `dir`, to compare before and after a command.
-fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.push((p.clone(), std::fs::read(&p).unwrap()));
-            }
-        }
-    }
-    out.sort();
-    out
-}
-
 /// Runs `args`; asserts exit code 2, the words, and that nothing under `dir` changed.
 fn refused(dir: &Path, args: &[&str], words: &[&str]) -> String {
-    let before = snapshot(dir);
+    let before = crate::common::files_under(dir);
     let out = primos(args);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
@@ -36,7 +18,11 @@ fn refused(dir: &Path, args: &[&str], words: &[&str]) -> String {
         assert!(err.contains(w), "{args:?}: {err:?} lacks {w:?}");
     }
     assert!(err.len() < 2000, "a message of {} bytes", err.len());
-    assert_eq!(snapshot(dir), before, "{args:?} changed a file");
+    assert_eq!(
+        crate::common::files_under(dir),
+        before,
+        "{args:?} changed a file"
+    );
     err
 }
 
@@ -483,7 +469,7 @@ proptest! {
         };
         let (out, inputs) = match command {
             0 => {
-                let inputs: Vec<PathBuf> = snapshot(&data).into_iter().map(|(p, _)| p).collect();
+                let inputs: Vec<PathBuf> = crate::common::files_under(&data).into_iter().map(|(p, _)| p).collect();
                 (vec!["fit", s(&data)], inputs)
             }
             1 => (vec!["sample", s(&model)], vec![model.clone()]),

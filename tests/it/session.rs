@@ -544,19 +544,9 @@ fn lerobot_sets_and_bags_open_from_disk_and_from_a_link_with_their_tasks() {
 
 #[test]
 fn units_per_dof_drive_the_arm_undo_and_stay_in_the_session() {
-    use crate::common::formats::*;
     use primos::robot::units::Unit;
     let dir = tempfile::tempdir().unwrap();
-    let names = ["shoulder_pan.pos", "elbow_flex.pos", "gripper.pos"];
-    let set = dir.path().join("set");
-    write_lerobot_v21(
-        &set,
-        &serde_json::json!(names),
-        &episodes(6, 40, 3),
-        parquet::basic::Compression::SNAPPY,
-    );
-    let urdf = dir.path().join("so101.urdf");
-    std::fs::write(&urdf, crate::common::SO101_LIKE).unwrap();
+    let (set, urdf) = crate::common::so101_set(dir.path(), 6, 40);
     let mut h = harness();
     h.state_mut().apply(Action::OpenPaths(vec![set]));
     h.state_mut().apply(Action::OpenRobotFile {

@@ -85,3 +85,43 @@ pub const SO101_LIKE: &str = r#"<robot name="so101_like">
     <origin xyz="0.12 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="1.7" effort="5" velocity="20"/></joint>
   <joint name="tip_joint" type="fixed"><parent link="jaw"/><child link="tip"/><origin xyz="0.03 0.02 0"/></joint>
 </robot>"#;
+
+/// The bytes of every file under `dir` (its paths, sorted): to compare before and after a
+/// command, or with what a writer makes.
+pub fn files_under(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push((p.clone(), std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// A LeRobot v2.1 set of `count` episodes × `frames` on the SO-101-like arm's motors
+/// (`shoulder_pan.pos`, `elbow_flex.pos`, `gripper.pos`) in `dir/set`, and that arm's URDF in
+/// `dir/so101.urdf`.
+pub fn so101_set(
+    dir: &std::path::Path,
+    count: usize,
+    frames: usize,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    let names = ["shoulder_pan.pos", "elbow_flex.pos", "gripper.pos"];
+    let set = dir.join("set");
+    formats::write_lerobot_v21(
+        &set,
+        &serde_json::json!(names),
+        &formats::episodes(count, frames, 3),
+        parquet::basic::Compression::SNAPPY,
+    );
+    let urdf = dir.join("so101.urdf");
+    std::fs::write(&urdf, SO101_LIKE).unwrap();
+    (set, urdf)
+}
