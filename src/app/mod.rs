@@ -103,6 +103,8 @@ pub struct PrimosApp {
     link: Option<String>,
     /// A recording of the arm being rendered, a frame per UI frame.
     recording: Option<RecordingJob>,
+    /// What the LeRobot and bag readers are asked for (`primos editor --lerobot-key …`).
+    read_options: crate::io::ReadOptions,
     /// The page's GPU device (a browser has no other to record with).
     #[cfg(target_arch = "wasm32")]
     render_state: Option<eframe::egui_wgpu::RenderState>,
@@ -144,6 +146,7 @@ impl PrimosApp {
             robot_source: RobotRef::Builtin,
             link: None,
             recording: None,
+            read_options: crate::io::ReadOptions::default(),
             #[cfg(target_arch = "wasm32")]
             render_state: None,
         })

@@ -11,9 +11,12 @@ use crate::app::launch::native::Launch;
 
 #[derive(Args, Debug)]
 pub struct EditorArgs {
-    /// Demonstration files (.csv, .json), folders of them, or a saved model (.json).
+    /// Demonstration files (.csv, .json, .mcap), folders of them, LeRobot datasets, ROS 2 bag
+    /// folders, or a saved model (.json).
     #[arg(value_name = "FILES")]
     files: Vec<PathBuf>,
+    #[command(flatten)]
+    formats: super::FormatArgs,
     /// A robot to show instead of the built-in Panda.
     #[arg(long, value_name = "URDF")]
     urdf: Option<PathBuf>,
@@ -39,6 +42,7 @@ pub fn run(a: &EditorArgs) -> Result<(), CliError> {
         samples: a.samples,
         screenshot: a.screenshot.clone(),
         size: [a.size.0 as f32, a.size.1 as f32],
+        read_options: a.formats.options(),
     };
     launch(options)
 }

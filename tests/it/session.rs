@@ -605,3 +605,52 @@ fn units_per_dof_drive_the_arm_undo_and_stay_in_the_session() {
     assert_eq!(h.state().editor().edit_state(), before);
     assert_eq!(h.state().editor().units(), [Unit::Rad; 3]);
 }
+
+#[test]
+fn the_editor_reads_the_feature_and_episodes_it_was_launched_with() {
+    use crate::common::formats::*;
+    use primos::app::launch::native::Launch;
+    let dir = tempfile::tempdir().unwrap();
+    let eps = episodes(5, 30, 3);
+    let set = dir.path().join("set");
+    write_lerobot_v30(
+        &set,
+        &serde_json::json!(["a", "b", "c"]),
+        &eps,
+        2,
+        10,
+        parquet::basic::Compression::SNAPPY,
+    );
+    let mut h = harness();
+    h.state_mut().apply_launch(&Launch {
+        files: vec![set.clone()],
+        read_options: primos::io::ReadOptions {
+            lerobot_key: Some("action".into()),
+            episodes: Some(primos::io::EpisodeSet::parse("1-3").unwrap()),
+            ..Default::default()
+        },
+        ..Launch::default()
+    });
+    assert_eq!(h.state().message(), None);
+    let ds = h.state().editor().dataset().unwrap();
+    assert_eq!(ds.len(), 3);
+    assert_eq!(ds.demos()[0].name(), "episode_000001");
+    assert_eq!(ds.demos()[0].q()[(4, 1)], f64::from(eps[1].action()[4][1]));
+    // a feature the set does not have: the features it has, in the message, the session kept
+    let before = h.state().editor().edit_state();
+    h.state_mut().apply_launch(&Launch {
+        files: vec![set],
+        read_options: primos::io::ReadOptions {
+            lerobot_key: Some("effort".into()),
+            ..Default::default()
+        },
+        ..Launch::default()
+    });
+    let msg = h.state().message().unwrap().to_string();
+    assert!(
+        msg.contains("no float vector feature 'effort'")
+            && msg.contains("action, observation.state"),
+        "{msg}"
+    );
+    assert_eq!(h.state().editor().edit_state(), before);
+}

@@ -58,14 +58,11 @@ impl PrimosApp {
 
     /// Replaces the demonstrations (keeps the session when the files are bad).
     fn load_sources(&mut self, sources: &[Source]) -> Outcome {
-        let dataset = crate::io::demos::dataset_from_every_source(
-            sources,
-            &crate::io::ReadOptions::default(),
-        )
-        .map_err(|errors| AppError::Files {
-            total: sources.len(),
-            errors,
-        })?;
+        let dataset = crate::io::demos::dataset_from_every_source(sources, &self.read_options)
+            .map_err(|errors| AppError::Files {
+                total: sources.len(),
+                errors,
+            })?;
         // a dataset folder's files are named after the folder (`so101_pick/meta/info.json`)
         let roots: Vec<&str> = sources
             .iter()
@@ -161,8 +158,7 @@ impl PrimosApp {
             .iter()
             .any(|i| matches!(i, Input::Folder(_)))
         {
-            let options = crate::io::ReadOptions::default();
-            let dataset = load_dataset_with(paths, None, &options)?;
+            let dataset = load_dataset_with(paths, None, &self.read_options)?;
             let name = match paths {
                 [one] => one.display().to_string(),
                 many => format!("{} folders", many.len()),

@@ -22,6 +22,9 @@ pub struct Launch {
     pub screenshot: Option<PathBuf>,
     /// Window size (logical pixels).
     pub size: [f32; 2],
+    /// The LeRobot and bag readers' choices (`--lerobot-key`, `--episodes`, `--task`, `--topic`)
+    /// for every dataset the session opens.
+    pub read_options: crate::io::ReadOptions,
 }
 
 impl Default for Launch {
@@ -33,6 +36,7 @@ impl Default for Launch {
             samples: None,
             screenshot: None,
             size: [1400.0, 860.0],
+            read_options: crate::io::ReadOptions::default(),
         }
     }
 }
@@ -58,6 +62,7 @@ impl PrimosApp {
     /// Applies a [`Launch`]: loads its files and robot, draws samples; problems go to the message
     /// bar like any other.
     pub fn apply_launch(&mut self, launch: &Launch) {
+        self.read_options = launch.read_options.clone();
         if !launch.package_paths.is_empty() {
             self.state.robot.package_paths = launch
                 .package_paths
