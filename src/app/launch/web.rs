@@ -113,6 +113,7 @@ fn selftest_task(model: &crate::math::ProPrimos) -> Result<String, String> {
             mapping: &mapping,
             task_vias: std::slice::from_ref(&via),
             within_limits: Some(default_attempts(5)),
+            conversion: &crate::robot::units::Conversion::identity(model.dofs().len()),
         },
     )
     .map_err(|e| e.to_string())?;
