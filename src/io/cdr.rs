@@ -5,10 +5,11 @@
 
 /// The fields of a JointState primos uses.
 #[derive(Debug, Clone, PartialEq)]
-pub struct JointState {
+pub struct JointState<'a> {
     /// `header.stamp` in nanoseconds (sec·10⁹ + nanosec).
     pub stamp_ns: i64,
-    pub name: Vec<String>,
+    /// The joint names, borrowed from the message's bytes (no allocation per name).
+    pub name: Vec<&'a str>,
     pub position: Vec<f64>,
 }
 
@@ -68,17 +69,17 @@ impl<'a> Cdr<'a> {
         }
         Ok(n)
     }
-    fn string(&mut self) -> Result<String, String> {
+    fn string(&mut self) -> Result<&'a str, String> {
         let n = self.count("string", 1)?;
         let bytes = self.take(n)?;
         // the length counts the terminating NUL
         let text = bytes.strip_suffix(&[0]).unwrap_or(bytes);
-        String::from_utf8(text.to_vec()).map_err(|_| "a joint name is not UTF-8 text".to_string())
+        std::str::from_utf8(text).map_err(|_| "a joint name is not UTF-8 text".to_string())
     }
 }
 
 /// Decodes a JointState message; the error says what is wrong in words.
-pub fn decode_joint_state(bytes: &[u8]) -> Result<JointState, String> {
+pub fn decode_joint_state(bytes: &[u8]) -> Result<JointState<'_>, String> {
     let (header, body) = bytes
         .split_at_checked(4)
         .ok_or_else(|| format!("{} bytes: too short for a CDR message", bytes.len()))?;

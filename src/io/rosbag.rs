@@ -221,14 +221,17 @@ fn demonstration(
             _ => per_file.push((file, list)),
         }
     }
-    for (file, mut list) in per_file {
+    for (_, list) in &mut per_file {
         // a file's messages in log-time order (several channels of one topic interleave)
         list.sort_by_key(|(t, _)| *t);
+    }
+    // decoded in place: the joint names borrow the messages' bytes
+    for (file, list) in &per_file {
         for (log_time, bytes) in list {
             let n = decoded.len() + 1;
-            let state = decode_joint_state(&bytes)
+            let state = decode_joint_state(bytes)
                 .map_err(|why| content(file, Problem::Message { message: n, why }))?;
-            decoded.push((file, log_time, state));
+            decoded.push((*file, *log_time, state));
         }
     }
     frames(shown, name, &topic, decoded)
@@ -239,7 +242,7 @@ fn frames(
     shown: &str,
     name: &str,
     topic: &str,
-    messages: Vec<(&str, u64, super::cdr::JointState)>,
+    messages: Vec<(&str, u64, super::cdr::JointState<'_>)>,
 ) -> Result<FileDemos> {
     if messages.is_empty() {
         return Err(content(
@@ -249,12 +252,12 @@ fn frames(
     }
     let use_log_time = messages.iter().all(|(_, _, s)| s.stamp_ns == 0);
     let mut dofs: Vec<String> = Vec::new();
-    let mut index: HashMap<String, usize> = HashMap::new();
+    let mut index: HashMap<&str, usize> = HashMap::new();
     for (_, _, s) in &messages {
-        for n in &s.name {
+        for &n in &s.name {
             if !index.contains_key(n) {
-                index.insert(n.clone(), dofs.len());
-                dofs.push(n.clone());
+                index.insert(n, dofs.len());
+                dofs.push(n.to_string());
             }
         }
     }
@@ -265,7 +268,7 @@ fn frames(
             Problem::Table(format!("the messages of {topic} name no joint")),
         ));
     }
-    let stamp = |log_time: u64, s: &super::cdr::JointState| match use_log_time {
+    let stamp = |log_time: u64, s: &super::cdr::JointState<'_>| match use_log_time {
         true => i128::from(log_time),
         false => i128::from(s.stamp_ns),
     };
