@@ -1,16 +1,12 @@
-//! The editor's changes: sliders, samples, via-points, the principal movement shown, the robot
-//! and its mapping. Each method updates everything that depends on what it changes.
+//! The editor's changes: sliders, samples, via-points, the principal movement shown (the robot
+//! side is `robot.rs`). Each method updates everything that depends on what it changes.
 
-use std::sync::Arc;
-
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 use super::{Band, Editor, Samples};
 use crate::math::conditioning::ViaPoint;
 use crate::math::rng::Rng;
 use crate::math::{Gaussian, MathError};
-use crate::robot::Robot;
-use crate::robot::mapping::{map_dofs, pose_from_frame};
 
 impl Editor {
     /// Recomputes the distribution (joint and task-space via-points), its band, the samples
@@ -127,7 +123,7 @@ impl Editor {
         self.check_sample_limits();
     }
 
-    fn refresh_paths(&mut self) {
+    pub(super) fn refresh_paths(&mut self) {
         self.ee_current = self.end_effector_path(&self.current);
         self.samples.paths = self
             .samples
@@ -135,77 +131,6 @@ impl Editor {
             .iter()
             .map(|s| self.end_effector_path(s))
             .collect();
-    }
-
-    /// Points DoF `dof` at a robot joint (`None`: unmapped); out-of-range indices are ignored.
-    pub fn set_mapping(&mut self, dof: usize, joint: Option<usize>) -> Result<(), MathError> {
-        if dof < self.mapping.len() && joint.is_none_or(|j| j < self.robot.joints.len()) {
-            self.mapping[dof] = joint;
-            self.mapping_changed()?;
-        }
-        Ok(())
-    }
-
-    /// Sets the unit of DoF `dof`'s values on its joint (out-of-range indices are ignored); a
-    /// range on a joint without limits is refused and nothing changes.
-    pub fn set_unit(
-        &mut self,
-        dof: usize,
-        unit: crate::robot::units::Unit,
-    ) -> Result<(), crate::app::error::AppError> {
-        if dof >= self.units.len() {
-            return Ok(());
-        }
-        let mut units = self.units.clone();
-        units[dof] = unit;
-        let conversion =
-            crate::robot::units::Conversion::new(&units, &self.dofs, &self.robot, &self.mapping)?;
-        (self.units, self.conversion) = (units, conversion);
-        Ok(self.mapping_changed()?)
-    }
-
-    /// The conversion again from the units, for a new mapping or robot: a DoF in range units
-    /// whose joint now has no limits goes back to radians.
-    pub(super) fn refresh_conversion(&mut self) {
-        use crate::robot::units::{Conversion, Unit};
-        for d in 0..self.units.len() {
-            let limited = self.mapping[d]
-                .and_then(|j| self.robot.joints.get(j))
-                .is_some_and(|j| j.limits.is_some());
-            if self.units[d] == Unit::Range && !limited {
-                self.units[d] = Unit::Rad;
-            }
-        }
-        self.conversion = Conversion::new(&self.units, &self.dofs, &self.robot, &self.mapping)
-            .unwrap_or_else(|_| Conversion::identity(self.dofs.len()));
-    }
-
-    /// The robot's joint values for a frame of the data's values: through the units, then the
-    /// mapping (clamped to the limits, mimics applied).
-    pub(super) fn pose(&self, frame: &[f64]) -> Vec<f64> {
-        pose_from_frame(
-            &self.robot,
-            &self.mapping,
-            &self.conversion.frame_to_robot(frame),
-        )
-    }
-
-    /// The automatic mapping again (SPEC §10).
-    pub fn auto_mapping(&mut self) -> Result<(), MathError> {
-        self.mapping = map_dofs(&self.dofs, &self.robot);
-        self.mapping_changed()
-    }
-
-    /// What depends on the mapping: the paths, the limits, the task-space conditioning.
-    fn mapping_changed(&mut self) -> Result<(), MathError> {
-        self.refresh_conversion();
-        self.refresh_limits();
-        if self.task.vias.is_empty() {
-            self.refresh_paths();
-            Ok(())
-        } else {
-            self.update_distribution()
-        }
     }
 
     /// Draws principal movement c in the plots as Ψ(ω̄ + Ω_c) and Ψ(ω̄ − Ω_c), or none.
@@ -287,52 +212,5 @@ impl Editor {
         (0..self.dofs())
             .map(|d| self.current[(k, d)] * (1.0 - f) + self.current[(k1, d)] * f)
             .collect()
-    }
-
-    /// Joint values of the robot at the playback phase.
-    pub fn robot_pose(&self) -> Vec<f64> {
-        self.replay_pose()
-            .unwrap_or_else(|| self.pose(&self.frame_at(self.phase)))
-    }
-
-    /// Path of the robot's end effector along a trajectory (world positions, every other step).
-    fn end_effector_path(&self, trajectory: &DMatrix<f64>) -> Vec<[f32; 3]> {
-        self.end_effector_positions(trajectory, 2)
-            .into_iter()
-            .map(|p| p.map(|c| c as f32))
-            .collect()
-    }
-
-    /// World position of the end effector at every `stride`-th row of a trajectory.
-    pub(super) fn end_effector_positions(
-        &self,
-        trajectory: &DMatrix<f64>,
-        stride: usize,
-    ) -> Vec<[f64; 3]> {
-        let ee = self.robot.end_effector();
-        let mut poses = Vec::new();
-        let mut frame = vec![0.0; trajectory.ncols()];
-        (0..trajectory.nrows())
-            .step_by(stride.max(1))
-            .map(|k| {
-                frame
-                    .iter_mut()
-                    .zip(trajectory.row(k).iter())
-                    .for_each(|(f, v)| *f = *v);
-                let q = self.pose(&frame);
-                self.robot.forward_into(&q, &mut poses);
-                let p = poses[ee].translation.vector;
-                [p.x, p.y, p.z]
-            })
-            .collect()
-    }
-
-    /// Replaces the robot (keeps the data and the task-space via-points of links it also has;
-    /// the mapping is rebuilt).
-    pub fn set_robot(&mut self, robot: Arc<Robot>) -> Result<(), MathError> {
-        self.mapping = map_dofs(&self.dofs, &robot);
-        let old = std::mem::replace(&mut self.robot, robot);
-        self.carry_task_vias(&old);
-        self.mapping_changed()
     }
 }

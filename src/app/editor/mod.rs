@@ -9,6 +9,7 @@ mod edit;
 mod export;
 mod fit;
 mod limits;
+mod robot;
 mod state;
 mod task;
 #[cfg(test)]
@@ -432,34 +433,5 @@ impl Editor {
     /// The samples' trajectories (T×d each).
     pub fn samples(&self) -> &[DMatrix<f64>] {
         &self.samples.trajectories
-    }
-
-    pub fn robot(&self) -> &Arc<Robot> {
-        &self.robot
-    }
-
-    /// For each DoF, the robot joint it drives.
-    pub fn mapping(&self) -> &[Option<usize>] {
-        &self.mapping
-    }
-
-    /// For each DoF, the unit of its values on its joint.
-    pub fn units(&self) -> &[crate::robot::units::Unit] {
-        &self.units
-    }
-
-    /// For each DoF, its affine map onto its joint (identity: radians).
-    pub fn conversion(&self) -> &crate::robot::units::Conversion {
-        &self.conversion
-    }
-
-    /// End-effector path of the current trajectory (world).
-    pub fn ee_current(&self) -> &[[f32; 3]] {
-        &self.ee_current
-    }
-
-    /// End-effector paths of the samples.
-    pub fn ee_samples(&self) -> &[Vec<[f32; 3]>] {
-        &self.samples.paths
     }
 }
