@@ -47,7 +47,7 @@ pub fn is_bag_folder(folder: &dyn Folder) -> bool {
 pub fn read_mcap_bag(file: &str, bytes: &[u8], topic: Option<&str>) -> Result<FileDemos> {
     refuse_other_bags(file)?;
     let stem = super::demos_json::stem(file);
-    demonstration(file, &stem, &[(file.to_string(), bytes.to_vec())], topic)
+    demonstration(file, &stem, &[(file.to_string(), bytes)], topic)
 }
 
 /// A `.db3` or `.bag` file, refused in words with the command that converts it.
@@ -109,6 +109,10 @@ pub fn read_bag_folder(folder: &dyn Folder, topic: Option<&str>) -> Result<FileD
         .next()
         .unwrap_or("bag")
         .to_string();
+    let read: Vec<(String, &[u8])> = read
+        .iter()
+        .map(|(f, b)| (f.clone(), b.as_slice()))
+        .collect();
     demonstration(folder.name(), &name, &read, topic)
 }
 
@@ -193,7 +197,7 @@ fn choose_topic<'a>(file: &str, channels: &'a [Channel], topic: Option<&str>) ->
 fn demonstration(
     shown: &str,
     name: &str,
-    files: &[(String, Vec<u8>)],
+    files: &[(String, &[u8])],
     topic: Option<&str>,
 ) -> Result<FileDemos> {
     // each file read once: the messages of every JointState topic kept until one is chosen
