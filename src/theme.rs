@@ -58,6 +58,11 @@ pub const SAMPLE: Rgba = ORANGE.with_alpha(120);
 pub const SAMPLE_PATH: Rgba = ORANGE.with_alpha(153);
 /// Via-points.
 pub const VIA: Rgba = RED;
+/// A skeleton's bones by side (SPEC §12 figures): left, right, the spine and head; its joints.
+pub const BONE_LEFT: Rgba = Rgba::rgb(66, 133, 214);
+pub const BONE_RIGHT: Rgba = Rgba::rgb(230, 110, 60);
+pub const BONE_SPINE: Rgba = Rgba::rgb(150, 150, 158);
+pub const BONE_JOINT: Rgba = Rgba::rgb(70, 70, 78);
 /// What leaves a robot limit: the words, the markers, the shading outside a joint's range.
 pub const LIMIT: Rgba = Rgba::rgb(200, 30, 30);
 pub const LIMIT_SHADE: Rgba = Rgba::rgb(200, 30, 30).with_alpha(28);

@@ -114,7 +114,7 @@ impl EmbeddedRobot {
             inner: meshes,
             read: RefCell::default(),
         };
-        let (robot, warnings) = Robot::from_urdf(name, urdf, &noting)?;
+        let (robot, warnings) = Robot::from_description(name, urdf, &noting)?;
         let embedded = Self {
             name: name.to_string(),
             urdf: urdf.to_string(),
@@ -132,7 +132,7 @@ impl EmbeddedRobot {
                 .map(|(n, b)| (n.clone(), b.0.clone()))
                 .collect(),
         };
-        Ok(Robot::from_urdf(&self.name, &self.urdf, &meshes)?)
+        Ok(Robot::from_description(&self.name, &self.urdf, &meshes)?)
     }
 }
 

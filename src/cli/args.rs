@@ -190,6 +190,27 @@ pub fn apply_map(
 /// One name of a comma-separated list (`--columns`, `--exclude`, `figures --dofs`), without the
 /// spaces around it:
 /// `--columns "a, b"` names `a` and `b`.
+/// `--root-scale`: `auto` or a finite number above 0.
+pub fn parse_root_scale(s: &str) -> Result<super::robot::RootScale, String> {
+    if s.trim().eq_ignore_ascii_case("auto") {
+        return Ok(super::robot::RootScale::Auto);
+    }
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(super::robot::RootScale::Factor(v)),
+        _ => Err(format!("'{s}' is neither auto nor a scale above 0")),
+    }
+}
+
+/// A frame rate: a finite number above 0.
+pub fn parse_fps(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!(
+            "'{s}' is not a frame rate (a number of frames per second above 0)"
+        )),
+    }
+}
+
 pub fn parse_name(s: &str) -> Result<String, String> {
     match s.trim() {
         "" => Err("an empty name (two commas in a row, or one at an end?)".into()),

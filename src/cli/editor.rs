@@ -42,7 +42,7 @@ pub fn run(a: &EditorArgs) -> Result<(), CliError> {
         samples: a.samples,
         screenshot: a.screenshot.clone(),
         size: [a.size.0 as f32, a.size.1 as f32],
-        read_options: a.formats.options(),
+        read_options: a.formats.options()?,
     };
     launch(options)
 }

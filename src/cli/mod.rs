@@ -212,16 +212,31 @@ pub struct FormatArgs {
     /// JointState topic).
     #[arg(long, value_name = "NAME", value_parser = args::parse_name)]
     topic: Option<String>,
+    /// AMC motions: the ASF skeleton they are on (default: the ASF in the same folder).
+    #[arg(long, value_name = "FILE.asf")]
+    skeleton: Option<std::path::PathBuf>,
+    /// AMC motions: frames per second (default 120, the CMU database's rate).
+    #[arg(long, value_name = "HZ", value_parser = args::parse_fps)]
+    fps: Option<f64>,
 }
 
 impl FormatArgs {
-    pub(crate) fn options(&self) -> crate::io::ReadOptions {
-        crate::io::ReadOptions {
+    pub(crate) fn options(&self) -> Result<crate::io::ReadOptions, CliError> {
+        let skeleton = match &self.skeleton {
+            Some(p) => Some(crate::io::amc::SkeletonText {
+                file: p.display().to_string(),
+                text: crate::io::files::read_text(p)?,
+            }),
+            None => None,
+        };
+        Ok(crate::io::ReadOptions {
             lerobot_key: self.lerobot_key.clone(),
             episodes: self.episodes.clone(),
             task: self.task.clone(),
             topic: self.topic.clone(),
-        }
+            skeleton,
+            fps: self.fps,
+        })
     }
 }
 
@@ -236,7 +251,7 @@ impl DataArgs {
         let dataset = crate::io::files::load_dataset_with(
             &self.data,
             self.columns.as_deref(),
-            &self.formats.options(),
+            &self.formats.options()?,
         )?;
         Ok(match &self.exclude {
             Some(names) => dataset.excluding(names)?,

@@ -54,14 +54,15 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
     );
     let mapping = map_dofs(&trajectories.dofs, &robot);
     // the data's units onto the joints (--units)
-    let q = match a.units() {
-        Some(spec) => {
-            let units = crate::robot::units::parse_units(spec, &trajectories.dofs)?;
-            crate::robot::units::Conversion::new(&units, &trajectories.dofs, &robot, &mapping)?
-                .matrix_to_robot(&chosen.q)
-        }
-        None => chosen.q.clone(),
-    };
+    let q = super::robot::conversion(
+        a.units(),
+        a.root_scale(),
+        &trajectories.dofs,
+        &robot,
+        &mapping,
+        &chosen.q,
+    )?
+    .matrix_to_robot(&chosen.q);
     let times = frame_times(t0, t1, fps)?;
     let (w, h) = a.size();
     crate::render::recording::check_recording_size(times.len(), w, h)?;

@@ -14,7 +14,7 @@ use crate::robot::{Robot, load_urdf_file};
 
 #[derive(Args, Debug)]
 pub struct RobotArgs {
-    /// The robot description (URDF).
+    /// The robot description: a URDF, an ASF or BVH skeleton, or builtin:panda / builtin:cmu.
     #[arg(value_name = "URDF")]
     urdf: PathBuf,
     /// A folder holding ROS packages: `package://PKG/…` is looked up as DIR/PKG/…, before
@@ -66,10 +66,12 @@ pub fn fk(a: &FkArgs) -> Result<(), CliError> {
             link.name
         )));
     }
+    // a skeleton's frames between the joints of one bone are not links of the body
     let entries: Vec<String> = robot
         .links
         .iter()
         .zip(&poses)
+        .filter(|(l, _)| !l.frame_only)
         .map(|(l, p)| {
             let t = p.translation.vector;
             format!(
@@ -142,6 +144,11 @@ pub struct RenderArgs {
     /// joint's lower…upper.
     #[arg(long, value_name = "UNITS", requires = "trajectory")]
     units: Option<String>,
+    /// A skeleton's root translation in these units per metre: a number, or auto (the feet on
+    /// the ground over the movement). Default: 1, unless the figure floats or sinks more than
+    /// 5 cm — then auto, said on stderr.
+    #[arg(long, value_name = "S|auto", requires = "trajectory", value_parser = super::args::parse_root_scale)]
+    root_scale: Option<RootScale>,
 }
 
 /// Draws the posed robot headless and writes a PNG (`--trajectory` records instead: `record`).
@@ -191,4 +198,52 @@ impl RenderArgs {
     pub(super) fn units(&self) -> Option<&str> {
         self.units.as_deref()
     }
+    pub(super) fn root_scale(&self) -> Option<RootScale> {
+        self.root_scale
+    }
+}
+
+/// `--root-scale`: a factor, or the one that puts the feet on the ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RootScale {
+    Factor(f64),
+    Auto,
+}
+
+/// How the data's values drive the robot's joints: `--units`, then a skeleton's root scale
+/// (`--root-scale`; by default the ground rule of `robot::ground`, said on stderr when it
+/// applies). `frames` are data frames the figure should stand on the ground over.
+pub fn conversion(
+    units: Option<&str>,
+    root_scale: Option<RootScale>,
+    dofs: &[String],
+    robot: &Robot,
+    mapping: &[Option<usize>],
+    frames: &nalgebra::DMatrix<f64>,
+) -> Result<crate::robot::units::Conversion, CliError> {
+    use crate::robot::units::{Conversion, parse_units};
+    let mut c = match units {
+        Some(spec) => Conversion::new(&parse_units(spec, dofs)?, dofs, robot, mapping)?,
+        None => Conversion::identity(dofs.len()),
+    };
+    if robot.root_translation_joints().is_empty() {
+        return Ok(c);
+    }
+    let rows: Vec<Vec<f64>> = frames
+        .row_iter()
+        .map(|r| r.iter().copied().collect())
+        .collect();
+    let q = crate::robot::ground::robot_frames(robot, mapping, &c, &rows, 400);
+    let scale = match root_scale {
+        Some(RootScale::Factor(s)) => Some(s),
+        Some(RootScale::Auto) => robot.ground_scale(&q),
+        None => crate::robot::ground::root_scale_note(robot, &q).map(|(s, note)| {
+            eprintln!("primos: note: {note}; --root-scale 1 keeps it as given");
+            s
+        }),
+    };
+    if let Some(s) = scale {
+        c.scale_root(robot, mapping, s);
+    }
+    Ok(c)
 }

@@ -69,6 +69,11 @@ pub struct SampleArgs {
     /// trajectories written stay in the model's units.
     #[arg(long, value_name = "UNITS", requires = "urdf")]
     units: Option<String>,
+    /// A skeleton's root translation in these units per metre: a number, or auto (the feet on
+    /// the ground over the mean movement). Default: 1, unless the figure floats or sinks more
+    /// than 5 cm — then auto, said on stderr.
+    #[arg(long, value_name = "S|auto", requires = "urdf", value_parser = super::args::parse_root_scale)]
+    root_scale: Option<super::robot::RootScale>,
     /// Keep only samples within every position and velocity limit of the robot, drawing until
     /// --count are found or --max-attempts draws.
     #[arg(long, requires_all = ["urdf", "count"])]
@@ -135,13 +140,21 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
                 .iter()
                 .map(|s| parse_via_ee(s, &robot))
                 .collect::<Result<Vec<_>, _>>()?;
-            let conversion = match &a.units {
-                Some(spec) => {
-                    let units = crate::robot::units::parse_units(spec, model.dofs())?;
-                    crate::robot::units::Conversion::new(&units, model.dofs(), &robot, &mapping)?
-                }
-                None => crate::robot::units::Conversion::identity(model.dofs().len()),
-            };
+            let phases: Vec<f64> = (0..100).map(|k| k as f64 / 99.0).collect();
+            let mean = crate::math::generate::trajectory::Synthesizer::new(
+                model.basis(),
+                &phases,
+                model.dofs().len(),
+            )
+            .trajectory(model.mean_weights())?;
+            let conversion = super::robot::conversion(
+                a.units.as_deref(),
+                a.root_scale,
+                model.dofs(),
+                &robot,
+                &mapping,
+                &mean,
+            )?;
             let on = OnRobot {
                 robot: &robot,
                 mapping: &mapping,

@@ -3,6 +3,7 @@
 
 use std::collections::HashMap;
 
+use super::amc::SkeletonText;
 use super::csv::parse_csv;
 use super::demos_json::{parse_demos_json, stem};
 use super::error::{IoError, Location, Problem, Result, name_list};
@@ -26,6 +27,9 @@ fn is_json(file: &str) -> bool {
 /// Parses one file: a bag (`.mcap`; `.db3` and `.bag` refused in words), JSON by its
 /// extension, otherwise CSV.
 pub(crate) fn parse_file(file: &str, bytes: &[u8], options: &ReadOptions) -> Result<FileDemos> {
+    if super::amc::is_amc_file(file) || super::bvh::is_bvh_file(file) {
+        return parse_motion(file, bytes, options);
+    }
     if super::rosbag::is_bag_file(file) {
         return super::rosbag::read_mcap_bag(file, bytes, options.topic.as_deref());
     }
@@ -62,6 +66,50 @@ pub(crate) fn parse_file(file: &str, bytes: &[u8], options: &ReadOptions) -> Res
     }
 }
 
+/// An AMC on its skeleton (`options.skeleton`, which the callers fill from `--skeleton` or the
+/// ASF beside it) or a BVH's motion (SPEC §12).
+fn parse_motion(file: &str, bytes: &[u8], options: &ReadOptions) -> Result<FileDemos> {
+    let text = std::str::from_utf8(bytes)
+        .map_err(|_| IoError::content(file, Location::default(), Problem::NotUtf8))?;
+    if super::bvh::is_bvh_file(file) {
+        return super::bvh::parse_bvh(file, text)?.demonstration(file);
+    }
+    let Some(skeleton) = &options.skeleton else {
+        return Err(IoError::content(
+            file,
+            Location::default(),
+            Problem::Motion(
+                "an AMC motion needs its skeleton: put the ASF in the same folder, or name it \
+                 with --skeleton FILE.asf"
+                    .into(),
+            ),
+        ));
+    };
+    let fps = options.fps.unwrap_or(super::amc::CMU_FPS);
+    super::amc::parse_amc(file, text, skeleton, fps)
+}
+
+/// The options for parsing `file`: an AMC without `--skeleton` gets the ASF among `asfs` that
+/// [`super::amc::skeleton_for`] picks by name.
+pub(crate) fn options_for<'a>(
+    file: &str,
+    options: &'a ReadOptions,
+    asfs: &[SkeletonText],
+) -> std::borrow::Cow<'a, ReadOptions> {
+    if options.skeleton.is_some() || !super::amc::is_amc_file(file) {
+        return std::borrow::Cow::Borrowed(options);
+    }
+    let names: Vec<&str> = asfs.iter().map(|a| a.file.as_str()).collect();
+    match super::amc::skeleton_for(file, &names).and_then(|n| asfs.iter().find(|a| a.file == n)) {
+        Some(asf) => {
+            let mut o = options.clone();
+            o.skeleton = Some(asf.clone());
+            std::borrow::Cow::Owned(o)
+        }
+        None => std::borrow::Cow::Borrowed(options),
+    }
+}
+
 /// `true` for a file named `contexts.csv` (any folder, any case), which is never a demonstration
 /// (SPEC §1): left out of folders, lists of files, picks and drops alike.
 pub(crate) fn is_contexts_file(file: &str) -> bool {
@@ -75,7 +123,7 @@ pub(crate) fn is_contexts_file(file: &str) -> bool {
 fn demonstration_sources(sources: &[Source]) -> Result<Vec<&Source>> {
     let kept: Vec<&Source> = sources
         .iter()
-        .filter(|s| !is_contexts_file(&s.file))
+        .filter(|s| !is_contexts_file(&s.file) && !super::amc::is_asf_file(&s.file))
         .collect();
     match sources.first() {
         Some(first) if kept.is_empty() => Err(IoError::content(
@@ -147,11 +195,27 @@ fn items<'a>(sources: &[&'a Source]) -> Vec<Item<'a>> {
     out
 }
 
-fn parse_item(item: &Item, options: &ReadOptions) -> Result<FileDemos> {
+fn parse_item(item: &Item, options: &ReadOptions, asfs: &[SkeletonText]) -> Result<FileDemos> {
     match item {
-        Item::File(s) => parse_file(&s.file, &s.bytes, options),
+        Item::File(s) => parse_file(&s.file, &s.bytes, &options_for(&s.file, options, asfs)),
         Item::Folder(f) => parse_folder(f, options),
     }
+}
+
+/// The skeletons (ASF) among sources, for the AMC motions beside them.
+fn skeletons(sources: &[Source]) -> Result<Vec<SkeletonText>> {
+    sources
+        .iter()
+        .filter(|s| super::amc::is_asf_file(&s.file))
+        .map(|s| {
+            let text = String::from_utf8(s.bytes.clone())
+                .map_err(|_| IoError::content(&s.file, Location::default(), Problem::NotUtf8))?;
+            Ok(SkeletonText {
+                file: s.file.clone(),
+                text,
+            })
+        })
+        .collect()
 }
 
 /// Builds one dataset from several files: DoFs matched by name in the first file's order, then
@@ -168,10 +232,11 @@ pub fn dataset_from_sources_with(
     columns: Option<&[String]>,
     options: &ReadOptions,
 ) -> Result<Dataset> {
+    let asfs = skeletons(sources)?;
     let sources = demonstration_sources(sources)?;
     let items = items(&sources);
     // files parse independently: in parallel where threads exist
-    let files = crate::math::parallel::map(&items, |i| parse_item(i, options))
+    let files = crate::math::parallel::map(&items, |i| parse_item(i, options, &asfs))
         .into_iter()
         .collect::<Result<Vec<_>>>()?;
     dataset_from_files(files, columns)
@@ -183,9 +248,10 @@ pub fn dataset_from_every_source(
     sources: &[Source],
     options: &ReadOptions,
 ) -> std::result::Result<Dataset, Vec<IoError>> {
+    let asfs = skeletons(sources).map_err(|e| vec![e])?;
     let sources = demonstration_sources(sources).map_err(|e| vec![e])?;
     let items = items(&sources);
-    let parsed = crate::math::parallel::map(&items, |i| parse_item(i, options));
+    let parsed = crate::math::parallel::map(&items, |i| parse_item(i, options, &asfs));
     let mut files = Vec::with_capacity(parsed.len());
     let mut errors = Vec::new();
     for p in parsed {

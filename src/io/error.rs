@@ -157,6 +157,9 @@ pub enum Problem {
     /// A table's or a bag's contents, in words.
     #[error("{0}")]
     Table(String),
+    /// A motion-capture file's (ASF, AMC, BVH) contents, in words.
+    #[error("{0}")]
+    Motion(String),
     #[error(
         "there is no float vector feature '{key}' (the float vector features: {available}); \
          name one with --lerobot-key"

@@ -10,3 +10,14 @@ pub struct FileDemos {
     pub(crate) dofs: Vec<String>,
     pub(crate) demos: Vec<Demonstration>,
 }
+
+impl FileDemos {
+    /// The DoF names.
+    pub fn dofs(&self) -> &[String] {
+        &self.dofs
+    }
+    /// The demonstrations.
+    pub fn demos(&self) -> &[Demonstration] {
+        &self.demos
+    }
+}

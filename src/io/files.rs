@@ -12,7 +12,10 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use super::demos::{Source, dataset_from_files, is_contexts_file, parse_file, parse_folder};
+use super::amc::SkeletonText;
+use super::demos::{
+    Source, dataset_from_files, is_contexts_file, options_for, parse_file, parse_folder,
+};
 use super::error::{IoError, Location, Problem, Result};
 use super::folder::Folder;
 use super::read_options::ReadOptions;
@@ -194,7 +197,11 @@ fn read_into(path: &Path, bytes: &mut Vec<u8>) -> Result<()> {
 /// `true` for a file of demonstrations a folder contributes (SPEC §1, §11: bags too).
 fn is_demonstration_file(name: &std::ffi::OsStr) -> bool {
     let name = name.to_str().unwrap_or_default().to_ascii_lowercase();
-    (name.ends_with(".csv") || name.ends_with(".json") || crate::io::rosbag::is_bag_file(&name))
+    (name.ends_with(".csv")
+        || name.ends_with(".json")
+        || crate::io::rosbag::is_bag_file(&name)
+        || crate::io::amc::is_amc_file(&name)
+        || crate::io::bvh::is_bvh_file(&name))
         && !is_contexts_file(&name)
 }
 
@@ -372,18 +379,77 @@ pub fn load_dataset_with(
 ) -> Result<Dataset> {
     // many small files: read them in parallel where threads exist
     // each file is read and parsed in one step, its bytes dropped before the next
-    let inputs = expand_inputs(paths)?;
+    let (asf_paths, paths): (Vec<PathBuf>, Vec<PathBuf>) = paths
+        .iter()
+        .cloned()
+        .partition(|p| p.is_file() && crate::io::amc::is_asf_file(&p.display().to_string()));
+    let inputs = expand_inputs(&paths)?;
+    let asfs = skeletons_beside(&inputs, &asf_paths, options)?;
     let files = crate::math::parallel::map(&inputs, |input| match input {
         Input::File(p) => BUFFER.with_borrow_mut(|bytes| {
             let file = p.display().to_string();
             read_into(p, bytes)?;
-            parse_file(&file, bytes, options)
+            parse_file(&file, bytes, &options_for(&file, options, &asfs))
         }),
         Input::Folder(p) => parse_folder(&DiskFolder::new(p), options),
     })
     .into_iter()
     .collect::<Result<Vec<_>>>()?;
     dataset_from_files(files, columns)
+}
+
+/// The skeletons AMC motions may be on (SPEC §12), unless `--skeleton` names one: the ASF files
+/// given as DATA and those in the folders of the AMC files.
+fn skeletons_beside(
+    inputs: &[Input],
+    given: &[PathBuf],
+    options: &ReadOptions,
+) -> Result<Vec<SkeletonText>> {
+    let amc_folders: std::collections::BTreeSet<PathBuf> = inputs
+        .iter()
+        .filter_map(|i| match i {
+            Input::File(p) if crate::io::amc::is_amc_file(&p.display().to_string()) => {
+                Some(p.parent().unwrap_or(Path::new("")).to_path_buf())
+            }
+            _ => None,
+        })
+        .collect();
+    if options.skeleton.is_some() || amc_folders.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut paths: Vec<PathBuf> = given.to_vec();
+    for dir in &amc_folders {
+        let listed = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        let mut found: Vec<PathBuf> = std::fs::read_dir(listed)
+            .into_iter()
+            .flatten()
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.is_file() && crate::io::amc::is_asf_file(&p.display().to_string()))
+            .map(|p| {
+                if dir.as_os_str().is_empty() {
+                    PathBuf::from(p.file_name().unwrap_or_default())
+                } else {
+                    p
+                }
+            })
+            .collect();
+        found.sort();
+        paths.extend(found);
+    }
+    paths
+        .iter()
+        .map(|p| {
+            Ok(SkeletonText {
+                file: p.display().to_string(),
+                text: read_text(p)?,
+            })
+        })
+        .collect()
 }
 
 /// Writes text to a file.

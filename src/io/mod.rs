@@ -2,6 +2,9 @@
 //! bags, model and trajectory JSON.
 //! Parsing works on bytes (the browser has no filesystem); `files` adds paths and folders.
 
+pub mod amc;
+pub mod asf;
+pub mod bvh;
 pub mod cdr;
 pub mod checks;
 pub mod csv;

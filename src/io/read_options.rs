@@ -1,5 +1,5 @@
 //! What a reader of SPEC §11 is asked for beyond the files: the LeRobot feature, the episodes
-//! and task to keep, the bag topic. CSV and JSON ignore them.
+//! and task to keep, the bag topic, an AMC's skeleton and rate. CSV and JSON ignore them.
 
 use super::error::{IoError, Location, Problem, Result};
 
@@ -14,6 +14,10 @@ pub struct ReadOptions {
     pub task: Option<String>,
     /// The bag topic of the JointState messages (default: the only JointState topic).
     pub topic: Option<String>,
+    /// The ASF an AMC motion is on (`--skeleton`); else the one beside it is found.
+    pub skeleton: Option<super::amc::SkeletonText>,
+    /// AMC frames per second (`--fps`, default 120).
+    pub fps: Option<f64>,
 }
 
 /// The LeRobot feature read when none is named.

@@ -96,6 +96,9 @@ impl Robot {
     /// The end effector: the deepest link whose name contains `tcp`, else `hand` (any case),
     /// else the deepest link of the tree (for an arm, its last link); ties: the first in the URDF.
     pub fn end_effector(&self) -> usize {
+        if let Some(hint) = self.end_effector_hint {
+            return hint;
+        }
         let mut depth = vec![0usize; self.links.len()];
         for &ji in &self.order {
             let j = &self.joints[ji];

@@ -87,6 +87,9 @@ pub struct Link {
     pub visuals: Vec<Visual>,
     /// The joint whose child this link is (`None` for the root).
     pub parent_joint: Option<usize>,
+    /// A frame between the joints of one bone (a skeleton's `lfemur#rz`), not a part of the body:
+    /// left out of the links `fk` prints and the editor offers.
+    pub frame_only: bool,
 }
 
 /// A robot: links, joints in an order where every parent comes before its children.
@@ -98,6 +101,8 @@ pub struct Robot {
     pub root: usize,
     /// Joint indices sorted from the root outwards.
     pub order: Vec<usize>,
+    /// The link a description names as the end effector (a skeleton's right hand), if any.
+    pub end_effector_hint: Option<usize>,
 }
 
 /// Default colour of a link without a material: a light grey.
@@ -139,6 +144,7 @@ impl Robot {
             joints,
             root: 0,
             order: Vec::new(),
+            end_effector_hint: None,
         };
         robot.root = robot.single_root(file)?;
         robot.order = robot.breadth_first(file)?;

@@ -108,6 +108,7 @@ fn links(urdf: &urdf_rs::Robot, meshes: &dyn MeshSource) -> (Vec<Link>, Vec<Warn
                 .map(|v| visual(&l.name, v, &named, meshes, &mut mesh_cache, &mut warnings))
                 .collect(),
             parent_joint: None,
+            frame_only: false,
         })
         .collect();
     (links, warnings)

@@ -28,6 +28,8 @@ mod reproduction;
 mod robot;
 #[cfg(feature = "editor")]
 mod session;
+#[cfg(feature = "cli")]
+mod skeletons;
 #[cfg(feature = "editor")]
 mod snapshots;
 #[cfg(feature = "editor")]
