@@ -24,12 +24,15 @@ impl FileKind {
     pub fn filter(self) -> (&'static str, &'static [&'static str]) {
         match self {
             Self::Demonstrations => (
-                "demonstrations (CSV, JSON, ROS 2 bags)",
-                &["csv", "json", "txt", "tsv", "mcap"],
+                "demonstrations (CSV, JSON, ROS 2 bags, AMC with its ASF, BVH)",
+                &["csv", "json", "txt", "tsv", "mcap", "amc", "asf", "bvh"],
             ),
             Self::Model => ("primos model (JSON)", &["json"]),
             Self::Session => ("primos session (JSON)", &["json"]),
-            Self::Robot => ("URDF and meshes", &["urdf", "xacro", "stl", "dae", "obj"]),
+            Self::Robot => (
+                "URDF and meshes, ASF or BVH skeletons",
+                &["urdf", "xacro", "stl", "dae", "obj", "asf", "bvh"],
+            ),
         }
     }
 }
@@ -137,6 +140,8 @@ pub enum Action {
         dof: usize,
         unit: crate::robot::units::Unit,
     },
+    /// A skeleton's root translation scale (SPEC §12).
+    SetRootScale(f64),
     AutoMapping,
     /// Frame the robot in the 3D view.
     FrameCamera,

@@ -46,6 +46,7 @@ impl Gesture {
             | Action::SetWithinLimits(_)
             | Action::SetMapping { .. }
             | Action::SetUnit { .. }
+            | Action::SetRootScale(_)
             | Action::AutoMapping
             | Action::SlidersToDemo(_) => Self::Single,
             // not edits: files, views, playback, exports, jobs and the history itself

@@ -20,6 +20,8 @@ pub enum RobotRef {
     /// The built-in Panda.
     #[default]
     Builtin,
+    /// The built-in CMU skeleton (SPEC §12), for data on the CMU channels.
+    BuiltinCmu,
     /// A URDF on disk, with the package paths it was opened with. In a saved session the paths
     /// are relative to the session file's folder when they share a folder with it, absolute
     /// otherwise.
@@ -205,6 +207,7 @@ impl RobotRef {
         };
         match self {
             Self::Builtin => Ok((builtin()?, Vec::new())),
+            Self::BuiltinCmu => Ok((crate::robot::cmu::builtin_cmu()?, Vec::new())),
             Self::Embedded(e) => {
                 let (robot, warnings) = e.robot()?;
                 Ok(said(robot, warnings))

@@ -8,13 +8,71 @@ use super::CliError;
 use super::robot::RenderArgs;
 use crate::io::files::read_source;
 use crate::io::files::write_bytes;
-use crate::io::parse_trajectories;
+use crate::io::{NamedTrajectory, Trajectories, parse_trajectories};
+use crate::math::generate::trajectory::Synthesizer;
 use crate::render::Polyline;
 use crate::render::offscreen::Offscreen;
 use crate::render::recording::{encode_gif, frame_times, framing, pose_at, record as render_all};
 use crate::robot::mapping::map_dofs;
 
-/// Records `a`'s robot playing the trajectory in `file`.
+/// The trajectories a recording plays: a trajectories file as it is, or a model's mean movement
+/// over its duration (and with `--principal K`, Ψ(ω̄ ± Ω_K) to draw beside it).
+fn movement(src: &crate::io::Source, principal: Option<usize>) -> Result<Trajectories, CliError> {
+    let format = format!("\"{}\"", crate::io::model::MODEL_FORMAT);
+    let is_model = src
+        .bytes
+        .windows(format.len())
+        .any(|w| w == format.as_bytes());
+    if !is_model {
+        if principal.is_some() {
+            return Err(CliError::Usage(format!(
+                "--principal needs a model file (primos.model) as --trajectory; {} is not one",
+                src.file
+            )));
+        }
+        return Ok(parse_trajectories(&src.file, &src.bytes)?);
+    }
+    let model = crate::io::parse_model(&src.file, &src.bytes)?;
+    let steps = 200;
+    let t: Vec<f64> = (0..steps)
+        .map(|k| model.duration() * k as f64 / (steps - 1) as f64)
+        .collect();
+    let phases: Vec<f64> = (0..steps).map(|k| k as f64 / (steps - 1) as f64).collect();
+    let synth = Synthesizer::new(model.basis(), &phases, model.dofs().len());
+    let mean = model.mean_weights();
+    let mut weights = vec![("mean".to_string(), mean.clone())];
+    if let Some(k) = principal {
+        let count = model.component_count();
+        if k == 0 || k > count {
+            return Err(CliError::Usage(format!(
+                "--principal {k}: the model has principal movements 1 to {count}"
+            )));
+        }
+        let omega = model.components().column(k - 1).into_owned();
+        weights.push((format!("mean + principal {k}"), mean + &omega));
+        weights.push((format!("mean - principal {k}"), mean - &omega));
+    }
+    let trajectories = weights
+        .into_iter()
+        .map(|(name, w)| {
+            Ok(NamedTrajectory {
+                name,
+                alpha: None,
+                q: synth.trajectory(&w)?,
+                limits: None,
+            })
+        })
+        .collect::<Result<Vec<_>, crate::math::MathError>>()?;
+    Ok(Trajectories {
+        dofs: model.dofs().to_vec(),
+        t,
+        trajectories,
+        ..Default::default()
+    })
+}
+
+/// Records `a`'s robot playing the trajectory in `file` (a trajectories file, or a model's mean
+/// movement with `--principal K` as ghosts beside it).
 pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
     let fps = a.fps();
     if !(fps.is_finite() && (1.0..=100.0).contains(&fps)) {
@@ -24,7 +82,7 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
     }
     let (robot, _) = a.robot().load()?;
     let src = read_source(file)?;
-    let trajectories = parse_trajectories(&src.file, &src.bytes)?;
+    let trajectories = movement(&src, a.principal())?;
     let (gif, frames_dir, name) = a.recording();
     let chosen = match name {
         Some(n) => trajectories.trajectories.iter().find(|t| t.name == n),
@@ -53,16 +111,23 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
         t.last().copied().unwrap_or(0.0),
     );
     let mapping = map_dofs(&trajectories.dofs, &robot);
-    // the data's units onto the joints (--units)
-    let q = super::robot::conversion(
+    // the data's units onto the joints (--units), a skeleton's root scale
+    let conversion = super::robot::conversion(
         a.units(),
         a.root_scale(),
         &trajectories.dofs,
         &robot,
         &mapping,
         &chosen.q,
-    )?
-    .matrix_to_robot(&chosen.q);
+    )?;
+    let q = conversion.matrix_to_robot(&chosen.q);
+    let ghosts: Vec<_> = match a.principal() {
+        Some(_) => trajectories.trajectories[1..]
+            .iter()
+            .map(|g| conversion.matrix_to_robot(&g.q))
+            .collect(),
+        None => Vec::new(),
+    };
     let times = frame_times(t0, t1, fps)?;
     let (w, h) = a.size();
     crate::render::recording::check_recording_size(times.len(), w, h)?;
@@ -70,9 +135,27 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
     if let Some(gif) = gif {
         crate::io::files::refuse_inputs_as_outputs([gif.as_path()])?;
     }
-    let poses: Vec<Vec<f64>> = times
+    let spacing = crate::robot::figures::spacing(
+        &robot,
+        &robot.forward(&pose_at(&robot, &mapping, t, &q, t0)),
+    );
+    let poses: Vec<Vec<nalgebra::Isometry3<f64>>> = times
         .into_iter()
-        .map(|time| pose_at(&robot, &mapping, t, &q, time))
+        .map(|time| {
+            let mean = pose_at(&robot, &mapping, t, &q, time);
+            match ghosts.as_slice() {
+                [plus, minus] => crate::robot::figures::beside(
+                    &robot,
+                    &mean,
+                    [
+                        &pose_at(&robot, &mapping, t, plus, time),
+                        &pose_at(&robot, &mapping, t, minus, time),
+                    ],
+                    spacing,
+                ),
+                _ => robot.forward(&mean),
+            }
+        })
         .collect();
     let paths = if a.draws_path() {
         let ee = robot.end_effector();

@@ -116,7 +116,8 @@ pub struct RenderArgs {
         conflicts_with = "trajectory"
     )]
     output: Option<PathBuf>,
-    /// Record the robot playing a trajectories file (primos.trajectories) instead of one pose.
+    /// Record the robot playing a trajectories file (primos.trajectories), or a model's mean
+    /// movement (primos.model), instead of one pose.
     #[arg(long, value_name = "TRAJ.json", requires = "recording")]
     trajectory: Option<PathBuf>,
     /// Which trajectory of the file (default: the first).
@@ -149,6 +150,10 @@ pub struct RenderArgs {
     /// 5 cm — then auto, said on stderr.
     #[arg(long, value_name = "S|auto", requires = "trajectory", value_parser = super::args::parse_root_scale)]
     root_scale: Option<RootScale>,
+    /// With a model file as --trajectory: draw principal movement K (1 = the first) as two
+    /// ghosts, Ψ(ω̄ + Ω_K) and Ψ(ω̄ − Ω_K), beside the mean movement (the paper's Fig. 1).
+    #[arg(long, value_name = "K", requires = "trajectory")]
+    principal: Option<usize>,
 }
 
 /// Draws the posed robot headless and writes a PNG (`--trajectory` records instead: `record`).
@@ -200,6 +205,9 @@ impl RenderArgs {
     }
     pub(super) fn root_scale(&self) -> Option<RootScale> {
         self.root_scale
+    }
+    pub(super) fn principal(&self) -> Option<usize> {
+        self.principal
     }
 }
 

@@ -89,11 +89,12 @@ pub fn pose_at(
 }
 
 /// A camera that frames the robot over every pose of a movement.
-pub fn framing(robot: &Robot, poses: &[Vec<f64>]) -> OrbitCamera {
+pub fn framing(robot: &Robot, figures: &[Vec<nalgebra::Isometry3<f64>>]) -> OrbitCamera {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
-    for q in poses {
-        let (l, h) = robot_bounds(robot, &robot.forward(q));
+    let n = robot.links.len().max(1);
+    for links in figures.iter().flat_map(|f| f.chunks(n)) {
+        let (l, h) = robot_bounds(robot, links);
         for k in 0..3 {
             lo[k] = lo[k].min(l[k]);
             hi[k] = hi[k].max(h[k]);
@@ -105,22 +106,23 @@ pub fn framing(robot: &Robot, poses: &[Vec<f64>]) -> OrbitCamera {
     OrbitCamera::framing(lo, hi)
 }
 
-/// Renders the robot at each pose (`progress(done, total)` after each frame).
+/// Renders the robot at each frame's link poses (several figures' one after another: ghosts
+/// beside it, `robot::figures`), `progress(done, total)` after each frame.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn record(
     off: &mut Offscreen,
     robot: &Robot,
-    poses: &[Vec<f64>],
+    figures: &[Vec<nalgebra::Isometry3<f64>>],
     camera: &OrbitCamera,
     (width, height): (u32, u32),
     paths: &[Polyline],
     mut progress: impl FnMut(usize, usize),
 ) -> Result<Vec<Image>, RenderError> {
     off.set_robot(robot);
-    let mut frames = Vec::with_capacity(poses.len());
-    for (i, q) in poses.iter().enumerate() {
-        frames.push(off.render(width, height, camera, &robot.forward(q), paths)?);
-        progress(i + 1, poses.len());
+    let mut frames = Vec::with_capacity(figures.len());
+    for (i, links) in figures.iter().enumerate() {
+        frames.push(off.render(width, height, camera, links, paths)?);
+        progress(i + 1, figures.len());
     }
     Ok(frames)
 }

@@ -68,6 +68,9 @@ pub struct Polyline {
 /// What changes from frame to frame.
 pub struct Frame<'a> {
     pub view_proj: Matrix4<f32>,
+    /// The robot's link poses; several figures' one after another (a multiple of the links):
+    /// the first drawn as it is, the others as pale ghosts (a principal movement's ω̄ ± Ω_c
+    /// beside the mean, SPEC §12).
     pub world_from_link: &'a [Isometry3<f64>],
     pub paths: &'a [Polyline],
 }
@@ -93,6 +96,10 @@ pub struct RobotRenderer {
     draws: Vec<Draw>,
     instances: wgpu::Buffer,
     instance_data: Vec<Instance>,
+    /// Instances the buffer holds, and the figures drawn this frame.
+    instance_capacity: usize,
+    figures: usize,
+    link_count: usize,
     grid: wgpu::Buffer,
     grid_count: u32,
     paths: wgpu::Buffer,
@@ -131,6 +138,9 @@ impl RobotRenderer {
             draws: Vec::new(),
             instances: empty("primos instances"),
             instance_data: Vec::new(),
+            instance_capacity: 0,
+            figures: 1,
+            link_count: 0,
             grid: empty("primos grid"),
             grid_count: 0,
             paths: empty("primos paths"),
@@ -226,13 +236,16 @@ impl RobotRenderer {
                 });
             }
         }
+        self.link_count = robot.links.len();
+        // a person walks: a ground of 8 m × 8 m under a skeleton, 2 m × 2 m under an arm
+        if robot.root_translation_joints().is_empty() {
+            self.set_grid(device, 1.0, 0.1);
+        } else {
+            self.set_grid(device, 4.0, 0.25);
+        }
         self.instance_data = vec![Instance::zeroed(); self.draws.len()];
-        self.instances = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("primos instances"),
-            size: (self.draws.len().max(1) * std::mem::size_of::<Instance>()) as u64,
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        self.instance_capacity = self.draws.len().max(1);
+        self.instances = instance_buffer(device, self.instance_capacity);
     }
 
     /// Number of visuals that will be drawn.
@@ -250,15 +263,28 @@ impl RobotRenderer {
             ambient: [0.3, 0.0, 0.0, 0.0],
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
-        for (inst, d) in self.instance_data.iter_mut().zip(&self.draws) {
+        self.figures = if self.link_count == 0 {
+            1
+        } else {
+            (frame.world_from_link.len() / self.link_count).clamp(1, MAX_FIGURES)
+        };
+        let n = self.draws.len();
+        self.instance_data
+            .resize(n * self.figures, Instance::zeroed());
+        if self.instance_data.len() > self.instance_capacity {
+            self.instance_capacity = self.instance_data.len();
+            self.instances = instance_buffer(device, self.instance_capacity);
+        }
+        for (k, inst) in self.instance_data.iter_mut().enumerate() {
+            let (figure, d) = (k / n.max(1), &self.draws[k % n.max(1)]);
             let pose = frame
                 .world_from_link
-                .get(d.link)
+                .get(figure * self.link_count + d.link)
                 .copied()
                 .unwrap_or_else(Isometry3::identity);
             let m: Matrix4<f32> = (pose * d.link_from_visual).to_homogeneous().cast::<f32>();
             inst.model = m.into();
-            inst.tint = d.tint;
+            inst.tint = if figure == 0 { d.tint } else { ghost(d.tint) };
         }
         if !self.instance_data.is_empty() {
             queue.write_buffer(
@@ -305,11 +331,15 @@ impl RobotRenderer {
         pass.draw(0..self.grid_count, 0..1);
         pass.set_pipeline(&self.mesh_pipeline);
         pass.set_vertex_buffer(1, self.instances.slice(..));
+        let n = self.draws.len();
         for (i, d) in self.draws.iter().enumerate() {
             let m = &self.meshes[d.mesh];
             pass.set_vertex_buffer(0, m.vertices.slice(..));
             pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..m.count, 0, i as u32..i as u32 + 1);
+            for figure in 0..self.figures {
+                let k = (figure * n + i) as u32;
+                pass.draw_indexed(0..m.count, 0, k..k + 1);
+            }
         }
         if self.path_count > 0 {
             pass.set_pipeline(&self.line_pipeline);
@@ -317,6 +347,24 @@ impl RobotRenderer {
             pass.draw(0..self.path_count, 0..1);
         }
     }
+}
+
+/// The most figures one frame draws (the robot and its ghosts).
+pub const MAX_FIGURES: usize = 8;
+
+/// A ghost's tint: the colour faded most of the way to white (linear light).
+fn ghost(tint: [f32; 4]) -> [f32; 4] {
+    let f = |c: f32| c + (1.0 - c) * 0.6;
+    [f(tint[0]), f(tint[1]), f(tint[2]), tint[3]]
+}
+
+fn instance_buffer(device: &wgpu::Device, count: usize) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("primos instances"),
+        size: (count.max(1) * std::mem::size_of::<Instance>()) as u64,
+        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
 }
 
 fn upload(device: &wgpu::Device, mesh: &TriMesh, own_colors: bool) -> GpuMesh {

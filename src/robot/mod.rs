@@ -6,6 +6,7 @@ pub mod bvh;
 pub mod cmu;
 pub mod collada;
 pub mod error;
+pub mod figures;
 pub mod fk;
 pub mod ground;
 pub mod jacobian;

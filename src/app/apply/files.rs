@@ -30,6 +30,28 @@ impl PrimosApp {
         {
             return self.open_robot(&files, urdf);
         }
+        // a skeleton (SPEC §12): an ASF alone is a robot; with its AMC motions, or a BVH, it is
+        // the data's robot too
+        if let Some(skeleton) = files
+            .iter()
+            .position(|f| matches!(f.extension().as_str(), "asf" | "bvh"))
+        {
+            let motions = files
+                .iter()
+                .any(|f| matches!(f.extension().as_str(), "amc" | "bvh"));
+            if !motions {
+                return self.open_robot(&files, skeleton);
+            }
+            let sources: Vec<Source> = files
+                .iter()
+                .map(|f| Source {
+                    file: f.name.clone(),
+                    bytes: f.bytes.clone(),
+                })
+                .collect();
+            self.load_sources(&sources)?;
+            return self.open_robot(&files, skeleton);
+        }
         // a session embeds a model or demonstrations: recognise it first
         if files.len() == 1 && crate::io::session::is_session(&files[0].bytes) {
             let dir = files[0].path.as_deref().and_then(std::path::Path::parent);
@@ -83,6 +105,13 @@ impl PrimosApp {
     /// Replaces the demonstrations by `dataset`, named `name` (the session stays when its fit
     /// fails).
     fn install_dataset(&mut self, dataset: crate::math::Dataset, name: String) -> Outcome {
+        // a built-in robot follows the data: a person for the CMU channels, else the Panda
+        let cmu = crate::robot::cmu::is_cmu_data(dataset.dofs());
+        let builtin = match (&self.robot_source, cmu) {
+            (RobotRef::Builtin, true) => Some(RobotRef::BuiltinCmu),
+            (RobotRef::BuiltinCmu, false) => Some(RobotRef::Builtin),
+            _ => None,
+        };
         let editor = Editor::new(
             dataset,
             name,
@@ -91,7 +120,19 @@ impl PrimosApp {
         )
         .map_err(AppError::Fit)?;
         self.install_editor(editor);
-        Ok(Feedback::Clear)
+        if let Some(source) = builtin {
+            let (robot, notes) = source.load(None)?;
+            let said = self.install_robot(robot, &[], source);
+            return Ok(match (said, notes.is_empty()) {
+                (Feedback::Notice(n), _) => Feedback::Notice(n),
+                (_, false) => Feedback::Notice(notes.join("\n")),
+                (_, true) => Feedback::Clear,
+            });
+        }
+        Ok(match self.editor.fit_root_to_ground() {
+            Some(note) => Feedback::Notice(note),
+            None => Feedback::Clear,
+        })
     }
 
     fn open_robot(&mut self, files: &[Picked], urdf: usize) -> Outcome {
@@ -154,16 +195,25 @@ impl PrimosApp {
     #[cfg(not(target_arch = "wasm32"))]
     pub(crate) fn open_paths(&mut self, paths: &[std::path::PathBuf]) -> Outcome {
         use crate::io::files::{Input, expand_inputs, load_dataset_with};
-        if expand_inputs(paths)?
-            .iter()
-            .any(|i| matches!(i, Input::Folder(_)))
-        {
+        // dataset folders, and AMC motions (their ASF is found beside them), are read from disk
+        let amc = |p: &std::path::Path| crate::io::amc::is_amc_file(&p.display().to_string());
+        if expand_inputs(paths)?.iter().any(|i| match i {
+            Input::Folder(_) => true,
+            Input::File(p) => amc(p),
+        }) {
             let dataset = load_dataset_with(paths, None, &self.read_options)?;
             let name = match paths {
                 [one] => one.display().to_string(),
                 many => format!("{} folders", many.len()),
             };
-            return self.install_dataset(dataset, name);
+            let installed = self.install_dataset(dataset, name)?;
+            // an ASF picked with its motions is their robot too
+            let asf =
+                |p: &&std::path::PathBuf| crate::io::amc::is_asf_file(&p.display().to_string());
+            if let Some(skeleton) = paths.iter().find(asf) {
+                return self.open_robot_file(skeleton, &[]);
+            }
+            return Ok(installed);
         }
         let expanded = crate::io::files::expand_paths(paths)?;
         let files = expanded
@@ -188,7 +238,11 @@ impl PrimosApp {
         package_paths: &[std::path::PathBuf],
     ) -> Outcome {
         let loaded = crate::robot::load_urdf_found(urdf, package_paths)?;
-        let source = RobotRef::urdf(urdf, package_paths);
+        let source = match urdf.to_str() {
+            Some(crate::robot::cmu::CMU_NAME) => RobotRef::BuiltinCmu,
+            Some(crate::robot::cmu::PANDA_NAME) => RobotRef::Builtin,
+            _ => RobotRef::urdf(urdf, package_paths),
+        };
         Ok(self.install_loaded(loaded, source))
     }
 

@@ -55,6 +55,7 @@ impl PrimosApp {
             said.push(note.to_string());
         }
         said.extend(meshes);
+        said.extend(self.editor.fit_root_to_ground());
         if said.is_empty() {
             Feedback::Clear
         } else {

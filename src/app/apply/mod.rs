@@ -15,7 +15,7 @@ pub use files::limits_warning;
 
 use crate::app::PrimosApp;
 use crate::app::action::Action;
-use crate::app::error::{Feedback, Outcome};
+use crate::app::error::{Feedback, Outcome, quiet};
 
 impl PrimosApp {
     /// Carries out an action; a failure is shown in the message bar and changes nothing else.
@@ -112,6 +112,7 @@ impl PrimosApp {
             Action::SetDuration(d) => self.set_duration(d),
             Action::SetMapping { dof, joint } => self.set_mapping(dof, joint),
             Action::SetUnit { dof, unit } => self.set_unit(dof, unit),
+            Action::SetRootScale(s) => quiet(self.editor.set_root_scale(s)),
             Action::AutoMapping => self.auto_mapping(),
             Action::FrameCamera => self.frame_camera(),
             Action::Export(kind) => self.export(kind),

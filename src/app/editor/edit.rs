@@ -1,7 +1,7 @@
 //! The editor's changes: sliders, samples, via-points, the principal movement shown (the robot
 //! side is `robot.rs`). Each method updates everything that depends on what it changes.
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use super::{Band, Editor, Samples};
 use crate::math::conditioning::ViaPoint;
@@ -149,6 +149,18 @@ impl Editor {
         self.principal = plus.ok().zip(minus.ok()).map(|band| (c, band));
     }
 
+    /// The link poses the 3D view draws: the robot at the playback phase, and when a principal
+    /// movement is shown, Ψ(ω̄ ± Ω_c) at the same phase as ghosts beside it (SPEC §12).
+    pub fn figure_poses(&self) -> Vec<nalgebra::Isometry3<f64>> {
+        let pose = self.robot_pose();
+        let Some((_, (plus, minus))) = &self.principal else {
+            return self.robot.forward(&pose);
+        };
+        let at = |m: &DMatrix<f64>| self.pose(&row_at(m, self.phase));
+        let spacing = crate::robot::figures::spacing(&self.robot, &self.robot.forward(&pose));
+        crate::robot::figures::beside(&self.robot, &pose, [&at(plus), &at(minus)], spacing)
+    }
+
     /// The component whose principal movement is shown.
     pub fn shown_principal(&self) -> Option<usize> {
         self.principal.as_ref().map(|(c, _)| *c)
@@ -201,16 +213,21 @@ impl Editor {
 
     /// Current trajectory values at a phase (linear interpolation on the grid).
     pub fn frame_at(&self, phase: f64) -> Vec<f64> {
-        let t = self.current.nrows();
-        if t == 0 {
+        if self.current.nrows() == 0 {
             return vec![0.0; self.dofs()];
         }
-        let x = phase.clamp(0.0, 1.0) * (t - 1) as f64;
-        let k = (x.floor() as usize).min(t - 1);
-        let k1 = (k + 1).min(t - 1);
-        let f = x - k as f64;
-        (0..self.dofs())
-            .map(|d| self.current[(k, d)] * (1.0 - f) + self.current[(k1, d)] * f)
-            .collect()
+        row_at(&self.current, phase)
     }
+}
+
+/// A trajectory's row at `phase` in [0, 1], linear between grid steps (at least one row).
+fn row_at(m: &DMatrix<f64>, phase: f64) -> Vec<f64> {
+    let t = m.nrows();
+    let x = phase.clamp(0.0, 1.0) * (t - 1) as f64;
+    let k = (x.floor() as usize).min(t - 1);
+    let k1 = (k + 1).min(t - 1);
+    let f = x - k as f64;
+    (0..m.ncols())
+        .map(|d| m[(k, d)] * (1.0 - f) + m[(k1, d)] * f)
+        .collect()
 }

@@ -137,6 +137,8 @@ pub struct Editor {
     units: Vec<crate::robot::units::Unit>,
     /// The affine map of each DoF onto its joint, from the units, the mapping and the robot.
     conversion: crate::robot::units::Conversion,
+    /// A skeleton's root translation scale on top of the units (SPEC §12; 1: as given).
+    root_scale: f64,
     /// End-effector path of the current trajectory (world, every other grid step).
     ee_current: Vec<[f32; 3]>,
     /// The principal movement drawn in the plots: component c and Ψ(ω̄ ± Ω_c).
@@ -289,6 +291,7 @@ impl Editor {
             grid,
             units: vec![crate::robot::units::Unit::Rad; mapping.len()],
             conversion: crate::robot::units::Conversion::identity(mapping.len()),
+            root_scale: 1.0,
             robot,
             mapping,
             ee_current: Vec::new(),

@@ -62,9 +62,8 @@ impl Editor {
         }
         let mut units = self.units.clone();
         units[dof] = unit;
-        let conversion =
-            crate::robot::units::Conversion::new(&units, &self.dofs, &self.robot, &self.mapping)?;
-        (self.units, self.conversion) = (units, conversion);
+        crate::robot::units::Conversion::new(&units, &self.dofs, &self.robot, &self.mapping)?;
+        self.units = units;
         Ok(self.mapping_changed()?)
     }
 
@@ -82,6 +81,58 @@ impl Editor {
         }
         self.conversion = Conversion::new(&self.units, &self.dofs, &self.robot, &self.mapping)
             .unwrap_or_else(|_| Conversion::identity(self.dofs.len()));
+        self.conversion
+            .scale_root(&self.robot, &self.mapping, self.root_scale);
+    }
+
+    /// A skeleton's root translation scale (SPEC §12; 1: the data as given).
+    pub fn root_scale(&self) -> f64 {
+        self.root_scale
+    }
+
+    /// Sets the root scale (finite and above 0; anything else is ignored).
+    pub fn set_root_scale(&mut self, scale: f64) -> Result<(), MathError> {
+        if scale.is_finite() && scale > 0.0 && scale != self.root_scale {
+            self.root_scale = scale;
+            self.mapping_changed()?;
+        }
+        Ok(())
+    }
+
+    /// The robot's joint values, at root scale 1, over the frames the figure should stand on:
+    /// the demonstrations' (at most 400 picked evenly), else the trajectory on show.
+    fn ground_frames(&self) -> Vec<Vec<f64>> {
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        match &self.dataset {
+            Some(ds) => {
+                for d in ds.demos() {
+                    rows.extend(d.q().row_iter().map(|r| r.iter().copied().collect()));
+                }
+            }
+            None => rows.extend(self.current.row_iter().map(|r| r.iter().copied().collect())),
+        }
+        let mut unscaled = self.conversion.clone();
+        unscaled.scale_root(&self.robot, &self.mapping, 1.0 / self.root_scale);
+        crate::robot::ground::robot_frames(&self.robot, &self.mapping, &unscaled, &rows, 400)
+    }
+
+    /// The root scale that puts the feet on the ground over the movement, for a skeleton.
+    pub fn ground_scale(&self) -> Option<f64> {
+        self.robot.ground_scale(&self.ground_frames())
+    }
+
+    /// For a figure off the ground with its root translation as given (scale 1), the scale that
+    /// puts its feet on the ground, applied; the note that says so.
+    pub fn fit_root_to_ground(&mut self) -> Option<String> {
+        if self.root_scale != 1.0 || self.robot.root_translation_joints().is_empty() {
+            return None;
+        }
+        let (scale, note) =
+            crate::robot::ground::root_scale_note(&self.robot, &self.ground_frames())?;
+        self.set_root_scale(scale).ok()?;
+        Some(format!(
+            "{note} (the Joint mapping panel's root scale; 1 keeps it as given)"
+        ))
     }
 
     /// The robot's joint values for a frame of the data's values: through the units, then the

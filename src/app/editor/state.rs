@@ -46,6 +46,13 @@ pub struct EditState {
     /// them: radians).
     #[serde(default)]
     pub units: Vec<String>,
+    /// A skeleton's root translation scale (SPEC §12; a session without it: 1).
+    #[serde(default = "unit_scale")]
+    pub root_scale: f64,
+}
+
+fn unit_scale() -> f64 {
+    1.0
 }
 
 impl Editor {
@@ -87,6 +94,7 @@ impl Editor {
                 })
                 .collect(),
             units: self.units.iter().map(|u| u.name().to_string()).collect(),
+            root_scale: self.root_scale,
         }
     }
 
@@ -109,6 +117,7 @@ impl Editor {
         let condition = refit
             || state.mapping != now.mapping
             || state.units != now.units
+            || state.root_scale != now.root_scale
             || state.vias != now.vias
             || state.task_vias != now.task_vias;
         if condition {
@@ -119,6 +128,9 @@ impl Editor {
                 .chain(std::iter::repeat(None))
                 .take(self.dofs.len())
                 .collect();
+            if state.root_scale.is_finite() && state.root_scale > 0.0 {
+                self.root_scale = state.root_scale;
+            }
             self.units = state
                 .units
                 .iter()

@@ -137,7 +137,7 @@ impl ArmPanel {
         }
         ui.painter().rect_filled(rect, 4.0, theme::VIEW_BACKGROUND);
         let robot = editor.robot().clone();
-        let poses = robot.forward(&editor.robot_pose());
+        let poses = editor.figure_poses();
         RobotPaint {
             view_proj: view.view_proj,
             robot,

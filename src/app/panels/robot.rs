@@ -164,7 +164,41 @@ fn mapping_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
     ) {
         ui.colored_label(crate::app::theme::LIMIT, doubt);
     }
+    if !robot.root_translation_joints().is_empty() {
+        root_scale_ui(ui, editor, actions);
+    }
     if ui.button("Automatic mapping").clicked() {
         actions.push(Action::AutoMapping);
     }
+}
+
+/// A skeleton's root translation scale (SPEC §12): the data's units per metre.
+fn root_scale_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
+    ui.horizontal(|ui| {
+        let l = ui.label("Root scale").on_hover_text(
+            "the root translation's values are multiplied by this on the way to the figure \
+             (the paper's MoCap CSVs are not in metres); the data stay as they are",
+        );
+        let mut scale = editor.root_scale();
+        let drag = egui::DragValue::new(&mut scale)
+            .speed(0.01)
+            .range(1e-3..=1e3)
+            .max_decimals(4);
+        if ui.add(drag).labelled_by(l.id).changed() {
+            actions.push(Action::SetRootScale(scale));
+        }
+        if ui
+            .button("Feet on the ground")
+            .on_hover_text(
+                "the scale that puts the figure's lowest point on the ground over the movement",
+            )
+            .clicked()
+            && let Some(g) = editor.ground_scale()
+        {
+            actions.push(Action::SetRootScale(g));
+        }
+        if ui.button("As given").clicked() {
+            actions.push(Action::SetRootScale(1.0));
+        }
+    });
 }

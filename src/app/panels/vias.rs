@@ -54,8 +54,11 @@ impl ViasPanel {
                 egui::ComboBox::from_id_salt(("task via link", i))
                     .selected_text(link)
                     .show_ui(ui, |ui| {
+                        // a skeleton's frames between the joints of a bone are not links to hold
                         for (k, l) in editor.robot().links.iter().enumerate() {
-                            ui.selectable_value(&mut chosen, k, &l.name);
+                            if !l.frame_only {
+                                ui.selectable_value(&mut chosen, k, &l.name);
+                            }
                         }
                     })
                     .response
