@@ -30,15 +30,24 @@ fn shared() -> PathBuf {
 
 /// The editor on a shared dataset (or a synthetic one of `m` × `frames` × `d`), the meshed
 /// Panda when it is there, `samples` samples and the first `plots` joints plotted.
-fn app(
+fn app(set: &str, shape: (usize, usize, usize), plots: usize, samples: usize) -> PrimosApp {
+    let urdf = shared()
+        .join("robots")
+        .join("example-robot-data/robots/panda_description/urdf/panda.urdf");
+    app_on(set, shape, plots, samples, urdf)
+}
+
+/// [`app`] on the robot `urdf` (a file, or `builtin:cmu`).
+fn app_on(
     set: &str,
     (m, d, frames): (usize, usize, usize),
     plots: usize,
     samples: usize,
+    urdf: PathBuf,
 ) -> PrimosApp {
     let data = shared().join("datasets").join(set);
     let robots = shared().join("robots");
-    let urdf = robots.join("example-robot-data/robots/panda_description/urdf/panda.urdf");
+    let builtin = urdf.to_str().is_some_and(|u| u.starts_with("builtin:"));
     let mut app = PrimosApp::new(State::default()).unwrap();
     if !data.is_dir() {
         eprintln!("no ../shared/datasets/{set}: a synthetic set of the same shape");
@@ -51,7 +60,7 @@ fn app(
     }
     app.apply_launch(&Launch {
         files: if data.is_dir() { vec![data] } else { vec![] },
-        urdf: urdf.is_file().then_some(urdf),
+        urdf: (builtin || urdf.is_file()).then_some(urdf),
         package_paths: vec![robots],
         samples: Some(samples),
         ..Default::default()
@@ -163,6 +172,16 @@ fn editor_frames(c: &mut Criterion) {
         c,
         "editor/frame: mocap 62 DoF, 50 samples, 6 plots, Panda playing",
         mocap,
+        |_| {},
+    );
+
+    // the paper's own takes on the built-in CMU person (issue 25)
+    let mut person = app_on("mocap_143", (42, 62, 600), 6, 50, PathBuf::from("builtin:cmu"));
+    person.apply(Action::TogglePlay);
+    bench_frames(
+        c,
+        "editor/frame: mocap_143 42 takes × 62 DoF, 50 samples, 6 plots, CMU skeleton playing",
+        person,
         |_| {},
     );
 

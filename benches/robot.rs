@@ -29,6 +29,27 @@ fn fk(c: &mut Criterion) {
     });
 }
 
+fn fk_skeleton(c: &mut Criterion) {
+    let robot = primos::robot::cmu::builtin_cmu().unwrap();
+    let q: Vec<f64> = (0..robot.joints.len())
+        .map(|i| 0.05 * (i % 7) as f64)
+        .collect();
+    let mut poses = Vec::new();
+    c.bench_function(
+        &format!(
+            "fk cmu skeleton (30 bones, 62 DoF, {} joints, {} links)",
+            robot.joints.len(),
+            robot.links.len()
+        ),
+        |b| {
+            b.iter(|| {
+                robot.forward_into(black_box(&q), &mut poses);
+                black_box(&poses);
+            })
+        },
+    );
+}
+
 fn jacobian_and_limits(c: &mut Criterion) {
     let (robot, _) = builtin_panda().unwrap();
     let q: Vec<f64> = (0..robot.joints.len()).map(|i| 0.1 * i as f64).collect();
@@ -163,6 +184,7 @@ fn load_and_render(c: &mut Criterion) {
 criterion_group!(
     benches,
     fk,
+    fk_skeleton,
     jacobian_and_limits,
     task_space,
     load_and_render

@@ -19,6 +19,7 @@ pub enum Gesture {
     Handle(u64),
     TaskTarget(usize),
     Duration,
+    RootScale,
     /// A change that is a step of its own (a click, a refit).
     Single,
 }
@@ -33,6 +34,7 @@ impl Gesture {
             Action::PlaceTaskVia { phase, .. } => Self::Handle(phase.to_bits()),
             Action::SetTaskTarget { index, .. } => Self::TaskTarget(*index),
             Action::SetDuration(_) => Self::Duration,
+            Action::SetRootScale(_) => Self::RootScale,
             Action::ApplySettings(_)
             | Action::SetUsed { .. }
             | Action::ResetSliders
@@ -46,7 +48,6 @@ impl Gesture {
             | Action::SetWithinLimits(_)
             | Action::SetMapping { .. }
             | Action::SetUnit { .. }
-            | Action::SetRootScale(_)
             | Action::AutoMapping
             | Action::SlidersToDemo(_) => Self::Single,
             // not edits: files, views, playback, exports, jobs and the history itself
@@ -229,6 +230,7 @@ mod tests {
             duration: 4.0,
             mapping: Vec::new(),
             units: Vec::new(),
+            root_scale: 1.0,
         }
     }
 
