@@ -176,7 +176,13 @@ fn editor_frames(c: &mut Criterion) {
     );
 
     // the paper's own takes on the built-in CMU person (issue 25)
-    let mut person = app_on("mocap_143", (42, 62, 600), 6, 50, PathBuf::from("builtin:cmu"));
+    let mut person = app_on(
+        "mocap_143",
+        (42, 62, 600),
+        6,
+        50,
+        PathBuf::from("builtin:cmu"),
+    );
     person.apply(Action::TogglePlay);
     bench_frames(
         c,

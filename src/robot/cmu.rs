@@ -15,7 +15,9 @@ pub const PANDA_NAME: &str = "builtin:panda";
 
 /// Loads the built-in CMU skeleton.
 pub fn builtin_cmu() -> Result<Robot> {
-    Robot::from_asf("built-in CMU skeleton", CMU_ASF)
+    let mut robot = Robot::from_asf("built-in CMU skeleton", CMU_ASF)?;
+    robot.name = "CMU skeleton (built in)".into();
+    Ok(robot)
 }
 
 /// `true` when DoF names are the CMU channels: `root0`…`root5` and the channels of at least

@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};
 use primos::io::asf::{Axis, Channel, Skeleton, parse_asf};
 use primos::io::bvh::{BvhChannel, parse_bvh};
 use primos::math::rng::Rng;
-use primos::math::{Dataset, Demonstration, FitParams, ProPrimos};
+use primos::math::{FitParams, ProPrimos};
 use primos::robot::Robot;
 use primos::robot::cmu::{CMU_ASF, builtin_cmu};
 
@@ -376,35 +376,15 @@ fn frames_on(robot: &Robot, dofs: &[String], q: &DMatrix<f64>) -> Vec<Vec<f64>> 
     primos::robot::ground::robot_frames(robot, &mapping, &c, &rows, 1000)
 }
 
-/// Smooth walks on the CMU channels (angles within ±0.3 rad, the hips 0.9 m up), in metres.
-fn cmu_dataset() -> Dataset {
-    let sk = parse_asf("cmu.asf", CMU_ASF).unwrap();
-    let dofs = sk.dof_names();
-    let demos = (0..6)
-        .map(|i| {
-            let frames = 60;
-            let t: Vec<f64> = (0..frames).map(|k| k as f64 / 30.0).collect();
-            let q = DMatrix::from_fn(frames, dofs.len(), |k, d| {
-                let z = k as f64 / (frames - 1) as f64;
-                let phase = 0.3 * d as f64 + 0.2 * i as f64;
-                match dofs[d].as_str() {
-                    "root0" => 0.5 * z,
-                    "root1" => 0.9,
-                    "root2" => 0.1 * i as f64 * z,
-                    _ => 0.3 * (std::f64::consts::TAU * z + phase).sin() * (1.0 + 0.1 * i as f64),
-                }
-            });
-            Demonstration::new(format!("walk{i}"), t, q).unwrap()
-        })
-        .collect();
-    Dataset::new(dofs, demos).unwrap()
-}
-
 #[test]
 fn a_via_point_on_the_right_hand_is_met_within_a_millimetre() {
     let dir = tempfile::tempdir().unwrap();
-    let model =
-        ProPrimos::fit(&cmu_dataset(), &FitParams::new(10, None, 1e-6).unwrap(), 4).unwrap();
+    let model = ProPrimos::fit(
+        &crate::common::cmu_dataset(1.0),
+        &FitParams::new(10, None, 1e-6).unwrap(),
+        4,
+    )
+    .unwrap();
     let m = dir.path().join("m.json");
     std::fs::write(&m, primos::io::model_to_json(&model).unwrap()).unwrap();
     let robot = builtin_cmu().unwrap();
@@ -495,4 +475,57 @@ fn damaged_skeletons_exit_2_naming_the_file_and_line() {
     assert_eq!(out.status.code(), Some(2));
     let e = crate::common::stderr(&out);
     assert!(e.contains("take.amc: line 4") && e.contains("'zz'"), "{e}");
+}
+
+/// Data on the CMU channels open on the built-in person; a root translation not in metres is
+/// scaled to put the feet on the ground, said, undoable, kept in the session; a principal
+/// movement shows as two ghost figures beside the mean.
+#[cfg(feature = "editor")]
+#[test]
+fn cmu_channel_data_open_on_the_built_in_person_standing_on_the_ground() {
+    use primos::app::action::Picked;
+    use primos::app::{Action, PrimosApp, State};
+    let mut app = PrimosApp::new(State::default()).unwrap();
+    let json = primos::io::demos_to_json(&crate::common::cmu_dataset(0.3)).unwrap();
+    app.apply(Action::OpenFiles(vec![Picked::from_bytes(
+        "walks.json",
+        json.into_bytes(),
+    )]));
+    let robot = app.editor().robot().clone();
+    assert_eq!(robot.name, "CMU skeleton (built in)");
+    assert_eq!(robot.links[robot.end_effector()].name, "rhand");
+    let said = app.message().unwrap_or_default().to_string();
+    assert!(
+        said.contains("sinks") && said.contains("scaled by"),
+        "{said}"
+    );
+    let scale = app.editor().root_scale();
+    assert!((2.5..4.5).contains(&scale), "{scale}");
+    // at that scale the lowest point over the data is on the ground
+    let ds = app.editor().dataset().unwrap();
+    let mut frames = Vec::new();
+    for d in ds.demos() {
+        frames.extend(frames_on(&robot, ds.dofs(), d.q()));
+    }
+    assert!(robot.lowest_over(&frames, scale).abs() < 1e-6);
+    // the data stay as they are: only the figure's root moves
+    let before = app.editor().robot_pose();
+    app.apply(Action::SetRootScale(1.0));
+    let after = app.editor().robot_pose();
+    let root1 = robot.joint("root1").unwrap();
+    assert!((before[root1] - scale * after[root1]).abs() < 1e-9);
+    app.apply(Action::Undo);
+    assert_eq!(app.editor().root_scale(), scale);
+    // the session keeps it
+    let state = app.editor().edit_state();
+    assert_eq!(state.root_scale, scale);
+    // ω̄ ± Ω_1 beside the mean: three figures' link poses
+    assert_eq!(app.editor().figure_poses().len(), robot.links.len());
+    app.apply(Action::ShowPrincipal(Some(0)));
+    let figures = app.editor().figure_poses();
+    assert_eq!(figures.len(), 3 * robot.links.len());
+    let n = robot.links.len();
+    let root = robot.link("root").unwrap();
+    let side = figures[n + root].translation.vector - figures[root].translation.vector;
+    assert!(side.y > 0.3, "the ghost stands beside the mean: {side}");
 }

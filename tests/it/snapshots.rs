@@ -119,7 +119,12 @@ fn arm_view_matches_its_snapshot() {
         "the view is nearly empty: {covered} pixels"
     );
 
-    let file = snapshot_dir().join("arm.png");
+    compare("arm.png", &img);
+}
+
+/// A snapshot kept in `tests/snapshots/NAME`, written when missing or asked for.
+fn compare(name: &str, img: &Image) {
+    let file = snapshot_dir().join(name);
     if std::env::var_os("UPDATE_SNAPSHOTS").is_some() || !file.exists() {
         std::fs::create_dir_all(snapshot_dir()).unwrap();
         std::fs::write(&file, img.to_png().unwrap()).unwrap();
@@ -137,7 +142,7 @@ fn arm_view_matches_its_snapshot() {
     // anti-aliased edges may differ between adapters; a moved or missing arm does not pass
     let allowed = (img.width * img.height) as usize / 100;
     if differing > allowed {
-        let new = file.with_file_name("arm.new.png");
+        let new = file.with_extension("new.png");
         std::fs::write(&new, img.to_png().unwrap()).unwrap();
         panic!(
             "{differing} pixels differ from {} (allowed {allowed}); this run drew {}",
@@ -145,4 +150,39 @@ fn arm_view_matches_its_snapshot() {
             new.display()
         );
     }
+}
+
+/// A person (issue 25): CMU-channel data on the built-in skeleton, its first principal movement
+/// shown as two ghosts beside the mean, framed as the view frames it.
+#[test]
+fn person_view_matches_its_snapshot() {
+    let Some(mut off) = adapter() else { return };
+    let mut app = PrimosApp::new(State::default()).unwrap();
+    let json = primos::io::demos_to_json(&crate::common::cmu_dataset(1.0)).unwrap();
+    app.apply(Action::OpenFiles(vec![
+        primos::app::action::Picked::from_bytes("walks.json", json.into_bytes()),
+    ]));
+    app.apply(Action::ShowPrincipal(Some(0)));
+    app.apply(Action::SetPhase(0.3));
+    let robot = app.editor().robot();
+    assert_eq!(robot.name, "CMU skeleton (built in)");
+    let figures = app.editor().figure_poses();
+    let camera = primos::render::recording::framing(robot, std::slice::from_ref(&figures));
+    off.set_robot(robot);
+    let img = off.render(400, 300, &camera, &figures, &[]).unwrap();
+    // the mean in its side colours, the ghosts pale
+    let (mut strong, mut pale) = (0, 0);
+    for p in img.rgba.chunks(4) {
+        let (r, b) = (p[0] as i32, p[2] as i32);
+        if b > r + 60 && b > 120 {
+            strong += 1;
+        } else if b > r + 15 && r > 150 {
+            pale += 1;
+        }
+    }
+    assert!(
+        strong > 100 && pale > 100,
+        "mean {strong} px, ghosts {pale} px"
+    );
+    compare("person.png", &img);
 }

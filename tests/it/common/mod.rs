@@ -125,3 +125,29 @@ pub fn so101_set(
     std::fs::write(&urdf, SO101_LIKE).unwrap();
     (set, urdf)
 }
+
+/// Smooth walks on the CMU channels (angles within ±0.3 rad, the hips 0.9 m up), the root
+/// translation in metres × `root_unit` (0.3: like the paper's preprocessed CSVs).
+pub fn cmu_dataset(root_unit: f64) -> primos::math::Dataset {
+    use primos::math::{Dataset, Demonstration};
+    let sk = primos::io::asf::parse_asf("cmu.asf", primos::robot::cmu::CMU_ASF).unwrap();
+    let dofs = sk.dof_names();
+    let demos = (0..6)
+        .map(|i| {
+            let frames = 60;
+            let t: Vec<f64> = (0..frames).map(|k| k as f64 / 30.0).collect();
+            let q = nalgebra::DMatrix::from_fn(frames, dofs.len(), |k, d| {
+                let z = k as f64 / (frames - 1) as f64;
+                let phase = 0.3 * d as f64 + 0.2 * i as f64;
+                match dofs[d].as_str() {
+                    "root0" => 0.5 * z * root_unit,
+                    "root1" => 0.9 * root_unit,
+                    "root2" => 0.1 * i as f64 * z * root_unit,
+                    _ => 0.3 * (std::f64::consts::TAU * z + phase).sin() * (1.0 + 0.1 * i as f64),
+                }
+            });
+            Demonstration::new(format!("walk{i}"), t, q).unwrap()
+        })
+        .collect();
+    Dataset::new(dofs, demos).unwrap()
+}
