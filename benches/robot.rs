@@ -154,11 +154,12 @@ fn load_and_render(c: &mut Criterion) {
             b.iter(|| black_box(off.render(1280, 720, &cam, &poses, &[]).unwrap()))
         });
         // a recording: 3 s at 30 fps, 640×480, rendered and encoded as a GIF
-        let moves: Vec<Vec<f64>> = (0..91)
+        let moves: Vec<_> = (0..91)
             .map(|k| {
-                (0..robot.joints.len())
+                let q: Vec<f64> = (0..robot.joints.len())
                     .map(|j| 0.3 + 0.5 * (k as f64 / 30.0 + j as f64).sin())
-                    .collect()
+                    .collect();
+                robot.forward(&q)
             })
             .collect();
         let cam = primos::render::recording::framing(&robot, &moves);

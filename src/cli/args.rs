@@ -190,13 +190,20 @@ pub fn apply_map(
 /// One name of a comma-separated list (`--columns`, `--exclude`, `figures --dofs`), without the
 /// spaces around it:
 /// `--columns "a, b"` names `a` and `b`.
+/// `--root-scale`: a factor, or the one that puts the feet on the ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RootScale {
+    Factor(f64),
+    Auto,
+}
+
 /// `--root-scale`: `auto` or a finite number above 0.
-pub fn parse_root_scale(s: &str) -> Result<super::robot::RootScale, String> {
+pub fn parse_root_scale(s: &str) -> Result<RootScale, String> {
     if s.trim().eq_ignore_ascii_case("auto") {
-        return Ok(super::robot::RootScale::Auto);
+        return Ok(RootScale::Auto);
     }
     match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(super::robot::RootScale::Factor(v)),
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(RootScale::Factor(v)),
         _ => Err(format!("'{s}' is neither auto nor a scale above 0")),
     }
 }

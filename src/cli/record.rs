@@ -71,6 +71,38 @@ fn movement(src: &crate::io::Source, principal: Option<usize>) -> Result<Traject
     })
 }
 
+/// The link poses of every frame: the robot at `q`, and beside it the ghosts (`[plus, minus]`)
+/// when there are two (SPEC §12: a principal movement).
+fn figure_poses(
+    robot: &crate::robot::Robot,
+    mapping: &[Option<usize>],
+    t: &[f64],
+    q: &nalgebra::DMatrix<f64>,
+    ghosts: &[nalgebra::DMatrix<f64>],
+    times: Vec<f64>,
+) -> Vec<Vec<nalgebra::Isometry3<f64>>> {
+    let start = pose_at(robot, mapping, t, q, t.first().copied().unwrap_or(0.0));
+    let spacing = crate::robot::figures::spacing(robot, &robot.forward(&start));
+    times
+        .into_iter()
+        .map(|time| {
+            let mean = pose_at(robot, mapping, t, q, time);
+            match ghosts {
+                [plus, minus] => crate::robot::figures::beside(
+                    robot,
+                    &mean,
+                    [
+                        &pose_at(robot, mapping, t, plus, time),
+                        &pose_at(robot, mapping, t, minus, time),
+                    ],
+                    spacing,
+                ),
+                _ => robot.forward(&mean),
+            }
+        })
+        .collect()
+}
+
 /// Records `a`'s robot playing the trajectory in `file` (a trajectories file, or a model's mean
 /// movement with `--principal K` as ghosts beside it).
 pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
@@ -135,28 +167,7 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
     if let Some(gif) = gif {
         crate::io::files::refuse_inputs_as_outputs([gif.as_path()])?;
     }
-    let spacing = crate::robot::figures::spacing(
-        &robot,
-        &robot.forward(&pose_at(&robot, &mapping, t, &q, t0)),
-    );
-    let poses: Vec<Vec<nalgebra::Isometry3<f64>>> = times
-        .into_iter()
-        .map(|time| {
-            let mean = pose_at(&robot, &mapping, t, &q, time);
-            match ghosts.as_slice() {
-                [plus, minus] => crate::robot::figures::beside(
-                    &robot,
-                    &mean,
-                    [
-                        &pose_at(&robot, &mapping, t, plus, time),
-                        &pose_at(&robot, &mapping, t, minus, time),
-                    ],
-                    spacing,
-                ),
-                _ => robot.forward(&mean),
-            }
-        })
-        .collect();
+    let poses = figure_poses(&robot, &mapping, t, &q, &ghosts, times);
     let paths = if a.draws_path() {
         let ee = robot.end_effector();
         let points = (0..q.nrows())

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
+pub use super::args::RootScale;
 #[cfg(feature = "render")]
 use super::args::parse_size;
 #[cfg(feature = "render")]
@@ -209,13 +210,6 @@ impl RenderArgs {
     pub(super) fn principal(&self) -> Option<usize> {
         self.principal
     }
-}
-
-/// `--root-scale`: a factor, or the one that puts the feet on the ground.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum RootScale {
-    Factor(f64),
-    Auto,
 }
 
 /// How the data's values drive the robot's joints: `--units`, then a skeleton's root scale

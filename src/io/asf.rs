@@ -444,38 +444,7 @@ fn bone_line(
             d.bone.axis = [a * to_rad, b * to_rad, c * to_rad];
             d.bone.axis_order = axis_order(file, line, words[4])?;
         }
-        "dof" => {
-            let mut dofs = Vec::new();
-            for w in &words[1..] {
-                let axis = match w.to_ascii_lowercase().as_str() {
-                    "rx" => Axis::X,
-                    "ry" => Axis::Y,
-                    "rz" => Axis::Z,
-                    "tx" | "ty" | "tz" | "l" => {
-                        return Err(bad(
-                            file,
-                            line,
-                            format!(
-                                "dof '{w}': primos reads rotation DoFs of bones (rx, ry, rz); \
-                                 translations and length changes are not supported"
-                            ),
-                        ));
-                    }
-                    _ => {
-                        return Err(bad(
-                            file,
-                            line,
-                            format!("dof '{w}' is not an axis (rx, ry or rz)"),
-                        ));
-                    }
-                };
-                if dofs.contains(&axis) {
-                    return Err(bad(file, line, format!("dof '{w}' is listed twice")));
-                }
-                dofs.push(axis);
-            }
-            d.bone.dofs = dofs;
-        }
+        "dof" => d.bone.dofs = dof_line(file, line, &words[1..])?,
         "limits" => {
             d.in_limits = true;
             return limits_words(file, line, &words[1..], &mut d.bone, to_rad);
@@ -492,6 +461,40 @@ fn bone_line(
         }
     }
     Ok(())
+}
+
+/// A bone's `dof` line: rotation axes, each once.
+fn dof_line(file: &str, line: usize, words: &[&str]) -> Result<Vec<Axis>> {
+    let mut dofs = Vec::new();
+    for w in words {
+        let axis = match w.to_ascii_lowercase().as_str() {
+            "rx" => Axis::X,
+            "ry" => Axis::Y,
+            "rz" => Axis::Z,
+            "tx" | "ty" | "tz" | "l" => {
+                return Err(bad(
+                    file,
+                    line,
+                    format!(
+                        "dof '{w}': primos reads rotation DoFs of bones (rx, ry, rz); \
+                         translations and length changes are not supported"
+                    ),
+                ));
+            }
+            _ => {
+                return Err(bad(
+                    file,
+                    line,
+                    format!("dof '{w}' is not an axis (rx, ry or rz)"),
+                ));
+            }
+        };
+        if dofs.contains(&axis) {
+            return Err(bad(file, line, format!("dof '{w}' is listed twice")));
+        }
+        dofs.push(axis);
+    }
+    Ok(dofs)
 }
 
 /// `(lo hi)` pairs, each bound a number or `inf`/`-inf`.

@@ -263,11 +263,11 @@ impl RobotRenderer {
             ambient: [0.3, 0.0, 0.0, 0.0],
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
-        self.figures = if self.link_count == 0 {
-            1
-        } else {
-            (frame.world_from_link.len() / self.link_count).clamp(1, MAX_FIGURES)
-        };
+        self.figures = frame
+            .world_from_link
+            .len()
+            .checked_div(self.link_count)
+            .map_or(1, |f| f.clamp(1, MAX_FIGURES));
         let n = self.draws.len();
         self.instance_data
             .resize(n * self.figures, Instance::zeroed());
