@@ -152,11 +152,19 @@ impl Editor {
     /// The link poses the 3D view draws: the robot at the playback phase, and when a principal
     /// movement is shown, Ψ(ω̄ ± Ω_c) at the same phase as ghosts beside it (SPEC §12).
     pub fn figure_poses(&self) -> Vec<nalgebra::Isometry3<f64>> {
-        let pose = self.robot_pose();
+        self.figures_with(self.robot_pose(), self.phase)
+    }
+
+    /// [`Self::figure_poses`] of the trajectory on show at `phase` (what a recording draws).
+    pub fn figures_at(&self, phase: f64) -> Vec<nalgebra::Isometry3<f64>> {
+        self.figures_with(self.pose(&self.frame_at(phase)), phase)
+    }
+
+    fn figures_with(&self, pose: Vec<f64>, phase: f64) -> Vec<nalgebra::Isometry3<f64>> {
         let Some((_, (plus, minus))) = &self.principal else {
             return self.robot.forward(&pose);
         };
-        let at = |m: &DMatrix<f64>| self.pose(&row_at(m, self.phase));
+        let at = |m: &DMatrix<f64>| self.pose(&row_at(m, phase));
         let spacing = crate::robot::figures::spacing(&self.robot, &self.robot.forward(&pose));
         crate::robot::figures::beside(&self.robot, &pose, [&at(plus), &at(minus)], spacing)
     }

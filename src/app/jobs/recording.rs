@@ -5,14 +5,12 @@
 //! each frame; in a browser on the page's device, each frame's pixels read back at a later UI
 //! frame (nothing blocks there), then offered as a download.
 
-use std::sync::Arc;
 
 use crate::app::editor::Editor;
 use crate::app::view3d::scene::scene_paths;
 use crate::render::offscreen::{Image, Offscreen, PendingFrame, RenderError};
-use crate::render::recording::{encode_gif, frame_times, pose_at};
+use crate::render::recording::{encode_gif, frame_times};
 use crate::render::{OrbitCamera, Polyline};
-use crate::robot::Robot;
 
 /// Frames per second of an editor recording.
 pub const FPS: f64 = 30.0;
@@ -22,8 +20,9 @@ pub const WIDTH: u32 = 640;
 /// A recording in progress.
 pub struct RecordingJob {
     off: Offscreen,
-    robot: Arc<Robot>,
-    poses: Vec<Vec<f64>>,
+    /// Every frame's link poses (the robot, and ghosts beside it when a principal movement is
+    /// shown), through the units and the root scale as the view draws them.
+    figures: Vec<Vec<nalgebra::Isometry3<f64>>>,
     camera: OrbitCamera,
     size: (u32, u32),
     paths: Vec<Polyline>,
@@ -41,21 +40,16 @@ impl RecordingJob {
         camera: OrbitCamera,
         aspect: f32,
     ) -> Result<Self, RenderError> {
-        let robot = editor.robot().clone();
-        off.set_robot(&robot);
-        let steps = editor.current().nrows();
-        let times: Vec<f64> = (0..steps)
-            .map(|k| editor.duration() * k as f64 / (steps.max(2) - 1) as f64)
-            .collect();
-        let poses = frame_times(0.0, editor.duration(), FPS)?
+        off.set_robot(editor.robot());
+        let duration = editor.duration();
+        let figures = frame_times(0.0, duration, FPS)?
             .into_iter()
-            .map(|t| pose_at(&robot, editor.mapping(), &times, editor.current(), t))
+            .map(|t| editor.figures_at(if duration > 0.0 { t / duration } else { 0.0 }))
             .collect();
         let height = ((WIDTH as f32 / aspect.max(0.1)).round() as u32).clamp(16, 4 * WIDTH);
         Ok(Self {
             off,
-            robot,
-            poses,
+            figures,
             camera,
             size: (WIDTH, height),
             paths: scene_paths(editor),
@@ -70,13 +64,12 @@ impl RecordingJob {
     pub fn step(&mut self) -> Result<bool, RenderError> {
         self.take_pending()?;
         if self.pending.is_none()
-            && let Some(q) = self.poses.get(self.frames.len())
+            && let Some(poses) = self.figures.get(self.frames.len())
         {
             let (w, h) = self.size;
-            let poses = self.robot.forward(q);
             self.pending = Some(
                 self.off
-                    .start_frame(w, h, &self.camera, &poses, &self.paths)?,
+                    .start_frame(w, h, &self.camera, poses, &self.paths)?,
             );
             #[cfg(not(target_arch = "wasm32"))]
             {
@@ -98,12 +91,12 @@ impl RecordingJob {
     }
 
     pub fn done(&self) -> bool {
-        self.frames.len() >= self.poses.len()
+        self.frames.len() >= self.figures.len()
     }
 
     /// Frames rendered and in all.
     pub fn progress(&self) -> (usize, usize) {
-        (self.frames.len(), self.poses.len())
+        (self.frames.len(), self.figures.len())
     }
 
     /// The picture's size.
