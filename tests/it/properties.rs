@@ -94,3 +94,63 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// Damaged motion-capture files (issue 25: the fuzz seeds cut anywhere and with bytes changed
+    /// anywhere) give a skeleton, a motion or an error naming the file, never a panic.
+    #[test]
+    fn damaged_skeletons_and_motions_never_panic(
+        which in 0usize..3,
+        cut in 0usize..12000,
+        edits in proptest::collection::vec((0usize..12000, prop::sample::select(b" 0123456789.-:(){}\nabcrxyzXYZ#inf".to_vec())), 0..8),
+    ) {
+        let (file, seed) = [
+            ("cmu.asf", include_str!("../../fuzz/seeds/asf/cmu.asf")),
+            ("two_frames.amc", include_str!("../../fuzz/seeds/amc/two_frames.amc")),
+            ("arm.bvh", include_str!("../../fuzz/seeds/bvh/arm.bvh")),
+        ][which];
+        let mut bytes = seed.as_bytes().to_vec();
+        for (at, b) in edits {
+            let i = at % bytes.len();
+            bytes[i] = b;
+        }
+        bytes.truncate(cut.min(bytes.len()));
+        let text = String::from_utf8_lossy(&bytes);
+        let named = |e: String| -> Result<(), TestCaseError> {
+            prop_assert!(e.starts_with(file), "{}", e);
+            Ok(())
+        };
+        match which {
+            0 => match primos::robot::Robot::from_asf(file, &text) {
+                Ok(robot) => {
+                    let q = vec![0.3; robot.joints.len()];
+                    prop_assert!(robot.forward(&q).iter().all(|p| p.translation.vector.iter().all(|v| v.is_finite())));
+                }
+                Err(e) => named(e.to_string())?,
+            },
+            1 => {
+                let skeleton = primos::io::amc::SkeletonText {
+                    file: "s.asf".into(),
+                    text: AMC_SKELETON.into(),
+                };
+                if let Err(e) = primos::io::amc::parse_amc(file, &text, &skeleton, 120.0) {
+                    named(e.to_string())?;
+                }
+            }
+            _ => match primos::io::bvh::parse_bvh(file, &text) {
+                Ok(bvh) => {
+                    let _ = bvh.demonstration(file);
+                    if let Err(e) = primos::robot::Robot::from_bvh_hierarchy(file, &bvh) {
+                        named(e.to_string())?;
+                    }
+                }
+                Err(e) => named(e.to_string())?,
+            },
+        }
+    }
+}
+
+/// The skeleton the AMC seed is on (the AMC fuzz target's).
+const AMC_SKELETON: &str = ":units\n  length 0.45\n  angle deg\n:root\n  order TX TY TZ RX RY RZ\n  axis XYZ\n  position 0 0 0\n  orientation 0 0 0\n:bonedata\n  begin\n    name a\n    direction 0 1 0\n    length 2\n    axis 0 0 20 XYZ\n    dof rx rz\n    limits (-10 20)\n           (-inf inf)\n  end\n:hierarchy\n  begin\n    root a\n  end\n";

@@ -529,3 +529,43 @@ fn cmu_channel_data_open_on_the_built_in_person_standing_on_the_ground() {
     let side = figures[n + root].translation.vector - figures[root].translation.vector;
     assert!(side.y > 0.3, "the ghost stands beside the mean: {side}");
 }
+
+/// The closed form of the root scale (max over frames of −f/h) against a bisection of the
+/// lowest point over the movement, which rises with the scale.
+#[test]
+fn the_ground_scale_is_where_the_lowest_point_meets_the_ground() {
+    let robot = builtin_cmu().unwrap();
+    let ds = crate::common::cmu_dataset(0.3);
+    let mut frames = Vec::new();
+    for d in ds.demos() {
+        frames.extend(frames_on(&robot, ds.dofs(), d.q()));
+    }
+    let s = robot.ground_scale(&frames).unwrap();
+    let (mut lo, mut hi) = (0.01, 100.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if robot.lowest_over(&frames, mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    assert!((s - lo).abs() < 1e-9 * s, "{s} vs {lo}");
+    // a URDF has no root translation: nothing to scale
+    let (panda, _) = primos::robot::panda::builtin_panda().unwrap();
+    assert!(panda.root_translation_joints().is_empty());
+    assert_eq!(panda.ground_scale(&[vec![0.0; panda.joints.len()]]), None);
+    // the root of a skeleton: its three translations, the BVH root's position channels too
+    let names = |r: &Robot| -> Vec<String> {
+        r.root_translation_joints()
+            .iter()
+            .map(|&j| r.joints[j].name.clone())
+            .collect()
+    };
+    assert_eq!(names(&robot), ["root0", "root1", "root2"]);
+    let bvh = Robot::from_bvh("t.bvh", BVH).unwrap();
+    assert_eq!(
+        names(&bvh),
+        ["Hips.Xposition", "Hips.Yposition", "Hips.Zposition"]
+    );
+}

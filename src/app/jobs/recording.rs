@@ -5,7 +5,6 @@
 //! each frame; in a browser on the page's device, each frame's pixels read back at a later UI
 //! frame (nothing blocks there), then offered as a download.
 
-
 use crate::app::editor::Editor;
 use crate::app::view3d::scene::scene_paths;
 use crate::render::offscreen::{Image, Offscreen, PendingFrame, RenderError};
