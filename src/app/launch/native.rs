@@ -71,15 +71,16 @@ impl PrimosApp {
                 .collect::<Vec<_>>()
                 .join("\n");
         }
+        // the robot first: data then open on it (not on a built-in one picked for them)
         let mut actions = Vec::new();
-        if !launch.files.is_empty() {
-            actions.push(Action::OpenPaths(launch.files.clone()));
-        }
         if let Some(urdf) = &launch.urdf {
             actions.push(Action::OpenRobotFile {
                 urdf: urdf.clone(),
                 package_paths: launch.package_paths.clone(),
             });
+        }
+        if !launch.files.is_empty() {
+            actions.push(Action::OpenPaths(launch.files.clone()));
         }
         if let Some(count) = launch.samples {
             self.state.alpha.sample_count = count;

@@ -32,11 +32,26 @@ pub struct ArmPanel {
 }
 
 impl ArmPanel {
-    /// Frames the robot at its current pose on the next frame.
+    /// Frames the robot over the movement on the next frame: its current pose and eleven
+    /// along the trajectory (a person walks out of a frame of one pose), ghosts included.
     pub fn frame(&mut self, editor: &Editor) {
         let robot = editor.robot();
-        let poses = robot.forward(&editor.robot_pose());
-        self.frame_request = Some(robot_bounds(robot, &poses));
+        let n = robot.links.len().max(1);
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        let along = (0..=10).map(|k| editor.figures_at(k as f64 / 10.0));
+        for poses in std::iter::once(editor.figure_poses()).chain(along) {
+            for links in poses.chunks(n) {
+                let (l, h) = robot_bounds(robot, links);
+                for k in 0..3 {
+                    lo[k] = lo[k].min(l[k]);
+                    hi[k] = hi[k].max(h[k]);
+                }
+            }
+        }
+        if lo[0].is_finite() {
+            self.frame_request = Some((lo, hi));
+        }
     }
 
     /// Where the view was drawn last frame (maps world points to the screen).
