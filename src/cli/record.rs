@@ -60,6 +60,7 @@ fn movement(src: &crate::io::Source, principal: Option<usize>) -> Result<Traject
                 alpha: None,
                 q: synth.trajectory(&w)?,
                 limits: None,
+                std: None,
             })
         })
         .collect::<Result<Vec<_>, crate::math::MathError>>()?;

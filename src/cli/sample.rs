@@ -94,13 +94,32 @@ pub struct SampleArgs {
     /// Where to write the trajectories (JSON, format primos.trajectories).
     #[arg(short, long, value_name = "TRAJ.json")]
     output: PathBuf,
+    /// Co-activate with a second model of the same DoFs (SPEC §5): per step the product of the
+    /// two step Gaussians raised to their activations; writes trajectory `coactivation` with its
+    /// per-step standard deviations ("std").
+    #[arg(
+        long,
+        value_name = "B.json",
+        requires = "activation",
+        conflicts_with_all = ["alpha", "count", "via", "urdf"]
+    )]
+    coactivate: Option<PathBuf>,
+    /// The activations (a₁, a₂) in [0, 1]: "a1,a2" at every step, or blend (a₁ = 1 − z,
+    /// a₂ = z over the phase z).
+    #[arg(long, value_name = "a1,a2|blend", requires = "coactivate")]
+    activation: Option<String>,
+    /// σ² added to both step covariances in co-activation (default 1e-6).
+    #[arg(long, value_name = "V", requires = "coactivate", value_parser = super::args::parse_finite)]
+    noise: Option<f64>,
 }
 
-pub fn run(a: &SampleArgs) -> Result<(), CliError> {
-    crate::io::files::refuse_output_over(&a.output, std::slice::from_ref(&a.model))?;
-    let src = crate::io::files::read_source(&a.model)?;
-    let model = if crate::io::session::is_session(&src.bytes) {
-        // a session stands for its fit: its data with its settings, or its model
+/// A model file, or a session standing for its fit (its data with its settings, or its model).
+fn load_model(path: &std::path::Path) -> Result<crate::math::ProPrimos, CliError> {
+    let src = crate::io::files::read_source(path)?;
+    if !crate::io::session::is_session(&src.bytes) {
+        return Ok(parse_model(&src.file, &src.bytes)?);
+    }
+    Ok(
         crate::io::session::parse_session_data(&src.file, &src.bytes)?
             .fitted_model()
             .map_err(|e| {
@@ -110,10 +129,119 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
                     crate::io::Location::default(),
                     crate::io::Problem::Invalid(e),
                 )
-            })?
-    } else {
-        parse_model(&src.file, &src.bytes)?
+            })?,
+    )
+}
+
+/// `--activation`: constant "a1,a2", or blend.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Activation {
+    Constant(f64, f64),
+    Blend,
+}
+
+fn parse_activation(text: &str) -> Result<Activation, CliError> {
+    if text.trim().eq_ignore_ascii_case("blend") {
+        return Ok(Activation::Blend);
+    }
+    let bad = || {
+        CliError::Usage(format!(
+            "--activation '{text}': give \"a1,a2\" (two numbers in [0, 1], not both 0) or blend"
+        ))
     };
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f64>().map_err(|_| bad()))
+        .collect::<Result<_, _>>()?;
+    match values[..] {
+        [a1, a2] if (0.0..=1.0).contains(&a1) && (0.0..=1.0).contains(&a2) && a1 + a2 > 0.0 => {
+            Ok(Activation::Constant(a1, a2))
+        }
+        _ => Err(bad()),
+    }
+}
+
+/// `sample A --coactivate B --activation …`: the co-activated mean and per-step standard
+/// deviations on the grid t_k = D·k/(T−1) (D: `--duration`, else A's), σ² = `--noise` added to
+/// both step covariances.
+fn coactivation(
+    a: &SampleArgs,
+    first: &crate::math::ProPrimos,
+    second_path: &std::path::Path,
+) -> Result<crate::io::Trajectories, CliError> {
+    let second = load_model(second_path)?;
+    if second.dofs() != first.dofs() {
+        return Err(CliError::Usage(format!(
+            "--coactivate {}: its DoFs ({}) are not the first model's ({}); co-activation needs \
+             the same DoFs in the same order",
+            second_path.display(),
+            crate::io::error::name_list(second.dofs().iter().map(String::as_str)),
+            crate::io::error::name_list(first.dofs().iter().map(String::as_str)),
+        )));
+    }
+    let activation = parse_activation(a.activation.as_deref().unwrap_or("blend"))?;
+    let noise = a.noise.unwrap_or(1e-6);
+    if noise < 0.0 {
+        return Err(CliError::Usage(format!(
+            "--noise {noise}: a variance cannot be negative"
+        )));
+    }
+    let steps = a.steps;
+    if steps < 2 {
+        return Err(CliError::Usage(format!(
+            "--steps {steps}: a trajectory needs at least 2 steps"
+        )));
+    }
+    let duration = a.duration.unwrap_or_else(|| first.duration());
+    let phases: Vec<f64> = (0..steps).map(|k| k as f64 / (steps - 1) as f64).collect();
+    let activations: Vec<(f64, f64)> = phases
+        .iter()
+        .map(|&z| match activation {
+            Activation::Constant(a1, a2) => (a1, a2),
+            Activation::Blend => (1.0 - z, z),
+        })
+        .collect();
+    let m1 = first.clone().with_noise(first.noise_var() + noise)?;
+    let m2 = second.clone().with_noise(second.noise_var() + noise)?;
+    let steps_out = crate::math::generate::coactivation::coactivate_models(
+        (&m1, m1.alpha_distribution()),
+        (&m2, m2.alpha_distribution()),
+        &phases,
+        &activations,
+    )?;
+    let d = first.dofs().len();
+    let q = nalgebra::DMatrix::from_fn(steps, d, |k, j| steps_out[k].mean[j]);
+    let std = nalgebra::DMatrix::from_fn(steps, d, |k, j| steps_out[k].cov[(j, j)].max(0.0).sqrt());
+    Ok(crate::io::Trajectories {
+        dofs: first.dofs().to_vec(),
+        t: phases.iter().map(|z| duration * z).collect(),
+        trajectories: vec![crate::io::NamedTrajectory {
+            name: "coactivation".into(),
+            alpha: None,
+            q,
+            limits: None,
+            std: Some(std),
+        }],
+        ..Default::default()
+    })
+}
+
+pub fn run(a: &SampleArgs) -> Result<(), CliError> {
+    crate::io::files::refuse_output_over(&a.output, std::slice::from_ref(&a.model))?;
+    let model = load_model(&a.model)?;
+    if let Some(second) = &a.coactivate {
+        crate::io::files::refuse_output_over(&a.output, std::slice::from_ref(second))?;
+        let out = coactivation(a, &model, second)?;
+        write_text(&a.output, &trajectories_to_json(&out)?)?;
+        eprintln!(
+            "primos: co-activation of {} and {} ({} steps) → {}",
+            a.model.display(),
+            second.display(),
+            out.t.len(),
+            a.output.display()
+        );
+        return Ok(());
+    }
     let vias = a
         .via
         .iter()

@@ -23,6 +23,8 @@ pub struct NamedTrajectory {
     pub q: DMatrix<f64>,
     /// Where it leaves the robot's limits, when it was checked against a robot.
     pub limits: Option<LimitReport>,
+    /// Per-step standard deviations (T×d), for a distribution's mean (co-activation).
+    pub std: Option<DMatrix<f64>>,
 }
 
 /// Everything a trajectories file holds.
@@ -72,6 +74,8 @@ struct TrajDoc<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     limits: Option<LimitsDoc<'a>>,
     q: Vec<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    std: Option<Vec<Vec<f64>>>,
 }
 
 /// Serializes trajectories.
@@ -92,6 +96,7 @@ pub fn trajectories_to_json(t: &Trajectories) -> Result<String> {
                 alpha: tr.alpha.as_ref().map(|a| a.as_slice()),
                 limits: tr.limits.as_ref().map(|l| LimitsDoc::new(l, &t.dofs)),
                 q: super::rows(&tr.q),
+                std: tr.std.as_ref().map(super::rows),
             })
             .collect(),
     };
@@ -125,11 +130,22 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
             .optional("limits")
             .map(|l| parse_limits(l, &dofs))
             .transpose()?;
+        let std = match node.optional("std") {
+            Some(s) => {
+                let mut values = Vec::with_capacity(t.len() * dofs.len());
+                for row in s.array_of_len("std", t.len())? {
+                    values.extend(row.numbers_of_len("std row", dofs.len())?);
+                }
+                Some(DMatrix::from_row_slice(t.len(), dofs.len(), &values))
+            }
+            None => None,
+        };
         trajectories.push(NamedTrajectory {
             name,
             alpha,
             q: DMatrix::from_row_slice(t.len(), dofs.len(), &values),
             limits,
+            std,
         });
     }
     let robot = root
@@ -247,6 +263,7 @@ pub fn named_trajectories(
                 alpha: Some(alpha),
                 q,
                 limits: None,
+                std: None,
             })
         })
         .collect::<std::result::Result<Vec<_>, crate::math::MathError>>()?;
@@ -273,12 +290,14 @@ mod tests {
                     alpha: None,
                     q: DMatrix::from_fn(3, 2, |r, c| (r as f64 + 0.1) / (c as f64 + 3.0)),
                     limits: None,
+                    std: None,
                 },
                 NamedTrajectory {
                     name: "sample_0".into(),
                     alpha: Some(DVector::from_vec(vec![0.1, -2.0 / 3.0])),
                     q: DMatrix::from_fn(3, 2, |r, c| (r * c) as f64 * 1e-17),
                     limits: None,
+                    std: None,
                 },
             ],
             ..Trajectories::default()
@@ -319,6 +338,7 @@ mod tests {
                     position: vec![excursion(1, 0.5)],
                     velocity: vec![excursion(0, 0.25)],
                 }),
+                std: None,
             }],
             robot: Some(RobotInfo {
                 name: "arm".into(),

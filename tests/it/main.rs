@@ -8,6 +8,8 @@
 mod cli;
 #[cfg(all(feature = "cli", feature = "render"))]
 mod cli_robot;
+#[cfg(feature = "cli")]
+mod coactivation;
 mod common;
 mod degenerate;
 #[cfg(feature = "editor")]

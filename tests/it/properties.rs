@@ -59,6 +59,7 @@ proptest! {
                 alpha: Some(DVector::from_vec(alpha)),
                 q: nalgebra::DMatrix::from_row_slice(3, 2, &values),
                 limits: None,
+                std: None,
             }],
             ..Trajectories::default()
         };

@@ -71,6 +71,7 @@ impl Editor {
                     alpha: Some(alpha),
                     q,
                     limits,
+                    std: None,
                 })
             })
             .collect::<Result<Vec<_>, MathError>>()?;
