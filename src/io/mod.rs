@@ -7,6 +7,7 @@ pub mod asf;
 pub mod bvh;
 pub mod cdr;
 pub mod checks;
+pub mod contexts;
 pub mod csv;
 pub mod demos;
 pub mod demos_json;

@@ -21,6 +21,13 @@ pub enum MathError {
     BadRidge(f64),
     #[error("the observation noise σ_τ² must be a finite number ≥ 0 (got {0})")]
     BadNoise(f64),
+    #[error("the context ridge ρ must be a finite number > 0 (got {0})")]
+    BadContextRidge(f64),
+    #[error(
+        "choosing the context ridge by leave-one-out needs at least 3 demonstrations (got {0}); \
+         give --context-ridge"
+    )]
+    TooFewForContexts(usize),
     #[error("the dataset has no demonstrations")]
     NoDemonstrations,
     #[error("no demonstration is named '{name}'; the demonstrations are: {available}")]

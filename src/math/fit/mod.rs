@@ -3,6 +3,7 @@
 //! (Eqs. 8–12) and the configuration-space baseline CPCA (SPEC §6).
 
 pub mod basis;
+pub mod context;
 pub mod cpca;
 pub mod primos;
 pub mod pro_primos;
