@@ -6,7 +6,6 @@
 use std::sync::{Arc, Mutex};
 
 use crate::app::editor::FitSettings;
-use crate::io::model::MODEL_FORMAT;
 
 /// What a dialog asks the user for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -212,11 +211,7 @@ impl Picked {
     }
 
     pub(crate) fn is_model(&self) -> bool {
-        self.extension() == "json"
-            && self
-                .bytes
-                .windows(MODEL_FORMAT.len() + 2)
-                .any(|w| w[0] == b'"' && &w[1..w.len() - 1] == MODEL_FORMAT.as_bytes())
+        self.extension() == "json" && crate::io::model::looks_like_model(&self.bytes)
     }
 }
 

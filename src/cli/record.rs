@@ -18,12 +18,7 @@ use crate::robot::mapping::map_dofs;
 /// The trajectories a recording plays: a trajectories file as it is, or a model's mean movement
 /// over its duration (and with `--principal K`, Ψ(ω̄ ± Ω_K) to draw beside it).
 fn movement(src: &crate::io::Source, principal: Option<usize>) -> Result<Trajectories, CliError> {
-    let format = format!("\"{}\"", crate::io::model::MODEL_FORMAT);
-    let is_model = src
-        .bytes
-        .windows(format.len())
-        .any(|w| w == format.as_bytes());
-    if !is_model {
+    if !crate::io::model::looks_like_model(&src.bytes) {
         if principal.is_some() {
             return Err(CliError::Usage(format!(
                 "--principal needs a model file (primos.model) as --trajectory; {} is not one",

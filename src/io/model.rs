@@ -66,6 +66,14 @@ pub fn model_to_json(model: &ProPrimos) -> Result<String> {
     super::to_json("model", &doc, true)
 }
 
+/// `true` when the bytes hold the quoted format name `"primos.model"`: a model file, before it is
+/// parsed (the editor's drops and `render --trajectory` tell models from other JSON by it).
+pub fn looks_like_model(bytes: &[u8]) -> bool {
+    bytes
+        .windows(MODEL_FORMAT.len() + 2)
+        .any(|w| w[0] == b'"' && &w[1..w.len() - 1] == MODEL_FORMAT.as_bytes())
+}
+
 /// Reads a model file, checking format, version and every shape.
 pub fn parse_model(file: &str, bytes: &[u8]) -> Result<ProPrimos> {
     let text = text(file, bytes)?;

@@ -127,11 +127,17 @@ impl Builder {
         let color = side_color(name);
         let r = self.radius;
         let visuals = &mut self.links[link].visuals;
-        visuals.push(Visual {
-            link_from_visual: Isometry3::identity(),
-            shape: Shape::Sphere { radius: r * 1.25 },
-            color: Some(crate::theme::BONE_JOINT.to_f32()),
-        });
+        // one sphere at the joint, however many bones leave it (a BVH's hips, a thorax)
+        if !visuals
+            .iter()
+            .any(|v| matches!(v.shape, Shape::Sphere { .. }))
+        {
+            visuals.push(Visual {
+                link_from_visual: Isometry3::identity(),
+                shape: Shape::Sphere { radius: r * 1.25 },
+                color: Some(crate::theme::BONE_JOINT.to_f32()),
+            });
+        }
         let length = to.norm();
         if length > 1e-9 {
             let along = UnitQuaternion::rotation_between(&Vector3::z(), &to)

@@ -102,18 +102,22 @@ impl Editor {
     /// The robot's joint values, at root scale 1, over the frames the figure should stand on:
     /// the demonstrations' (at most 400 picked evenly), else the trajectory on show.
     fn ground_frames(&self) -> Vec<Vec<f64>> {
-        let mut rows: Vec<Vec<f64>> = Vec::new();
-        match &self.dataset {
-            Some(ds) => {
-                for d in ds.demos() {
-                    rows.extend(d.q().row_iter().map(|r| r.iter().copied().collect()));
-                }
-            }
-            None => rows.extend(self.current.row_iter().map(|r| r.iter().copied().collect())),
-        }
+        const MOST: usize = 400;
+        let matrices: Vec<&DMatrix<f64>> = match &self.dataset {
+            Some(ds) => ds.demos().iter().map(|d| d.q()).collect(),
+            None => vec![&self.current],
+        };
+        // only the rows picked are copied (mocap_143 holds ~40 000 frames)
+        let total: usize = matrices.iter().map(|q| q.nrows()).sum();
+        let rows: Vec<Vec<f64>> = matrices
+            .iter()
+            .flat_map(|q| q.row_iter())
+            .step_by(total.div_ceil(MOST).max(1))
+            .map(|r| r.iter().copied().collect())
+            .collect();
         let mut unscaled = self.conversion.clone();
         unscaled.scale_root(&self.robot, &self.mapping, 1.0 / self.root_scale);
-        crate::robot::ground::robot_frames(&self.robot, &self.mapping, &unscaled, &rows, 400)
+        crate::robot::ground::robot_frames(&self.robot, &self.mapping, &unscaled, &rows, MOST)
     }
 
     /// The root scale that puts the feet on the ground over the movement, for a skeleton.
