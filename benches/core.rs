@@ -85,8 +85,35 @@ fn subspace_bound(c: &mut Criterion) {
     group.finish();
 }
 
+/// Choosing the context ridge ρ by leave-one-out (SPEC §13): 200 demonstrations, 94 context
+/// columns, n_c = 5, the 9 values of the grid.
+fn context_ridge(c: &mut Criterion) {
+    let mut rng = primos::math::rng::Rng::new(3);
+    let (m, p) = (200, 94);
+    let contexts = nalgebra::DMatrix::from_fn(m, p, |_, _| rng.normal());
+    let alphas: Vec<nalgebra::DVector<f64>> = (0..m)
+        .map(|i| {
+            nalgebra::DVector::from_fn(5, |r, _| {
+                contexts[(i, r)] - 0.5 * contexts[(i, r + 5)] + 0.3 * rng.normal()
+            })
+        })
+        .collect();
+    let names: Vec<String> = (0..p).map(|j| format!("c{j}")).collect();
+    let mut group = c.benchmark_group("contexts");
+    group.sample_size(10);
+    group.bench_function("context ridge by leave-one-out 200 x 94, n_c = 5", |b| {
+        b.iter(|| {
+            black_box(
+                primos::math::context::ContextModel::fit(&names, &contexts, &alphas, None).unwrap(),
+            )
+        })
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    context_ridge,
     fit_and_pca,
     slider_and_sampling,
     many_demonstrations,

@@ -215,6 +215,25 @@ fn editor_frames(c: &mut Criterion) {
         reach,
         slider_mover(),
     );
+
+    // the reaches conditioned on their target (contexts.csv, issue 26): a context slider
+    // moved to and fro, the movement conditioned again each frame (band, 10 samples, arm)
+    let reach = app("panda_reach_target", (200, 8, 40), 8, 10);
+    if let Some(mean) = reach.editor().context_model().map(|c| c.mean[0]) {
+        let mut v = 0.05;
+        bench_frames(
+            c,
+            "editor/context slider move + frame: 200 demonstrations, 8 plots, 10 samples",
+            reach,
+            move |app: &mut PrimosApp| {
+                v = -v;
+                app.apply(Action::SetContext {
+                    column: 0,
+                    value: mean + v,
+                });
+            },
+        );
+    }
 }
 
 /// Frames of the Demonstrations tab, each computing one held-out error; when all are known the

@@ -141,6 +141,17 @@ pub enum Action {
     },
     /// A skeleton's root translation scale (SPEC §12).
     SetRootScale(f64),
+    /// The context of kept column `column` (SPEC §13): the movement conditioned on it.
+    SetContext {
+        column: usize,
+        value: f64,
+    },
+    /// Every context column back at its mean.
+    ResetContext,
+    /// Condition on the context, or not.
+    SetContextActive(bool),
+    /// The context ridge ρ (`None`: the model's leave-one-out choice).
+    SetContextRidge(Option<f64>),
     AutoMapping,
     /// Frame the robot in the 3D view.
     FrameCamera,

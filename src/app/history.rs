@@ -20,6 +20,8 @@ pub enum Gesture {
     TaskTarget(usize),
     Duration,
     RootScale,
+    /// A context slider (its kept column).
+    Context(usize),
     /// A change that is a step of its own (a click, a refit).
     Single,
 }
@@ -35,6 +37,7 @@ impl Gesture {
             Action::SetTaskTarget { index, .. } => Self::TaskTarget(*index),
             Action::SetDuration(_) => Self::Duration,
             Action::SetRootScale(_) => Self::RootScale,
+            Action::SetContext { column, .. } => Self::Context(*column),
             Action::ApplySettings(_)
             | Action::SetUsed { .. }
             | Action::ResetSliders
@@ -49,7 +52,10 @@ impl Gesture {
             | Action::SetMapping { .. }
             | Action::SetUnit { .. }
             | Action::AutoMapping
-            | Action::SlidersToDemo(_) => Self::Single,
+            | Action::SlidersToDemo(_)
+            | Action::ResetContext
+            | Action::SetContextActive(_)
+            | Action::SetContextRidge(_) => Self::Single,
             // not edits: files, views, playback, exports, jobs and the history itself
             Action::OpenFiles(_)
             | Action::OpenFetched(_)
@@ -231,6 +237,8 @@ mod tests {
             mapping: Vec::new(),
             units: Vec::new(),
             root_scale: 1.0,
+            context: None,
+            context_ridge: None,
         }
     }
 

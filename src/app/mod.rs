@@ -36,6 +36,7 @@ use logic::Clocks;
 use panels::alpha::AlphaPanel;
 use panels::analysis::AnalysisPanel;
 use panels::arm::ArmPanel;
+use panels::context::ContextPanel;
 use panels::data::DataPanel;
 use panels::demos::DemosPanel;
 use panels::export::ExportPanel;
@@ -58,6 +59,7 @@ pub struct State {
     pub settings: FitSettings,
     pub plot: PlotOptions,
     pub alpha: AlphaPanel,
+    pub context: ContextPanel,
     pub playback: PlaybackPanel,
     pub export: ExportPanel,
     pub robot: RobotPanel,
@@ -267,6 +269,10 @@ impl PrimosApp {
                         .alpha
                         .ui(ui, editor, clocks.sweeping(), &mut state.plot, a);
                     ui.separator();
+                    if editor.has_contexts() {
+                        state.context.ui(ui, editor, a);
+                        ui.separator();
+                    }
                     state.vias.ui(ui, editor, a);
                     ui.separator();
                     state.export.ui(ui, editor, a);

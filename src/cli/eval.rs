@@ -11,6 +11,13 @@ use crate::math::evaluation::{EvalRequest, Evaluation, PerDemoReport, evaluate, 
 pub struct EvalArgs {
     #[command(flatten)]
     data: DataArgs,
+    /// Also how well the task's context predicts a new demonstration (SPEC §13): per n_c, fold
+    /// i refits everything on the others and predicts demonstration i from its context alone,
+    /// beside the same folds' mean movement ("context_loo").
+    #[arg(long)]
+    context_loo: bool,
+    #[command(flatten)]
+    contexts: super::context::ContextArgs,
     /// Numbers of principal movements n_c to evaluate (comma-separated).
     /// Default: 1,2,3,5,8,10, without those above n·d.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
@@ -70,6 +77,8 @@ struct EvalDoc<'a> {
     evaluation: &'a Evaluation,
     #[serde(flatten)]
     per_demo: Option<PerDemoReport>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    context_loo: Option<Vec<crate::math::evaluate::context_loo::ContextLooRow>>,
 }
 
 pub fn run(a: &EvalArgs) -> Result<(), CliError> {
@@ -90,9 +99,53 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         true => Some(per_demo_report(&dataset, &params, a.per_demo_components)?),
         false => None,
     };
+    let context_loo = match a.context_loo {
+        true => Some(context_loo(
+            a,
+            &dataset,
+            &params,
+            &report
+                .primos
+                .iter()
+                .map(|r| r.components)
+                .collect::<Vec<_>>(),
+        )?),
+        false => None,
+    };
     let doc = EvalDoc {
         evaluation: &report,
         per_demo,
+        context_loo,
     };
     super::print_stdout(&crate::io::to_json("evaluation", &doc, true)?)
+}
+
+/// `--context-loo` over the n_c's of the evaluation.
+fn context_loo(
+    a: &EvalArgs,
+    dataset: &crate::math::Dataset,
+    params: &crate::math::FitParams,
+    components: &[usize],
+) -> Result<Vec<crate::math::evaluate::context_loo::ContextLooRow>, CliError> {
+    use crate::math::evaluate::context_loo::{ContextTable, context_loo};
+    let Some(c) = a
+        .contexts
+        .for_dataset(&a.data.data, dataset, Some("--context-loo"))?
+    else {
+        return Err(CliError::Usage(
+            "--context-loo needs the demonstrations' contexts".into(),
+        ));
+    };
+    let promp = crate::math::ProMp::fit(dataset, params)?;
+    let table = ContextTable {
+        names: &c.names,
+        values: &c.values,
+    };
+    Ok(context_loo(
+        dataset,
+        &promp,
+        table,
+        components,
+        a.contexts.ridge(),
+    )?)
 }

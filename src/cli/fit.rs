@@ -16,6 +16,8 @@ pub const DEFAULT_FIT_COMPONENTS: usize = 5;
 pub struct FitArgs {
     #[command(flatten)]
     data: DataArgs,
+    #[command(flatten)]
+    contexts: super::context::ContextArgs,
     /// Number of principal movements n_c to keep.
     #[arg(long, value_name = "K", default_value_t = DEFAULT_FIT_COMPONENTS)]
     components: usize,
@@ -31,8 +33,40 @@ pub fn run(a: &FitArgs) -> Result<(), CliError> {
     let params = a.data.params()?;
     a.data.refuse_overwriting(&a.output)?;
     let dataset = a.data.load()?;
-    let model = ProPrimos::fit(&dataset, &params, a.components)?.with_noise(a.noise)?;
+    let contexts = a.contexts.for_dataset(&a.data.data, &dataset, None)?;
+    let model = match &contexts {
+        None => ProPrimos::fit(&dataset, &params, a.components)?,
+        Some(c) => ProPrimos::fit_with_contexts(
+            &dataset,
+            &params,
+            a.components,
+            &c.names,
+            &c.values,
+            a.contexts.ridge(),
+        )?,
+    }
+    .with_noise(a.noise)?;
     write_text(&a.output, &model_to_json(&model)?)?;
+    if let (Some(c), Some(cm)) = (&contexts, model.context()) {
+        let dropped = match cm.dropped.is_empty() {
+            true => String::new(),
+            false => format!(
+                "; dropped as constant: {}",
+                crate::io::error::name_list(cm.dropped.iter().map(String::as_str))
+            ),
+        };
+        eprintln!(
+            "primos: contexts from {}: {}{dropped}; ρ = {} ({})",
+            c.file.display(),
+            crate::io::error::name_list(cm.kept.iter().map(String::as_str)),
+            cm.ridge,
+            if cm.loo.is_empty() {
+                "given"
+            } else {
+                "chosen by leave-one-out"
+            }
+        );
+    }
     eprintln!(
         "primos: {} demonstrations, {} DoFs, {} components explain {:.2}% of the weight variance → {}",
         dataset.len(),

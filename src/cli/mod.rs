@@ -2,6 +2,7 @@
 //! Every error is printed once, in plain words, on stderr, with exit code 2.
 
 mod args;
+mod context;
 mod convert;
 #[cfg(feature = "editor")]
 mod editor;

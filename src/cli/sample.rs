@@ -94,6 +94,20 @@ pub struct SampleArgs {
     /// Where to write the trajectories (JSON, format primos.trajectories).
     #[arg(short, long, value_name = "TRAJ.json")]
     output: PathBuf,
+    /// Condition on the task's context first (SPEC §13): "c0=V,c1=V,…", a value for every
+    /// context column the model kept. Writes the conditioned mean first (`mean`, with its
+    /// per-step standard deviations), then --count samples; --via and --via-ee apply after it.
+    #[arg(long, value_name = "SPEC", conflicts_with_all = ["alpha", "coactivate", "context_from"], allow_hyphen_values = true)]
+    context: Option<String>,
+    /// Condition on a row of a contexts file instead (with --row).
+    #[arg(long, value_name = "FILE.csv", requires = "row", conflicts_with_all = ["alpha", "coactivate"])]
+    context_from: Option<PathBuf>,
+    /// The demonstration name of the --context-from row.
+    #[arg(long, value_name = "NAME", requires = "context_from")]
+    row: Option<String>,
+    /// The context ridge ρ, over the model's.
+    #[arg(long, value_name = "RHO", value_parser = super::context::parse_ridge)]
+    context_ridge: Option<f64>,
     /// Co-activate with a second model of the same DoFs (SPEC §5): per step the product of the
     /// two step Gaussians raised to their activations; writes trajectory `coactivation` with its
     /// per-step standard deviations ("std").
@@ -226,6 +240,37 @@ fn coactivation(
     })
 }
 
+/// The model with its α distribution conditioned on `--context` / `--context-from` (SPEC §13),
+/// and whether it was (then the mean and its band are written first).
+fn conditioned_on_context(
+    a: &SampleArgs,
+    model: crate::math::ProPrimos,
+) -> Result<(crate::math::ProPrimos, bool), CliError> {
+    if a.context.is_none() && a.context_from.is_none() {
+        if a.context_ridge.is_some() {
+            return Err(CliError::Usage(
+                "--context-ridge applies to --context or --context-from: give one".into(),
+            ));
+        }
+        return Ok((model, false));
+    }
+    let Some(cm) = model.context() else {
+        return Err(crate::math::MathError::NoContextModel.into());
+    };
+    let values = match (&a.context, &a.context_from, &a.row) {
+        (Some(spec), _, _) => super::context::parse_context(spec, cm)?,
+        (None, Some(file), Some(row)) => super::context::context_from(file, row, cm)?,
+        _ => {
+            return Err(CliError::Usage(
+                "--context-from FILE needs --row NAME: the demonstration whose context to use"
+                    .into(),
+            ));
+        }
+    };
+    let dist = model.context_distribution(&values, a.context_ridge)?;
+    Ok((model.with_alpha(dist)?, true))
+}
+
 pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     crate::io::files::refuse_output_over(&a.output, std::slice::from_ref(&a.model))?;
     let model = load_model(&a.model)?;
@@ -242,6 +287,7 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
         );
         return Ok(());
     }
+    let (model, band) = conditioned_on_context(a, model)?;
     let vias = a
         .via
         .iter()
@@ -254,6 +300,7 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
         alpha: a.alpha.clone(),
         count: a.count,
         seed: a.seed,
+        band,
     };
     let out = match &a.urdf {
         None => sample_trajectories(&model, &request)?,

@@ -366,6 +366,42 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
     }
 }
 
+/// The `contexts.csv` of the demonstrations `paths` (SPEC §13): one given in the list, else one
+/// in a folder given, else one beside the first file given; `None` when there is none.
+pub fn contexts_beside(paths: &[PathBuf]) -> Option<PathBuf> {
+    let named = |dir: &Path| {
+        std::fs::read_dir(dir)
+            .ok()?
+            .filter_map(|e| e.ok())
+            .find_map(|e| {
+                let p = e.path();
+                (is_contexts_file(&p.display().to_string()) && p.is_file()).then_some(p)
+            })
+    };
+    if let Some(p) = paths
+        .iter()
+        .find(|p| is_contexts_file(&p.display().to_string()))
+    {
+        return Some(p.clone());
+    }
+    if let Some(found) = paths.iter().filter(|p| p.is_dir()).find_map(|d| named(d)) {
+        return Some(found);
+    }
+    let first = paths.iter().find(|p| p.is_file())?;
+    named(
+        first
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new(".")),
+    )
+}
+
+/// Reads and parses a contexts file.
+pub fn read_contexts(path: &Path) -> Result<crate::io::contexts::Contexts> {
+    let src = read_source(path)?;
+    crate::io::contexts::parse_contexts(&src.file, &src.bytes)
+}
+
 /// Loads a dataset from files and folders, restricted to `columns` when given.
 pub fn load_dataset(paths: &[PathBuf], columns: Option<&[String]>) -> Result<Dataset> {
     load_dataset_with(paths, columns, &ReadOptions::default())

@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use super::error::{Problem, Result};
 use super::schema::{Node, document, text};
+use crate::math::fit::context::ContextModel;
 use crate::math::params::FitParams;
 use crate::math::pro_primos::{ModelParts, ProPrimos};
 
@@ -35,6 +36,84 @@ struct ModelDoc<'a> {
     components: Vec<&'a [f64]>,
     mu_alpha: &'a [f64],
     sigma_alpha: Vec<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    context: Option<ContextDoc<'a>>,
+}
+
+/// The `"context"` member (SPEC §13): the columns kept and dropped, their standardisation,
+/// Σ_αc (a row per component), Σ_cc, ρ, and (ρ, leave-one-out error) over the grid when ρ was
+/// chosen.
+#[derive(Serialize)]
+struct ContextDoc<'a> {
+    columns: &'a [String],
+    dropped: &'a [String],
+    mean: &'a [f64],
+    std: &'a [f64],
+    sigma_ac: Vec<Vec<f64>>,
+    sigma_cc: Vec<Vec<f64>>,
+    ridge: f64,
+    ridge_loo: Vec<[f64; 2]>,
+}
+
+impl<'a> From<&'a ContextModel> for ContextDoc<'a> {
+    fn from(c: &'a ContextModel) -> Self {
+        Self {
+            columns: &c.kept,
+            dropped: &c.dropped,
+            mean: c.mean.as_slice(),
+            std: c.std.as_slice(),
+            sigma_ac: super::rows(&c.sigma_ac),
+            sigma_cc: super::rows(&c.sigma_cc),
+            ridge: c.ridge,
+            ridge_loo: c.loo.iter().map(|&(r, e)| [r, e]).collect(),
+        }
+    }
+}
+
+/// A matrix of `rows` × `cols` numbers from an array of arrays.
+fn matrix(node: Node<'_>, field: &str, rows: usize, cols: usize) -> Result<DMatrix<f64>> {
+    let mut m = DMatrix::zeros(rows, cols);
+    for (r, row) in node.array_of_len(field, rows)?.iter().enumerate() {
+        for (c, v) in row.numbers_of_len(field, cols)?.into_iter().enumerate() {
+            m[(r, c)] = v;
+        }
+    }
+    Ok(m)
+}
+
+/// The context model of a `"context"` member, for a model of `nc` components.
+fn context_from_node(node: Node<'_>, nc: usize) -> Result<ContextModel> {
+    let kept = node.field("columns")?.strings("context.columns")?;
+    let p = kept.len();
+    let dropped = match node.optional("dropped") {
+        Some(d) => d.strings("context.dropped")?,
+        None => Vec::new(),
+    };
+    let loo = match node.optional("ridge_loo") {
+        Some(l) => l
+            .array("context.ridge_loo")?
+            .iter()
+            .map(|pair| {
+                pair.numbers_of_len("context.ridge_loo[i]", 2)
+                    .map(|v| (v[0], v[1]))
+            })
+            .collect::<Result<Vec<_>>>()?,
+        None => Vec::new(),
+    };
+    let model = ContextModel {
+        mean: DVector::from_vec(node.field("mean")?.numbers_of_len("context.mean", p)?),
+        std: DVector::from_vec(node.field("std")?.numbers_of_len("context.std", p)?),
+        sigma_ac: matrix(node.field("sigma_ac")?, "context.sigma_ac", nc, p)?,
+        sigma_cc: matrix(node.field("sigma_cc")?, "context.sigma_cc", p, p)?,
+        ridge: node.field("ridge")?.number("context.ridge")?,
+        kept,
+        dropped,
+        loo,
+    };
+    model
+        .check_shape(nc)
+        .map_err(|e| node.error(Problem::Invalid(e)))?;
+    Ok(model)
 }
 
 /// Serializes a model (pretty-printed, DoF-major weight vectors).
@@ -62,6 +141,7 @@ pub fn model_to_json(model: &ProPrimos) -> Result<String> {
             .collect(),
         mu_alpha: model.alpha_distribution().mean.as_slice(),
         sigma_alpha: super::rows(&model.alpha_distribution().cov),
+        context: model.context().map(ContextDoc::from),
     };
     super::to_json("model", &doc, true)
 }
@@ -163,6 +243,10 @@ pub(super) fn model_from_node(root: Node<'_>) -> Result<ProPrimos> {
             .map_or(Ok(0.0), |n| n.number("noise_var"))?,
         duration: root.field("duration")?.number("duration")?,
         demos: root.optional("demos").map_or(Ok(0), |n| n.count("demos"))?,
+        context: root
+            .optional("context")
+            .map(|c| context_from_node(c, nc))
+            .transpose()?,
         components,
         dofs,
     };
@@ -189,6 +273,47 @@ mod tests {
                 .collect()
         };
         assert_eq!(bits(&back), bits(&m));
+    }
+
+    #[test]
+    fn a_context_model_round_trips_bit_exactly_and_is_checked() {
+        let ds = wave_dataset(9, 2, 25).unwrap();
+        let names = vec!["a".to_string(), "b".to_string(), "flat".to_string()];
+        let c = DMatrix::from_fn(9, 3, |i, j| match j {
+            0 => (i as f64 * 0.7).sin() / 3.0,
+            1 => 1.0 + i as f64 * 0.1,
+            _ => 2.0,
+        });
+        let params = FitParams::new(5, None, 1e-6).unwrap();
+        let m = ProPrimos::fit_with_contexts(&ds, &params, 2, &names, &c, None).unwrap();
+        let text = model_to_json(&m).unwrap();
+        let back = parse_model("m.json", text.as_bytes()).unwrap();
+        assert_eq!(back, m);
+        let (a, b) = (m.context().unwrap(), back.context().unwrap());
+        let bits = |x: &ContextModel| -> Vec<u64> {
+            x.sigma_ac
+                .iter()
+                .chain(x.sigma_cc.iter())
+                .chain(x.loo.iter().map(|l| &l.1))
+                .map(|v| v.to_bits())
+                .collect()
+        };
+        assert_eq!(bits(a), bits(b));
+        assert_eq!(b.dropped, ["flat"]);
+        let e = parse_model(
+            "m.json",
+            text.replace("\"std\": [", "\"std\": [-1.0, ").as_bytes(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("has 3 value(s) but 2 are expected"), "{e}");
+        let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let mut d = doc.clone();
+        d["context"]["std"][0] = 0.0.into();
+        let e = parse_model("m.json", d.to_string().as_bytes())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("the std of column 'a' is 0"), "{e}");
     }
 
     #[test]

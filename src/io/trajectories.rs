@@ -178,6 +178,9 @@ pub struct SampleRequest {
     pub alpha: Option<Vec<f64>>,
     pub count: Option<usize>,
     pub seed: u64,
+    /// The mean first, with its per-step standard deviations (`std`, the ±σ band), then any
+    /// samples (`sample --context`).
+    pub band: bool,
 }
 
 /// The trajectories of a [`SampleRequest`]; natively and in a browser the same seed gives the
@@ -193,7 +196,9 @@ pub fn sample_trajectories(
     };
     let grid = request.grid(model)?;
     let alphas = request.alphas(model, &dist);
-    named_trajectories(model, &grid, alphas)
+    let mut out = named_trajectories(model, &grid, alphas)?;
+    request.add_band(&mut out, model, &dist, &grid)?;
+    Ok(out)
 }
 
 impl SampleRequest {
@@ -227,14 +232,38 @@ impl SampleRequest {
         use crate::math::rng::Rng;
         match (&self.alpha, self.count) {
             (Some(alpha), _) => vec![("alpha".into(), DVector::from_vec(alpha.clone()))],
-            (None, Some(n)) => model
-                .sample(dist, &mut Rng::new(self.seed), n)
-                .into_iter()
-                .enumerate()
-                .map(|(i, al)| (sample_name(i), al))
-                .collect(),
+            (None, Some(n)) => {
+                let mean = self.band.then(|| ("mean".to_string(), dist.mean.clone()));
+                let samples = model.sample(dist, &mut Rng::new(self.seed), n);
+                mean.into_iter()
+                    .chain(
+                        samples
+                            .into_iter()
+                            .enumerate()
+                            .map(|(i, al)| (sample_name(i), al)),
+                    )
+                    .collect()
+            }
             (None, None) => vec![("mean".into(), dist.mean.clone())],
         }
+    }
+
+    /// With `band`, the per-step standard deviations of `dist` on the trajectory `mean`.
+    pub fn add_band(
+        &self,
+        out: &mut Trajectories,
+        model: &crate::math::ProPrimos,
+        dist: &crate::math::Gaussian,
+        grid: &crate::math::trajectory::TimeGrid,
+    ) -> std::result::Result<(), crate::math::MathError> {
+        if !self.band {
+            return Ok(());
+        }
+        let (_, std) = model.band(dist, &model.synthesizer(grid.phases()))?;
+        if let Some(mean) = out.trajectories.iter_mut().find(|t| t.name == "mean") {
+            mean.std = Some(std);
+        }
+        Ok(())
     }
 }
 

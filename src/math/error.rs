@@ -28,6 +28,17 @@ pub enum MathError {
          give --context-ridge"
     )]
     TooFewForContexts(usize),
+    #[error(
+        "this model was fitted without contexts: fit it again from data with a contexts.csv \
+         (or --contexts FILE) to condition on a context"
+    )]
+    NoContextModel,
+    #[error("the context model does not fit the model: {0}")]
+    ContextShape(String),
+    #[error(
+        "every context column is the same for all demonstrations ({0}): there is nothing to learn from them"
+    )]
+    ConstantContexts(String),
     #[error("the dataset has no demonstrations")]
     NoDemonstrations,
     #[error("no demonstration is named '{name}'; the demonstrations are: {available}")]

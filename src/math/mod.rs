@@ -17,9 +17,9 @@ pub mod numeric;
 
 pub use self::data::{dataset, params, synthetic};
 pub use self::evaluate::{
-    analysis, bands, bound, envelope, evaluation, inspect, loo, nrmse, per_dof,
+    analysis, bands, bound, context_loo, envelope, evaluation, inspect, loo, nrmse, per_dof,
 };
-pub use self::fit::{basis, cpca, primos, pro_primos, promp, ridge};
+pub use self::fit::{basis, context, cpca, primos, pro_primos, promp, ridge};
 pub use self::generate::{coactivation, conditioning, gaussian, limits, trajectory};
 pub(crate) use self::numeric::parallel;
 pub use self::numeric::{downdate, linalg, rng, sizes};

@@ -196,7 +196,11 @@ pub fn sample_on_robot(
                 grid.t(),
                 |x| synth.trajectory(&model.weights(x)?),
             )?;
-            let (alphas, sampling) = accepted_draws(draws, count, model, &doubts, &mut warnings)?;
+            let (mut alphas, sampling) =
+                accepted_draws(draws, count, model, &doubts, &mut warnings)?;
+            if request.band {
+                alphas.insert(0, ("mean".to_string(), dist.mean.clone()));
+            }
             (named_trajectories(model, &grid, alphas)?, Some(sampling))
         }
         _ => (
@@ -204,6 +208,7 @@ pub fn sample_on_robot(
             None,
         ),
     };
+    request.add_band(&mut out, model, &dist, &grid)?;
     for tr in &mut out.trajectories {
         let report = check(&bounds, grid.t(), &tr.q);
         // an excess past any number would be written as null: refused in words instead

@@ -782,7 +782,7 @@ fn a_listed_contexts_file_is_skipped_and_lists_of_names_may_have_spaces() {
     write_demos(dir.path(), 4);
     std::fs::write(
         dir.path().join("contexts.csv"),
-        "demo,target\ndemo_000,1\ndemo_001,2\n",
+        "demo,target\ndemo_000,1\ndemo_001,2\ndemo_002,4\ndemo_003,3\n",
     )
     .unwrap();
     // what a shell's `*.csv` gives: the contexts file among the demonstrations

@@ -11,9 +11,13 @@ mod cli_robot;
 #[cfg(feature = "cli")]
 mod coactivation;
 mod common;
+#[cfg(feature = "cli")]
+mod contexts;
 mod degenerate;
 #[cfg(feature = "editor")]
 mod editor;
+#[cfg(feature = "editor")]
+mod editor_context;
 #[cfg(feature = "editor")]
 mod editor_robot;
 mod formats;

@@ -99,7 +99,48 @@ impl PrimosApp {
             (_, [root]) if !root.is_empty() => root.trim_end_matches('/').to_string(),
             (many, _) => format!("{} files", many.len()),
         };
-        self.install_dataset(dataset, name)
+        let contexts = sources
+            .iter()
+            .find(|s| crate::io::demos::is_contexts_file(&s.file));
+        let installed = self.install_dataset(dataset, name)?;
+        match contexts {
+            Some(c) => self.attach_contexts(c, installed),
+            None => Ok(installed),
+        }
+    }
+
+    /// The demonstrations' contexts (SPEC §13) from a contexts file: the editor conditions on
+    /// them. A bad file, or one without a row for every demonstration, is said and the data
+    /// stay, without contexts; `installed` is what installing the data said.
+    fn attach_contexts(&mut self, source: &Source, installed: Feedback) -> Outcome {
+        let table =
+            crate::io::contexts::parse_contexts(&source.file, &source.bytes).and_then(|c| {
+                let names: Vec<&str> = self
+                    .editor
+                    .dataset()
+                    .map(|d| d.demos().iter().map(|x| x.name()).collect())
+                    .unwrap_or_default();
+                c.for_demos(&names, None)
+            });
+        let said = match table {
+            Ok((names, values)) => {
+                let table = crate::app::editor::ContextTable {
+                    file: source.file.clone(),
+                    names,
+                    values,
+                };
+                self.editor
+                    .set_context_table(Some(table))
+                    .map_err(AppError::Fit)?;
+                self.editor.context_note().map(str::to_string)
+            }
+            Err(e) => Some(format!("the contexts are not used: {e}")),
+        };
+        Ok(match (said, installed) {
+            (Some(note), Feedback::Notice(before)) => Feedback::Notice(format!("{before}\n{note}")),
+            (Some(note), _) => Feedback::Notice(note),
+            (None, installed) => installed,
+        })
     }
 
     /// Replaces the demonstrations by `dataset`, named `name` (the session stays when its fit
@@ -206,7 +247,11 @@ impl PrimosApp {
                 [one] => one.display().to_string(),
                 many => format!("{} folders", many.len()),
             };
-            let installed = self.install_dataset(dataset, name)?;
+            let mut installed = self.install_dataset(dataset, name)?;
+            if let Some(file) = crate::io::files::contexts_beside(paths) {
+                let source = crate::io::files::read_source(&file)?;
+                installed = self.attach_contexts(&source, installed)?;
+            }
             // an ASF picked with its motions is their robot too
             let asf =
                 |p: &&std::path::PathBuf| crate::io::amc::is_asf_file(&p.display().to_string());
@@ -215,7 +260,13 @@ impl PrimosApp {
             }
             return Ok(installed);
         }
-        let expanded = crate::io::files::expand_paths(paths)?;
+        let mut expanded = crate::io::files::expand_paths(paths)?;
+        // the contexts beside the files come with them (SPEC §13)
+        if !expanded.is_empty()
+            && let Some(file) = crate::io::files::contexts_beside(paths)
+        {
+            expanded.push(file);
+        }
         let files = expanded
             .into_iter()
             .map(|path| {

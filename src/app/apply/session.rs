@@ -25,6 +25,9 @@ struct Head {
     camera: Option<OrbitCamera>,
     #[serde(default)]
     phase: f64,
+    /// The demonstrations' contexts as a `contexts.csv` text (SPEC §13), or null.
+    #[serde(default)]
+    contexts: Option<String>,
 }
 
 /// A member's value, pretty-printed.
@@ -65,7 +68,7 @@ impl PrimosApp {
             let _ = dir;
             self.robot_source.clone()
         };
-        let members = [
+        let mut members = vec![
             ("format", pretty(&SESSION_FORMAT)?),
             ("version", pretty(&SESSION_VERSION)?),
             ("name", pretty(&self.editor.dataset_name())?),
@@ -76,6 +79,10 @@ impl PrimosApp {
             ("demonstrations", demonstrations.trim_end().to_string()),
             ("model", model.trim_end().to_string()),
         ];
+        // the demonstrations' contexts (SPEC §13), when they have some
+        if let Some(csv) = self.editor.contexts_csv() {
+            members.insert(7, ("contexts", pretty(&csv)?));
+        }
         let body: Vec<String> = members
             .iter()
             .map(|(key, value)| format!("  \"{key}\": {}", value.replace('\n', "\n  ")))
@@ -121,6 +128,22 @@ impl PrimosApp {
                 });
             }
         };
+        if let Some(text) = &head.contexts {
+            let contexts = crate::io::contexts::parse_contexts(file, text.as_bytes())?;
+            let names: Vec<&str> = editor
+                .dataset()
+                .map(|d| d.demos().iter().map(|x| x.name()).collect())
+                .unwrap_or_default();
+            let (names, values) = contexts.for_demos(&names, None)?;
+            let table = crate::app::editor::ContextTable {
+                file: file.to_string(),
+                names,
+                values,
+            };
+            editor
+                .set_context_table(Some(table))
+                .map_err(AppError::Fit)?;
+        }
         editor.restore(state)?;
         editor.set_phase(head.phase);
         self.install_editor(editor);

@@ -96,6 +96,8 @@ impl Editor {
         next.task.vias = self.task.vias.clone();
         next.samples.drawn = self.samples.drawn;
         next.samples.within_limits = self.samples.within_limits;
+        next.context = self.context.clone();
+        next.fit_context_model()?;
         next.refresh_limits();
         next.update_distribution()?;
         if let Some((c, _)) = self.principal {

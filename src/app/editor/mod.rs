@@ -4,6 +4,7 @@
 //! trajectory, the band, the samples, the end-effector paths), so they never disagree. Testable
 //! without a UI (`tests.rs`).
 
+mod context;
 mod demos;
 mod edit;
 mod export;
@@ -36,6 +37,7 @@ use task::TaskState;
 pub use state::{EditState, EndEffectorVia, JointVia};
 pub use task::{SAME_PHASE, TaskOutcome};
 
+pub use context::ContextTable;
 pub use export::MAX_EXPORT_VALUES;
 
 /// Fit settings (persisted between runs).
@@ -155,6 +157,8 @@ pub struct Editor {
     selected: Option<(usize, DMatrix<f64>)>,
     /// The demonstration whose recorded joints the arm plays instead of the sliders' trajectory.
     replay: Option<usize>,
+    /// The demonstrations' contexts and the context the movement is conditioned on.
+    context: context::ContextState,
 }
 
 impl Editor {
@@ -247,6 +251,7 @@ impl Editor {
         };
         let mut editor = Self::assemble(model, explained, None, name, robot)?;
         editor.settings = settings;
+        editor.start_model_context()?;
         Ok(editor)
     }
 
@@ -302,6 +307,7 @@ impl Editor {
             inspection_error: None,
             selected: None,
             replay: None,
+            context: context::ContextState::default(),
         };
         editor.limits.bounds = crate::robot::limits::dof_bounds(&editor.robot, &editor.mapping);
         editor.update_distribution()?;

@@ -49,6 +49,13 @@ pub struct EditState {
     /// A skeleton's root translation scale (SPEC §12; a session without it: 1).
     #[serde(default = "unit_scale")]
     pub root_scale: f64,
+    /// The context the movement is conditioned on (the kept columns' values), or `None` when it
+    /// is not (SPEC §13; a session without it: not conditioned).
+    #[serde(default)]
+    pub context: Option<Vec<f64>>,
+    /// The context ridge ρ set over the model's leave-one-out choice.
+    #[serde(default)]
+    pub context_ridge: Option<f64>,
 }
 
 fn unit_scale() -> f64 {
@@ -95,6 +102,8 @@ impl Editor {
                 .collect(),
             units: self.units.iter().map(|u| u.name().to_string()).collect(),
             root_scale: self.root_scale,
+            context: self.context_active().then(|| self.context.values.clone()),
+            context_ridge: self.context.ridge,
         }
     }
 
@@ -119,8 +128,11 @@ impl Editor {
             || state.units != now.units
             || state.root_scale != now.root_scale
             || state.vias != now.vias
-            || state.task_vias != now.task_vias;
+            || state.task_vias != now.task_vias
+            || state.context != now.context
+            || state.context_ridge != now.context_ridge;
         if condition {
+            self.restore_context(state);
             self.mapping = state
                 .mapping
                 .iter()
@@ -184,5 +196,21 @@ impl Editor {
             }
         }
         self.update_trajectory()
+    }
+}
+
+impl Editor {
+    /// The context of `state`: on with its values when they fit the kept columns, else off; its
+    /// ridge when it is one.
+    fn restore_context(&mut self, state: &EditState) {
+        let kept = self.model.context().map_or(0, |c| c.kept.len());
+        match &state.context {
+            Some(values) if values.len() == kept && values.iter().all(|v| v.is_finite()) => {
+                self.context.values = values.clone();
+                self.context.active = true;
+            }
+            _ => self.context.active = false,
+        }
+        self.context.ridge = state.context_ridge.filter(|r| r.is_finite() && *r > 0.0);
     }
 }

@@ -36,7 +36,7 @@ pub(super) struct TaskState {
 impl Editor {
     /// The prior conditioned on the joint via-points, then the task-space ones.
     pub(super) fn condition_all(&self) -> Result<(Gaussian, Vec<TaskOutcome>), TaskError> {
-        let prior = self.model.alpha_distribution();
+        let prior = &self.prior()?;
         if self.task.vias.is_empty() {
             let dist = if self.vias.is_empty() {
                 prior.clone()
@@ -204,7 +204,7 @@ impl Editor {
             Err(other) => {
                 self.task.outcomes.clear();
                 self.task.note = Some(format!("task-space via-points not applied: {other}"));
-                let prior = self.model.alpha_distribution();
+                let prior = &self.prior()?;
                 if self.vias.is_empty() {
                     Ok(prior.clone())
                 } else {

@@ -81,6 +81,7 @@ const SELFTEST_REQUEST: crate::io::SampleRequest = crate::io::SampleRequest {
     alpha: None,
     count: Some(5),
     seed: 7,
+    band: false,
 };
 
 /// The task-space self-test: `primos sample MODEL --urdf assets/panda_primitive.urdf

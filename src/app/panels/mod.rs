@@ -5,6 +5,7 @@
 pub mod alpha;
 pub mod analysis;
 pub mod arm;
+pub mod context;
 pub mod data;
 pub mod demos;
 pub mod export;

@@ -4,6 +4,7 @@
 pub mod analysis;
 pub mod bands;
 pub mod bound;
+pub mod context_loo;
 pub mod envelope;
 pub mod evaluation;
 pub mod inspect;

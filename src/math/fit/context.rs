@@ -119,6 +119,9 @@ impl ContextModel {
             .filter(|j| !keep.contains(j))
             .map(|j| names[j].clone())
             .collect();
+        if keep.is_empty() {
+            return Err(MathError::ConstantContexts(names.join(", ")));
+        }
         let c = contexts.select_columns(&keep);
         let nc = alphas.first().map_or(0, |a| a.len());
         let a = DMatrix::from_fn(m, nc, |i, j| alphas[i][j]);
@@ -127,10 +130,8 @@ impl ContextModel {
         let (ridge, loo) = match ridge {
             Some(r) => (r, Vec::new()),
             None => {
-                let loo = RIDGE_GRID
-                    .iter()
-                    .map(|&r| Ok((r, leave_one_out(&a, &c, r)?)))
-                    .collect::<Result<Vec<_>>>()?;
+                let errors = leave_one_out(&a, &c, &RIDGE_GRID)?;
+                let loo: Vec<(f64, f64)> = RIDGE_GRID.iter().copied().zip(errors).collect();
                 // the least error, the smallest ρ on ties
                 let best = loo
                     .iter()
@@ -148,6 +149,69 @@ impl ContextModel {
             ridge,
             loo,
         })
+    }
+
+    /// Checks stored parts against a model of `nc` components: the shapes, stds > 0, ρ > 0.
+    pub fn check_shape(&self, nc: usize) -> Result<()> {
+        let p = self.kept.len();
+        let bad = |what: String| Err(MathError::ContextShape(what));
+        if p == 0 {
+            return bad("no context column is kept".into());
+        }
+        if self.mean.len() != p || self.std.len() != p {
+            return bad(format!(
+                "{p} columns but {} means and {} stds",
+                self.mean.len(),
+                self.std.len()
+            ));
+        }
+        if self.sigma_ac.shape() != (nc, p) {
+            return bad(format!(
+                "sigma_ac is {}×{}, not components × columns ({nc}×{p})",
+                self.sigma_ac.nrows(),
+                self.sigma_ac.ncols()
+            ));
+        }
+        if self.sigma_cc.shape() != (p, p) {
+            return bad(format!("sigma_cc is not {p}×{p}"));
+        }
+        if let Some(j) = (0..p).find(|&j| !(self.std[j].is_finite() && self.std[j] > 0.0)) {
+            return bad(format!(
+                "the std of column '{}' is {}, not > 0",
+                self.kept[j], self.std[j]
+            ));
+        }
+        if !(self.ridge.is_finite() && self.ridge > 0.0) {
+            return Err(MathError::BadContextRidge(self.ridge));
+        }
+        let all = self
+            .mean
+            .iter()
+            .chain(self.sigma_ac.iter())
+            .chain(self.sigma_cc.iter());
+        if all.into_iter().any(|v| !v.is_finite()) {
+            return bad("a mean or covariance entry is not a finite number".into());
+        }
+        Ok(())
+    }
+
+    /// The kept columns' values of a row whose columns are `names` (columns the model dropped,
+    /// or does not know, are passed over); `None` names the first kept column missing.
+    pub fn values_for<'a>(
+        &'a self,
+        names: &[String],
+        row: &[f64],
+    ) -> std::result::Result<Vec<f64>, &'a str> {
+        self.kept
+            .iter()
+            .map(|k| {
+                names
+                    .iter()
+                    .position(|n| n == k)
+                    .map(|j| row[j])
+                    .ok_or(k.as_str())
+            })
+            .collect()
     }
 
     /// c̃ of a context given for the kept columns.
@@ -184,25 +248,143 @@ impl ContextModel {
     }
 }
 
-/// Σ_i ‖α̂_i − α_i‖² with fold i's standardisation and covariances from the others (the α_i
-/// kept: the PCA is not refitted).
-fn leave_one_out(a: &DMatrix<f64>, c: &DMatrix<f64>, ridge: f64) -> Result<f64> {
+/// Σ_i ‖α̂_i − α_i‖² for every ρ of `grid`, fold i standardised and its covariances from the
+/// others (the α_i kept: the PCA is not refitted).
+///
+/// Exact, without refitting: with the full set's mean m̄, population covariance C and cross
+/// covariance C_αc, and d = c_i − m̄, e = α_i − μ_α, a = m/(m−1), b = m/(m−1)², the others'
+/// are C' = aC − b·ddᵀ and C'_αc = aC_αc − b·edᵀ, their std D' = √diag C', and
+/// c̃_i = D'⁻¹(c_i − m') = a·D'⁻¹d. So fold i needs only its correlation matrix Σ' = D'⁻¹C'D'⁻¹,
+/// one Cholesky factor of Σ' + ρI per ρ, and α̂_i − α_i = −a·e + C'_αc D'⁻¹ (Σ' + ρI)⁻¹ c̃_i.
+/// A fold where a kept column barely varies over the others is refitted instead.
+fn leave_one_out(a: &DMatrix<f64>, c: &DMatrix<f64>, grid: &[f64]) -> Result<Vec<f64>> {
     let m = a.nrows();
     if m < 3 {
         return Err(MathError::TooFewForContexts(m));
     }
-    let mut total = 0.0;
-    for i in 0..m {
-        let others: Vec<usize> = (0..m).filter(|&k| k != i).collect();
-        let (ao, co) = (a.select_rows(&others), c.select_rows(&others));
-        let (mean, std) = moments(&co);
-        let (sigma_ac, sigma_cc) = covariances(&ao, &co, &mean, &std);
-        let mu = DVector::from_fn(a.ncols(), |j, _| ao.column(j).sum() / (m - 1) as f64);
-        let ci = standardised(&c.rows(i, 1).into_owned(), &mean, &std).transpose();
-        let predicted = mu + &sigma_ac * ridge_solve(&sigma_cc, ridge, &ci)?.column(0);
-        total += (predicted - a.row(i).transpose()).norm_squared();
+    let (p, nc) = (c.ncols(), a.ncols());
+    let mf = m as f64;
+    let (mean, _) = moments(c);
+    let mu = DVector::from_fn(nc, |j, _| a.column(j).sum() / mf);
+    let dc = DMatrix::from_fn(m, p, |i, j| c[(i, j)] - mean[j]);
+    let da = DMatrix::from_fn(m, nc, |i, j| a[(i, j)] - mu[j]);
+    let cov = dc.transpose() * &dc / mf;
+    let cross = da.transpose() * &dc / mf;
+    let (ra, rb) = (mf / (mf - 1.0), mf / ((mf - 1.0) * (mf - 1.0)));
+    let folds: Vec<usize> = (0..m).collect();
+    let per_fold = crate::math::numeric::parallel::map(&folds, |&i| {
+        let d: Vec<f64> = dc.row(i).iter().copied().collect();
+        let e: Vec<f64> = da.row(i).iter().copied().collect();
+        let var: Vec<f64> = (0..p)
+            .map(|j| ra * cov[(j, j)] - rb * d[j] * d[j])
+            .collect();
+        if (0..p).any(|j| var[j].is_nan() || var[j] <= 1e-10 * ra * cov[(j, j)]) {
+            return grid.iter().map(|&r| fold_by_refit(a, c, i, r)).collect();
+        }
+        let sd: Vec<f64> = var.iter().map(|v| v.sqrt()).collect();
+        // Σ' (column-major, full) and c̃_i
+        let corr: Vec<f64> = (0..p * p)
+            .map(|k| {
+                let (r, col) = (k % p, k / p);
+                (ra * cov[(r, col)] - rb * d[r] * d[col]) / (sd[r] * sd[col])
+            })
+            .collect();
+        let ct: Vec<f64> = (0..p).map(|j| ra * d[j] / sd[j]).collect();
+        // the rows of C'_αc D'⁻¹
+        let gain: Vec<Vec<f64>> = (0..nc)
+            .map(|r| {
+                (0..p)
+                    .map(|j| (ra * cross[(r, j)] - rb * e[r] * d[j]) / sd[j])
+                    .collect()
+            })
+            .collect();
+        let mut factor = vec![0.0; p * p];
+        grid.iter()
+            .map(|&rho| {
+                let y = shifted_solve(&corr, p, rho, &ct, &mut factor)?;
+                Ok((0..nc)
+                    .map(|r| {
+                        let pred: f64 = gain[r].iter().zip(&y).map(|(g, v)| g * v).sum();
+                        (pred - ra * e[r]).powi(2)
+                    })
+                    .sum::<f64>())
+            })
+            .collect::<Result<Vec<f64>>>()
+    });
+    let mut total = vec![0.0; grid.len()];
+    for fold in per_fold {
+        for (t, v) in total.iter_mut().zip(fold?) {
+            *t += v;
+        }
     }
     Ok(total)
+}
+
+/// (S + ρI)⁻¹ b for a symmetric positive semi-definite `s` (p×p, column-major) and ρ > 0, by a
+/// Cholesky factor written into `factor` (the lower triangle, column by column, so that each
+/// update is one contiguous run).
+fn shifted_solve(s: &[f64], p: usize, rho: f64, b: &[f64], factor: &mut [f64]) -> Result<Vec<f64>> {
+    factor.copy_from_slice(s);
+    for k in 0..p {
+        factor[k * p + k] += rho;
+    }
+    for k in 0..p {
+        let pivot = factor[k * p + k];
+        if pivot.is_nan() || pivot <= 0.0 {
+            return Err(MathError::Singular {
+                what: "the context regression (Σ_cc + ρI)",
+            });
+        }
+        let l = pivot.sqrt();
+        let (done, rest) = factor.split_at_mut((k + 1) * p);
+        let col = &mut done[k * p..];
+        col[k] = l;
+        for v in &mut col[k + 1..] {
+            *v /= l;
+        }
+        for j in k + 1..p {
+            let ljk = col[j];
+            let target = &mut rest[(j - k - 1) * p + j..(j - k) * p];
+            for (t, v) in target.iter_mut().zip(&col[j..]) {
+                *t -= ljk * v;
+            }
+        }
+    }
+    // L y = b, then Lᵀ x = y
+    let mut x = b.to_vec();
+    for k in 0..p {
+        x[k] /= factor[k * p + k];
+        let xk = x[k];
+        for (xi, l) in x[k + 1..]
+            .iter_mut()
+            .zip(&factor[k * p + k + 1..(k + 1) * p])
+        {
+            *xi -= l * xk;
+        }
+    }
+    for k in (0..p).rev() {
+        let dot: f64 = x[k + 1..]
+            .iter()
+            .zip(&factor[k * p + k + 1..(k + 1) * p])
+            .map(|(xi, l)| xi * l)
+            .sum();
+        x[k] = (x[k] - dot) / factor[k * p + k];
+    }
+    Ok(x)
+}
+
+/// ‖α̂_i − α_i‖² of fold i at ρ by fitting the others' standardisation and covariances anew
+/// (a kept column constant over them standardises to 0).
+fn fold_by_refit(a: &DMatrix<f64>, c: &DMatrix<f64>, i: usize, ridge: f64) -> Result<f64> {
+    let m = a.nrows();
+    let others: Vec<usize> = (0..m).filter(|&k| k != i).collect();
+    let (ao, co) = (a.select_rows(&others), c.select_rows(&others));
+    let (mean, std) = moments(&co);
+    let (sigma_ac, sigma_cc) = covariances(&ao, &co, &mean, &std);
+    let mu = DVector::from_fn(a.ncols(), |j, _| ao.column(j).sum() / (m - 1) as f64);
+    let ci = standardised(&c.rows(i, 1).into_owned(), &mean, &std).transpose();
+    let predicted = mu + &sigma_ac * ridge_solve(&sigma_cc, ridge, &ci)?.column(0);
+    Ok((predicted - a.row(i).transpose()).norm_squared())
 }
 
 #[cfg(test)]
@@ -352,5 +534,40 @@ mod tests {
             "the context explains α: little ridge ({})",
             model.ridge
         );
+    }
+
+    /// A column that varies only through one demonstration: in that fold it is constant over
+    /// the others (refitted, the column standardised to 0), elsewhere the closed form applies;
+    /// both against refitting the context model on the others.
+    #[test]
+    fn a_fold_whose_column_is_constant_over_the_others_matches_refitting() {
+        let (_, c, alphas) = family(10);
+        let c = DMatrix::from_fn(10, 2, |i, j| match j {
+            0 => c[(i, 0)],
+            _ => f64::from(u8::from(i == 6)),
+        });
+        let names = vec!["c0".to_string(), "spike".to_string()];
+        let a = DMatrix::from_fn(10, 2, |i, j| alphas[i][j]);
+        for &rho in &[1e-3, 1.0] {
+            let fast = leave_one_out(&a, &c, &[rho]).unwrap()[0];
+            let mut brute = 0.0;
+            for i in 0..10 {
+                let others: Vec<usize> = (0..10).filter(|&k| k != i).collect();
+                let fold_alphas: Vec<DVector<f64>> =
+                    others.iter().map(|&k| alphas[k].clone()).collect();
+                let fold =
+                    ContextModel::fit(&names, &c.select_rows(&others), &fold_alphas, Some(rho))
+                        .unwrap();
+                let row: Vec<f64> = c.row(i).iter().copied().collect();
+                let query = fold.values_for(&names, &row).unwrap();
+                let (_, _, mu, _) = by_hand(&c.select_rows(&others), &fold_alphas, &[0]);
+                let g = Gaussian::new(mu, DMatrix::identity(2, 2)).unwrap();
+                brute += (fold.predict(&g, &query, None).unwrap().mean - &alphas[i]).norm_squared();
+            }
+            assert!(
+                (fast - brute).abs() < 1e-9 * brute,
+                "ρ = {rho}: {fast} vs {brute}"
+            );
+        }
     }
 }

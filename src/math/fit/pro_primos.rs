@@ -7,6 +7,7 @@ use crate::math::data::dataset::Dataset;
 use crate::math::data::params::FitParams;
 use crate::math::error::{MathError, Result};
 use crate::math::fit::basis::RbfBasis;
+use crate::math::fit::context::ContextModel;
 use crate::math::fit::primos::{PrincipalMovements, alphas_of, weights_of};
 use crate::math::fit::promp::ProMp;
 use crate::math::generate::conditioning::{ViaPoint, observe};
@@ -29,6 +30,8 @@ pub struct ProPrimos {
     noise_var: f64,
     duration: f64,
     demos: usize,
+    /// How α depends on the task's context (SPEC §13), when the data had contexts.
+    context: Option<ContextModel>,
 }
 
 /// The parts of a model as stored in a file (see `io::model`).
@@ -45,6 +48,7 @@ pub struct ModelParts {
     pub noise_var: f64,
     pub duration: f64,
     pub demos: usize,
+    pub context: Option<ContextModel>,
 }
 
 impl ProPrimos {
@@ -63,25 +67,57 @@ impl ProPrimos {
         pm: &PrincipalMovements,
         nc: usize,
     ) -> Result<Self> {
+        Ok(Self::with_alphas(dataset, promp, pm, nc)?.0)
+    }
+
+    /// Fits the model and its context model (SPEC §13): `contexts` holds a row per
+    /// demonstration (in the dataset's order) of the columns `names`; ρ as given, else chosen
+    /// by leave-one-out.
+    pub fn fit_with_contexts(
+        dataset: &Dataset,
+        params: &FitParams,
+        nc: usize,
+        names: &[String],
+        contexts: &DMatrix<f64>,
+        ridge: Option<f64>,
+    ) -> Result<Self> {
+        let promp = ProMp::fit(dataset, params)?;
+        let pm = PrincipalMovements::fit(&promp);
+        let (mut model, alphas) = Self::with_alphas(dataset, &promp, &pm, nc)?;
+        model.context = Some(ContextModel::fit(names, contexts, &alphas, ridge)?);
+        Ok(model)
+    }
+
+    /// [`Self::from_fits`] and the demonstrations' α_i (Eq. 7).
+    fn with_alphas(
+        dataset: &Dataset,
+        promp: &ProMp,
+        pm: &PrincipalMovements,
+        nc: usize,
+    ) -> Result<(Self, Vec<DVector<f64>>)> {
         let omega = pm.components(nc)?;
         let alphas = alphas_of(promp, &omega, pm.mean_weights())?;
         let alpha = alpha_gaussian(&alphas, nc)?;
         let eigenvalues = (0..nc)
             .map(|c| pm.eigenvalues().get(c).copied().unwrap_or(0.0))
             .collect();
-        Ok(Self {
-            params: *promp.params(),
-            basis: promp.basis().clone(),
-            dofs: dataset.dofs().to_vec(),
-            mean_weights: pm.mean_weights().clone(),
-            components: omega,
-            eigenvalues,
-            total_variance: pm.total_variance(),
-            alpha,
-            noise_var: 0.0,
-            duration: dataset.mean_duration(),
-            demos: dataset.len(),
-        })
+        Ok((
+            Self {
+                params: *promp.params(),
+                basis: promp.basis().clone(),
+                dofs: dataset.dofs().to_vec(),
+                mean_weights: pm.mean_weights().clone(),
+                components: omega,
+                eigenvalues,
+                total_variance: pm.total_variance(),
+                alpha,
+                noise_var: 0.0,
+                duration: dataset.mean_duration(),
+                demos: dataset.len(),
+                context: None,
+            },
+            alphas,
+        ))
     }
 
     /// Rebuilds a model from stored parts, checking every shape.
@@ -130,6 +166,9 @@ impl ProPrimos {
                 what: "the model's principal movements",
             });
         }
+        if let Some(c) = &p.context {
+            c.check_shape(nc)?;
+        }
         let alpha = Gaussian::new(p.mu_alpha, p.sigma_alpha)?;
         let model = Self {
             basis: RbfBasis::new(&p.params),
@@ -143,6 +182,7 @@ impl ProPrimos {
             noise_var: p.noise_var,
             duration: p.duration,
             demos: p.demos,
+            context: p.context,
         };
         model.check_usable()?;
         Ok(model)
@@ -181,7 +221,45 @@ impl ProPrimos {
             noise_var: self.noise_var,
             duration: self.duration,
             demos: self.demos,
+            context: self.context.clone(),
         }
+    }
+
+    /// The model with a context model fitted on its demonstrations' α (or without one).
+    pub fn with_context(mut self, context: Option<ContextModel>) -> Result<Self> {
+        if let Some(c) = &context {
+            c.check_shape(self.components.ncols())?;
+        }
+        self.context = context;
+        Ok(self)
+    }
+
+    /// The context model, when the model was fitted with contexts.
+    pub fn context(&self) -> Option<&ContextModel> {
+        self.context.as_ref()
+    }
+
+    /// The model with its α distribution replaced (by the one conditioned on a context): what
+    /// samples, bands and via-points start from.
+    pub fn with_alpha(mut self, alpha: Gaussian) -> Result<Self> {
+        if alpha.mean.len() != self.components.ncols() {
+            return Err(MathError::WrongLength {
+                what: "α (one per component)",
+                expected: self.components.ncols(),
+                got: alpha.mean.len(),
+            });
+        }
+        self.alpha = alpha;
+        Ok(self)
+    }
+
+    /// N(α̂(c), Σ_α|c) for a context `c` of the kept columns (SPEC §13), at ridge `ridge` (the
+    /// model's unless given); an error when the model has no context model.
+    pub fn context_distribution(&self, c: &[f64], ridge: Option<f64>) -> Result<Gaussian> {
+        let Some(context) = &self.context else {
+            return Err(MathError::NoContextModel);
+        };
+        context.predict(&self.alpha, c, ridge)
     }
 
     /// Sets the observation noise σ_τ² of the trajectory distribution (SPEC §3, default 0).

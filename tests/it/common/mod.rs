@@ -58,6 +58,47 @@ pub fn write_demos(dir: &Path, m: usize) {
     }
 }
 
+/// 14 reaches whose shape follows the target (x, y); `table` is the same for all (dropped).
+pub fn write_reaches(dir: &Path) -> (primos::math::Dataset, Vec<[f64; 3]>) {
+    let mut contexts = String::from("demo,x,y,table\n");
+    let mut demos = Vec::new();
+    let mut rows = Vec::new();
+    for i in 0..14 {
+        let x = 0.3 + 0.05 * (i as f64 * 1.7).sin() + 0.01 * i as f64;
+        let y = -0.2 + 0.04 * (i as f64 * 0.9).cos();
+        let wobble = 0.02 * (i as f64 * 2.3).sin();
+        let frames = 25 + 3 * i;
+        let mut text = String::from("t,j0,j1\n");
+        let (mut t, mut q) = (Vec::new(), Vec::new());
+        for k in 0..frames {
+            let z = k as f64 / (frames - 1) as f64;
+            let j0 = x * 3.0 * z * z + wobble * (5.0 * z).sin();
+            let j1 = y * (std::f64::consts::PI * z).sin() + 0.5 * x * z + wobble * z;
+            let tk = k as f64 * 0.02;
+            text.push_str(&format!("{tk},{j0},{j1}\n"));
+            t.push(tk);
+            q.extend([j0, j1]);
+        }
+        let name = format!("reach_{i:02}");
+        std::fs::write(dir.join(format!("{name}.csv")), text).unwrap();
+        contexts.push_str(&format!("{name},{x},{y},0.75\n"));
+        demos.push(
+            primos::math::Demonstration::new(
+                name,
+                t,
+                nalgebra::DMatrix::from_row_slice(frames, 2, &q),
+            )
+            .unwrap(),
+        );
+        rows.push([x, y, 0.75]);
+    }
+    std::fs::write(dir.join("contexts.csv"), contexts).unwrap();
+    (
+        primos::math::Dataset::new(vec!["j0".into(), "j1".into()], demos).unwrap(),
+        rows,
+    )
+}
+
 #[cfg(feature = "render")]
 /// An offscreen renderer on whatever adapter exists; `None` (and a `skipped: …` line) without one.
 pub fn offscreen() -> Option<primos::render::offscreen::Offscreen> {

@@ -1,0 +1,123 @@
+//! The editor's Context panel (SPEC §13): a folder with a contexts.csv opens conditioned on the
+//! mean context; moving a context slider re-conditions the movement (the distribution is the
+//! model's N(α̂(c), Σ_α|c), the band and trajectory follow); undo, the ridge, turning it off,
+//! and a saved session keep it.
+
+use eframe::egui;
+use egui_kittest::kittest::Queryable;
+use primos::app::Action;
+use primos::app::action::Picked;
+
+use crate::common::editor::harness;
+use crate::common::write_reaches;
+
+#[test]
+fn a_context_slider_conditions_the_movement_and_undo_and_sessions_keep_it() {
+    let dir = tempfile::tempdir().unwrap();
+    write_reaches(dir.path());
+    let mut h = harness();
+    h.state_mut()
+        .apply(Action::OpenPaths(vec![dir.path().to_path_buf()]));
+    h.run();
+    let e = h.state().editor();
+    assert_eq!(e.dataset().unwrap().len(), 14);
+    let cm = e
+        .context_model()
+        .expect("the contexts were read with the folder")
+        .clone();
+    assert_eq!(cm.kept, ["x", "y"]);
+    assert!(e.context_active());
+    assert_eq!(e.context_values(), cm.mean.as_slice());
+    let at_mean = e.distribution().clone();
+    // the panel's slider of column x
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "x")
+        .set_value_accesskit(0.4);
+    h.run();
+    let e = h.state().editor();
+    assert_eq!(e.context_values(), &[0.4, cm.mean[1]]);
+    let expected = e
+        .model()
+        .context_distribution(&[0.4, cm.mean[1]], None)
+        .unwrap();
+    assert!((&e.distribution().mean - &expected.mean).abs().max() < 1e-12);
+    assert!((&e.distribution().cov - &expected.cov).abs().max() < 1e-12);
+    assert!(
+        (&e.distribution().mean - &at_mean.mean).abs().max() > 1e-3,
+        "the movement moved"
+    );
+    // the band's mean is the movement of α̂(c)
+    let w = e.model().weights(&expected.mean).unwrap();
+    let synth = e.model().synthesizer(&[0.0, 0.5, 1.0]);
+    let q = synth.trajectory(&w).unwrap();
+    let last = e.band().0.nrows() - 1;
+    assert!((e.band().0[(last, 0)] - q[(2, 0)]).abs() < 1e-9);
+    let moved = e.edit_state();
+    assert_eq!(moved.context, Some(vec![0.4, cm.mean[1]]));
+    // undo, redo
+    h.state_mut().apply(Action::Undo);
+    let e = h.state().editor();
+    assert_eq!(e.context_values(), cm.mean.as_slice());
+    assert!((&e.distribution().mean - &at_mean.mean).abs().max() < 1e-12);
+    h.state_mut().apply(Action::Redo);
+    assert_eq!(h.state().editor().edit_state(), moved);
+    // another ridge, then the choice again; off and on
+    h.state_mut().apply(Action::SetContextRidge(Some(100.0)));
+    assert_eq!(h.state().editor().context_ridge(), Some(100.0));
+    let strong = h.state().editor().distribution().mean.clone();
+    assert!((&strong - &expected.mean).abs().max() > 1e-6);
+    h.state_mut().apply(Action::SetContextRidge(None));
+    h.state_mut().apply(Action::SetContextActive(false));
+    let e = h.state().editor();
+    assert!(!e.context_active());
+    assert!(
+        (&e.distribution().mean - &e.model().alpha_distribution().mean)
+            .abs()
+            .max()
+            < 1e-15
+    );
+    h.state_mut().apply(Action::SetContextActive(true));
+    // a refit (leaving a demonstration out) keeps the context; a session keeps everything
+    h.state_mut().apply(Action::SetUsed {
+        demo: 2,
+        used: false,
+    });
+    assert_eq!(h.state().editor().context_values(), &[0.4, cm.mean[1]]);
+    let state = h.state().editor().edit_state();
+    let text = h.state().session_text().unwrap();
+    let mut other = harness();
+    other
+        .state_mut()
+        .apply(Action::OpenFiles(vec![Picked::from_bytes(
+            "s.primos.json",
+            text.into_bytes(),
+        )]));
+    let e = other.state().editor();
+    assert!(
+        e.context_table().is_some(),
+        "the session embeds the contexts"
+    );
+    assert_eq!(e.edit_state(), state);
+    assert_eq!(e.distribution(), h.state().editor().distribution());
+}
+
+#[test]
+fn contexts_without_a_row_for_every_demonstration_are_said_and_the_data_stay() {
+    let dir = tempfile::tempdir().unwrap();
+    write_reaches(dir.path());
+    let file = dir.path().join("contexts.csv");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let short: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.starts_with("reach_04"))
+        .collect();
+    std::fs::write(&file, short.join("\n")).unwrap();
+    let mut h = harness();
+    h.state_mut()
+        .apply(Action::OpenPaths(vec![dir.path().to_path_buf()]));
+    h.run();
+    let app = h.state();
+    assert_eq!(app.editor().dataset().unwrap().len(), 14);
+    assert!(app.editor().context_model().is_none());
+    let said = app.message().unwrap_or_default();
+    assert!(said.contains("'reach_04' has no row"), "{said}");
+}
