@@ -84,6 +84,10 @@ pub const PRINCIPAL: Rgba = PURPLE;
 pub const PLAYBACK: Rgba = GREEN;
 /// Leave-one-out curves.
 pub const LEAVE_ONE_OUT: Rgba = GREEN;
+/// The context leave-one-out: a new demonstration predicted from its context (SPEC §13), and
+/// the same folds' mean movement.
+pub const CONTEXT: Rgba = RED;
+pub const CONTEXT_MEAN: Rgba = DARK_GREY;
 /// CPCA curves (the paper's baseline).
 pub const CPCA: Rgba = ORANGE;
 /// The least error any model of n_c shared principal movements reaches (`--bound`).

@@ -11,6 +11,7 @@ use super::plot::{self, Curve};
 use super::reference::{Comparison, Reference};
 use super::{CliError, DataArgs};
 use crate::io::files::write_text;
+use crate::math::context_loo::ContextLooRow;
 use crate::math::evaluation::{
     EvalRequest, Evaluation, PerDemoReport, comparison, per_demo_report, report,
 };
@@ -69,6 +70,10 @@ pub struct ExperimentArgs {
     /// Principal movements n_c of the per-demonstration table (capped at the rank).
     #[arg(long, value_name = "K", default_value_t = crate::math::inspect::DEFAULT_COMPONENTS, value_parser = super::args::parse_count)]
     per_demo_components: usize,
+    /// With contexts (a contexts.csv beside the data, or --contexts): the context leave-one-out
+    /// curve too (eval --context-loo), unless --no-loo.
+    #[command(flatten)]
+    contexts: super::context::ContextArgs,
 }
 
 /// One point of a Pareto front: the fewest parameters reaching an NRMSE.
@@ -91,6 +96,9 @@ struct ExperimentDoc<'a> {
     /// The demonstration inspector's table.
     #[serde(flatten)]
     per_demo: &'a PerDemoReport,
+    /// A new demonstration predicted from its context (SPEC §13), per n_c.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    context_loo: Option<Vec<ContextLooRow>>,
 }
 
 /// The Pareto front of [`crate::math::analysis::front`], as serialized points.
@@ -119,6 +127,7 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     crate::io::files::refuse_inputs_as_outputs(outputs.iter().map(PathBuf::as_path))?;
     let dataset = a.prep.apply(dataset)?;
     let (report, per_demo) = compare(a, &dataset, &params)?;
+    let context_loo = context_curve(a, &dataset, &params, &report)?;
 
     crate::io::files::create_output_dir(&a.out)?;
     let cpca_front = front(report.cpca.iter().map(|r| (r.params, r.nrmse)));
@@ -133,18 +142,53 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         cpca_front: cpca_front.clone(),
         reference: comparison,
         per_demo: &per_demo,
+        context_loo,
     };
     write_text(
         &a.out.join("experiment.json"),
         &crate::io::to_json("experiment report", &doc, true)?,
     )?;
-    write_figures(a, &report, cpca_front, &primos)?;
+    write_figures(a, &report, cpca_front, &primos, doc.context_loo.as_deref())?;
     eprintln!(
         "primos: wrote experiment.json, fig3.svg/.png and components.svg/.png to {}",
         a.out.display()
     );
     eprintln!("primos: {}", outlier_summary(&per_demo));
     Ok(())
+}
+
+/// The context leave-one-out of every n_c on the curve, when the data have contexts (and the
+/// leave-one-out is not skipped).
+fn context_curve(
+    a: &ExperimentArgs,
+    dataset: &crate::math::Dataset,
+    params: &crate::math::FitParams,
+    report: &Evaluation,
+) -> Result<Option<Vec<ContextLooRow>>, CliError> {
+    if a.no_loo {
+        return Ok(None);
+    }
+    let Some(c) = a.contexts.for_dataset(&a.data.data, dataset, None)? else {
+        return Ok(None);
+    };
+    eprintln!(
+        "primos: the context leave-one-out on {} ({} columns)",
+        c.file.display(),
+        c.names.len()
+    );
+    let promp = crate::math::ProMp::fit(dataset, params)?;
+    let components: Vec<usize> = report.primos.iter().map(|r| r.components).collect();
+    let table = crate::math::context_loo::ContextTable {
+        names: &c.names,
+        values: &c.values,
+    };
+    Ok(Some(crate::math::context_loo::context_loo(
+        dataset,
+        &promp,
+        table,
+        &components,
+        a.contexts.ridge(),
+    )?))
 }
 
 /// Steps of a kind (held-out demonstrations, CPCA basis sizes) run together, in parallel,
@@ -201,6 +245,7 @@ fn write_figures(
     report: &Evaluation,
     cpca_front: Vec<FrontPoint>,
     primos: &[(usize, f64)],
+    context_loo: Option<&[ContextLooRow]>,
 ) -> Result<(), CliError> {
     let loo: Vec<(usize, f64)> = report
         .primos
@@ -229,6 +274,41 @@ fn write_figures(
             "PriMos, leave-one-out",
             to_pairs(front(loo.clone())),
             plot::rgb(crate::theme::LEAVE_ONE_OUT),
+        ));
+    }
+    // a new demonstration from its context alone, against the parameters of its n_c
+    let params_of = |nc: usize| {
+        report
+            .primos
+            .iter()
+            .find(|r| r.components == nc)
+            .map(|r| r.params)
+    };
+    let context: Vec<(usize, f64)> = context_loo
+        .unwrap_or_default()
+        .iter()
+        .filter_map(|r| Some((params_of(r.components)?, r.nrmse)))
+        .collect();
+    let context_curves: Vec<Curve> = match context_loo {
+        Some(rows) if !rows.is_empty() => vec![
+            Curve::new(
+                "from the context, leave-one-out",
+                rows.iter().map(|r| (r.components, r.nrmse)).collect(),
+                plot::rgb(crate::theme::CONTEXT),
+            ),
+            Curve::new(
+                "mean movement, leave-one-out",
+                rows.iter().map(|r| (r.components, r.mean_nrmse)).collect(),
+                plot::rgb(crate::theme::CONTEXT_MEAN),
+            ),
+        ],
+        _ => Vec::new(),
+    };
+    if !context.is_empty() {
+        fig3.push(Curve::new(
+            "from the context, leave-one-out",
+            to_pairs(front(context)),
+            plot::rgb(crate::theme::CONTEXT),
         ));
     }
     // the subspace bound (a zero past the set's rank has no place on a log axis)
@@ -292,6 +372,7 @@ fn write_figures(
             ));
         }
         curves.extend(bound_curve.clone());
+        curves.extend(context_curves.iter().cloned());
         plot::nrmse_vs_components(&file, &title, &curves, promp.1)?;
     }
     Ok(())

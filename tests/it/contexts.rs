@@ -347,3 +347,43 @@ fn bad_contexts_are_said_in_words() {
         stderr(&o)
     );
 }
+
+#[test]
+fn experiment_draws_the_context_curve_beside_the_leave_one_out() {
+    let dir = tempfile::tempdir().unwrap();
+    write_reaches(dir.path());
+    let out = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let o = primos(&[
+        "experiment",
+        d,
+        "--basis",
+        "8",
+        "--max-components",
+        "3",
+        "--cpca-basis",
+        "5",
+        "--out",
+        out.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.path().join("experiment.json")).unwrap())
+            .unwrap();
+    let e = primos(&[
+        "eval",
+        d,
+        "--basis",
+        "8",
+        "--components",
+        "1,2,3",
+        "--context-loo",
+    ]);
+    let eval: serde_json::Value = serde_json::from_str(&stdout(&e)).unwrap();
+    assert_eq!(doc["context_loo"], eval["context_loo"]);
+    let svg = std::fs::read_to_string(out.path().join("components.svg")).unwrap();
+    assert!(
+        svg.contains("from the context, leave-one-out"),
+        "the curve is drawn"
+    );
+}
