@@ -121,3 +121,22 @@ fn contexts_without_a_row_for_every_demonstration_are_said_and_the_data_stay() {
     let said = app.message().unwrap_or_default();
     assert!(said.contains("'reach_04' has no row"), "{said}");
 }
+
+#[test]
+fn the_demonstrations_tab_shows_each_context_and_colours_the_map_by_a_column() {
+    let dir = tempfile::tempdir().unwrap();
+    write_reaches(dir.path());
+    let mut h = harness();
+    h.state_mut()
+        .apply(Action::OpenPaths(vec![dir.path().to_path_buf()]));
+    h.state_mut()
+        .apply(Action::ShowTab(primos::app::Tab::Demonstrations));
+    h.run_steps(20); // the held-out errors are computed a step per frame
+    h.get_by_label("context");
+    // reach_00's target: x = 0.3, y = −0.16, the table at 0.75
+    h.get_by_label("0.300, -0.160, 0.750");
+    h.get_by_label_contains("Colour: held-out error");
+    h.state_mut().state_mut().demos.colour_by = Some(1);
+    h.run_steps(2);
+    h.get_by_label_contains("Colour: context y from -0.2364 (blue) to -0.1600");
+}

@@ -35,6 +35,9 @@ pub struct DemosPanel {
     pub descending: bool,
     /// Components (0-based) on the α map's x and y axes.
     pub map_axes: (usize, usize),
+    /// The α map coloured by this context column (of the contexts file) instead of the
+    /// held-out error.
+    pub colour_by: Option<usize>,
     #[serde(skip)]
     pub map_transform: Option<PlotTransform>,
 }
@@ -45,6 +48,7 @@ impl Default for DemosPanel {
             sort: SortBy::Order,
             descending: false,
             map_axes: (0, 1),
+            colour_by: None,
             map_transform: None,
         }
     }
@@ -137,9 +141,10 @@ impl DemosPanel {
         let order = self.order(editor, rows);
         // a LeRobot set's episodes say their task: a column for it, when any does
         let tasks = dataset.demos().iter().any(|d| d.task().is_some());
+        let contexts = editor.context_table().map(|t| t.names.clone());
         egui::Grid::new("demonstrations")
             .striped(true)
-            .num_columns(8 + usize::from(tasks))
+            .num_columns(8 + usize::from(tasks) + usize::from(contexts.is_some()))
             .show(ui, |ui| {
                 self.header(ui, "use", SortBy::Order);
                 self.header(ui, "name", SortBy::Name);
@@ -152,6 +157,9 @@ impl DemosPanel {
                 self.header(ui, "held out", SortBy::HeldOut);
                 self.header(ui, "score", SortBy::Score);
                 ui.label("flag");
+                if contexts.is_some() {
+                    ui.label("context");
+                }
                 ui.end_row();
                 for i in order {
                     let demo = &dataset.demos()[i];
@@ -203,6 +211,9 @@ impl DemosPanel {
                             ui.weak("not used");
                         }
                     }
+                    if let (Some(names), Some(values)) = (&contexts, editor.demo_context(i)) {
+                        super::demo_colours::context_cell(ui, names, &values);
+                    }
                     ui.end_row();
                 }
             });
@@ -224,22 +235,7 @@ impl DemosPanel {
             ]
         };
         let alphas = editor.demo_alphas();
-        let errors: Vec<f64> = rows
-            .iter()
-            .filter_map(|r| r.and_then(|r| r.loo_nrmse))
-            .collect();
-        let (lo, hi) = errors
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &e| {
-                (l.min(e), h.max(e))
-            });
-        if lo.is_finite() {
-            ui.weak(format!(
-                "Colour: held-out error from {lo:.4} (blue) to {hi:.4} (orange); ringed red: \
-                 outlier; ringed green: selected; diamond: the sliders' α; crosses: samples. \
-                 Click a point to select it."
-            ));
-        }
+        let colours = self.colours(ui, editor, rows);
         let current = at(&editor.alpha());
         let samples: Vec<[f64; 2]> = editor.sample_alphas().iter().map(at).collect();
         let response = Plot::new("α map")
@@ -260,7 +256,7 @@ impl DemosPanel {
                     editor,
                     rows,
                     &alphas.iter().map(at).collect::<Vec<_>>(),
-                    (lo, hi),
+                    &colours,
                 );
                 pu.points(
                     Points::new("sliders' α", vec![current])
@@ -297,24 +293,18 @@ impl DemosPanel {
     }
 }
 
-/// Each demonstration's α at `points` in the map: coloured by its held-out error within
-/// `(lo, hi)`, hollow when left out, ringed when an outlier or selected.
+/// Each demonstration's α at `points` in the map in its colour (hollow when left out), ringed
+/// when an outlier or selected.
 fn demo_points(
     pu: &mut egui_plot::PlotUi<'_>,
     editor: &Editor,
     rows: &[Option<&DemoRow>],
     points: &[[f64; 2]],
-    (lo, hi): (f64, f64),
+    colours: &[(egui::Color32, bool)],
 ) {
     let selected = editor.selected_demo();
     for (i, &p) in points.iter().enumerate() {
-        let (color, filled) = match rows.get(i).copied().flatten() {
-            Some(r) => match r.loo_nrmse {
-                Some(e) => (theme::error_scale((e - lo) / (hi - lo).max(1e-300)), true),
-                None => (theme::UNSCORED, true),
-            },
-            None => (theme::UNSCORED, false),
-        };
+        let (color, filled) = colours.get(i).copied().unwrap_or((theme::UNSCORED, false));
         let name = editor
             .dataset()
             .and_then(|d| d.demos().get(i))

@@ -7,6 +7,7 @@ pub mod analysis;
 pub mod arm;
 pub mod context;
 pub mod data;
+mod demo_colours;
 pub mod demos;
 pub mod export;
 pub mod fit;
