@@ -88,6 +88,8 @@ pub const LEAVE_ONE_OUT: Rgba = GREEN;
 /// the same folds' mean movement.
 pub const CONTEXT: Rgba = RED;
 pub const CONTEXT_MEAN: Rgba = DARK_GREY;
+/// The context's target in the 3D view (a reach's target, dragged).
+pub const CONTEXT_TARGET: Rgba = RED;
 /// CPCA curves (the paper's baseline).
 pub const CPCA: Rgba = ORANGE;
 /// The least error any model of n_c shared principal movements reaches (`--bound`).

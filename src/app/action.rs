@@ -152,6 +152,10 @@ pub enum Action {
     SetContextActive(bool),
     /// The context ridge ρ (`None`: the model's leave-one-out choice).
     SetContextRidge(Option<f64>),
+    /// Three kept context columns that are a world position (x, y, z), or none.
+    SetContextPosition(Option<[usize; 3]>),
+    /// The context's target moved in the 3D view (world, metres): the three position columns.
+    MoveContextTarget([f64; 3]),
     AutoMapping,
     /// Frame the robot in the 3D view.
     FrameCamera,

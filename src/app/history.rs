@@ -22,6 +22,8 @@ pub enum Gesture {
     RootScale,
     /// A context slider (its kept column).
     Context(usize),
+    /// The context's target dragged in the 3D view.
+    ContextTarget,
     /// A change that is a step of its own (a click, a refit).
     Single,
 }
@@ -38,6 +40,7 @@ impl Gesture {
             Action::SetDuration(_) => Self::Duration,
             Action::SetRootScale(_) => Self::RootScale,
             Action::SetContext { column, .. } => Self::Context(*column),
+            Action::MoveContextTarget(_) => Self::ContextTarget,
             Action::ApplySettings(_)
             | Action::SetUsed { .. }
             | Action::ResetSliders
@@ -55,7 +58,8 @@ impl Gesture {
             | Action::SlidersToDemo(_)
             | Action::ResetContext
             | Action::SetContextActive(_)
-            | Action::SetContextRidge(_) => Self::Single,
+            | Action::SetContextRidge(_)
+            | Action::SetContextPosition(_) => Self::Single,
             // not edits: files, views, playback, exports, jobs and the history itself
             Action::OpenFiles(_)
             | Action::OpenFetched(_)
@@ -239,6 +243,7 @@ mod tests {
             root_scale: 1.0,
             context: None,
             context_ridge: None,
+            context_position: None,
         }
     }
 

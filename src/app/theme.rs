@@ -26,6 +26,7 @@ pub const HANDLE: Color32 = color(theme::HANDLE);
 pub const SELECTED: Color32 = color(theme::SELECTED);
 pub const OUTLIER: Color32 = color(theme::OUTLIER);
 pub const UNSCORED: Color32 = color(theme::UNSCORED);
+pub const CONTEXT_TARGET: Color32 = color(theme::CONTEXT_TARGET);
 
 /// The α map's colour of a held-out error at `t` ∈ [0, 1] of the shown range (low to high).
 pub fn error_scale(t: f64) -> Color32 {

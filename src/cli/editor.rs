@@ -23,6 +23,10 @@ pub struct EditorArgs {
     /// Folder that holds ROS packages for `package://` URIs (repeatable).
     #[arg(long = "package-path", value_name = "DIR")]
     package_paths: Vec<PathBuf>,
+    /// Three context columns that are a position in the robot's world (x, y, z, metres): the
+    /// 3D view draws them as a target to drag (SPEC §13).
+    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', num_args = 1, value_parser = super::args::parse_name)]
+    context_position: Option<Vec<String>>,
     /// Draw this many samples at start.
     #[arg(long, value_name = "N")]
     samples: Option<usize>,
@@ -43,6 +47,7 @@ pub fn run(a: &EditorArgs) -> Result<(), CliError> {
         screenshot: a.screenshot.clone(),
         size: [a.size.0 as f32, a.size.1 as f32],
         read_options: a.formats.options()?,
+        context_position: a.context_position.clone(),
     };
     launch(options)
 }

@@ -8,7 +8,7 @@ use egui_kittest::kittest::Queryable;
 use primos::app::Action;
 use primos::app::action::Picked;
 
-use crate::common::editor::harness;
+use crate::common::editor::{harness, pointer};
 use crate::common::write_reaches;
 
 #[test]
@@ -139,4 +139,83 @@ fn the_demonstrations_tab_shows_each_context_and_colours_the_map_by_a_column() {
     h.state_mut().state_mut().demos.colour_by = Some(1);
     h.run_steps(2);
     h.get_by_label_contains("Colour: context y from -0.2364 (blue) to -0.1600");
+}
+
+#[test]
+fn dragging_the_context_target_in_3d_moves_three_columns_and_the_movement_follows() {
+    let dir = tempfile::tempdir().unwrap();
+    write_reaches(dir.path());
+    // the targets as x, y, z in the Panda's world
+    let file = dir.path().join("contexts.csv");
+    let text: String = std::fs::read_to_string(&file)
+        .unwrap()
+        .lines()
+        .enumerate()
+        .map(|(i, l)| match i {
+            0 => "demo,x,y,z\n".to_string(),
+            _ => {
+                let cells: Vec<&str> = l.split(',').collect();
+                format!(
+                    "{},{},{},{}\n",
+                    cells[0],
+                    cells[1],
+                    cells[2],
+                    0.4 + 0.01 * i as f64
+                )
+            }
+        })
+        .collect();
+    std::fs::write(&file, text).unwrap();
+    let mut h = harness();
+    h.state_mut()
+        .apply(Action::OpenPaths(vec![dir.path().to_path_buf()]));
+    h.state_mut()
+        .apply(Action::SetContextPosition(Some([0, 1, 2])));
+    h.run();
+    let app = h.state();
+    let before = app.editor().edit_state();
+    let target = app
+        .editor()
+        .context_target()
+        .expect("a target while conditioned");
+    assert_eq!(target.as_slice(), app.editor().context_values());
+    let view = *app.state().arm.view().expect("the 3D view is drawn");
+    let (start, depth) = view.screen(target).unwrap();
+    assert!(view.rect.contains(start), "the target is in the view");
+    let end = start + egui::vec2(30.0, 20.0);
+    pointer(&h, start, None);
+    h.run();
+    pointer(&h, start, Some(true));
+    h.run();
+    for k in 1..=10 {
+        pointer(&h, start + (end - start) * (k as f32 / 10.0), None);
+        h.run();
+    }
+    pointer(&h, end, Some(false));
+    h.run();
+    let app = h.state();
+    let dragged = view.world(end, depth).unwrap();
+    let values = app.editor().context_values().to_vec();
+    assert!(
+        (nalgebra::Vector3::from_column_slice(&values) - dragged).norm() < 1e-6,
+        "{values:?} vs {dragged}"
+    );
+    assert!(
+        app.editor().task_vias().is_empty(),
+        "no task-space via: the target moved"
+    );
+    let expected = app
+        .editor()
+        .model()
+        .context_distribution(&values, None)
+        .unwrap();
+    assert!(
+        (&app.editor().distribution().mean - &expected.mean)
+            .abs()
+            .max()
+            < 1e-12
+    );
+    // the whole drag is one undo step
+    h.state_mut().apply(Action::Undo);
+    assert_eq!(h.state().editor().edit_state(), before);
 }

@@ -117,6 +117,11 @@ impl PrimosApp {
             Action::ResetContext => quiet(self.editor.reset_context()),
             Action::SetContextActive(on) => quiet(self.editor.set_context_active(on)),
             Action::SetContextRidge(r) => quiet(self.editor.set_context_ridge(r)),
+            Action::SetContextPosition(c) => {
+                self.editor.set_context_position(c);
+                Ok(Feedback::Quiet)
+            }
+            Action::MoveContextTarget(t) => quiet(self.editor.set_context_target(t)),
             Action::AutoMapping => self.auto_mapping(),
             Action::FrameCamera => self.frame_camera(),
             Action::Export(kind) => self.export(kind),

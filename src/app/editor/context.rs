@@ -30,6 +30,9 @@ pub(super) struct ContextState {
     pub active: bool,
     /// ρ over the model's choice.
     pub ridge: Option<f64>,
+    /// Three kept columns that are a position in the robot's world (x, y, z): the target the
+    /// 3D view draws and drags.
+    pub position: Option<[usize; 3]>,
     /// Why the table gives no context model (too few used demonstrations, constant columns).
     pub note: Option<String>,
 }
@@ -149,6 +152,7 @@ impl Editor {
             None => {
                 self.context.values.clear();
                 self.context.columns.clear();
+                self.context.position = None;
             }
         }
         self.model = self.model.clone().with_context(fitted)?;
@@ -261,5 +265,47 @@ impl Editor {
     pub fn demo_context(&self, i: usize) -> Option<Vec<f64>> {
         let table = self.context.table.as_ref()?;
         (i < table.values.nrows()).then(|| table.values.row(i).iter().copied().collect())
+    }
+
+    /// The three kept columns that are a position in the robot's world, if chosen.
+    pub fn context_position(&self) -> Option<[usize; 3]> {
+        self.context.position
+    }
+
+    /// Chooses the three kept columns that are a world position (or none); three distinct
+    /// columns of the model, else nothing changes.
+    pub fn set_context_position(&mut self, columns: Option<[usize; 3]>) {
+        let kept = self.context.values.len();
+        let valid = |c: &[usize; 3]| {
+            c.iter().all(|&j| j < kept) && c[0] != c[1] && c[1] != c[2] && c[0] != c[2]
+        };
+        match columns {
+            Some(c) if valid(&c) => self.context.position = Some(c),
+            Some(_) => {}
+            None => self.context.position = None,
+        }
+    }
+
+    /// Where the context puts the target in the world, while the movement is conditioned on it.
+    pub fn context_target(&self) -> Option<nalgebra::Vector3<f64>> {
+        let [x, y, z] = self.context.position.filter(|_| self.context_active())?;
+        let v = &self.context.values;
+        Some(nalgebra::Vector3::new(*v.get(x)?, *v.get(y)?, *v.get(z)?))
+    }
+
+    /// Moves the context's target (the three position columns at once) and conditions again.
+    pub fn set_context_target(&mut self, target: [f64; 3]) -> Result<(), MathError> {
+        let Some(columns) = self.context.position else {
+            return Ok(());
+        };
+        if target.iter().any(|v| !v.is_finite()) {
+            return Ok(());
+        }
+        for (j, v) in columns.into_iter().zip(target) {
+            if let Some(slot) = self.context.values.get_mut(j) {
+                *slot = v;
+            }
+        }
+        self.update_distribution()
     }
 }

@@ -56,6 +56,9 @@ pub struct EditState {
     /// The context ridge ρ set over the model's leave-one-out choice.
     #[serde(default)]
     pub context_ridge: Option<f64>,
+    /// The three kept context columns that are a world position (the 3D view's target).
+    #[serde(default)]
+    pub context_position: Option<[usize; 3]>,
 }
 
 fn unit_scale() -> f64 {
@@ -104,6 +107,7 @@ impl Editor {
             root_scale: self.root_scale,
             context: self.context_active().then(|| self.context.values.clone()),
             context_ridge: self.context.ridge,
+            context_position: self.context.position,
         }
     }
 
@@ -130,7 +134,8 @@ impl Editor {
             || state.vias != now.vias
             || state.task_vias != now.task_vias
             || state.context != now.context
-            || state.context_ridge != now.context_ridge;
+            || state.context_ridge != now.context_ridge
+            || state.context_position != now.context_position;
         if condition {
             self.restore_context(state);
             self.mapping = state
@@ -212,5 +217,6 @@ impl Editor {
             _ => self.context.active = false,
         }
         self.context.ridge = state.context_ridge.filter(|r| r.is_finite() && *r > 0.0);
+        self.set_context_position(state.context_position);
     }
 }

@@ -25,6 +25,8 @@ pub struct Launch {
     /// The LeRobot and bag readers' choices (`--lerobot-key`, `--episodes`, `--task`, `--topic`)
     /// for every dataset the session opens.
     pub read_options: crate::io::ReadOptions,
+    /// Three context columns that are a world position (x, y, z): the 3D view's target.
+    pub context_position: Option<Vec<String>>,
 }
 
 impl Default for Launch {
@@ -37,6 +39,7 @@ impl Default for Launch {
             screenshot: None,
             size: [1400.0, 860.0],
             read_options: crate::io::ReadOptions::default(),
+            context_position: None,
         }
     }
 }
@@ -90,6 +93,35 @@ impl PrimosApp {
             });
         }
         self.apply_all(actions);
+        if let Some(names) = &launch.context_position {
+            self.launch_context_position(names);
+        }
+    }
+
+    /// `--context-position c0,c1,c2`: those kept context columns as the 3D view's target, or a
+    /// message naming the columns there are.
+    fn launch_context_position(&mut self, names: &[String]) {
+        let kept = self
+            .editor()
+            .context_model()
+            .map(|c| c.kept.clone())
+            .unwrap_or_default();
+        let found: Vec<Option<usize>> = names
+            .iter()
+            .map(|n| kept.iter().position(|k| k == n))
+            .collect();
+        match found[..] {
+            [Some(x), Some(y), Some(z)] => self.apply(Action::SetContextPosition(Some([x, y, z]))),
+            _ => self.report(Ok(crate::app::error::Feedback::Notice(format!(
+                "--context-position {}: give three of the context columns ({})",
+                names.join(","),
+                if kept.is_empty() {
+                    "the data have none".to_string()
+                } else {
+                    kept.join(", ")
+                }
+            )))),
+        }
     }
 }
 

@@ -9,7 +9,7 @@ use crate::app::action::Action;
 use crate::app::editor::Editor;
 use crate::app::theme;
 use crate::app::view3d::RobotPaint;
-use crate::app::view3d::handle::{HandleDrag, ViewFrame, paint_handle};
+use crate::app::view3d::handle::{HandleDrag, ViewFrame, paint_context_target, paint_handle};
 use crate::app::view3d::scene::scene_paths;
 use crate::render::OrbitCamera;
 use crate::render::geometry::robot_bounds;
@@ -160,7 +160,9 @@ impl ArmPanel {
             paths: scene_paths(editor),
         }
         .paint(ui, rect);
-        paint_handle(ui, &view, editor, self.drag.is_some());
+        let dragging = self.drag.map(|d| d.context);
+        paint_handle(ui, &view, editor, dragging == Some(false));
+        paint_context_target(ui, &view, editor, dragging == Some(true));
         self.view = Some(view);
         response
     }

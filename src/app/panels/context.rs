@@ -80,7 +80,43 @@ impl ContextPanel {
             ));
         }
         ridge_ui(ui, editor, actions);
+        position_ui(ui, editor, actions);
     }
+}
+
+/// Which three kept columns are a position in the robot's world (x, y, z): any three in the
+/// model's order, drawn and dragged as the target in the 3D view.
+fn position_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
+    let Some(model) = editor.context_model() else {
+        return;
+    };
+    let p = model.kept.len();
+    if p < 3 {
+        return;
+    }
+    let name = |c: Option<[usize; 3]>| match c {
+        Some(c) => c.map(|j| model.kept[j].as_str()).join(", "),
+        None => "none".to_string(),
+    };
+    let now = editor.context_position();
+    ui.horizontal(|ui| {
+        let l = ui.label("target in 3D").on_hover_text(
+            "three columns that are x, y, z in the robot's world (metres): drag the target",
+        );
+        egui::ComboBox::from_id_salt("context position")
+            .selected_text(name(now))
+            .show_ui(ui, |ui| {
+                let triples = (0..p - 2).map(|j| Some([j, j + 1, j + 2]));
+                let other = now.filter(|c| c[1] != c[0] + 1 || c[2] != c[1] + 1);
+                for c in std::iter::once(None).chain(triples).chain(other.map(Some)) {
+                    if ui.selectable_label(now == c, name(c)).clicked() && now != c {
+                        actions.push(Action::SetContextPosition(c));
+                    }
+                }
+            })
+            .response
+            .labelled_by(l.id);
+    });
 }
 
 /// ρ: the leave-one-out choice, or a value of the grid.

@@ -52,11 +52,13 @@ impl ViewFrame {
     }
 }
 
-/// A drag of the handle in progress.
+/// A drag of the handle (or of the context's target) in progress.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HandleDrag {
     /// The playback phase the drag started at: the via it places.
     pub phase: f64,
+    /// The context's target is dragged (SPEC §13), not the end effector.
+    pub context: bool,
     /// The target so far, world.
     pub target: Vector3<f64>,
     /// Pointer minus handle at the press (the handle does not jump to the pointer).
@@ -66,16 +68,22 @@ pub struct HandleDrag {
 }
 
 impl HandleDrag {
-    /// Starts a drag when `press` is on the handle.
+    /// Starts a drag when `press` is on the context's target, else on the handle.
     pub fn start(view: &ViewFrame, editor: &Editor, press: egui::Pos2) -> Option<Self> {
-        let at = editor.handle_position()?;
-        let (screen, _) = view.screen(at)?;
-        (screen.distance(press) <= HANDLE_PIXELS).then(|| Self {
-            phase: editor.phase(),
-            target: at,
-            grip: press - screen,
-            last: press,
-        })
+        let grab = |at: Vector3<f64>, context: bool| {
+            let (screen, _) = view.screen(at)?;
+            (screen.distance(press) <= HANDLE_PIXELS).then(|| Self {
+                phase: editor.phase(),
+                context,
+                target: at,
+                grip: press - screen,
+                last: press,
+            })
+        };
+        editor
+            .context_target()
+            .and_then(|at| grab(at, true))
+            .or_else(|| grab(editor.handle_position()?, false))
     }
 
     /// Follows the pointer at `pos`: in the plane facing the camera, or with `depth` along the
@@ -103,9 +111,12 @@ impl HandleDrag {
         self.last = pos;
         if let Some(target) = moved.filter(|t| t.iter().all(|x| x.is_finite())) {
             self.target = target;
-            actions.push(Action::PlaceTaskVia {
-                phase: self.phase,
-                target: target.into(),
+            actions.push(match self.context {
+                true => Action::MoveContextTarget(target.into()),
+                false => Action::PlaceTaskVia {
+                    phase: self.phase,
+                    target: target.into(),
+                },
             });
         }
     }
@@ -127,6 +138,21 @@ pub fn paint_handle(ui: &egui::Ui, view: &ViewFrame, editor: &Editor, dragging: 
         egui::Stroke::new(width, theme::HANDLE),
     );
     painter.circle_filled(at, 2.5, theme::HANDLE);
+}
+
+/// Paints the context's target (SPEC §13), a disc the reach follows when dragged.
+pub fn paint_context_target(ui: &egui::Ui, view: &ViewFrame, editor: &Editor, dragging: bool) {
+    let Some((at, _)) = editor.context_target().and_then(|p| view.screen(p)) else {
+        return;
+    };
+    if !view.rect.contains(at) {
+        return;
+    }
+    let painter = ui.painter_at(view.rect);
+    let color = theme::CONTEXT_TARGET;
+    painter.circle_filled(at, HANDLE_PIXELS * 0.55, color.gamma_multiply(0.6));
+    let width = if dragging { 3.0 } else { 2.0 };
+    painter.circle_stroke(at, HANDLE_PIXELS * 0.8, egui::Stroke::new(width, color));
 }
 
 /// The task-space targets as 3D lines: a cross at each, a ring of radius its tolerance facing
