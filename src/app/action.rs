@@ -16,6 +16,8 @@ pub enum FileKind {
     Session,
     /// A URDF with its meshes.
     Robot,
+    /// A second primitive to co-activate with: a model or a session (SPEC §13).
+    Coactivation,
 }
 
 impl FileKind {
@@ -28,6 +30,7 @@ impl FileKind {
             ),
             Self::Model => ("primos model (JSON)", &["json"]),
             Self::Session => ("primos session (JSON)", &["json"]),
+            Self::Coactivation => ("primos model or session (JSON)", &["json"]),
             Self::Robot => (
                 "URDF and meshes, ASF or BVH skeletons",
                 &["urdf", "xacro", "stl", "dae", "obj", "asf", "bvh"],
@@ -156,6 +159,12 @@ pub enum Action {
     SetContextPosition(Option<[usize; 3]>),
     /// The context's target moved in the 3D view (world, metres): the three position columns.
     MoveContextTarget([f64; 3]),
+    /// Co-activate the movement with the model or session in this file (SPEC §13).
+    CoactivateWith(Picked),
+    /// The co-activation's activations.
+    SetActivation(crate::app::editor::Activation),
+    /// Back to the movement alone.
+    StopCoactivation,
     AutoMapping,
     /// Frame the robot in the 3D view.
     FrameCamera,

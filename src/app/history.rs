@@ -60,6 +60,10 @@ impl Gesture {
             | Action::SetContextActive(_)
             | Action::SetContextRidge(_)
             | Action::SetContextPosition(_) => Self::Single,
+            // not undone: a second primitive is a view of the movement, not an edit of it
+            Action::CoactivateWith(_) | Action::SetActivation(_) | Action::StopCoactivation => {
+                return None;
+            }
             // not edits: files, views, playback, exports, jobs and the history itself
             Action::OpenFiles(_)
             | Action::OpenFetched(_)

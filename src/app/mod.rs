@@ -36,6 +36,7 @@ use logic::Clocks;
 use panels::alpha::AlphaPanel;
 use panels::analysis::AnalysisPanel;
 use panels::arm::ArmPanel;
+use panels::coactivation::CoactivationPanel;
 use panels::context::ContextPanel;
 use panels::data::DataPanel;
 use panels::demos::DemosPanel;
@@ -73,6 +74,8 @@ pub struct State {
     pub fit: FitPanel,
     #[serde(skip)]
     pub vias: ViasPanel,
+    #[serde(skip)]
+    pub coactivation: CoactivationPanel,
     #[serde(skip)]
     pub plots: JointPlots,
     #[serde(skip)]
@@ -274,6 +277,8 @@ impl PrimosApp {
                         ui.separator();
                     }
                     state.vias.ui(ui, editor, a);
+                    ui.separator();
+                    state.coactivation.ui(ui, editor, a);
                     ui.separator();
                     state.export.ui(ui, editor, a);
                 });

@@ -276,34 +276,7 @@ fn write_figures(
             plot::rgb(crate::theme::LEAVE_ONE_OUT),
         ));
     }
-    // a new demonstration from its context alone, against the parameters of its n_c
-    let params_of = |nc: usize| {
-        report
-            .primos
-            .iter()
-            .find(|r| r.components == nc)
-            .map(|r| r.params)
-    };
-    let context: Vec<(usize, f64)> = context_loo
-        .unwrap_or_default()
-        .iter()
-        .filter_map(|r| Some((params_of(r.components)?, r.nrmse)))
-        .collect();
-    let context_curves: Vec<Curve> = match context_loo {
-        Some(rows) if !rows.is_empty() => vec![
-            Curve::new(
-                "from the context, leave-one-out",
-                rows.iter().map(|r| (r.components, r.nrmse)).collect(),
-                plot::rgb(crate::theme::CONTEXT),
-            ),
-            Curve::new(
-                "mean movement, leave-one-out",
-                rows.iter().map(|r| (r.components, r.mean_nrmse)).collect(),
-                plot::rgb(crate::theme::CONTEXT_MEAN),
-            ),
-        ],
-        _ => Vec::new(),
-    };
+    let (context, context_curves) = context_curves(report, context_loo);
     if !context.is_empty() {
         fig3.push(Curve::new(
             "from the context, leave-one-out",
@@ -376,6 +349,43 @@ fn write_figures(
         plot::nrmse_vs_components(&file, &title, &curves, promp.1)?;
     }
     Ok(())
+}
+
+/// The context leave-one-out's points against parameters (fig3) and its curves against n_c
+/// with the folds' mean movement (components).
+fn context_curves(
+    report: &Evaluation,
+    context_loo: Option<&[ContextLooRow]>,
+) -> (Vec<(usize, f64)>, Vec<Curve>) {
+    // a new demonstration from its context alone, against the parameters of its n_c
+    let params_of = |nc: usize| {
+        report
+            .primos
+            .iter()
+            .find(|r| r.components == nc)
+            .map(|r| r.params)
+    };
+    let context: Vec<(usize, f64)> = context_loo
+        .unwrap_or_default()
+        .iter()
+        .filter_map(|r| Some((params_of(r.components)?, r.nrmse)))
+        .collect();
+    let context_curves: Vec<Curve> = match context_loo {
+        Some(rows) if !rows.is_empty() => vec![
+            Curve::new(
+                "from the context, leave-one-out",
+                rows.iter().map(|r| (r.components, r.nrmse)).collect(),
+                plot::rgb(crate::theme::CONTEXT),
+            ),
+            Curve::new(
+                "mean movement, leave-one-out",
+                rows.iter().map(|r| (r.components, r.mean_nrmse)).collect(),
+                plot::rgb(crate::theme::CONTEXT_MEAN),
+            ),
+        ],
+        _ => Vec::new(),
+    };
+    (context, context_curves)
 }
 
 /// The report's line on flagged demonstrations.

@@ -33,6 +33,10 @@ pub enum MathError {
          (or --contexts FILE) to condition on a context"
     )]
     NoContextModel,
+    #[error(
+        "co-activation needs the same DoFs in the same order: the movement has {first}, the second primitive {second}"
+    )]
+    CoactivationDofs { first: String, second: String },
     #[error("the context model does not fit the model: {0}")]
     ContextShape(String),
     #[error(

@@ -17,6 +17,8 @@ mod degenerate;
 #[cfg(feature = "editor")]
 mod editor;
 #[cfg(feature = "editor")]
+mod editor_coactivation;
+#[cfg(feature = "editor")]
 mod editor_context;
 #[cfg(feature = "editor")]
 mod editor_robot;

@@ -7,7 +7,7 @@
 use crate::app::PrimosApp;
 use crate::app::action::{ExportKind, FileKind, Picked};
 use crate::app::editor::Editor;
-use crate::app::error::{AppError, Feedback, Outcome};
+use crate::app::error::{AppError, Feedback, Outcome, quiet};
 #[cfg(not(target_arch = "wasm32"))]
 use crate::app::platform::dialogs;
 use crate::app::robot_ref::{EmbeddedRobot, PickedThenDisk, RobotRef};
@@ -297,9 +297,43 @@ impl PrimosApp {
         Ok(self.install_loaded(loaded, source))
     }
 
+    /// A second primitive to co-activate with (SPEC §13): a model file, or a session standing
+    /// for its fit; the session stays as it was when the file is bad or its DoFs differ.
+    pub(crate) fn coactivate_with(&mut self, file: Picked) -> Outcome {
+        let second = if crate::io::session::is_session(&file.bytes) {
+            crate::io::session::parse_session_data(&file.name, &file.bytes)?
+                .fitted_model()
+                .map_err(|source| AppError::Model {
+                    file: file.name.clone(),
+                    source,
+                })?
+        } else {
+            crate::io::parse_model(&file.name, &file.bytes)?
+        };
+        let name = file.file_name().to_string();
+        quiet(
+            self.editor
+                .start_coactivation(name, second, crate::app::editor::Activation::Blend),
+        )
+    }
+
     /// Asks for files of a kind and loads them: at once natively, through the inbox on the web.
     pub(crate) fn pick_files(&mut self, kind: FileKind) -> Outcome {
         let (what, extensions) = kind.filter();
+        #[cfg(not(target_arch = "wasm32"))]
+        if kind == FileKind::Coactivation {
+            let Some(path) =
+                dialogs::pick_files(what, extensions).and_then(|p| p.into_iter().next())
+            else {
+                return Ok(Feedback::Quiet);
+            };
+            let source = crate::io::files::read_source(&path)?;
+            return self.coactivate_with(Picked {
+                name: source.file,
+                path: Some(path),
+                bytes: source.bytes,
+            });
+        }
         #[cfg(not(target_arch = "wasm32"))]
         {
             match dialogs::pick_files(what, extensions) {
@@ -318,11 +352,16 @@ impl PrimosApp {
                     for h in handles {
                         files.push(Picked::from_bytes(h.file_name(), h.read().await));
                     }
-                    crate::app::platform::web::deliver(
-                        &inbox,
-                        ctx.as_ref(),
-                        crate::app::action::Action::OpenFiles(files),
-                    );
+                    let action = match (kind, files.pop()) {
+                        (FileKind::Coactivation, Some(file)) => {
+                            crate::app::action::Action::CoactivateWith(file)
+                        }
+                        (_, last) => {
+                            files.extend(last);
+                            crate::app::action::Action::OpenFiles(files)
+                        }
+                    };
+                    crate::app::platform::web::deliver(&inbox, ctx.as_ref(), action);
                 }
             });
             Ok(Feedback::Quiet)

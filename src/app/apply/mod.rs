@@ -122,6 +122,9 @@ impl PrimosApp {
                 Ok(Feedback::Quiet)
             }
             Action::MoveContextTarget(t) => quiet(self.editor.set_context_target(t)),
+            Action::CoactivateWith(file) => self.coactivate_with(file),
+            Action::SetActivation(a) => quiet(self.editor.set_activation(a)),
+            Action::StopCoactivation => quiet(self.editor.stop_coactivation()),
             Action::AutoMapping => self.auto_mapping(),
             Action::FrameCamera => self.frame_camera(),
             Action::Export(kind) => self.export(kind),

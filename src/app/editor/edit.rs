@@ -21,6 +21,7 @@ impl Editor {
         self.distribution = dist;
         self.factor = self.distribution.sampling_factor();
         self.band = self.model.band(&self.distribution, &self.synth)?;
+        self.refresh_coactivation()?;
         if let Some((count, seed)) = self.samples.drawn {
             self.draw_samples(count, seed)?;
         }
@@ -39,6 +40,9 @@ impl Editor {
         let w = self.model.weights(&self.alpha())?;
         self.synth
             .trajectory_into(w.as_slice(), &mut self.current)?;
+        if let Some(mean) = self.coactivated_mean() {
+            self.current = mean.clone();
+        }
         self.ee_current = self.end_effector_path(&self.current);
         self.check_current_limits();
         Ok(())

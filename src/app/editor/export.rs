@@ -75,6 +75,25 @@ impl Editor {
                 })
             })
             .collect::<Result<Vec<_>, MathError>>()?;
+        let mut trajectories = trajectories;
+        // the co-activated mean with its σ (SPEC §13), first
+        if let Some((q, std)) = self.coactivated(grid.phases())? {
+            let limits = Some(crate::math::limits::check(
+                &self.limits.bounds,
+                grid.t(),
+                &q,
+            ));
+            trajectories.insert(
+                0,
+                NamedTrajectory {
+                    name: "coactivation".into(),
+                    alpha: None,
+                    q,
+                    limits,
+                    std: Some(std),
+                },
+            );
+        }
         Ok((grid, trajectories))
     }
 

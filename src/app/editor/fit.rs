@@ -97,6 +97,7 @@ impl Editor {
         next.samples.drawn = self.samples.drawn;
         next.samples.within_limits = self.samples.within_limits;
         next.context = self.context.clone();
+        next.coactivation = self.coactivation.clone();
         next.fit_context_model()?;
         next.refresh_limits();
         next.update_distribution()?;

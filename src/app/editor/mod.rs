@@ -4,6 +4,7 @@
 //! trajectory, the band, the samples, the end-effector paths), so they never disagree. Testable
 //! without a UI (`tests.rs`).
 
+mod coactivation;
 mod context;
 mod demos;
 mod edit;
@@ -37,6 +38,7 @@ use task::TaskState;
 pub use state::{EditState, EndEffectorVia, JointVia};
 pub use task::{SAME_PHASE, TaskOutcome};
 
+pub use coactivation::Activation;
 pub use context::ContextTable;
 pub use export::MAX_EXPORT_VALUES;
 
@@ -159,6 +161,7 @@ pub struct Editor {
     replay: Option<usize>,
     /// The demonstrations' contexts and the context the movement is conditioned on.
     context: context::ContextState,
+    coactivation: Option<coactivation::Coactivation>,
 }
 
 impl Editor {
@@ -308,6 +311,7 @@ impl Editor {
             selected: None,
             replay: None,
             context: context::ContextState::default(),
+            coactivation: None,
         };
         editor.limits.bounds = crate::robot::limits::dof_bounds(&editor.robot, &editor.mapping);
         editor.update_distribution()?;

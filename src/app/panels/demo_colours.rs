@@ -3,7 +3,6 @@
 
 use eframe::egui;
 
-use super::demos::DemosPanel;
 use crate::app::editor::Editor;
 use crate::app::theme;
 use crate::math::inspect::DemoRow;
@@ -27,66 +26,62 @@ pub(super) fn context_cell(ui: &mut egui::Ui, names: &[String], values: &[f64]) 
     ui.label(text.join(", ")).on_hover_text(all.join("\n"));
 }
 
-impl DemosPanel {
-    /// Each demonstration's marker colour and whether it is filled: by held-out error, or by the
-    /// context column chosen (a combo box when there are contexts), with the legend's line.
-    pub(super) fn colours(
-        &mut self,
-        ui: &mut egui::Ui,
-        editor: &Editor,
-        rows: &[Option<&DemoRow>],
-    ) -> Vec<(egui::Color32, bool)> {
-        let table = editor.context_table();
-        if let Some(t) = table {
-            ui.horizontal(|ui| {
-                ui.label("colour by");
-                let name = |c: Option<usize>| match c {
-                    Some(j) => t.names.get(j).cloned().unwrap_or_default(),
-                    None => "held-out error".to_string(),
-                };
-                egui::ComboBox::from_id_salt("α map colour")
-                    .selected_text(name(self.colour_by))
-                    .show_ui(ui, |ui| {
-                        for c in std::iter::once(None).chain((0..t.names.len()).map(Some)) {
-                            ui.selectable_value(&mut self.colour_by, c, name(c));
-                        }
-                    });
-            });
-        }
-        let column = self
-            .colour_by
-            .zip(table)
-            .filter(|(j, t)| *j < t.names.len());
-        let m = rows.len();
-        let values: Vec<Option<f64>> = match column {
-            Some((j, t)) => (0..m).map(|i| Some(t.values[(i, j)])).collect(),
-            None => rows.iter().map(|r| r.and_then(|r| r.loo_nrmse)).collect(),
-        };
-        let (lo, hi) = values
-            .iter()
-            .flatten()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &e| {
-                (l.min(e), h.max(e))
-            });
-        let what = match column {
-            Some((j, t)) => format!("context {}", t.names[j]),
-            None => "held-out error".to_string(),
-        };
-        if lo.is_finite() {
-            ui.weak(format!(
-                "Colour: {what} from {lo:.4} (blue) to {hi:.4} (orange); ringed red: \
-                 outlier; ringed green: selected; diamond: the sliders' α; crosses: samples. \
-                 Click a point to select it."
-            ));
-        }
-        (0..m)
-            .map(|i| {
-                let used = rows[i].is_some();
-                match values[i] {
-                    Some(v) => (theme::error_scale((v - lo) / (hi - lo).max(1e-300)), used),
-                    None => (theme::UNSCORED, used),
-                }
-            })
-            .collect()
+/// Each demonstration's marker colour and whether it is filled: by held-out error, or by the
+/// context column `colour_by` (a combo box to choose it when there are contexts), with the
+/// legend's line.
+pub(super) fn colours(
+    colour_by: &mut Option<usize>,
+    ui: &mut egui::Ui,
+    editor: &Editor,
+    rows: &[Option<&DemoRow>],
+) -> Vec<(egui::Color32, bool)> {
+    let table = editor.context_table();
+    if let Some(t) = table {
+        ui.horizontal(|ui| {
+            ui.label("colour by");
+            let name = |c: Option<usize>| match c {
+                Some(j) => t.names.get(j).cloned().unwrap_or_default(),
+                None => "held-out error".to_string(),
+            };
+            egui::ComboBox::from_id_salt("α map colour")
+                .selected_text(name(*colour_by))
+                .show_ui(ui, |ui| {
+                    for c in std::iter::once(None).chain((0..t.names.len()).map(Some)) {
+                        ui.selectable_value(colour_by, c, name(c));
+                    }
+                });
+        });
     }
+    let column = colour_by.zip(table).filter(|(j, t)| *j < t.names.len());
+    let m = rows.len();
+    let values: Vec<Option<f64>> = match column {
+        Some((j, t)) => (0..m).map(|i| Some(t.values[(i, j)])).collect(),
+        None => rows.iter().map(|r| r.and_then(|r| r.loo_nrmse)).collect(),
+    };
+    let (lo, hi) = values
+        .iter()
+        .flatten()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &e| {
+            (l.min(e), h.max(e))
+        });
+    let what = match column {
+        Some((j, t)) => format!("context {}", t.names[j]),
+        None => "held-out error".to_string(),
+    };
+    if lo.is_finite() {
+        ui.weak(format!(
+            "Colour: {what} from {lo:.4} (blue) to {hi:.4} (orange); ringed red: \
+             outlier; ringed green: selected; diamond: the sliders' α; crosses: samples. \
+             Click a point to select it."
+        ));
+    }
+    (0..m)
+        .map(|i| {
+            let used = rows[i].is_some();
+            match values[i] {
+                Some(v) => (theme::error_scale((v - lo) / (hi - lo).max(1e-300)), used),
+                None => (theme::UNSCORED, used),
+            }
+        })
+        .collect()
 }

@@ -235,7 +235,7 @@ impl DemosPanel {
             ]
         };
         let alphas = editor.demo_alphas();
-        let colours = self.colours(ui, editor, rows);
+        let colours = super::demo_colours::colours(&mut self.colour_by, ui, editor, rows);
         let current = at(&editor.alpha());
         let samples: Vec<[f64; 2]> = editor.sample_alphas().iter().map(at).collect();
         let response = Plot::new("α map")

@@ -5,6 +5,7 @@
 pub mod alpha;
 pub mod analysis;
 pub mod arm;
+pub mod coactivation;
 pub mod context;
 pub mod data;
 mod demo_colours;
