@@ -137,6 +137,33 @@ fn expose_record_hook(inbox: &Inbox, ctx: &eframe::egui::Context) {
 }
 
 /// Starts the editor in the page's `<canvas id="primos">` (the wasm binary's `main`).
+/// The browser's fonts: egui's Ubuntu-Light for all text (monospace too) and egui's icons, as
+/// egui's default fonts have them, but without Hack (a third of the fonts' bytes in the bundle).
+fn fonts() -> eframe::egui::FontDefinitions {
+    use eframe::egui::{self, FontData, FontFamily, FontTweak};
+    use std::sync::Arc;
+    let mut fonts = egui::FontDefinitions::empty();
+    fonts.font_data.insert(
+        "Ubuntu-Light".into(),
+        Arc::new(FontData::from_static(epaint_default_fonts::UBUNTU_LIGHT)),
+    );
+    fonts.font_data.insert(
+        "egui-icons".into(),
+        Arc::new(
+            FontData::from_static(epaint_default_fonts::EGUI_ICONS).tweak(FontTweak {
+                scale: 0.90,
+                ..Default::default()
+            }),
+        ),
+    );
+    for family in [FontFamily::Proportional, FontFamily::Monospace] {
+        fonts
+            .families
+            .insert(family, vec!["Ubuntu-Light".into(), "egui-icons".into()]);
+    }
+    fonts
+}
+
 pub fn start() {
     eframe::WebLogger::init(log::LevelFilter::Warn).ok();
     let wants_selftest = web_sys::window()
@@ -166,6 +193,7 @@ pub fn start() {
                 canvas,
                 options,
                 Box::new(move |cc| {
+                    cc.egui_ctx.set_fonts(fonts());
                     let app = PrimosApp::from_creation_context(cc, 1)?;
                     match &open {
                         // a LeRobot dataset: the files its metadata names
