@@ -25,6 +25,8 @@ pub struct SessionData {
     pub fit: (usize, Option<f64>, f64, usize),
     /// Per demonstration, whether the fit used it (all `true` for a model session).
     pub used: Vec<bool>,
+    /// The demonstrations' contexts (SPEC §13), embedded as a `contexts.csv` text.
+    pub contexts: Option<super::contexts::Contexts>,
 }
 
 impl SessionData {
@@ -55,7 +57,15 @@ impl SessionData {
             Some(Ok(d)) => d,
             _ => return Err(crate::math::MathError::NoDemonstrations),
         };
-        ProPrimos::fit(&dataset, &params, nc)
+        let Some(contexts) = &self.contexts else {
+            return ProPrimos::fit(&dataset, &params, nc);
+        };
+        // with its contexts, as `fit` on the data beside them
+        let names: Vec<&str> = dataset.demos().iter().map(|d| d.name()).collect();
+        let (columns, values) = contexts
+            .for_demos(&names, None)
+            .map_err(|e| crate::math::MathError::ContextShape(e.to_string()))?;
+        ProPrimos::fit_with_contexts(&dataset, &params, nc, &columns, &values, None)
     }
 }
 
@@ -93,6 +103,13 @@ pub fn parse_session_data(file: &str, bytes: &[u8]) -> Result<SessionData> {
         .iter()
         .map(|u| u.boolean("used"))
         .collect::<Result<Vec<_>>>()?;
+    let contexts = match root.optional("contexts") {
+        Some(node) => {
+            let text = node.string("contexts")?;
+            Some(super::contexts::parse_contexts(file, text.as_bytes())?)
+        }
+        None => None,
+    };
     if let Some(node) = root.optional("demonstrations") {
         check_header(node, DEMOS_FORMAT, DEMOS_VERSION)?;
         let (dofs, demos) = demos_from_node(file, node)?;
@@ -110,6 +127,7 @@ pub fn parse_session_data(file: &str, bytes: &[u8]) -> Result<SessionData> {
             model: None,
             fit,
             used,
+            contexts,
         });
     }
     let node = root.field("model")?;
@@ -121,5 +139,6 @@ pub fn parse_session_data(file: &str, bytes: &[u8]) -> Result<SessionData> {
         model: Some(model_from_node(node)?),
         fit,
         used,
+        contexts,
     })
 }

@@ -84,6 +84,28 @@ fn a_context_slider_conditions_the_movement_and_undo_and_sessions_keep_it() {
     assert_eq!(h.state().editor().context_values(), &[0.4, cm.mean[1]]);
     let state = h.state().editor().edit_state();
     let text = h.state().session_text().unwrap();
+    // `primos sample SESSION --context`: the session's fit has the same context model
+    let file = dir.path().join("s.primos.json");
+    let out = dir.path().join("out.json");
+    std::fs::write(&file, &text).unwrap();
+    let o = crate::common::primos(&[
+        "sample",
+        file.to_str().unwrap(),
+        "--context",
+        &format!("x=0.4,y={}", cm.mean[1]),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", crate::common::stderr(&o));
+    let t = primos::io::parse_trajectories("t", &std::fs::read(&out).unwrap()).unwrap();
+    let want = h
+        .state()
+        .editor()
+        .model()
+        .context_distribution(&[0.4, cm.mean[1]], None)
+        .unwrap();
+    let got = t.trajectories[0].alpha.as_ref().unwrap();
+    assert!((got - &want.mean).abs().max() < 1e-9, "{got} vs {}", want.mean);
     let mut other = harness();
     other
         .state_mut()

@@ -25,9 +25,6 @@ struct Head {
     camera: Option<OrbitCamera>,
     #[serde(default)]
     phase: f64,
-    /// The demonstrations' contexts as a `contexts.csv` text (SPEC §13), or null.
-    #[serde(default)]
-    contexts: Option<String>,
 }
 
 /// A member's value, pretty-printed.
@@ -128,8 +125,7 @@ impl PrimosApp {
                 });
             }
         };
-        if let Some(text) = &head.contexts {
-            let contexts = crate::io::contexts::parse_contexts(file, text.as_bytes())?;
+        if let Some(contexts) = &data.contexts {
             let names: Vec<&str> = editor
                 .dataset()
                 .map(|d| d.demos().iter().map(|x| x.name()).collect())
