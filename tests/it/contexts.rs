@@ -54,6 +54,18 @@ fn by_hand(
     (mean, cov)
 }
 
+/// Runs `primos ARGS` (a `sample … -o FILE`), which must succeed, and reads FILE back.
+fn sampled(args: &[&str]) -> primos::io::Trajectories {
+    let o = primos(args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = args
+        .iter()
+        .position(|a| *a == "-o")
+        .map(|i| args[i + 1])
+        .expect("an -o FILE");
+    parse_trajectories("t", &std::fs::read(out).unwrap()).unwrap()
+}
+
 /// Ψ_z = I_d ⊗ φ(z)ᵀ.
 fn psi(model: &ProPrimos, z: f64) -> DMatrix<f64> {
     let phi = model.basis().eval(z);
@@ -102,7 +114,7 @@ fn fit_stores_the_context_model_and_sample_conditions_on_it() {
     let c2: Vec<[f64; 2]> = rows.iter().map(|r| [r[0], r[1]]).collect();
     let query = [0.33, -0.17];
     let (mean, cov) = by_hand(&alphas, &c2, query, cm.ridge);
-    let o = primos(&[
+    let t = sampled(&[
         "sample",
         &p(&model_file),
         "--context",
@@ -114,8 +126,6 @@ fn fit_stores_the_context_model_and_sample_conditions_on_it() {
         "-o",
         &p(&out),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let t = parse_trajectories("t", &std::fs::read(&out).unwrap()).unwrap();
     let names: Vec<&str> = t.trajectories.iter().map(|x| x.name.as_str()).collect();
     assert_eq!(names, ["mean", "sample_0", "sample_1"]);
     let got = &t.trajectories[0];
@@ -136,7 +146,7 @@ fn fit_stores_the_context_model_and_sample_conditions_on_it() {
         }
     }
     // a via-point after the context: the Kalman update of N(α̂, Σ_α|c), written out
-    let o = primos(&[
+    let t = sampled(&[
         "sample",
         &p(&model_file),
         "--context",
@@ -148,8 +158,6 @@ fn fit_stores_the_context_model_and_sample_conditions_on_it() {
         "-o",
         &p(&out),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let t = parse_trajectories("t", &std::fs::read(&out).unwrap()).unwrap();
     let h = psi(&model, 0.5).rows(0, 1) * omega;
     let offset = (psi(&model, 0.5).rows(0, 1) * model.mean_weights())[0];
     let s = (&h * &cov * h.transpose())[(0, 0)] + 1e-6;
@@ -163,7 +171,7 @@ fn fit_stores_the_context_model_and_sample_conditions_on_it() {
     );
     assert!((t.trajectories[0].q[(5, 0)] - 0.4).abs() < 1e-3);
     // the same context from the file's row
-    let o = primos(&[
+    let t = sampled(&[
         "sample",
         &p(&model_file),
         "--context-from",
@@ -175,8 +183,6 @@ fn fit_stores_the_context_model_and_sample_conditions_on_it() {
         "-o",
         &p(&out),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let t = parse_trajectories("t", &std::fs::read(&out).unwrap()).unwrap();
     let (mean3, _) = by_hand(&alphas, &c2, c2[3], cm.ridge);
     assert!(
         (t.trajectories[0].alpha.as_ref().unwrap() - mean3)

@@ -1,7 +1,7 @@
 //! The editor driven headless with egui_kittest, by labels: the built-in set, sliders, via-points,
 //! export, bad files and refits.
 
-use crate::common::editor::{harness, pointer};
+use crate::common::editor::{drag, harness, pointer};
 
 use eframe::egui;
 use egui_kittest::Harness;
@@ -224,16 +224,7 @@ fn clicking_a_plot_adds_a_via_point_and_dragging_moves_it() {
     let phase0 = via.phase;
     let start = plot_pos(app, dof, phase0 * duration, clicked);
     let end = plot_pos(app, dof, 0.6 * duration, clicked - 0.2);
-    pointer(&h, start, None);
-    h.run();
-    pointer(&h, start, Some(true));
-    h.run();
-    for k in 1..=10 {
-        pointer(&h, start + (end - start) * (k as f32 / 10.0), None);
-        h.run();
-    }
-    pointer(&h, end, Some(false));
-    h.run();
+    drag(&mut h, start, end);
     let app = h.state();
     assert_eq!(
         app.editor().vias().len(),

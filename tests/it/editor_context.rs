@@ -8,7 +8,7 @@ use egui_kittest::kittest::Queryable;
 use primos::app::Action;
 use primos::app::action::Picked;
 
-use crate::common::editor::{harness, pointer};
+use crate::common::editor::{drag, harness};
 use crate::common::write_reaches;
 
 #[test]
@@ -105,7 +105,11 @@ fn a_context_slider_conditions_the_movement_and_undo_and_sessions_keep_it() {
         .context_distribution(&[0.4, cm.mean[1]], None)
         .unwrap();
     let got = t.trajectories[0].alpha.as_ref().unwrap();
-    assert!((got - &want.mean).abs().max() < 1e-9, "{got} vs {}", want.mean);
+    assert!(
+        (got - &want.mean).abs().max() < 1e-9,
+        "{got} vs {}",
+        want.mean
+    );
     let mut other = harness();
     other
         .state_mut()
@@ -205,16 +209,7 @@ fn dragging_the_context_target_in_3d_moves_three_columns_and_the_movement_follow
     let (start, depth) = view.screen(target).unwrap();
     assert!(view.rect.contains(start), "the target is in the view");
     let end = start + egui::vec2(30.0, 20.0);
-    pointer(&h, start, None);
-    h.run();
-    pointer(&h, start, Some(true));
-    h.run();
-    for k in 1..=10 {
-        pointer(&h, start + (end - start) * (k as f32 / 10.0), None);
-        h.run();
-    }
-    pointer(&h, end, Some(false));
-    h.run();
+    drag(&mut h, start, end);
     let app = h.state();
     let dragged = view.world(end, depth).unwrap();
     let values = app.editor().context_values().to_vec();

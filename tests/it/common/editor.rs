@@ -27,3 +27,17 @@ pub fn pointer(h: &Harness<'_, PrimosApp>, pos: egui::Pos2, pressed: Option<bool
         }),
     }
 }
+
+/// A drag with the primary button from `start` to `end` in ten small moves, a frame each.
+pub fn drag(h: &mut Harness<'_, PrimosApp>, start: egui::Pos2, end: egui::Pos2) {
+    pointer(h, start, None);
+    h.run();
+    pointer(h, start, Some(true));
+    h.run();
+    for k in 1..=10 {
+        pointer(h, start + (end - start) * (k as f32 / 10.0), None);
+        h.run();
+    }
+    pointer(h, end, Some(false));
+    h.run();
+}
