@@ -111,9 +111,34 @@ fn context_ridge(c: &mut Criterion) {
     group.finish();
 }
 
+/// One prediction from a partial observation (SPEC §13): 61 durations, 5 components, 200
+/// observed frames × 7 DoFs.
+fn prediction(c: &mut Criterion) {
+    use primos::math::prediction::{Observation, default_grid, predict};
+    let ds = wave_dataset(40, 7, 400).unwrap();
+    let model = ProPrimos::fit(&ds, &FitParams::default(), 5).unwrap();
+    let demo = &ds.demos()[3];
+    let y = demo.q().rows(0, 200).into_owned();
+    let dofs: Vec<usize> = (0..7).collect();
+    let grid = default_grid(model.duration()).unwrap();
+    let mut group = c.benchmark_group("prediction");
+    group.bench_function("predict: 61 durations, n_c = 5, 200 frames x 7 DoF", |b| {
+        b.iter(|| {
+            let obs = Observation {
+                t: &demo.t()[..200],
+                y: &y,
+                dofs: &dofs,
+            };
+            black_box(predict(&model, model.alpha_distribution(), &obs, 1e-4, &grid).unwrap())
+        })
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
     context_ridge,
+    prediction,
     fit_and_pca,
     slider_and_sampling,
     many_demonstrations,

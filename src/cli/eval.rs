@@ -18,6 +18,14 @@ pub struct EvalArgs {
     context_loo: bool,
     #[command(flatten)]
     contexts: super::context::ContextArgs,
+    /// Also how well a new demonstration's beginning predicts the rest (SPEC §13): per n_c and
+    /// fraction F, fold i refits on the others, observes the first ⌈F·T_i⌉ frames of i,
+    /// estimates the duration and predicts the rest ("predict_loo").
+    #[arg(long, value_name = "F[,F…]", value_delimiter = ',', value_parser = super::args::parse_finite)]
+    predict_loo: Option<Vec<f64>>,
+    /// σ² of the observed frames in --predict-loo (default 1e-4).
+    #[arg(long, value_name = "V", requires = "predict_loo", value_parser = super::context::parse_ridge)]
+    noise: Option<f64>,
     /// Numbers of principal movements n_c to evaluate (comma-separated).
     /// Default: 1,2,3,5,8,10, without those above n·d.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
@@ -79,6 +87,8 @@ struct EvalDoc<'a> {
     per_demo: Option<PerDemoReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
     context_loo: Option<Vec<crate::math::evaluate::context_loo::ContextLooRow>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    predict_loo: Option<Vec<crate::math::predict_loo::PredictLooRow>>,
 }
 
 pub fn run(a: &EvalArgs) -> Result<(), CliError> {
@@ -112,10 +122,25 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         )?),
         false => None,
     };
+    let predict_loo = match &a.predict_loo {
+        Some(fractions) => {
+            let components: Vec<usize> = report.primos.iter().map(|r| r.components).collect();
+            let promp = crate::math::ProMp::fit(&dataset, &params)?;
+            Some(crate::math::predict_loo::predict_loo(
+                &dataset,
+                &promp,
+                &components,
+                fractions,
+                a.noise.unwrap_or(crate::math::prediction::DEFAULT_NOISE),
+            )?)
+        }
+        None => None,
+    };
     let doc = EvalDoc {
         evaluation: &report,
         per_demo,
         context_loo,
+        predict_loo,
     };
     super::print_stdout(&crate::io::to_json("evaluation", &doc, true)?)
 }

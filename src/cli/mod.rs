@@ -13,6 +13,7 @@ mod fit;
 mod plot;
 mod plot_bands;
 mod plot_fig3;
+mod predict;
 #[cfg(feature = "render")]
 mod record;
 mod reference;
@@ -95,6 +96,9 @@ enum Command {
     /// Generate trajectories from a model: the mean, a given α, or random samples; optionally
     /// through via-points.
     Sample(sample::SampleArgs),
+    /// Complete a movement from its beginning: the duration estimated, the rest predicted with
+    /// its band, from the frames seen (SPEC §13).
+    Predict(predict::PredictArgs),
     /// The paper's comparison: parameters against NRMSE for PriMos and a full CPCA grid, plus the
     /// leave-one-out curve, written as JSON and SVG/PNG plots.
     Experiment(experiment::ExperimentArgs),
@@ -307,6 +311,7 @@ pub fn main() -> ExitCode {
         Some(Command::Eval(a)) => eval::run(&a),
         Some(Command::Fit(a)) => fit::run(&a),
         Some(Command::Sample(a)) => sample::run(&a),
+        Some(Command::Predict(a)) => predict::run(&a),
         Some(Command::Experiment(a)) => experiment::run(&a),
         Some(Command::Figures(a)) => figures::run(&a),
         Some(Command::Convert(a)) => convert::run(&a),

@@ -128,7 +128,7 @@ pub struct SampleArgs {
 }
 
 /// A model file, or a session standing for its fit (its data with its settings, or its model).
-fn load_model(path: &std::path::Path) -> Result<crate::math::ProPrimos, CliError> {
+pub(super) fn load_model(path: &std::path::Path) -> Result<crate::math::ProPrimos, CliError> {
     let src = crate::io::files::read_source(path)?;
     if !crate::io::session::is_session(&src.bytes) {
         return Ok(parse_model(&src.file, &src.bytes)?);

@@ -35,8 +35,8 @@ pub use folder::{Folder, MemoryFolder};
 pub use model::{model_to_json, parse_model};
 pub use read_options::{EpisodeSet, ReadOptions};
 pub use trajectories::{
-    NamedTrajectory, SampleRequest, Trajectories, parse_trajectories, sample_trajectories,
-    trajectories_to_json,
+    NamedTrajectory, PredictionReport, SampleRequest, Trajectories, parse_trajectories,
+    sample_trajectories, trajectories_to_json,
 };
 
 use nalgebra::DMatrix;

@@ -39,6 +39,18 @@ pub struct Trajectories {
     pub via_ee: Vec<TaskViaReport>,
     /// How samples within the limits were drawn.
     pub sampling: Option<SamplingReport>,
+    /// What `primos predict` found (SPEC §13).
+    pub prediction: Option<PredictionReport>,
+}
+
+/// `"prediction"`: the estimated duration D̂, the frames and σ² it used, and (D, log-likelihood)
+/// over the grid.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PredictionReport {
+    pub duration: f64,
+    pub observed_frames: usize,
+    pub noise: f64,
+    pub log_likelihood: Vec<[f64; 2]>,
 }
 
 impl Trajectories {
@@ -64,6 +76,8 @@ struct Doc<'a> {
     via_ee: &'a [TaskViaReport],
     #[serde(skip_serializing_if = "Option::is_none")]
     sampling: Option<SamplingDoc>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    prediction: Option<&'a PredictionReport>,
     trajectories: Vec<TrajDoc<'a>>,
 }
 
@@ -88,6 +102,7 @@ pub fn trajectories_to_json(t: &Trajectories) -> Result<String> {
         robot: t.robot.as_ref().map(RobotDoc::from),
         via_ee: &t.via_ee,
         sampling: t.sampling.as_ref().map(SamplingDoc::from),
+        prediction: t.prediction.as_ref(),
         trajectories: t
             .trajectories
             .iter()
@@ -158,6 +173,10 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
         .transpose()?
         .unwrap_or_default();
     let sampling = root.optional("sampling").map(parse_sampling).transpose()?;
+    let prediction = root
+        .optional("prediction")
+        .map(parse_prediction)
+        .transpose()?;
     Ok(Trajectories {
         dofs,
         t,
@@ -165,6 +184,27 @@ pub fn parse_trajectories(file: &str, bytes: &[u8]) -> Result<Trajectories> {
         robot,
         via_ee,
         sampling,
+        prediction,
+    })
+}
+
+/// The `"prediction"` member.
+fn parse_prediction(node: Node<'_>) -> Result<PredictionReport> {
+    Ok(PredictionReport {
+        duration: node.field("duration")?.number("prediction.duration")?,
+        observed_frames: node
+            .field("observed_frames")?
+            .count("prediction.observed_frames")?,
+        noise: node.field("noise")?.number("prediction.noise")?,
+        log_likelihood: node
+            .field("log_likelihood")?
+            .array("prediction.log_likelihood")?
+            .iter()
+            .map(|p| {
+                p.numbers_of_len("prediction.log_likelihood[i]", 2)
+                    .map(|v| [v[0], v[1]])
+            })
+            .collect::<Result<Vec<_>>>()?,
     })
 }
 
@@ -386,6 +426,12 @@ mod tests {
                 requested: 3,
                 accepted: 3,
                 attempts: 7,
+            }),
+            prediction: Some(PredictionReport {
+                duration: 1.25,
+                observed_frames: 12,
+                noise: 1e-4,
+                log_likelihood: vec![[1.0, -3.5], [1.25, 0.1 / 3.0]],
             }),
         };
         let text = trajectories_to_json(&t).unwrap();

@@ -37,6 +37,18 @@ pub enum MathError {
         "co-activation needs the same DoFs in the same order: the movement has {first}, the second primitive {second}"
     )]
     CoactivationDofs { first: String, second: String },
+    #[error("the duration grid needs 0 < LO ≤ HI and at least one duration (got {lo}:{hi}:{n})")]
+    BadDurationGrid { lo: f64, hi: f64, n: usize },
+    #[error("an observed fraction must lie in (0, 1] (got {0})")]
+    BadFraction(f64),
+    #[error("the observation is empty: it needs at least one frame of at least one DoF")]
+    EmptyObservation,
+    #[error("the observed frames' times must be finite and strictly increasing")]
+    ObservationTimes,
+    #[error(
+        "every duration of the grid (the longest {longest} s) is shorter than the {observed} s observed: give --durations LO:HI:N with HI ≥ {observed}"
+    )]
+    DurationsTooShort { observed: f64, longest: f64 },
     #[error("the context model does not fit the model: {0}")]
     ContextShape(String),
     #[error(

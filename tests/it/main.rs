@@ -27,6 +27,8 @@ mod formats;
 mod nothing_lost;
 #[cfg(feature = "editor")]
 mod panels;
+#[cfg(feature = "cli")]
+mod prediction;
 mod properties;
 mod real_data;
 #[cfg(feature = "render")]

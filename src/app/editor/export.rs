@@ -117,6 +117,7 @@ impl Editor {
                 .map(|(v, o)| task_via_report(&self.robot, v, o.position, o.distance, o.reached))
                 .collect(),
             sampling: None,
+            prediction: None,
         })
     }
 

@@ -9,10 +9,10 @@ use serde::Serialize;
 
 use crate::math::data::dataset::Dataset;
 use crate::math::error::{MathError, Result};
-use crate::math::evaluate::loo::LeaveOneOut;
+use crate::math::evaluate::loo::{LeaveOneOut, others_alphas};
 use crate::math::evaluate::nrmse::{SquaredError, demo_squared_error, pooled_nrmse};
 use crate::math::fit::context::ContextModel;
-use crate::math::fit::primos::{NormalEquations, alphas_of, weights_of};
+use crate::math::fit::primos::{alphas_of, weights_of};
 use crate::math::fit::promp::ProMp;
 use crate::math::numeric::parallel;
 
@@ -98,18 +98,7 @@ fn fold_errors(
     let omega = pm.components(k)?;
     let mean = pm.mean_weights();
     let others: Vec<usize> = (0..dataset.len()).filter(|&j| j != held_out).collect();
-    // Eq. 7 for every other demonstration, nested over the n_c's, one set of equations per grid
-    let mut equations: Vec<Option<NormalEquations>> = Vec::new();
-    let mut alphas: Vec<Vec<DVector<f64>>> = Vec::with_capacity(others.len());
-    for &j in &others {
-        let fit = &promp.fits()[j];
-        let g = promp.grid_of()[j];
-        if equations.len() <= g {
-            equations.resize_with(g + 1, || None);
-        }
-        let eq = equations[g].get_or_insert_with(|| NormalEquations::new(&omega, &fit.gram, mean));
-        alphas.push(eq.alphas(fit, promp.params().ridge(), components)?);
-    }
+    let alphas = others_alphas(promp, &omega, mean, &others, components)?;
     let values = contexts.values.select_rows(&others);
     let row: Vec<f64> = contexts.values.row(held_out).iter().copied().collect();
     let (demo, fit) = (&dataset.demos()[held_out], &promp.fits()[held_out]);

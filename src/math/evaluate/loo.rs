@@ -165,6 +165,29 @@ pub fn held_out_errors(
     )
 }
 
+/// α (Eq. 7) of the demonstrations `others` on the fold's ω̄ and Ω (its first k columns, every
+/// k in `components`): one set of normal equations per time grid.
+pub fn others_alphas(
+    promp: &ProMp,
+    omega: &DMatrix<f64>,
+    mean: &DVector<f64>,
+    others: &[usize],
+    components: &[usize],
+) -> Result<Vec<Vec<DVector<f64>>>> {
+    let mut equations: Vec<Option<NormalEquations>> = Vec::new();
+    let mut alphas = Vec::with_capacity(others.len());
+    for &j in others {
+        let fit = &promp.fits()[j];
+        let g = promp.grid_of()[j];
+        if equations.len() <= g {
+            equations.resize_with(g + 1, || None);
+        }
+        let eq = equations[g].get_or_insert_with(|| NormalEquations::new(omega, &fit.gram, mean));
+        alphas.push(eq.alphas(fit, promp.params().ridge(), components)?);
+    }
+    Ok(alphas)
+}
+
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;

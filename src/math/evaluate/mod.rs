@@ -11,3 +11,4 @@ pub mod inspect;
 pub mod loo;
 pub mod nrmse;
 pub mod per_dof;
+pub mod predict_loo;

@@ -5,4 +5,5 @@ pub mod coactivation;
 pub mod conditioning;
 pub mod gaussian;
 pub mod limits;
+pub mod prediction;
 pub mod trajectory;

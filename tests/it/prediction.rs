@@ -1,0 +1,250 @@
+//! `primos predict` and `eval --predict-loo` (SPEC §13, partial observation): the duration of a
+//! movement made by the model at a duration of the grid is found exactly from its first half, the
+//! rest predicted; a subset of DoFs conditions on those only; the leave-one-out equals refitting
+//! every fold from scratch and predicting by hand; bad observations are refused in words.
+
+use std::path::Path;
+
+use nalgebra::DMatrix;
+use primos::io::{model_to_json, parse_trajectories};
+use primos::math::basis::phases;
+use primos::math::prediction::{Observation, default_grid, predict};
+use primos::math::{Dataset, FitParams, ProPrimos};
+
+use crate::common::{primos, stderr, stdout, write_demos};
+
+fn params() -> FitParams {
+    FitParams::new(8, None, 1e-6).unwrap()
+}
+
+/// The model of `write_demos`' family, written to `dir/model.json`.
+fn model_in(dir: &Path) -> ProPrimos {
+    let data = tempfile::tempdir().unwrap();
+    write_demos(data.path(), 7);
+    let ds = primos::io::files::load_dataset(&[data.path().to_path_buf()], None).unwrap();
+    let m = ProPrimos::fit(&ds, &params(), 3).unwrap();
+    std::fs::write(dir.join("model.json"), model_to_json(&m).unwrap()).unwrap();
+    m
+}
+
+/// The model's movement for α over `duration`, sampled at 40 frames from t = 2, as a CSV file;
+/// the first `seen` frames written.
+fn write_take(
+    m: &ProPrimos,
+    alpha: &[f64],
+    duration: f64,
+    seen: usize,
+    file: &Path,
+) -> DMatrix<f64> {
+    let t: Vec<f64> = (0..40).map(|k| 2.0 + duration * k as f64 / 39.0).collect();
+    let synth = m.synthesizer(&phases(&t));
+    let q = synth
+        .trajectory(
+            &m.weights(&nalgebra::DVector::from_column_slice(alpha))
+                .unwrap(),
+        )
+        .unwrap();
+    let mut text = format!("t,{}\n", m.dofs().join(","));
+    for (k, tk) in t.iter().enumerate().take(seen) {
+        let row: Vec<String> = q.row(k).iter().map(|v| v.to_string()).collect();
+        text.push_str(&format!("{tk},{}\n", row.join(",")));
+    }
+    std::fs::write(file, text).unwrap();
+    q
+}
+
+#[test]
+fn the_duration_is_found_on_the_grid_and_the_rest_predicted() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = model_in(dir.path());
+    let grid = default_grid(m.duration()).unwrap();
+    let truth = grid[25];
+    let alpha =
+        m.alpha_distribution().mean.clone() + nalgebra::DVector::from_vec(vec![0.3, -0.1, 0.05]);
+    let take = dir.path().join("take.csv");
+    let q = write_take(&m, alpha.as_slice(), truth, 20, &take);
+    let out = dir.path().join("p.json");
+    let p = |s: &Path| s.to_str().unwrap().to_string();
+    let o = primos(&[
+        "predict",
+        &p(&dir.path().join("model.json")),
+        "--observed",
+        &p(&take),
+        "--noise",
+        "1e-8",
+        "--steps",
+        "40",
+        "--count",
+        "3",
+        "-o",
+        &p(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = parse_trajectories("p", &std::fs::read(&out).unwrap()).unwrap();
+    let report = t.prediction.as_ref().expect("a prediction member");
+    assert_eq!(report.duration, truth);
+    assert_eq!(report.observed_frames, 20);
+    // durations shorter than the half seen are skipped
+    let seen = truth * 19.0 / 39.0;
+    let first = grid.iter().copied().find(|&d| d >= seen).unwrap();
+    assert_eq!(report.log_likelihood[0][0], first);
+    let names: Vec<&str> = t.trajectories.iter().map(|x| x.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "prediction",
+            "prediction_std",
+            "sample_0",
+            "sample_1",
+            "sample_2"
+        ]
+    );
+    assert!((t.t[0] - 2.0).abs() < 1e-12 && (t.t[39] - 2.0 - truth).abs() < 1e-12);
+    // the whole movement, the unseen half too, from its first half
+    let got = &t.trajectories[0].q;
+    assert!((got - &q).abs().max() < 1e-4, "{}", (got - &q).abs().max());
+    assert_eq!(
+        t.trajectories[1].q,
+        *t.trajectories[0].std.as_ref().unwrap()
+    );
+    // α against the library's prediction
+    let y = q.rows(0, 20).into_owned();
+    let times: Vec<f64> = (0..20).map(|k| 2.0 + truth * k as f64 / 39.0).collect();
+    let dofs: Vec<usize> = (0..m.dofs().len()).collect();
+    let obs = Observation {
+        t: &times,
+        y: &y,
+        dofs: &dofs,
+    };
+    let lib = predict(&m, m.alpha_distribution(), &obs, 1e-8, &grid).unwrap();
+    assert!(
+        (t.trajectories[0].alpha.as_ref().unwrap() - &lib.alpha.mean)
+            .abs()
+            .max()
+            < 1e-9
+    );
+    // one DoF seen: conditioned on it only, still the same duration
+    let o = primos(&[
+        "predict",
+        &p(&dir.path().join("model.json")),
+        "--observed",
+        &p(&take),
+        "--observed-dofs",
+        "elbow",
+        "--noise",
+        "1e-8",
+        "-o",
+        &p(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = parse_trajectories("p", &std::fs::read(&out).unwrap()).unwrap();
+    assert_eq!(t.prediction.unwrap().duration, truth);
+}
+
+#[test]
+fn bad_observations_are_said_in_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = model_in(dir.path());
+    let model = dir.path().join("model.json");
+    let out = dir.path().join("p.json");
+    let take = dir.path().join("take.csv");
+    write_take(
+        &m,
+        m.alpha_distribution().mean.as_slice(),
+        m.duration(),
+        30,
+        &take,
+    );
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "predict",
+            model.to_str().unwrap(),
+            "--observed",
+            take.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        args.extend(["-o", out.to_str().unwrap()]);
+        let o = primos(&args);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        stderr(&o)
+    };
+    let e = run(&["--durations", "0.01:0.05:5"]);
+    assert!(e.contains("is shorter than the"), "{e}");
+    let e = run(&["--observed-dofs", "knee"]);
+    assert!(e.contains("'knee' is not a DoF of the model"), "{e}");
+    let e = run(&["--durations", "2:1:5"]);
+    assert!(e.contains("is not LO:HI:N"), "{e}");
+    std::fs::write(&take, "t,shoulder\n0,1\n0.1,2\n").unwrap();
+    let e = run(&[]);
+    assert!(e.contains("it has no DoF 'elbow'"), "{e}");
+}
+
+#[test]
+fn the_prediction_leave_one_out_equals_refitting_every_fold() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 6);
+    let o = primos(&[
+        "eval",
+        dir.path().to_str().unwrap(),
+        "--basis",
+        "8",
+        "--components",
+        "1,3",
+        "--predict-loo",
+        "0.3,0.6",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let rows = doc["predict_loo"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    let ds = primos::io::files::load_dataset(&[dir.path().to_path_buf()], None).unwrap();
+    let std = ds.value_std();
+    for row in rows {
+        let nc = row["components"].as_u64().unwrap() as usize;
+        let f = row["observed"].as_f64().unwrap();
+        let (mut err, mut mean_err, mut count, mut dur) = (0.0, 0.0, 0usize, 0.0);
+        for i in 0..ds.len() {
+            let rest: Vec<_> = (0..ds.len())
+                .filter(|&k| k != i)
+                .map(|k| ds.demos()[k].clone())
+                .collect();
+            let sub = Dataset::new(ds.dofs().to_vec(), rest).unwrap();
+            let fold = ProPrimos::fit(&sub, &params(), nc).unwrap();
+            let demo = &ds.demos()[i];
+            let seen = (f * demo.frames() as f64).ceil() as usize;
+            let y = demo.q().rows(0, seen).into_owned();
+            let obs = Observation {
+                t: &demo.t()[..seen],
+                y: &y,
+                dofs: &[0, 1],
+            };
+            let grid = default_grid(sub.mean_duration()).unwrap();
+            let p = predict(&fold, fold.alpha_distribution(), &obs, 1e-4, &grid).unwrap();
+            dur += (p.duration - demo.duration()).abs() / demo.duration() / ds.len() as f64;
+            let z: Vec<f64> = demo.t()[seen..]
+                .iter()
+                .map(|&t| ((t - demo.t()[0]) / p.duration).clamp(0.0, 1.0))
+                .collect();
+            let phi = fold.basis().matrix(&z);
+            let n = phi.ncols();
+            let w = fold.weights(&p.alpha.mean).unwrap();
+            let truth = demo.q().rows(seen, demo.frames() - seen).into_owned();
+            err += (&phi * DMatrix::from_column_slice(n, 2, w.as_slice()) - &truth).norm_squared();
+            let w0 = fold.mean_weights();
+            mean_err +=
+                (&phi * DMatrix::from_column_slice(n, 2, w0.as_slice()) - &truth).norm_squared();
+            count += truth.len();
+        }
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-7 * b.abs().max(1e-3);
+        let got = |k: &str| row[k].as_f64().unwrap();
+        assert!(
+            close(got("nrmse"), (err / count as f64).sqrt() / std),
+            "{row}"
+        );
+        assert!(
+            close(got("mean_nrmse"), (mean_err / count as f64).sqrt() / std),
+            "{row}"
+        );
+        assert!(close(got("duration_error"), dur), "{row} vs {dur}");
+    }
+}
