@@ -9,9 +9,10 @@ mod files;
 mod install;
 mod jobs;
 mod link;
+mod save;
 mod session;
 
-pub use files::limits_warning;
+pub use save::limits_warning;
 
 use crate::app::PrimosApp;
 use crate::app::action::Action;
