@@ -35,6 +35,9 @@ pub(super) struct ContextState {
     pub position: Option<[usize; 3]>,
     /// Why the table gives no context model (too few used demonstrations, constant columns).
     pub note: Option<String>,
+    /// The kept columns by how much they move the movement (see [`Editor::context_influence`]),
+    /// computed when the context model or ρ changes, not every frame.
+    pub influence: Vec<(usize, f64)>,
 }
 
 impl Editor {
@@ -68,6 +71,7 @@ impl Editor {
         self.context.values = c.mean.as_slice().to_vec();
         self.context.columns = c.kept.clone();
         self.context.active = true;
+        self.refresh_influence();
         self.update_distribution()
     }
 
@@ -156,6 +160,7 @@ impl Editor {
             }
         }
         self.model = self.model.clone().with_context(fitted)?;
+        self.refresh_influence();
         Ok(())
     }
 
@@ -208,12 +213,22 @@ impl Editor {
             return Ok(());
         }
         self.context.ridge = ridge;
+        self.refresh_influence();
         self.update_distribution()
     }
 
     /// The kept columns by how much a change of one standard deviation moves the movement
     /// (‖Ω Σ_αc (Σ_cc + ρI)⁻¹ e_j‖ over the weights), most first: (column, that change).
-    pub fn context_influence(&self) -> Vec<(usize, f64)> {
+    pub fn context_influence(&self) -> &[(usize, f64)] {
+        &self.context.influence
+    }
+
+    /// Recomputes [`Self::context_influence`] for the context model and ρ in use.
+    pub(super) fn refresh_influence(&mut self) {
+        self.context.influence = self.influence_now();
+    }
+
+    fn influence_now(&self) -> Vec<(usize, f64)> {
         let Some(c) = self.model.context() else {
             return Vec::new();
         };

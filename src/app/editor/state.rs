@@ -217,6 +217,7 @@ impl Editor {
             _ => self.context.active = false,
         }
         self.context.ridge = state.context_ridge.filter(|r| r.is_finite() && *r > 0.0);
+        self.refresh_influence();
         self.set_context_position(state.context_position);
     }
 }
