@@ -3,7 +3,8 @@
 //! - the built-in pouring set, 7 plots, 10 samples;
 //! - the mocap walks (18 × ~600 × 62), 6 plots, 50 samples, the meshed Panda playing;
 //! - 200 demonstrations × 8 DoF (the `panda_reach_target` set), all 8 plots, 10 samples, the
-//!   meshed Panda; and the same with a slider moved every frame;
+//!   meshed Panda; and the same with a slider moved every frame, a context slider moved every
+//!   frame, and the prediction's fraction seen moved every frame;
 //! - the built-in set with 10 samples while the end-effector handle is dragged: a task-space
 //!   via-point moved every frame (conditioning through the kinematics, band, samples, limits);
 //! - undo and redo of a slider move with the mocap walks loaded (no frame);
@@ -234,6 +235,27 @@ fn editor_frames(c: &mut Criterion) {
             },
         );
     }
+
+    // a reach completed from its beginning (issue 27): the fraction seen moved to and fro, the
+    // prediction made again each frame (61 durations; band, 10 samples, the arm)
+    let mut reach = app("panda_reach_target", (200, 8, 40), 8, 10);
+    reach.apply(Action::Predict {
+        demo: 3,
+        fraction: 0.5,
+    });
+    let mut f = 0.5;
+    bench_frames(
+        c,
+        "editor/prediction slider move + frame: 200 demonstrations, 8 plots, 10 samples",
+        reach,
+        move |app: &mut PrimosApp| {
+            f = if f == 0.5 { 0.55 } else { 0.5 };
+            app.apply(Action::Predict {
+                demo: 3,
+                fraction: f,
+            });
+        },
+    );
 }
 
 /// Frames of the Demonstrations tab, each computing one held-out error; when all are known the

@@ -165,6 +165,13 @@ pub enum Action {
     SetActivation(crate::app::editor::Activation),
     /// Back to the movement alone.
     StopCoactivation,
+    /// Complete demonstration `demo` from its first fraction `fraction` of frames (SPEC §13).
+    Predict {
+        demo: usize,
+        fraction: f64,
+    },
+    /// The prior on show again.
+    StopPrediction,
     AutoMapping,
     /// Frame the robot in the 3D view.
     FrameCamera,

@@ -60,8 +60,12 @@ impl Gesture {
             | Action::SetContextActive(_)
             | Action::SetContextRidge(_)
             | Action::SetContextPosition(_) => Self::Single,
-            // not undone: a second primitive is a view of the movement, not an edit of it
-            Action::CoactivateWith(_) | Action::SetActivation(_) | Action::StopCoactivation => {
+            // not undone: a second primitive and a prediction are views of the movement, not edits
+            Action::CoactivateWith(_)
+            | Action::SetActivation(_)
+            | Action::StopCoactivation
+            | Action::Predict { .. }
+            | Action::StopPrediction => {
                 return None;
             }
             // not edits: files, views, playback, exports, jobs and the history itself

@@ -44,6 +44,7 @@ use panels::export::ExportPanel;
 use panels::fit::FitPanel;
 use panels::menu::MenuPanel;
 use panels::playback::PlaybackPanel;
+use panels::prediction::PredictionPanel;
 use panels::robot::RobotPanel;
 use panels::vias::ViasPanel;
 use plots::{JointPlots, PlotOptions};
@@ -76,6 +77,8 @@ pub struct State {
     pub vias: ViasPanel,
     #[serde(skip)]
     pub coactivation: CoactivationPanel,
+    #[serde(skip)]
+    pub prediction: PredictionPanel,
     #[serde(skip)]
     pub plots: JointPlots,
     #[serde(skip)]
@@ -200,6 +203,11 @@ impl PrimosApp {
         self.message.as_deref()
     }
 
+    /// The tab the middle shows.
+    pub fn tab(&self) -> Tab {
+        self.tab
+    }
+
     pub fn playing(&self) -> bool {
         self.clocks.playing()
     }
@@ -272,6 +280,10 @@ impl PrimosApp {
                         .alpha
                         .ui(ui, editor, clocks.sweeping(), &mut state.plot, a);
                     ui.separator();
+                    if editor.prediction().is_some() {
+                        state.prediction.ui(ui, editor, a);
+                        ui.separator();
+                    }
                     if editor.has_contexts() {
                         state.context.ui(ui, editor, a);
                         ui.separator();

@@ -63,6 +63,11 @@ pub fn sample_path() -> [f32; 4] {
     theme::SAMPLE_PATH.to_f32()
 }
 
+/// The hand's path over a prediction's observed frames in the 3D view.
+pub fn observed_path() -> [f32; 4] {
+    theme::SELECTED.to_f32()
+}
+
 /// Task-space targets (markers and tolerance) in the 3D view.
 pub fn task_target() -> [f32; 4] {
     theme::TASK_TARGET.to_f32()

@@ -1,6 +1,8 @@
 //! `primos experiment`: the paper's comparison (Fig. 3) on a dataset — PriMos against a full
 //! CPCA (k, n) grid, the leave-one-out curve and the ProMP — as JSON and SVG/PNG plots.
 
+mod curves;
+
 use std::path::PathBuf;
 
 use clap::Args;
@@ -15,6 +17,7 @@ use crate::math::context_loo::ContextLooRow;
 use crate::math::evaluation::{
     EvalRequest, Evaluation, PerDemoReport, comparison, per_demo_report, report,
 };
+use crate::math::predict_loo::PredictLooRow;
 
 pub use crate::math::analysis::DEFAULT_CPCA_BASES;
 
@@ -74,6 +77,13 @@ pub struct ExperimentArgs {
     /// curve too (eval --context-loo), unless --no-loo.
     #[command(flatten)]
     contexts: super::context::ContextArgs,
+    /// Fractions F of the prediction curve (eval --predict-loo): a new demonstration completed
+    /// from its first F (prediction.svg/png, "predict_loo"), unless --no-loo.
+    #[arg(long, value_name = "F[,F…]", value_delimiter = ',', default_value = "0.2,0.4,0.6,0.8", value_parser = super::args::parse_finite)]
+    predict_fractions: Vec<f64>,
+    /// n_c of the prediction curve (those above the curve's largest left out).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "1,3,5", value_parser = super::args::parse_count)]
+    predict_components: Vec<usize>,
 }
 
 /// One point of a Pareto front: the fewest parameters reaching an NRMSE.
@@ -99,6 +109,9 @@ struct ExperimentDoc<'a> {
     /// A new demonstration predicted from its context (SPEC §13), per n_c.
     #[serde(skip_serializing_if = "Option::is_none")]
     context_loo: Option<Vec<ContextLooRow>>,
+    /// A new demonstration completed from its beginning (SPEC §13), per n_c and F.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    predict_loo: Option<Vec<PredictLooRow>>,
 }
 
 /// The Pareto front of [`crate::math::analysis::front`], as serialized points.
@@ -110,12 +123,14 @@ fn front(points: impl IntoIterator<Item = (usize, f64)>) -> Vec<FrontPoint> {
 }
 
 /// The files `experiment` writes into its folder.
-const EXPERIMENT_FILES: [&str; 5] = [
+const EXPERIMENT_FILES: [&str; 7] = [
     "experiment.json",
     "fig3.svg",
     "fig3.png",
     "components.svg",
     "components.png",
+    "prediction.svg",
+    "prediction.png",
 ];
 
 pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
@@ -127,7 +142,8 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     crate::io::files::refuse_inputs_as_outputs(outputs.iter().map(PathBuf::as_path))?;
     let dataset = a.prep.apply(dataset)?;
     let (report, per_demo) = compare(a, &dataset, &params)?;
-    let context_loo = context_curve(a, &dataset, &params, &report)?;
+    let context_loo = curves::context_curve(a, &dataset, &params, &report)?;
+    let predict_loo = curves::prediction_curve(a, &dataset, &params, &report)?;
 
     crate::io::files::create_output_dir(&a.out)?;
     let cpca_front = front(report.cpca.iter().map(|r| (r.params, r.nrmse)));
@@ -143,52 +159,30 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
         reference: comparison,
         per_demo: &per_demo,
         context_loo,
+        predict_loo,
     };
     write_text(
         &a.out.join("experiment.json"),
         &crate::io::to_json("experiment report", &doc, true)?,
     )?;
     write_figures(a, &report, cpca_front, &primos, doc.context_loo.as_deref())?;
+    if let Some(rows) = &doc.predict_loo {
+        let title = format!("{} demonstrations, {} DoFs", report.demos, report.dofs);
+        for ext in ["svg", "png"] {
+            let file = a.out.join(format!("prediction.{ext}"));
+            super::plot_prediction::prediction_vs_fraction(&file, &title, rows)?;
+        }
+    }
     eprintln!(
-        "primos: wrote experiment.json, fig3.svg/.png and components.svg/.png to {}",
+        "primos: wrote experiment.json, fig3.svg/.png, components.svg/.png{} to {}",
+        match doc.predict_loo {
+            Some(_) => " and prediction.svg/.png",
+            None => "",
+        },
         a.out.display()
     );
     eprintln!("primos: {}", outlier_summary(&per_demo));
     Ok(())
-}
-
-/// The context leave-one-out of every n_c on the curve, when the data have contexts (and the
-/// leave-one-out is not skipped).
-fn context_curve(
-    a: &ExperimentArgs,
-    dataset: &crate::math::Dataset,
-    params: &crate::math::FitParams,
-    report: &Evaluation,
-) -> Result<Option<Vec<ContextLooRow>>, CliError> {
-    if a.no_loo {
-        return Ok(None);
-    }
-    let Some(c) = a.contexts.for_dataset(&a.data.data, dataset, None)? else {
-        return Ok(None);
-    };
-    eprintln!(
-        "primos: the context leave-one-out on {} ({} columns)",
-        c.file.display(),
-        c.names.len()
-    );
-    let promp = crate::math::ProMp::fit(dataset, params)?;
-    let components: Vec<usize> = report.primos.iter().map(|r| r.components).collect();
-    let table = crate::math::context_loo::ContextTable {
-        names: &c.names,
-        values: &c.values,
-    };
-    Ok(Some(crate::math::context_loo::context_loo(
-        dataset,
-        &promp,
-        table,
-        &components,
-        a.contexts.ridge(),
-    )?))
 }
 
 /// Steps of a kind (held-out demonstrations, CPCA basis sizes) run together, in parallel,

@@ -13,6 +13,7 @@ mod fit;
 mod plot;
 mod plot_bands;
 mod plot_fig3;
+mod plot_prediction;
 mod predict;
 #[cfg(feature = "render")]
 mod record;

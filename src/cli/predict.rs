@@ -2,7 +2,7 @@
 //! over a grid, α conditioned on the frames seen, the predicted movement over t₁ … t₁ + D̂ with
 //! its band and samples.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use nalgebra::DMatrix;
@@ -20,10 +20,34 @@ pub struct PredictArgs {
     model: PathBuf,
     /// The beginning of a movement: a demonstration file (CSV, JSON, … any DATA reader) with the
     /// model's DoFs (or those of --observed-dofs).
-    #[arg(long, value_name = "FILE")]
-    observed: PathBuf,
+    #[arg(
+        long,
+        value_name = "FILE",
+        required_unless_present = "observed_ee",
+        conflicts_with = "observed_ee"
+    )]
+    observed: Option<PathBuf>,
+    /// Where the hand was seen instead: a file of columns t, x, y, z (world, metres; any DATA
+    /// reader), with --urdf. Each frame conditions through the kinematics as --via-ee does.
+    #[arg(long = "observed-ee", value_name = "FILE", requires = "urdf")]
+    observed_ee: Option<PathBuf>,
+    /// The robot the hand belongs to (URDF), for --observed-ee.
+    #[arg(long, value_name = "URDF", requires = "observed_ee")]
+    urdf: Option<PathBuf>,
+    /// Accepted so that predict takes the same robot options as sample (no mesh is read).
+    #[arg(long = "package-path", value_name = "DIR", requires = "urdf")]
+    _package_paths: Vec<PathBuf>,
+    /// Which joint each DoF drives, over the automatic mapping: "DOF=JOINT,…" (as sample's).
+    #[arg(long, value_name = "LIST", requires = "urdf")]
+    map: Option<String>,
+    /// The model's units on the joints (as sample's --units).
+    #[arg(long, value_name = "UNITS", requires = "urdf")]
+    units: Option<String>,
+    /// The link whose origin was seen (default: the end effector).
+    #[arg(long, value_name = "NAME", requires = "observed_ee")]
+    link: Option<String>,
     /// Condition on these DoFs only (comma-separated names; the file may lack the others).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = super::args::parse_name)]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = super::args::parse_name, conflicts_with = "observed_ee")]
     observed_dofs: Option<Vec<String>>,
     /// σ² of the observed values (default 1e-4).
     #[arg(long, value_name = "V", value_parser = super::context::parse_ridge)]
@@ -68,19 +92,12 @@ fn parse_durations(s: &str) -> Result<(f64, f64, usize), String> {
 type Frames = (Vec<f64>, DMatrix<f64>, Vec<usize>);
 
 /// The observed frames of the model's DoFs (or those asked for, in that order).
-fn observation(a: &PredictArgs, model: &crate::math::ProPrimos) -> Result<Frames, CliError> {
-    let dataset = crate::io::files::load_dataset_with(
-        std::slice::from_ref(&a.observed),
-        None,
-        &a.formats.options()?,
-    )?;
-    let [demo] = dataset.demos() else {
-        return Err(CliError::Usage(format!(
-            "--observed {}: it holds {} demonstrations; give the file of one",
-            a.observed.display(),
-            dataset.len()
-        )));
-    };
+fn observation(
+    a: &PredictArgs,
+    file: &Path,
+    model: &crate::math::ProPrimos,
+) -> Result<Frames, CliError> {
+    let (dataset, demo) = one_take(a, file, "--observed")?;
     let names: Vec<&String> = match &a.observed_dofs {
         Some(list) => list.iter().collect(),
         None => model.dofs().iter().collect(),
@@ -99,7 +116,7 @@ fn observation(a: &PredictArgs, model: &crate::math::ProPrimos) -> Result<Frames
             return Err(CliError::Usage(format!(
                 "--observed {}: it has no DoF '{name}' of the model (the file's DoFs: {}; \
                  --observed-dofs LIST conditions on some DoFs only)",
-                a.observed.display(),
+                file.display(),
                 list(dataset.dofs())
             )));
         };
@@ -118,7 +135,14 @@ fn observation(a: &PredictArgs, model: &crate::math::ProPrimos) -> Result<Frames
 }
 
 pub fn run(a: &PredictArgs) -> Result<(), CliError> {
-    let inputs = [a.model.clone(), a.observed.clone()];
+    let mut inputs = vec![a.model.clone()];
+    inputs.extend(
+        a.observed
+            .iter()
+            .chain(&a.observed_ee)
+            .chain(&a.urdf)
+            .cloned(),
+    );
     crate::io::files::refuse_output_over(&a.output, &inputs)?;
     if a.steps < 2 {
         return Err(CliError::Usage(format!(
@@ -127,29 +151,154 @@ pub fn run(a: &PredictArgs) -> Result<(), CliError> {
         )));
     }
     let model = super::sample::load_model(&a.model)?;
-    let (t, y, dofs) = observation(a, &model)?;
     let grid = match a.durations {
         Some((lo, hi, n)) => duration_grid(lo, hi, n)?,
         None => default_grid(model.duration())?,
     };
     let noise = a.noise.unwrap_or(DEFAULT_NOISE);
-    let obs = Observation {
-        t: &t,
-        y: &y,
-        dofs: &dofs,
+    let (p, frames) = match (&a.observed, &a.observed_ee) {
+        (Some(file), _) => {
+            let (t, y, dofs) = observation(a, file, &model)?;
+            let obs = Observation {
+                t: &t,
+                y: &y,
+                dofs: &dofs,
+            };
+            let p = predict(&model, model.alpha_distribution(), &obs, noise, &grid)
+                .map_err(durations_hint)?;
+            (p, t.len())
+        }
+        (None, Some(file)) => hand_prediction(a, file, &model, noise, &grid)?,
+        (None, None) => {
+            return Err(CliError::Usage(
+                "give the frames seen: --observed FILE, or --observed-ee FILE with --urdf".into(),
+            ));
+        }
     };
-    let p = predict(&model, model.alpha_distribution(), &obs, noise, &grid)?;
-    let out = prediction_file(a, &model, &p, t.len(), noise)?;
+    let out = prediction_file(a, &model, &p, frames, noise)?;
     write_text(&a.output, &trajectories_to_json(&out)?)?;
     eprintln!(
         "primos: {} frames from t = {} s: the movement lasts {:.4} s (best of {} durations) → {}",
-        t.len(),
+        frames,
         p.start,
         p.duration,
         p.log_likelihood.len(),
         a.output.display()
     );
     Ok(())
+}
+
+/// A grid too short for the frames seen, with the option that mends it.
+fn durations_hint(e: crate::math::MathError) -> CliError {
+    match e {
+        crate::math::MathError::DurationsTooShort { observed, .. } => CliError::Usage(format!(
+            "{e}: give --durations LO:HI:N with HI ≥ {observed}"
+        )),
+        e => e.into(),
+    }
+}
+
+/// The one demonstration of `file` (the option that named it is `option`).
+fn one_take(
+    a: &PredictArgs,
+    file: &Path,
+    option: &str,
+) -> Result<(crate::math::Dataset, crate::math::Demonstration), CliError> {
+    let dataset =
+        crate::io::files::load_dataset_with(&[file.to_path_buf()], None, &a.formats.options()?)?;
+    let [demo] = dataset.demos() else {
+        return Err(CliError::Usage(format!(
+            "{option} {}: it holds {} demonstrations; give the file of one",
+            file.display(),
+            dataset.len()
+        )));
+    };
+    let demo = demo.clone();
+    Ok((dataset, demo))
+}
+
+/// The prediction from where the hand was seen (`--observed-ee`, through the robot of --urdf)
+/// and the frames seen.
+fn hand_prediction(
+    a: &PredictArgs,
+    file: &Path,
+    model: &crate::math::ProPrimos,
+    noise: f64,
+    grid: &[f64],
+) -> Result<(crate::math::prediction::Prediction, usize), CliError> {
+    use crate::robot::hand::{HandFrames, predict_hand};
+    let Some(urdf) = &a.urdf else {
+        return Err(CliError::Usage(
+            "--observed-ee needs --urdf ROBOT.urdf: the hand is seen through its kinematics".into(),
+        ));
+    };
+    let robot = crate::robot::load_urdf_kinematics(urdf)?;
+    let mut mapping = crate::robot::mapping::map_dofs(model.dofs(), &robot);
+    if let Some(spec) = &a.map {
+        super::args::apply_map(spec, model.dofs(), &robot, &mut mapping)?;
+    }
+    let link = match &a.link {
+        None => robot.end_effector(),
+        Some(name) => robot.link(name).ok_or_else(|| {
+            CliError::Usage(format!(
+                "--link: the robot has no link '{name}' (links: {})",
+                crate::io::error::name_list(robot.links.iter().map(|l| l.name.as_str()))
+            ))
+        })?,
+    };
+    let (dataset, demo) = one_take(a, file, "--observed-ee")?;
+    let mut columns = [0; 3];
+    for (c, axis) in columns.iter_mut().zip(["x", "y", "z"]) {
+        *c = dataset.dofs().iter().position(|d| d == axis).ok_or_else(|| {
+            CliError::Usage(format!(
+                "--observed-ee {}: it has no column '{axis}' (columns t, x, y, z: where the hand \
+                 was seen, metres; the file's: {})",
+                file.display(),
+                crate::io::error::name_list(dataset.dofs().iter().map(String::as_str))
+            ))
+        })?;
+    }
+    let positions: Vec<nalgebra::Vector3<f64>> = (0..demo.frames())
+        .map(|k| nalgebra::Vector3::from_fn(|i, _| demo.q()[(k, columns[i])]))
+        .collect();
+    let n = model.basis().len();
+    let mean = model
+        .synthesizer(&crate::math::basis::uniform_phases(100))
+        .trajectory(model.mean_weights())?;
+    let conversion = super::robot::conversion(
+        a.units.as_deref(),
+        None,
+        model.dofs(),
+        &robot,
+        &mapping,
+        &mean,
+    )?;
+    let (offset, map) = conversion.weights_to_robot(model.mean_weights(), model.components(), n);
+    let latent = crate::robot::task::LatentModel {
+        basis: model.basis(),
+        dofs: model.dofs().len(),
+        offset: &offset,
+        map: &map,
+    };
+    let frames = HandFrames {
+        t: demo.t(),
+        positions: &positions,
+        link,
+    };
+    let p = predict_hand(
+        &latent,
+        model.alpha_distribution(),
+        &frames,
+        &robot,
+        &mapping,
+        noise,
+        grid,
+    )
+    .map_err(|e| match e {
+        crate::robot::task::TaskError::Math(m) => durations_hint(m),
+        e => crate::robot::sample::SampleError::from(e).into(),
+    })?;
+    Ok((p, demo.frames()))
 }
 
 /// `prediction` (with its std), `prediction_std`, the samples and the `"prediction"` report.

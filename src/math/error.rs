@@ -46,9 +46,20 @@ pub enum MathError {
     #[error("the observed frames' times must be finite and strictly increasing")]
     ObservationTimes,
     #[error(
-        "every duration of the grid (the longest {longest} s) is shorter than the {observed} s observed: give --durations LO:HI:N with HI ≥ {observed}"
+        "every duration tried (the longest {longest} s) is shorter than the {observed} s observed"
     )]
     DurationsTooShort { observed: f64, longest: f64 },
+    #[error(
+        "{demo}: its first {percent} % lasts {observed} s, longer than every duration its fold tries \
+         (the longest {longest} s, twice the other demonstrations' mean duration); leave the longest \
+         takes out (--exclude) or observe less of each"
+    )]
+    PredictedTooLong {
+        demo: String,
+        percent: f64,
+        observed: f64,
+        longest: f64,
+    },
     #[error("the context model does not fit the model: {0}")]
     ContextShape(String),
     #[error(

@@ -9,6 +9,7 @@ pub mod error;
 pub mod figures;
 pub mod fk;
 pub mod ground;
+pub mod hand;
 pub mod jacobian;
 pub mod limits;
 pub mod mapping;

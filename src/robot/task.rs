@@ -25,7 +25,7 @@ pub const TOLERANCE: f64 = 1e-4;
 /// Relinearisations at most.
 pub const MAX_ITERATIONS: usize = 20;
 /// Halvings of a step that overshoots, at most.
-const BACKTRACKS: usize = 12;
+pub(super) const BACKTRACKS: usize = 12;
 /// A variance of 0 (an exact via-point) weighs as this in the objective the steps must lower.
 const MIN_VARIANCE: f64 = 1e-18;
 
@@ -68,13 +68,13 @@ pub enum TaskError {
 /// ‖x − μ₀‖² in the prior's metric, (x − μ₀)ᵀ(Σ₀ + δI)⁻¹(x − μ₀) with δ = 1e-12 of Σ₀'s largest
 /// diagonal entry: every iterate lies in μ₀ + range(Σ₀), where this is the pseudo-inverse's
 /// metric to round-off, at the cost of a Cholesky factorisation (not an eigen-decomposition).
-struct PriorMetric {
+pub(super) struct PriorMetric {
     mean: DVector<f64>,
     factor: nalgebra::Cholesky<f64, nalgebra::Dyn>,
 }
 
 impl PriorMetric {
-    fn new(prior: &Gaussian) -> Result<Self, MathError> {
+    pub(super) fn new(prior: &Gaussian) -> Result<Self, MathError> {
         let top = prior.cov.diagonal().max().max(f64::MIN_POSITIVE);
         let regular = &prior.cov + DMatrix::identity(prior.dim(), prior.dim()) * (1e-12 * top);
         let factor = regular.cholesky().ok_or(MathError::Singular {
@@ -86,7 +86,7 @@ impl PriorMetric {
         })
     }
 
-    fn squared(&self, x: &DVector<f64>) -> f64 {
+    pub(super) fn squared(&self, x: &DVector<f64>) -> f64 {
         let c = x - &self.mean;
         let mut w = c.clone();
         self.factor.l_dirty().solve_lower_triangular_mut(&mut w);
@@ -124,7 +124,7 @@ impl TaskConditioning {
 
 impl LatentModel<'_> {
     /// The joint values (one per robot joint, mimics applied, unclamped) at phase z for latent x.
-    fn joints(
+    pub(super) fn joints(
         &self,
         robot: &Robot,
         mapping: &[Option<usize>],
@@ -144,7 +144,7 @@ impl LatentModel<'_> {
     }
 
     /// ∂q_d/∂x = Φ(z)ᵀ B_d for each DoF d (a row each, d × k).
-    fn joint_rows(&self, phi: &[f64]) -> DMatrix<f64> {
+    pub(super) fn joint_rows(&self, phi: &[f64]) -> DMatrix<f64> {
         let n = phi.len();
         DMatrix::from_fn(self.dofs, self.map.ncols(), |d, c| {
             (0..n).map(|i| phi[i] * self.map[(d * n + i, c)]).sum()
@@ -153,7 +153,7 @@ impl LatentModel<'_> {
 }
 
 /// ∂x_L/∂x = Σ_d J[:, j_d] ∂q_d/∂x: the link Jacobian through the DoF → joint mapping (3 × k).
-fn chain(
+pub(super) fn chain(
     jac: &nalgebra::Matrix3xX<f64>,
     dq: &DMatrix<f64>,
     mapping: &[Option<usize>],

@@ -21,6 +21,8 @@ mod editor_coactivation;
 #[cfg(feature = "editor")]
 mod editor_context;
 #[cfg(feature = "editor")]
+mod editor_prediction;
+#[cfg(feature = "editor")]
 mod editor_robot;
 mod formats;
 #[cfg(all(feature = "cli", feature = "render"))]

@@ -248,3 +248,229 @@ fn the_prediction_leave_one_out_equals_refitting_every_fold() {
         assert!(close(got("duration_error"), dur), "{row} vs {dur}");
     }
 }
+
+#[test]
+fn experiment_draws_the_prediction_against_the_fraction_seen() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 6);
+    let out = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let o = primos(&[
+        "experiment",
+        d,
+        "--basis",
+        "8",
+        "--max-components",
+        "3",
+        "--cpca-basis",
+        "5",
+        "--predict-fractions",
+        "0.3,0.6",
+        "--out",
+        out.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.path().join("experiment.json")).unwrap())
+            .unwrap();
+    // n_c 1, 3 and 5 asked by default: 5 is past the curve's 3
+    let e = primos(&[
+        "eval",
+        d,
+        "--basis",
+        "8",
+        "--components",
+        "1,3",
+        "--predict-loo",
+        "0.3,0.6",
+    ]);
+    assert!(e.status.success(), "{}", stderr(&e));
+    let eval: serde_json::Value = serde_json::from_str(&stdout(&e)).unwrap();
+    assert_eq!(doc["predict_loo"], eval["predict_loo"]);
+    assert_eq!(doc["predict_loo"].as_array().unwrap().len(), 4);
+    let svg = std::fs::read_to_string(out.path().join("prediction.svg")).unwrap();
+    for label in [
+        "prediction, n_c = 3",
+        "mean movement, n_c = 1",
+        "duration error",
+    ] {
+        assert!(svg.contains(label), "{label} drawn");
+    }
+    assert!(out.path().join("prediction.png").is_file());
+    // --no-loo: no prediction curve either
+    let out2 = tempfile::tempdir().unwrap();
+    let o = primos(&[
+        "experiment",
+        d,
+        "--basis",
+        "8",
+        "--max-components",
+        "2",
+        "--cpca-basis",
+        "5",
+        "--no-loo",
+        "--out",
+        out2.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!out2.path().join("prediction.svg").exists());
+}
+
+/// A reach of the pouring model on the Panda at a duration of the grid: the hand's positions
+/// (forward kinematics) over its first 60 % are enough to find the duration, and the joints
+/// predicted over the whole movement follow the truth.
+#[test]
+fn the_hand_seen_is_enough_to_find_the_duration_through_the_kinematics() {
+    const URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/panda_primitive.urdf");
+    let dir = tempfile::tempdir().unwrap();
+    let ds = primos::math::synthetic::pouring_dataset(9).unwrap();
+    let m = ProPrimos::fit(&ds, &FitParams::default(), 3).unwrap();
+    std::fs::write(dir.path().join("model.json"), model_to_json(&m).unwrap()).unwrap();
+    let robot = primos::robot::load_urdf_kinematics(Path::new(URDF)).unwrap();
+    let mapping = primos::robot::mapping::map_dofs(m.dofs(), &robot);
+    assert!(mapping.iter().all(Option::is_some));
+    // α at 0.8σ of each component, 4.4 s (grid 2:6:21), 30 frames over its first 60 %
+    let sd = m.alpha_distribution().cov.diagonal().map(f64::sqrt);
+    let alpha = &m.alpha_distribution().mean + sd * 0.8;
+    let truth = 4.4;
+    let t: Vec<f64> = (0..30)
+        .map(|k| 1.0 + k as f64 * 0.6 * truth / 29.0)
+        .collect();
+    let z: Vec<f64> = t.iter().map(|tk| (tk - 1.0) / truth).collect();
+    let q = m
+        .synthesizer(&z)
+        .trajectory(&m.weights(&alpha).unwrap())
+        .unwrap();
+    let configs: Vec<Vec<f64>> = (0..q.nrows())
+        .map(|k| {
+            let frame: Vec<f64> = q.row(k).iter().copied().collect();
+            primos::robot::mapping::pose_from_frame(&robot, &mapping, &frame)
+        })
+        .collect();
+    let hand = robot.link_path(robot.end_effector(), &configs);
+    let mut text = String::from("t,x,y,z\n");
+    for (tk, p) in t.iter().zip(&hand) {
+        text.push_str(&format!("{tk},{},{},{}\n", p.x, p.y, p.z));
+    }
+    std::fs::write(dir.path().join("hand.csv"), text).unwrap();
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    let out = dir.path().join("p.json");
+    let o = primos(&[
+        "predict",
+        &s(&dir.path().join("model.json")),
+        "--observed-ee",
+        &s(&dir.path().join("hand.csv")),
+        "--urdf",
+        URDF,
+        "--durations",
+        "2:6:21",
+        "--noise",
+        "1e-8",
+        "--steps",
+        "11",
+        "-o",
+        &s(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc = parse_trajectories("p", &std::fs::read(&out).unwrap()).unwrap();
+    let report = doc.prediction.as_ref().unwrap();
+    assert!(
+        (report.duration - truth).abs() < 1e-9,
+        "{}",
+        report.duration
+    );
+    assert_eq!(report.observed_frames, 30);
+    assert_eq!(
+        report.log_likelihood.len(),
+        21 - 4,
+        "durations under 2.64 s skipped"
+    );
+    // the whole movement, the unseen 40 % too, within 1 mrad of the truth
+    let whole: Vec<f64> = (0..11).map(|k| k as f64 / 10.0).collect();
+    let want = m
+        .synthesizer(&whole)
+        .trajectory(&m.weights(&alpha).unwrap())
+        .unwrap();
+    let got = &doc.trajectories[0];
+    assert_eq!(got.name, "prediction");
+    assert!(
+        (&got.q - &want).abs().max() < 1e-3,
+        "{}",
+        (&got.q - &want).abs().max()
+    );
+    // without --urdf, or with a file lacking z: said in words
+    let o = primos(&[
+        "predict",
+        &s(&dir.path().join("model.json")),
+        "--observed-ee",
+        &s(&dir.path().join("hand.csv")),
+        "-o",
+        &s(&out),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--urdf"), "{}", stderr(&o));
+    std::fs::write(dir.path().join("xy.csv"), "t,x,y\n0,0.1,0.2\n0.1,0.1,0.2\n").unwrap();
+    let o = primos(&[
+        "predict",
+        &s(&dir.path().join("model.json")),
+        "--observed-ee",
+        &s(&dir.path().join("xy.csv")),
+        "--urdf",
+        URDF,
+        "-o",
+        &s(&dir.path().join("q.json")),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("no column 'z'"), "{}", stderr(&o));
+}
+
+/// A take far longer than the others: its fold's grid (twice their mean duration at most)
+/// cannot hold what is seen of it. `eval --predict-loo` names it and says what to do;
+/// `experiment` says so and draws the rest.
+#[test]
+fn a_take_too_long_for_its_folds_grid_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    write_demos(dir.path(), 5);
+    // demo_001 at 10× its time scale
+    let file = dir.path().join("demo_001.csv");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let mut slow = String::from("t,shoulder,elbow\n");
+    for line in text.lines().skip(1) {
+        let (t, rest) = line.split_once(',').unwrap();
+        slow.push_str(&format!("{},{rest}\n", t.parse::<f64>().unwrap() * 10.0));
+    }
+    std::fs::write(&file, slow).unwrap();
+    let d = dir.path().to_str().unwrap();
+    let o = primos(&[
+        "eval",
+        d,
+        "--basis",
+        "8",
+        "--components",
+        "2",
+        "--predict-loo",
+        "0.5",
+    ]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("demo_001") && e.contains("first 50 %"), "{e}");
+    assert!(e.contains("--exclude"), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+    let out = tempfile::tempdir().unwrap();
+    let o = primos(&[
+        "experiment",
+        d,
+        "--basis",
+        "8",
+        "--max-components",
+        "2",
+        "--cpca-basis",
+        "5",
+        "--out",
+        out.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no prediction curve"), "{}", stderr(&o));
+    assert!(out.path().join("fig3.svg").is_file());
+    assert!(!out.path().join("prediction.svg").exists());
+}

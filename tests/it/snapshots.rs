@@ -74,6 +74,33 @@ fn demonstrations_tab_matches_its_snapshot() {
     );
 }
 
+/// A demonstration completed from its first 40 % (SPEC §13): the frames seen bold, the rest
+/// faint, the prediction's band over the duration found, the Prediction panel with its
+/// log-likelihood plot.
+#[test]
+fn prediction_view_matches_its_snapshot() {
+    if adapter().is_none() {
+        return;
+    }
+    let mut app = editor();
+    app.apply(Action::Predict {
+        demo: 7,
+        fraction: 0.4,
+    });
+    let mut h = Harness::builder()
+        .with_size([1400.0, 860.0])
+        .wgpu()
+        .build_ui_state(|ui, app: &mut PrimosApp| app.show(ui), app);
+    h.run();
+    assert!(h.state().editor().prediction().is_some());
+    h.snapshot_options(
+        "prediction",
+        &SnapshotOptions::new()
+            .threshold(2.0)
+            .max_failed_pixels(2000),
+    );
+}
+
 fn snapshot_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots")
 }

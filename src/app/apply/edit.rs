@@ -149,9 +149,26 @@ impl PrimosApp {
             })
     }
 
+    /// Selects a demonstration; a prediction on show follows the selection (or ends with it).
     pub(super) fn select_demo(&mut self, demo: Option<usize>) -> Outcome {
         self.editor.select(demo);
-        Ok(Feedback::Quiet)
+        let Some(view) = self.editor.prediction() else {
+            return Ok(Feedback::Quiet);
+        };
+        match demo {
+            Some(i) if i != view.demo => self.predict(i, view.fraction),
+            Some(_) => Ok(Feedback::Quiet),
+            None => quiet(self.editor.stop_prediction()),
+        }
+    }
+
+    /// Predicts demonstration `demo` from its first fraction `fraction` (and selects it).
+    pub(super) fn predict(&mut self, demo: usize, fraction: f64) -> Outcome {
+        if self.editor.selected_demo() != Some(demo) {
+            self.editor.select(Some(demo));
+        }
+        self.clocks.stop_sweep();
+        quiet(self.editor.predict_demo(demo, fraction))
     }
 
     pub(super) fn sliders_to_demo(&mut self, demo: usize) -> Outcome {

@@ -126,6 +126,8 @@ impl PrimosApp {
             Action::CoactivateWith(file) => self.coactivate_with(file),
             Action::SetActivation(a) => quiet(self.editor.set_activation(a)),
             Action::StopCoactivation => quiet(self.editor.stop_coactivation()),
+            Action::Predict { demo, fraction } => self.predict(demo, fraction),
+            Action::StopPrediction => quiet(self.editor.stop_prediction()),
             Action::AutoMapping => self.auto_mapping(),
             Action::FrameCamera => self.frame_camera(),
             Action::Export(kind) => self.export(kind),

@@ -13,6 +13,7 @@ impl Editor {
     /// and the current trajectory.
     pub(super) fn update_distribution(&mut self) -> Result<(), MathError> {
         let dist = self.lenient_condition()?;
+        let dist = self.predicted(dist)?;
         self.refresh_distribution(dist)
     }
 

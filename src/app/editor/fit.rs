@@ -3,9 +3,33 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::{Editor, FitSettings};
+use serde::{Deserialize, Serialize};
+
+use super::Editor;
 use crate::math::inspect::Inspection;
 use crate::math::{Dataset, FitParams, MathError, ProMp, ProPrimos};
+
+/// Fit settings (persisted between runs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FitSettings {
+    pub basis: usize,
+    /// `None`: the default rule h(n).
+    pub width: Option<f64>,
+    pub ridge: f64,
+    pub components: usize,
+}
+
+impl Default for FitSettings {
+    fn default() -> Self {
+        Self {
+            basis: 20,
+            width: None,
+            ridge: 1e-6,
+            components: 5,
+        }
+    }
+}
 
 /// A fit of the used demonstrations and what the editor shows of it.
 pub(super) struct Fit {
@@ -98,6 +122,7 @@ impl Editor {
         next.samples.within_limits = self.samples.within_limits;
         next.context = self.context.clone();
         next.coactivation = self.coactivation.clone();
+        next.prediction = self.prediction.clone();
         next.fit_context_model()?;
         next.refresh_limits();
         next.update_distribution()?;

@@ -11,6 +11,7 @@ mod edit;
 mod export;
 mod fit;
 mod limits;
+mod prediction;
 mod robot;
 mod state;
 mod task;
@@ -22,7 +23,6 @@ mod tests_robot;
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
-use serde::{Deserialize, Serialize};
 
 use crate::math::conditioning::ViaPoint;
 use crate::math::inspect::Inspection;
@@ -31,6 +31,7 @@ use crate::math::trajectory::{Synthesizer, TimeGrid};
 use crate::math::{Dataset, Gaussian, MathError, ProPrimos};
 use crate::robot::Robot;
 use crate::robot::mapping::map_dofs;
+pub use fit::FitSettings;
 use fit::fit;
 use limits::LimitState;
 use task::TaskState;
@@ -41,28 +42,7 @@ pub use task::{SAME_PHASE, TaskOutcome};
 pub use coactivation::Activation;
 pub use context::ContextTable;
 pub use export::MAX_EXPORT_VALUES;
-
-/// Fit settings (persisted between runs).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct FitSettings {
-    pub basis: usize,
-    /// `None`: the default rule h(n).
-    pub width: Option<f64>,
-    pub ridge: f64,
-    pub components: usize,
-}
-
-impl Default for FitSettings {
-    fn default() -> Self {
-        Self {
-            basis: 20,
-            width: None,
-            ridge: 1e-6,
-            components: 5,
-        }
-    }
-}
+pub use prediction::PredictionView;
 
 /// Two T×d trajectories: (mean, σ) of a band, or (ω̄ + Ω_c, ω̄ − Ω_c) of a principal movement.
 pub type Band = (DMatrix<f64>, DMatrix<f64>);
@@ -162,6 +142,8 @@ pub struct Editor {
     /// The demonstrations' contexts and the context the movement is conditioned on.
     context: context::ContextState,
     coactivation: Option<coactivation::Coactivation>,
+    /// The selected demonstration completed from its beginning (SPEC §13).
+    prediction: Option<PredictionView>,
 }
 
 impl Editor {
@@ -312,6 +294,7 @@ impl Editor {
             replay: None,
             context: context::ContextState::default(),
             coactivation: None,
+            prediction: None,
         };
         editor.limits.bounds = crate::robot::limits::dof_bounds(&editor.robot, &editor.mapping);
         editor.update_distribution()?;

@@ -416,6 +416,9 @@ fn selection_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
         {
             actions.push(Action::ReplayDemo(i));
         }
+    });
+    ui.horizontal(|ui| {
+        super::prediction::start_ui(ui, editor, i, actions);
         if ui.button("Clear selection").clicked() {
             actions.push(Action::SelectDemo(None));
         }

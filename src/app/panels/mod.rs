@@ -14,6 +14,7 @@ pub mod export;
 pub mod fit;
 pub mod menu;
 pub mod playback;
+pub mod prediction;
 pub mod robot;
 pub mod vias;
 

@@ -91,6 +91,11 @@ impl<'a> Layers<'a> {
                 .color(theme::CURRENT)
                 .width(CURRENT_WIDTH),
         );
+        if let Some(view) = e.prediction()
+            && let Some(demo) = e.dataset().and_then(|d| d.demos().get(view.demo))
+        {
+            draw_predicted(pu, demo, view, self.dof);
+        }
         pu.vline(VLine::new("playback", e.phase() * e.duration()).color(theme::PLAYBACK));
         let vias: Vec<[f64; 2]> = e
             .vias()
@@ -172,6 +177,10 @@ impl Layers<'_> {
         let Some(demo) = e.dataset().and_then(|d| d.demos().get(i)) else {
             return false;
         };
+        if e.prediction().is_some_and(|p| p.demo == i) {
+            // drawn over the current trajectory instead (`draw_prediction`)
+            return true;
+        }
         pu.line(
             Line::new(
                 format!("{} (selected)", demo.name()),
@@ -192,6 +201,53 @@ impl Layers<'_> {
         }
         true
     }
+}
+
+/// A demonstration being predicted, over the prediction (the bold line), in its own time from
+/// its start (the plots' time is then the prediction's, over D̂): the frames seen bold, the rest
+/// faint, where the seen part ends and where the demonstration does.
+fn draw_predicted(
+    pu: &mut PlotUi<'_>,
+    demo: &crate::math::Demonstration,
+    view: &crate::app::editor::PredictionView,
+    dof: usize,
+) {
+    let t = demo.t();
+    let points = |range: std::ops::Range<usize>| -> Vec<PlotPoint> {
+        range
+            .map(|k| PlotPoint::new(t[k] - t[0], demo.q()[(k, dof)]))
+            .collect()
+    };
+    let seen = view.observed;
+    // the rest starts at the last frame seen, so the two lines meet
+    pu.line(
+        Line::new(
+            format!("{} (the rest, unseen)", demo.name()),
+            egui_plot::PlotPoints::Owned(points(seen.saturating_sub(1)..t.len())),
+        )
+        .color(theme::SELECTED.gamma_multiply(0.45))
+        .width(FAINT_WIDTH + 0.5),
+    );
+    if seen > 0 {
+        pu.line(
+            Line::new(
+                format!("{} (seen)", demo.name()),
+                egui_plot::PlotPoints::Owned(points(0..seen)),
+            )
+            .color(theme::SELECTED)
+            .width(CURRENT_WIDTH),
+        );
+        pu.vline(
+            VLine::new("end of the frames seen", view.observed_span(t))
+                .color(theme::SELECTED)
+                .style(egui_plot::LineStyle::dashed_dense()),
+        );
+    }
+    pu.vline(
+        VLine::new(format!("{} ends", demo.name()), view.true_duration)
+            .color(theme::SELECTED.gamma_multiply(0.45))
+            .style(egui_plot::LineStyle::dashed_loose()),
+    );
 }
 
 /// Every frame of demonstration `i` for DoF `dof`, on the shown duration (as the faint lines).

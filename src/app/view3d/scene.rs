@@ -1,6 +1,6 @@
 //! What the 3D view draws besides the robot, in one place for the view, its snapshots and the
 //! recordings alike: the end-effector path of the current trajectory, those of the first
-//! samples, and the task-space targets.
+//! samples, a prediction's observed part, and the task-space targets.
 
 use crate::app::editor::Editor;
 use crate::app::theme;
@@ -12,7 +12,7 @@ pub const SHOWN_SAMPLE_PATHS: usize = 20;
 
 /// The end-effector paths the view draws (what a snapshot or a recording of it shows too).
 pub fn scene_paths(editor: &Editor) -> Vec<Polyline> {
-    let mut paths = Vec::with_capacity(1 + SHOWN_SAMPLE_PATHS);
+    let mut paths = Vec::with_capacity(2 + SHOWN_SAMPLE_PATHS);
     paths.push(Polyline {
         points: editor.ee_current().to_vec(),
         color: theme::current_path(),
@@ -21,6 +21,12 @@ pub fn scene_paths(editor: &Editor) -> Vec<Polyline> {
         paths.push(Polyline {
             points: p.clone(),
             color: theme::sample_path(),
+        });
+    }
+    if let Some(view) = editor.prediction() {
+        paths.push(Polyline {
+            points: view.observed_path.clone(),
+            color: theme::observed_path(),
         });
     }
     paths.extend(target_lines(editor));

@@ -15,7 +15,7 @@ use crate::math::evaluate::nrmse::SquaredError;
 use crate::math::fit::basis::RbfBasis;
 use crate::math::fit::pro_primos::{ModelParts, ProPrimos, alpha_gaussian};
 use crate::math::fit::promp::ProMp;
-use crate::math::generate::prediction::{Observation, default_grid, predict};
+use crate::math::generate::prediction::{Observation, default_grid, observed_frames, predict};
 use crate::math::numeric::parallel;
 
 /// One (n_c, F) of the prediction leave-one-out.
@@ -137,14 +137,26 @@ fn fold_results(
         let model = fold_model(promp, dataset.dofs(), &pm, &omega, &fold_alphas, duration)?;
         for &fraction in fractions {
             let frames = demo.frames();
-            let seen = ((fraction * frames as f64).ceil() as usize).clamp(1, frames);
+            let seen = observed_frames(fraction, frames).max(1);
             let y = demo.q().rows(0, seen).into_owned();
             let obs = Observation {
                 t: &demo.t()[..seen],
                 y: &y,
                 dofs: &dofs,
             };
-            let p = predict(&model, model.alpha_distribution(), &obs, noise, &grid)?;
+            let p = predict(&model, model.alpha_distribution(), &obs, noise, &grid).map_err(
+                |e| match e {
+                    MathError::DurationsTooShort { observed, longest } => {
+                        MathError::PredictedTooLong {
+                            demo: demo.name().to_string(),
+                            percent: 100.0 * fraction,
+                            observed,
+                            longest,
+                        }
+                    }
+                    e => e,
+                },
+            )?;
             let (err, mean) = rest_errors(&model, demo, seen, p.duration, &p.alpha.mean)?;
             let truth = demo.duration();
             out.push((err, mean, (p.duration - truth).abs() / truth));

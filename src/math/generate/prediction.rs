@@ -48,6 +48,12 @@ pub fn default_grid(duration: f64) -> Result<Vec<f64>> {
     duration_grid(0.5 * duration, 2.0 * duration, DEFAULT_DURATIONS)
 }
 
+/// The frames a fraction F of a demonstration of `frames` frames shows: ⌈F·T⌉ (SPEC §13), at
+/// most T (0 for F = 0).
+pub fn observed_frames(fraction: f64, frames: usize) -> usize {
+    ((fraction.clamp(0.0, 1.0) * frames as f64).ceil() as usize).min(frames)
+}
+
 /// What a prediction found: D̂, the score of every duration tried, and α given the frames.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prediction {
@@ -68,34 +74,53 @@ struct Sums {
     count: usize,
 }
 
-/// The sums at duration `d`, with L the prior's factor.
-fn sums(
-    model: &ProPrimos,
-    prior: &Gaussian,
-    factor: &DMatrix<f64>,
-    obs: &Observation<'_>,
-    d: f64,
-) -> Sums {
+/// What no duration changes, per observed DoF j: B_j = Ω_j L (n × n_c) and the prior's mean
+/// weights m_j = ω̄_j + Ω_j μ (column j of an n × d matrix), so that G = [Φ B_j]_j and
+/// r_j = y_j − Φ m_j.
+struct Fixed {
+    b: Vec<DMatrix<f64>>,
+    m: DMatrix<f64>,
+}
+
+impl Fixed {
+    fn new(model: &ProPrimos, prior: &Gaussian, factor: &DMatrix<f64>, dofs: &[usize]) -> Self {
+        let n = model.basis().len();
+        let mut m = DMatrix::zeros(n, dofs.len());
+        let b = dofs
+            .iter()
+            .enumerate()
+            .map(|(c, &j)| {
+                let omega = model.components().rows(j * n, n);
+                m.set_column(
+                    c,
+                    &(model.mean_weights().rows(j * n, n) + omega * &prior.mean),
+                );
+                omega * factor
+            })
+            .collect();
+        Self { b, m }
+    }
+}
+
+/// The sums at duration `d`: with Φ (K × n) the frames' basis, GᵀG = Σ_j B_jᵀ(ΦᵀΦ)B_j and
+/// Gᵀr = Σ_j B_jᵀ(Φᵀr_j), so a duration costs one K × n basis and one ΦᵀΦ, never Φ·Ω per DoF.
+fn sums(model: &ProPrimos, fixed: &Fixed, obs: &Observation<'_>, d: f64) -> Sums {
     let t1 = obs.t[0];
     let phases: Vec<f64> = obs.t.iter().map(|&t| (t - t1) / d).collect();
     let phi = model.basis().matrix(&phases); // K × n
-    let n = phi.ncols();
-    let nc = factor.ncols();
-    let (mut gtg, mut gtr, mut rtr) = (DMatrix::zeros(nc, nc), DVector::zeros(nc), 0.0);
-    for (c, &j) in obs.dofs.iter().enumerate() {
-        let omega = model.components().rows(j * n, n); // n × n_c
-        let mean = model.mean_weights().rows(j * n, n);
-        let h = &phi * omega; // K × n_c
-        let g = &h * factor;
-        let r = obs.y.column(c) - &phi * mean - &h * &prior.mean;
-        gtg += g.tr_mul(&g);
-        gtr += g.tr_mul(&r);
-        rtr += r.norm_squared();
+    let ptp = phi.tr_mul(&phi); // n × n
+    let r = obs.y - &phi * &fixed.m; // K × d
+    let ptr = phi.tr_mul(&r); // n × d
+    let nc = fixed.b.first().map_or(0, |b| b.ncols());
+    let (mut gtg, mut gtr) = (DMatrix::zeros(nc, nc), DVector::zeros(nc));
+    for (c, b) in fixed.b.iter().enumerate() {
+        gtg += b.tr_mul(&(&ptp * b));
+        gtr += b.tr_mul(&ptr.column(c));
     }
     Sums {
         gtg,
         gtr,
-        rtr,
+        rtr: r.norm_squared(),
         count: obs.t.len() * obs.dofs.len(),
     }
 }
@@ -122,6 +147,17 @@ fn log_likelihood_of(s: &Sums, noise: f64) -> Result<f64> {
     Ok(-0.5 * (s.count as f64 * (2.0 * std::f64::consts::PI).ln() + log_det + quad))
 }
 
+/// Observed times: at least one, finite, strictly increasing.
+pub fn check_times(t: &[f64]) -> Result<()> {
+    if t.is_empty() {
+        return Err(MathError::EmptyObservation);
+    }
+    if t.windows(2).any(|w| w[1].is_nan() || w[1] <= w[0]) || t.iter().any(|t| !t.is_finite()) {
+        return Err(MathError::ObservationTimes);
+    }
+    Ok(())
+}
+
 /// Checks the observation and σ².
 fn check(model: &ProPrimos, obs: &Observation<'_>, noise: f64) -> Result<()> {
     if !(noise.is_finite() && noise > 0.0) {
@@ -143,11 +179,7 @@ fn check(model: &ProPrimos, obs: &Observation<'_>, noise: f64) -> Result<()> {
             dofs: model.dofs().len(),
         });
     }
-    if obs.t.windows(2).any(|w| w[1].is_nan() || w[1] <= w[0])
-        || obs.t.iter().any(|t| !t.is_finite())
-    {
-        return Err(MathError::ObservationTimes);
-    }
+    check_times(obs.t)?;
     if obs.y.iter().any(|v| !v.is_finite()) {
         return Err(MathError::NonFiniteResult {
             what: "an observed value",
@@ -166,7 +198,37 @@ pub fn log_likelihood(
 ) -> Result<f64> {
     check(model, obs, noise)?;
     let factor = prior.sampling_factor();
-    log_likelihood_of(&sums(model, prior, &factor, obs, d), noise)
+    let fixed = Fixed::new(model, prior, &factor, obs.dofs);
+    log_likelihood_of(&sums(model, &fixed, obs, d), noise)
+}
+
+/// The durations of `durations` a movement seen at times `t` (from t₁ to t_K) can last: those
+/// not shorter than t_K − t₁ (SPEC §13); none is an error.
+pub fn tried_durations(t: &[f64], durations: &[f64]) -> Result<Vec<f64>> {
+    let span = match (t.first(), t.last()) {
+        (Some(a), Some(b)) => b - a,
+        _ => return Err(MathError::EmptyObservation),
+    };
+    let tried: Vec<f64> = durations
+        .iter()
+        .copied()
+        .filter(|&d| d.is_finite() && d > 0.0 && d >= span)
+        .collect();
+    if tried.is_empty() {
+        return Err(MathError::DurationsTooShort {
+            observed: span,
+            longest: durations.iter().copied().fold(f64::NAN, f64::max),
+        });
+    }
+    Ok(tried)
+}
+
+/// The first (D, score) of the highest score (SPEC §13's D̂); `scored` is not empty.
+pub fn first_maximiser(scored: &[(f64, f64)]) -> (f64, f64) {
+    scored
+        .iter()
+        .copied()
+        .fold(scored[0], |b, x| if x.1 > b.1 { x } else { b })
 }
 
 /// Predicts the movement the frames begin (SPEC §13): D̂ over `durations` (those shorter than
@@ -179,44 +241,56 @@ pub fn predict(
     durations: &[f64],
 ) -> Result<Prediction> {
     check(model, obs, noise)?;
-    let span = obs.t[obs.t.len() - 1] - obs.t[0];
-    let tried: Vec<f64> = durations
-        .iter()
-        .copied()
-        .filter(|&d| d.is_finite() && d > 0.0 && d >= span)
-        .collect();
-    if tried.is_empty() {
-        return Err(MathError::DurationsTooShort {
-            observed: span,
-            longest: durations.iter().copied().fold(f64::NAN, f64::max),
-        });
-    }
+    let tried = tried_durations(obs.t, durations)?;
     let factor = prior.sampling_factor();
+    let fixed = Fixed::new(model, prior, &factor, obs.dofs);
     let scored = tried
         .iter()
-        .map(|&d| {
-            Ok((
-                d,
-                log_likelihood_of(&sums(model, prior, &factor, obs, d), noise)?,
-            ))
-        })
+        .map(|&d| Ok((d, log_likelihood_of(&sums(model, &fixed, obs, d), noise)?)))
         .collect::<Result<Vec<(f64, f64)>>>()?;
-    // the first maximiser
-    let best = scored
-        .iter()
-        .copied()
-        .fold(scored[0], |b, x| if x.1 > b.1 { x } else { b });
-    let s = sums(model, prior, &factor, obs, best.0);
-    let chol = inner(&s, noise)?;
-    let mean = &prior.mean + &factor * chol.solve(&s.gtr);
-    let mut cov = &factor * chol.inverse() * factor.transpose() * noise;
-    symmetrize(&mut cov);
+    let best = first_maximiser(&scored);
+    let s = sums(model, &fixed, obs, best.0);
     Ok(Prediction {
         start: obs.t[0],
         duration: best.0,
         log_likelihood: scored,
-        alpha: Gaussian::new(mean, cov)?,
+        alpha: posterior(prior, &factor, &s, noise)?,
     })
+}
+
+/// α given the observation the sums belong to: μ + L(σ²I + GᵀG)⁻¹Gᵀr, σ²L(σ²I + GᵀG)⁻¹Lᵀ.
+fn posterior(prior: &Gaussian, factor: &DMatrix<f64>, s: &Sums, noise: f64) -> Result<Gaussian> {
+    let chol = inner(s, noise)?;
+    let mean = &prior.mean + factor * chol.solve(&s.gtr);
+    let mut cov = factor * chol.inverse() * factor.transpose() * noise;
+    symmetrize(&mut cov);
+    Gaussian::new(mean, cov)
+}
+
+/// Any linear observation of α, r = A(α − μ) + ε with ε ~ N(0, σ²I) and r = y − offset − Aμ
+/// (m rows, A m × n_c; L = `factor`, LLᵀ = Σ_α): the log-likelihood of r and α given it, by
+/// the same low-rank formulas (what a linearised task-space observation needs).
+pub fn linear_gaussian(
+    prior: &Gaussian,
+    factor: &DMatrix<f64>,
+    a: &DMatrix<f64>,
+    r: &DVector<f64>,
+    noise: f64,
+) -> Result<(f64, Gaussian)> {
+    if !(noise.is_finite() && noise > 0.0) {
+        return Err(MathError::BadNoise(noise));
+    }
+    let g = a * factor;
+    let s = Sums {
+        gtg: g.tr_mul(&g),
+        gtr: g.tr_mul(r),
+        rtr: r.norm_squared(),
+        count: r.len(),
+    };
+    Ok((
+        log_likelihood_of(&s, noise)?,
+        posterior(prior, factor, &s, noise)?,
+    ))
 }
 
 #[cfg(test)]
@@ -339,6 +413,47 @@ mod tests {
             "{} vs {alpha}",
             p.alpha.mean
         );
+    }
+
+    #[test]
+    fn a_linear_observation_is_the_dense_normal_and_spec_5s_conditioning() {
+        let m = model();
+        let prior = m.alpha_distribution();
+        let a = DMatrix::from_fn(5, 3, |i, j| ((i * 3 + j) as f64 * 0.7).sin());
+        let r = DVector::from_fn(5, |i, _| 0.1 * i as f64 - 0.2);
+        let noise = 0.05;
+        let (ll, post) = linear_gaussian(prior, &prior.sampling_factor(), &a, &r, noise).unwrap();
+        let s = &a * &prior.cov * a.transpose() + DMatrix::identity(5, 5) * noise;
+        let chol = s.clone().cholesky().unwrap();
+        let log_det: f64 = chol.l().diagonal().iter().map(|v| 2.0 * v.ln()).sum();
+        let want =
+            -0.5 * (5.0 * (2.0 * std::f64::consts::PI).ln() + log_det + r.dot(&chol.solve(&r)));
+        assert!(
+            (ll - want).abs() < 1e-9 * want.abs().max(1.0),
+            "{ll} vs {want}"
+        );
+        // y = offset + Aμ + r with offset 0
+        let y = &a * &prior.mean + &r;
+        let cond = prior
+            .condition(
+                &a,
+                &DVector::zeros(5),
+                &y,
+                &(DMatrix::identity(5, 5) * noise),
+            )
+            .unwrap();
+        assert!((&post.mean - &cond.mean).abs().max() < 1e-10);
+        assert!((&post.cov - &cond.cov).abs().max() < 1e-10);
+        assert!(linear_gaussian(prior, &prior.sampling_factor(), &a, &r, 0.0).is_err());
+    }
+
+    #[test]
+    fn a_fraction_shows_its_ceiling_of_frames() {
+        assert_eq!(observed_frames(0.0, 40), 0);
+        assert_eq!(observed_frames(0.5, 41), 21);
+        assert_eq!(observed_frames(0.01, 40), 1);
+        assert_eq!(observed_frames(1.0, 40), 40);
+        assert_eq!(observed_frames(2.0, 40), 40);
     }
 
     #[test]
