@@ -120,6 +120,61 @@ impl RbfBasis {
         out
     }
 
+    /// Φ(z) into `out` with two `exp` instead of n: the centers are evenly spaced (step Δ), so
+    /// b_{i+1}/b_i = exp((2Δ(z − c_i) − Δ²)/(2h)) falls by exp(−Δ²/h) from one i to the next,
+    /// and the same holds downwards. From the center nearest z (b = 1, the largest) outwards
+    /// every ratio is ≤ 1, so nothing overflows; each value carries a relative error of about
+    /// n ulps against [`Self::eval_into`] (not its bits: fits use that one).
+    pub fn eval_by_recurrence_into(&self, z: f64, out: &mut [f64]) {
+        let n = self.centers.len();
+        if n < 3 {
+            return self.eval_into(z, out);
+        }
+        let step = self.centers[1] - self.centers[0];
+        let inv = 1.0 / (2.0 * self.width);
+        let fall = libm::exp(-step * step * 2.0 * inv);
+        let nearest = (((z - self.centers[0]) / step).round().max(0.0) as usize).min(n - 1);
+        let d = z - self.centers[nearest];
+        out[nearest] = 1.0;
+        let mut sum = 1.0;
+        // upwards: b_{i+1} = b_i · g_i, g_{i+1} = g_i · fall
+        let mut g = libm::exp((2.0 * step * d - step * step) * inv);
+        let mut b = 1.0;
+        for o in out.iter_mut().skip(nearest + 1) {
+            b *= g;
+            g *= fall;
+            *o = b;
+            sum += b;
+        }
+        // downwards: b_{i−1} = b_i · k_i, k_{i−1} = k_i · fall
+        let mut k = libm::exp((-2.0 * step * d - step * step) * inv);
+        let mut b = 1.0;
+        for o in out[..nearest].iter_mut().rev() {
+            b *= k;
+            k *= fall;
+            *o = b;
+            sum += b;
+        }
+        for o in out.iter_mut() {
+            *o /= sum;
+        }
+    }
+
+    /// [`Self::matrix`] by [`Self::eval_by_recurrence_into`]: what a search over many time
+    /// scalings (the prediction's durations) spends its time on.
+    pub fn matrix_by_recurrence(&self, phases: &[f64]) -> DMatrix<f64> {
+        let n = self.len();
+        let mut phi = DMatrix::zeros(phases.len(), n);
+        let mut row = vec![0.0; n];
+        for (k, &z) in phases.iter().enumerate() {
+            self.eval_by_recurrence_into(z, &mut row);
+            for (i, &v) in row.iter().enumerate() {
+                phi[(k, i)] = v;
+            }
+        }
+        phi
+    }
+
     /// The T×n design matrix Φ with row k = Φ(z_k)ᵀ.
     pub fn matrix(&self, phases: &[f64]) -> DMatrix<f64> {
         let n = self.len();
@@ -180,6 +235,39 @@ mod tests {
         // symmetric at z = 0.5
         let mid = b.eval(0.5);
         assert!((mid[0] - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_recurrence_is_the_direct_basis_to_round_off() {
+        for (n, h) in [
+            (3, None),
+            (5, Some(0.3)),
+            (20, None),
+            (30, Some(1e-4)),
+            (40, Some(0.05)),
+        ] {
+            let b = basis(n, h);
+            let mut want = vec![0.0; n];
+            let mut got = vec![0.0; n];
+            for k in 0..=400 {
+                let z = -1.5 + 4.0 * k as f64 / 400.0;
+                b.eval_into(z, &mut want);
+                b.eval_by_recurrence_into(z, &mut got);
+                for i in 0..n {
+                    assert!(
+                        // n² ulps at most above 1e-100 (below, both only approximate the tails)
+                        (got[i] - want[i]).abs() <= 1e-12 * want[i] + 1e-100
+                            && (got[i] - want[i]).abs() <= 1e-14,
+                        "n = {n}, h = {h:?}, z = {z}, i = {i}: {} vs {}",
+                        got[i],
+                        want[i]
+                    );
+                }
+            }
+        }
+        let b = basis(20, None);
+        let z = [0.0, 0.31, 1.0];
+        assert!((b.matrix_by_recurrence(&z) - b.matrix(&z)).abs().max() < 1e-14);
     }
 
     #[test]

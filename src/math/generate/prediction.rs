@@ -107,7 +107,7 @@ impl Fixed {
 fn sums(model: &ProPrimos, fixed: &Fixed, obs: &Observation<'_>, d: f64) -> Sums {
     let t1 = obs.t[0];
     let phases: Vec<f64> = obs.t.iter().map(|&t| (t - t1) / d).collect();
-    let phi = model.basis().matrix(&phases); // K × n
+    let phi = model.basis().matrix_by_recurrence(&phases); // K × n
     let ptp = phi.tr_mul(&phi); // n × n
     let r = obs.y - &phi * &fixed.m; // K × d
     let ptr = phi.tr_mul(&r); // n × d
