@@ -71,29 +71,32 @@ fn draw<DB: DrawingBackend>(
         .fold(f64::INFINITY, f64::min)
         .min(1.0);
     let hi = values.iter().copied().fold(0.0, f64::max).max(lo * 10.0);
+    // log10 of the NRMSE on a linear axis, labelled with the NRMSE: even labels in any decade,
+    // and room above the curves for the legend
     let mut chart = ChartBuilder::on(&left)
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(70)
-        .build_cartesian_2d(0.0f64..1.0, (lo / 1.5..hi * 1.5).log_scale())
+        .build_cartesian_2d(0.0f64..1.0, (lo / 1.5).log10()..(hi * 5.0).log10())
         .map_err(err)?;
     chart
         .configure_mesh()
         .x_desc("fraction observed F")
         .y_desc("NRMSE of the rest (log scale)")
-        .y_label_formatter(&|y| format!("{y:.3}"))
+        .y_labels(8)
+        .y_label_formatter(&|y| format!("{:.3}", 10f64.powf(*y)))
         .draw()
         .map_err(err)?;
     for (i, &nc) in ncs.iter().enumerate() {
         let color = rgb(PALETTE[i % PALETTE.len()]);
         for (points, style, name) in [
             (
-                series(rows, nc, |r| r.nrmse),
+                series(rows, nc, |r| r.nrmse.log10()),
                 color.stroke_width(2),
                 format!("prediction, n_c = {nc}"),
             ),
             (
-                series(rows, nc, |r| r.mean_nrmse),
+                series(rows, nc, |r| r.mean_nrmse.log10()),
                 color.mix(0.45).stroke_width(1),
                 format!("mean movement, n_c = {nc}"),
             ),
@@ -123,7 +126,7 @@ fn draw<DB: DrawingBackend>(
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
-        .build_cartesian_2d(0.0f64..1.0, 0.0..100.0 * top * 1.15)
+        .build_cartesian_2d(0.0f64..1.0, 0.0..100.0 * top * 1.4)
         .map_err(err)?;
     chart
         .configure_mesh()
