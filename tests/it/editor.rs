@@ -695,6 +695,14 @@ fn many_demonstrations_are_drawn_as_their_spread() {
         );
     }
     assert_eq!(faint.demos.borrow().tessellations, 0, "no curve was drawn");
+    // another duration (a prediction sets one as its fraction moves) stretches the grid; the
+    // quantiles, over phase, stay as they are
+    let curves = faint.spread.curves.clone();
+    h.state_mut().apply(Action::SetDuration(3.0));
+    h.run();
+    let faint = h.state().state().plots.faint(0).unwrap();
+    assert_eq!(faint.spread.xs.last().copied(), Some(3.0));
+    assert_eq!(faint.spread.curves, curves);
     // hiding demonstrations 40…59 leaves 40: every curve again
     for demo in 40..60 {
         h.state_mut()

@@ -26,12 +26,17 @@ pub struct Spread {
 }
 
 impl Spread {
-    /// Keeps the curves while `content` is the same; otherwise computes them.
+    /// Keeps the curves while `content` is the same; otherwise computes them. The quantiles
+    /// are over phase: another duration only stretches the x values (a prediction moves the
+    /// duration on show every time its fraction does).
     pub fn update(&mut self, content: Content, editor: &Editor) {
-        if self.content.as_ref() == Some(&content) {
-            return;
+        match &self.content {
+            Some(c) if *c == content => return,
+            Some(c) if c.revision == content.revision && c.dof == content.dof => {
+                self.xs = grid(content.duration);
+            }
+            _ => (self.xs, self.curves) = spread(editor, content.dof, content.duration),
         }
-        (self.xs, self.curves) = spread(editor, content.dof);
         self.content = Some(content);
     }
 }
@@ -48,8 +53,15 @@ pub fn quantile(sorted: &[f64], p: f64) -> f64 {
     sorted[k] + (sorted[k1] - sorted[k]) * (x - k as f64)
 }
 
-/// The spread of the visible demonstrations of DoF `dof` on a grid over the duration.
-fn spread(editor: &Editor, dof: usize) -> (Vec<f64>, [Vec<f64>; 5]) {
+/// The common grid's x values over `duration`.
+fn grid(duration: f64) -> Vec<f64> {
+    (0..GRID)
+        .map(|j| j as f64 / (GRID - 1) as f64 * duration)
+        .collect()
+}
+
+/// The spread of the visible demonstrations of DoF `dof` on a grid over `duration`.
+fn spread(editor: &Editor, dof: usize, duration: f64) -> (Vec<f64>, [Vec<f64>; 5]) {
     let mut curves: [Vec<f64>; 5] = Default::default();
     let Some(dataset) = editor.dataset() else {
         return (Vec::new(), curves);
@@ -64,10 +76,7 @@ fn spread(editor: &Editor, dof: usize) -> (Vec<f64>, [Vec<f64>; 5]) {
     if shown.is_empty() {
         return (Vec::new(), curves);
     }
-    let duration = editor.duration();
-    let xs: Vec<f64> = (0..GRID)
-        .map(|j| j as f64 / (GRID - 1) as f64 * duration)
-        .collect();
+    let xs = grid(duration);
     // each demonstration's phases once, then the DoF's value at every grid phase
     let takes: Vec<_> = shown.iter().map(|d| (phases(d.t()), d.q())).collect();
     let mut values = Vec::with_capacity(shown.len());
