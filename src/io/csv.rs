@@ -47,7 +47,7 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let (mut records, header) = read_header(file, bytes)?;
     let columns = Columns::of(file, header)?;
-    let (t, values) = read_rows(file, &mut records, &columns, bytes)?;
+    let (t, q) = read_rows(file, &mut records, &columns, bytes)?;
     if t.len() < 2 {
         return Err(IoError::content(
             file,
@@ -55,7 +55,6 @@ pub fn parse_csv(file: &str, name: &str, bytes: &[u8]) -> Result<CsvDemo> {
             Problem::TooFewRows { rows: t.len() },
         ));
     }
-    let q = DMatrix::from_row_slice(t.len(), columns.dofs.len(), &values);
     let demo = Demonstration::new(name, t, q)
         .map_err(|e| IoError::content(file, Location::default(), Problem::Invalid(e)))?;
     Ok(CsvDemo {
@@ -169,26 +168,119 @@ impl Columns {
     }
 }
 
-/// Every row after the header: its time (or k, SPEC §1) and its DoF values, row-major; a ragged
-/// row, a cell that is not a finite number or a time not after the one before is an error at
-/// its line and column.
+/// Every row after the header: its time (or k, SPEC §1) and its DoF values; a ragged row, a
+/// cell that is not a finite number or a time not after the one before is an error at its line
+/// and column. A quote-free line of plain numbers is parsed straight from its bytes
+/// ([`Rows::fast_row`]); any other line goes cell by cell ([`Rows::take`]), which also names
+/// the problem.
 fn read_rows(
     file: &str,
     records: &mut Records<'_>,
     columns: &Columns,
     bytes: &[u8],
-) -> Result<(Vec<f64>, Vec<f64>)> {
-    let err = |loc: Location, p: Problem| IoError::content(file, loc, p);
-    let names = &columns.names;
-    // at most one row per line end after the header
-    let rows = memchr::memchr_iter(b'\n', bytes).count() + 1;
-    let mut t: Vec<f64> = Vec::with_capacity(rows);
-    let mut values: Vec<f64> = Vec::with_capacity(rows * columns.dofs.len());
-    // one record buffer for every row: no allocation per line
-    while let Some(rec) = records.next() {
+) -> Result<(Vec<f64>, DMatrix<f64>)> {
+    let mut rows = Rows::new(columns, bytes);
+    if records.simple {
+        let delimiter = records.core.delimiter;
+        while let Some((line, fields)) = records.next_line() {
+            if !rows.fast_row(fields, delimiter, columns) {
+                let record = records.line_record(line, fields);
+                rows.take(file, &record, columns)?;
+            }
+        }
+    } else {
+        while let Some(record) = records.next() {
+            rows.take(file, &record, columns)?;
+        }
+    }
+    Ok(rows.finish())
+}
+
+/// The rows read so far: the times, and the DoF values column-major with `stride` rows a
+/// column (the matrix's own layout, so no transposed copy), grown if a file has more rows.
+struct Rows {
+    t: Vec<f64>,
+    q: Vec<f64>,
+    stride: usize,
+    dofs: usize,
+}
+
+impl Rows {
+    /// Room for as many rows as the input can hold: one per line end, and none shorter than a
+    /// digit per column and the delimiters between them.
+    fn new(columns: &Columns, bytes: &[u8]) -> Self {
+        let lines = memchr::memchr_iter(b'\n', bytes).count() + 1;
+        let shortest = 2 * columns.names.len() - 1;
+        let stride = lines.min(bytes.len() / shortest + 1);
+        Self {
+            t: Vec::with_capacity(stride),
+            q: vec![0.0; stride * columns.dofs.len()],
+            stride,
+            dofs: columns.dofs.len(),
+        }
+    }
+
+    /// Makes room for row `self.t.len()`.
+    fn reserve_row(&mut self) {
+        let r = self.t.len();
+        if r < self.stride {
+            return;
+        }
+        let stride = (2 * self.stride).max(2);
+        let mut q = vec![0.0; stride * self.dofs];
+        for c in 0..self.dofs {
+            q[c * stride..c * stride + r].copy_from_slice(&self.q[c * self.stride..][..r]);
+        }
+        (self.q, self.stride) = (q, stride);
+    }
+
+    /// Parses a line whose cells are all finite numbers as written (no spaces around them),
+    /// exactly as many as the header's, with a time after the last: `false` for any other line
+    /// (nothing is then kept of it). The cells are those `take` reads, the values the same bits.
+    fn fast_row(&mut self, fields: &[u8], delimiter: u8, columns: &Columns) -> bool {
+        self.reserve_row();
+        let r = self.t.len();
+        let mut tk = (r + 1) as f64; // SPEC §1: t_k = k where there is no time column
+        let (mut at, last) = (0, columns.names.len() - 1);
+        let mut dof = 0;
+        for c in 0..=last {
+            let Some((v, used)) = super::decimal::parse_f64_prefix(&fields[at..]) else {
+                return false;
+            };
+            if !v.is_finite() {
+                return false;
+            }
+            at += used;
+            if Some(c) == columns.time {
+                tk = v;
+            } else {
+                self.q[dof * self.stride + r] = v;
+                dof += 1;
+            }
+            // the cell ends at the delimiter, the last one at the line's end
+            match fields.get(at) {
+                Some(&b) if b == delimiter && c < last => at += 1,
+                None if c == last => {}
+                _ => return false,
+            }
+        }
+        if let Some(&previous) = self.t.last()
+            && first_not_increasing(&[previous, tk]).is_some()
+        {
+            return false;
+        }
+        self.t.push(tk);
+        true
+    }
+
+    /// Reads one record cell by cell; a blank one is skipped, any problem is an error at its
+    /// line and column.
+    fn take(&mut self, file: &str, rec: &Record<'_>, columns: &Columns) -> Result<()> {
+        let err = |loc: Location, p: Problem| IoError::content(file, loc, p);
+        let names = &columns.names;
         let line = rec.line;
         if rec.len() == 1 && rec.get(0).is_some_and(|f| f.trim_ascii().is_empty()) {
-            continue; // a blank line
+            return Ok(()); // a blank line
         }
         if rec.len() != names.len() {
             return Err(err(
@@ -200,24 +292,20 @@ fn read_rows(
             ));
         }
         let cell = |i: usize| -> Result<f64> {
+            let raw = rec.get(i).unwrap_or_default().trim_ascii();
             let problem_cell = || {
-                let raw = rec.get(i).unwrap_or_default().trim_ascii();
                 (
                     shown_cell(&String::from_utf8_lossy(raw)),
                     shown_cell(&names[i]),
                 )
             };
-            let v: f64 = rec
-                .text(i)
-                .map(str::trim_ascii)
-                .and_then(parse_number)
-                .ok_or_else(|| {
-                    let (cell, column_name) = problem_cell();
-                    err(
-                        Location::at(line, i + 1),
-                        Problem::NotANumber { cell, column_name },
-                    )
-                })?;
+            let v = parse_number(raw).ok_or_else(|| {
+                let (cell, column_name) = problem_cell();
+                err(
+                    Location::at(line, i + 1),
+                    Problem::NotANumber { cell, column_name },
+                )
+            })?;
             if !v.is_finite() {
                 let (cell, column_name) = problem_cell();
                 return Err(err(
@@ -230,33 +318,53 @@ fn read_rows(
         let tk = match columns.time {
             Some(c) => cell(c)?,
             // SPEC §1: t_k = k, k = 1…T
-            None => (t.len() + 1) as f64,
+            None => (self.t.len() + 1) as f64,
         };
-        t.push(tk);
         // the one definition of an increasing time axis, applied to the last two
-        if first_not_increasing(&t[t.len().saturating_sub(2)..]).is_some() {
+        if let Some(&previous) = self.t.last()
+            && first_not_increasing(&[previous, tk]).is_some()
+        {
             return Err(err(
                 Location::at(line, columns.time.map_or(1, |c| c + 1)),
                 Problem::TimeNotIncreasing {
-                    previous: t[t.len() - 2],
+                    previous,
                     value: tk,
                 },
             ));
         }
-        for &c in &columns.dofs {
-            values.push(cell(c)?);
+        self.reserve_row();
+        let r = self.t.len();
+        for (dof, &c) in columns.dofs.iter().enumerate() {
+            self.q[dof * self.stride + r] = cell(c)?;
         }
+        self.t.push(tk);
+        Ok(())
     }
-    Ok((t, values))
+
+    /// The times and the T × d matrix of the values.
+    fn finish(self) -> (Vec<f64>, DMatrix<f64>) {
+        let Self {
+            t,
+            mut q,
+            stride,
+            dofs,
+        } = self;
+        let rows = t.len();
+        for c in 1..dofs {
+            q.copy_within(c * stride..c * stride + rows, c * rows);
+        }
+        q.truncate(rows * dofs);
+        (t, DMatrix::from_vec(rows, dofs, q))
+    }
 }
 
-/// A decimal number as people write them in CSV: what Rust's f64 parser accepts, except the
-/// words it also takes (`inf`, `NaN`, `infinity`), which are reported as non-finite instead.
-fn parse_number(s: &str) -> Option<f64> {
-    if s.is_empty() {
+/// A cell as people write numbers in CSV (trimmed): what Rust's f64 parser accepts, bit for bit
+/// ([`super::decimal`]); the words it also takes (`inf`, `NaN`) are then reported as not finite.
+fn parse_number(cell: &[u8]) -> Option<f64> {
+    if cell.is_empty() {
         return None;
     }
-    s.parse::<f64>().ok()
+    super::decimal::parse_f64(cell)
 }
 
 /// The delimiter of SPEC §1: the most frequent of `,` `;` and tab on the header line (`,` if none).
@@ -291,8 +399,6 @@ struct Records<'a> {
     /// No `"` anywhere in the input: records are its lines split at the delimiter, read without
     /// `csv_core` (the same records, tested against it; quoting is all it would add).
     simple: bool,
-    /// The whole input as text where it is UTF-8 (checked once; simple records slice it).
-    text: Option<&'a str>,
 }
 
 /// A record of [`Records`]: borrowed until the next one is read. Field `i` is
@@ -303,8 +409,6 @@ struct Record<'r> {
     fields: &'r [u8],
     ends: &'r [usize],
     gap: usize,
-    /// `fields` as text, checked once per record (`None` if it is not UTF-8).
-    text: Option<&'r str>,
 }
 
 /// A header kept after the next record is read.
@@ -330,14 +434,6 @@ impl Record<'_> {
 
     fn get(&self, i: usize) -> Option<&[u8]> {
         self.fields.get(self.range(i)?)
-    }
-
-    /// Field `i` as text; `None` if it is missing or not UTF-8.
-    fn text(&self, i: usize) -> Option<&str> {
-        match self.text {
-            Some(text) => text.get(self.range(i)?),
-            None => std::str::from_utf8(self.get(i)?).ok(),
-        }
     }
 
     fn fields(&self) -> impl Iterator<Item = &[u8]> {
@@ -404,64 +500,75 @@ impl<'a> Records<'a> {
             fields: vec![0; 256],
             ends: vec![0; 16],
             done: false,
-            simple: !input.contains(&b'"'),
-            text: std::str::from_utf8(input).ok(),
+            simple: memchr::memchr(b'"', input).is_none(),
+        }
+    }
+
+    /// Skips line ends and comment lines (`csv_core` skips them itself): the first byte of
+    /// the next record, and its line counted.
+    fn skip_to_record(&mut self) -> usize {
+        let mut start = self.at;
+        loop {
+            match self.input.get(start) {
+                Some(b'\r' | b'\n') => start += 1,
+                Some(b'#') => {
+                    start += memchr::memchr(b'\n', &self.input[start..])
+                        .map_or(self.input.len() - start, |p| p + 1);
+                }
+                _ => break,
+            }
+        }
+        self.line += memchr::memchr_iter(b'\n', &self.input[self.counted..start]).count();
+        self.counted = start;
+        start
+    }
+
+    /// The next record of a quote-free input (`simple`) as its line: the line's number and its
+    /// bytes up to the line end, `None` at the end.
+    fn next_line(&mut self) -> Option<(usize, &'a [u8])> {
+        if self.done {
+            return None;
+        }
+        let start = self.skip_to_record();
+        if start >= self.input.len() {
+            self.done = true;
+            return None;
+        }
+        // a record ends at `\n`, `\r` or `\r\n`, as `csv_core` ends them
+        let stop = memchr::memchr2(b'\n', b'\r', &self.input[start..])
+            .map_or(self.input.len(), |p| start + p);
+        self.at = stop;
+        Some((self.line, &self.input[start..stop]))
+    }
+
+    /// The record of a line [`Records::next_line`] gave: its fields split at the delimiter.
+    fn line_record(&mut self, line: usize, fields: &'a [u8]) -> Record<'_> {
+        self.ends.clear();
+        self.ends
+            .extend(memchr::memchr_iter(self.core.delimiter, fields));
+        self.ends.push(fields.len());
+        Record {
+            line,
+            fields,
+            ends: &self.ends,
+            gap: 1,
         }
     }
 
     /// The next record, `None` at the end.
     fn next(&mut self) -> Option<Record<'_>> {
         use csv_core::ReadRecordResult as R;
-        let core = self.core.reader.as_mut()?;
+        if self.simple {
+            let (line, fields) = self.next_line()?;
+            return Some(self.line_record(line, fields));
+        }
         if self.done {
             return None;
         }
-        // the record starts past line ends and comment lines (csv_core skips them itself)
-        let mut start = self.at;
-        loop {
-            match self.input.get(start) {
-                Some(b'\r' | b'\n') => start += 1,
-                Some(b'#') => {
-                    start += self.input[start..]
-                        .iter()
-                        .position(|&b| b == b'\n')
-                        .map_or(self.input.len() - start, |p| p + 1);
-                }
-                _ => break,
-            }
-        }
-        self.line += self.input[self.counted..start]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count();
-        self.counted = start;
+        // csv_core reads from `at` and skips line ends and comments itself: this counts them
+        self.skip_to_record();
         let line = self.line;
-        if self.simple {
-            if start >= self.input.len() {
-                self.done = true;
-                return None;
-            }
-            // a record ends at `\n`, `\r` or `\r\n`, as `csv_core` ends them
-            let stop = memchr::memchr2(b'\n', b'\r', &self.input[start..])
-                .map_or(self.input.len(), |p| start + p);
-            let fields = &self.input[start..stop];
-            self.at = stop;
-            self.ends.clear();
-            self.ends
-                .extend(memchr::memchr_iter(self.core.delimiter, fields));
-            self.ends.push(fields.len());
-            return Some(Record {
-                line,
-                fields,
-                ends: &self.ends,
-                gap: 1,
-                text: match self.text {
-                    // the record starts and ends at ASCII bytes: character boundaries
-                    Some(text) => text.get(start..stop),
-                    None => std::str::from_utf8(fields).ok(),
-                },
-            });
-        }
+        let core = self.core.reader.as_mut()?;
         let (mut out, mut end) = (0, 0);
         loop {
             let (res, nin, nout, nend) = core.read_record(
@@ -484,7 +591,6 @@ impl<'a> Records<'a> {
                         fields,
                         ends: &self.ends[..end],
                         gap: 0,
-                        text: std::str::from_utf8(fields).ok(),
                     });
                 }
                 R::End => {
@@ -654,6 +760,140 @@ mod tests {
         }
         assert!(Records::new(b',', b"t,a\n0,1\n").simple);
         assert!(!Records::new(b',', b"t,a\n0,\"1\"\n").simple);
+    }
+
+    /// A random cell: mostly a number in one of the ways programs write them, sometimes one
+    /// with a byte changed or a space around it, sometimes a word or nothing.
+    fn random_cell(rng: &mut crate::math::rng::Rng) -> String {
+        let v = rng.normal() * 10f64.powi((rng.next_u64() % 24) as i32 - 12);
+        let mut cell = match rng.next_u64() % 8 {
+            0 => format!("{v:e}"),
+            1 => format!("{v:.9}"),
+            2 => format!("{:.4E}", v),
+            3 => format!("{}", (rng.next_u64() % 2000) as i64 - 1000),
+            4 => ["inf", "NaN", "", "-", ".", "1e", "+.5", "1.", "0x1"]
+                [(rng.next_u64() % 9) as usize]
+                .to_string(),
+            _ => format!("{v}"),
+        };
+        match rng.next_u64() % 12 {
+            0 if !cell.is_empty() => {
+                let at = (rng.next_u64() % cell.len() as u64) as usize;
+                let junk = ['e', '.', '-', 'x', '1', '"'][(rng.next_u64() % 6) as usize];
+                if cell.is_char_boundary(at) {
+                    cell.insert(at, junk);
+                }
+            }
+            1 => cell.insert(0, ' '),
+            2 => cell.push(' '),
+            _ => {}
+        }
+        cell
+    }
+
+    #[test]
+    fn the_fast_path_reads_every_line_it_takes_as_the_cell_by_cell_path_does() {
+        let mut rng = crate::math::rng::Rng::new(21);
+        for (header, delimiter) in [
+            ("t,a,b", b','),
+            ("a;b;time;c", b';'),
+            ("x\ty", b'\t'),
+            ("q", b','),
+        ] {
+            let fields: Vec<Vec<u8>> = header
+                .split(delimiter as char)
+                .map(|f| f.as_bytes().to_vec())
+                .collect();
+            let n = fields.len();
+            let columns = Columns::of("x.csv", OwnedRecord { line: 1, fields }).unwrap();
+            let mut taken = 0;
+            for case in 0..30_000 {
+                // a row of the right width mostly, one cell more or less sometimes
+                let width = match case % 10 {
+                    0 => n + 1,
+                    1 => n.saturating_sub(1).max(1),
+                    _ => n,
+                };
+                let line: Vec<String> = (0..width).map(|_| random_cell(&mut rng)).collect();
+                let line = line.join(&(delimiter as char).to_string());
+                let bytes = line.as_bytes();
+                let previous = match case % 3 {
+                    0 => None,
+                    _ => Some(rng.normal()),
+                };
+                let start = |rows: &mut Rows| {
+                    if let Some(p) = previous {
+                        rows.t.push(p);
+                    }
+                };
+                let mut fast = Rows::new(&columns, &[0; 64]);
+                start(&mut fast);
+                let took = fast.fast_row(bytes, delimiter, &columns);
+                let mut slow = Rows::new(&columns, &[0; 64]);
+                start(&mut slow);
+                let mut records = Records::new(delimiter, bytes);
+                let record = records.line_record(2, bytes);
+                let read = slow.take("x.csv", &record, &columns);
+                if took {
+                    taken += 1;
+                    assert!(read.is_ok(), "{line:?}: {read:?}");
+                    assert_eq!(fast.t.len(), slow.t.len());
+                    let bits = |rows: &Rows| -> Vec<u64> {
+                        let r = rows.t.len() - 1;
+                        let mut b = vec![rows.t[r].to_bits()];
+                        b.extend((0..rows.dofs).map(|c| rows.q[c * rows.stride + r].to_bits()));
+                        b
+                    };
+                    assert_eq!(bits(&fast), bits(&slow), "{line:?}");
+                } else {
+                    assert_eq!(fast.t.len(), previous.iter().count(), "{line:?}");
+                    // a line the fast path leaves is read (or refused) cell by cell; a line of
+                    // plain finite numbers it always takes
+                    if read.is_ok() && slow.t.len() > fast.t.len() {
+                        assert!(line.contains(' '), "{line:?}");
+                    }
+                }
+            }
+            assert!(taken > 3_000, "{header}: {taken}");
+        }
+    }
+
+    #[test]
+    fn a_file_of_many_rows_has_every_number_bit_for_bit() {
+        let mut rng = crate::math::rng::Rng::new(4);
+        let mut text = String::from("# a recording\nt,a,b,c\n");
+        let mut expected = Vec::new();
+        for k in 0..5000 {
+            let row: Vec<f64> = (0..3)
+                .map(|_| rng.normal() * 10f64.powi((rng.next_u64() % 20) as i32 - 10))
+                .collect();
+            let cells: Vec<String> = row
+                .iter()
+                .enumerate()
+                .map(|(j, v)| match (k + j) % 3 {
+                    0 => format!("{v}"),
+                    1 => format!("{v:e}"),
+                    _ => format!("{v:.7}"),
+                })
+                .collect();
+            text.push_str(&format!("{},{}\n", k as f64 * 0.01, cells.join(",")));
+            if k % 997 == 0 {
+                text.push_str("\n# a comment\r\n");
+            }
+            expected.push(cells);
+        }
+        let d = ok(&text);
+        assert_eq!(d.demo.frames(), 5000);
+        for (k, cells) in expected.iter().enumerate() {
+            assert_eq!(d.demo.t()[k].to_bits(), (k as f64 * 0.01).to_bits());
+            for (j, c) in cells.iter().enumerate() {
+                assert_eq!(
+                    d.demo.q()[(k, j)].to_bits(),
+                    c.parse::<f64>().unwrap().to_bits(),
+                    "row {k} column {j}: {c}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -9,6 +9,7 @@ pub mod cdr;
 pub mod checks;
 pub mod contexts;
 pub mod csv;
+pub mod decimal;
 pub mod demos;
 pub mod demos_json;
 pub mod end_effector;
