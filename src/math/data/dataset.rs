@@ -311,23 +311,23 @@ impl Dataset {
 /// [`Dataset::dof_spreads`], from the demonstrations.
 fn dof_spreads(demos: &[Demonstration], d: usize) -> (Vec<f64>, Vec<Option<f64>>) {
     let count = demos.iter().map(|demo| demo.frames()).sum::<usize>() as f64;
-    let mean: Vec<f64> = (0..d)
-        .map(|j| demos.iter().map(|demo| demo.q.column(j).sum()).sum::<f64>() / count)
+    // each DoF's sum over the demonstrations (in order) of each one's column sum
+    let over_demos = |columns: Vec<Vec<f64>>| -> Vec<f64> {
+        (0..d)
+            .map(|j| columns.iter().map(|c| c[j]).sum::<f64>())
+            .collect()
+    };
+    let sums = demos.iter().map(|demo| column_sums(&demo.q, 0.0, |_, x| x));
+    let mean: Vec<f64> = over_demos(sums.collect())
+        .into_iter()
+        .map(|s| s / count)
         .collect();
-    let spread: Vec<f64> = (0..d)
-        .map(|j| {
-            let squares: f64 = demos
-                .iter()
-                .map(|demo| {
-                    demo.q
-                        .column(j)
-                        .iter()
-                        .map(|x| (x - mean[j]).powi(2))
-                        .sum::<f64>()
-                })
-                .sum();
-            (squares / count).sqrt()
-        })
+    let squares = demos
+        .iter()
+        .map(|demo| column_sums(&demo.q, -0.0, |j, x| (x - mean[j]).powi(2)));
+    let spread: Vec<f64> = over_demos(squares.collect())
+        .into_iter()
+        .map(|squares| (squares / count).sqrt())
         .collect();
     let largest = spread.iter().copied().fold(0.0, f64::max);
     let spread = spread
@@ -336,6 +336,33 @@ fn dof_spreads(demos: &[Demonstration], d: usize) -> (Vec<f64>, Vec<Option<f64>>
         .map(|(s, m)| (s > 1e-9 * largest && s > 1e-12 * m.abs()).then_some(s))
         .collect();
     (mean, spread)
+}
+
+/// `Σᵢ f(j, q[i, j])` for every column j of `q`, each sum from `start` in row order, as a fold
+/// down the column gives it (the same bits), eight columns at a time: eight independent chains
+/// of additions instead of one, each add no longer waiting on the one before.
+fn column_sums(q: &DMatrix<f64>, start: f64, f: impl Fn(usize, f64) -> f64) -> Vec<f64> {
+    const LANES: usize = 8;
+    let n = q.nrows();
+    let mut sums = vec![start; q.ncols()];
+    if n == 0 {
+        return sums;
+    }
+    let mut blocks = q.as_slice().chunks_exact(n * LANES);
+    for (b, block) in blocks.by_ref().enumerate() {
+        let mut acc = [start; LANES];
+        for i in 0..n {
+            for (k, a) in acc.iter_mut().enumerate() {
+                *a += f(b * LANES + k, block[k * n + i]);
+            }
+        }
+        sums[b * LANES..(b + 1) * LANES].copy_from_slice(&acc);
+    }
+    let done = q.ncols() - blocks.remainder().len() / n;
+    for (j, column) in blocks.remainder().chunks_exact(n).enumerate() {
+        sums[done + j] = column.iter().fold(start, |a, &x| a + f(done + j, x));
+    }
+    sums
 }
 
 /// Population standard deviation of every value of `demos`, in two passes for accuracy.
@@ -359,6 +386,68 @@ fn two_pass_std(demos: &[Demonstration]) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The spreads as they were computed before [`column_sums`]: one fold down each column.
+    fn dof_spreads_column_by_column(demos: &[Demonstration], d: usize) -> (Vec<f64>, Vec<f64>) {
+        let count = demos.iter().map(|demo| demo.frames()).sum::<usize>() as f64;
+        let mean: Vec<f64> = (0..d)
+            .map(|j| demos.iter().map(|demo| demo.q.column(j).sum()).sum::<f64>() / count)
+            .collect();
+        let spread = (0..d)
+            .map(|j| {
+                let squares: f64 = demos
+                    .iter()
+                    .map(|demo| {
+                        let c = demo.q.column(j);
+                        c.iter().map(|x| (x - mean[j]).powi(2)).sum::<f64>()
+                    })
+                    .sum();
+                (squares / count).sqrt()
+            })
+            .collect();
+        (mean, spread)
+    }
+
+    #[test]
+    fn the_spreads_have_the_bits_of_one_fold_down_each_column() {
+        let mut rng = crate::math::numeric::rng::Rng::new(11);
+        for (frames, d) in [
+            (1, 1),
+            (3, 7),
+            (5, 8),
+            (40, 9),
+            (17, 16),
+            (600, 62),
+            (2, 23),
+        ] {
+            let demos: Vec<Demonstration> = (0..3)
+                .map(|m| {
+                    let q = DMatrix::from_fn(frames + m, d, |i, j| match (i + j) % 5 {
+                        0 => -0.0,
+                        1 => 1e3 * rng.normal(),
+                        _ => rng.normal() * 10f64.powi((j % 7) as i32 - 3),
+                    });
+                    let t = (0..frames + m).map(|k| k as f64).collect();
+                    Demonstration {
+                        name: format!("{m}"),
+                        t,
+                        q,
+                        task: None,
+                    }
+                })
+                .collect();
+            let (mean, spread) = dof_spreads(&demos, d);
+            let (mean0, spread0) = dof_spreads_column_by_column(&demos, d);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&mean), bits(&mean0), "{frames} × {d}");
+            let largest = spread0.iter().copied().fold(0.0, f64::max);
+            for (j, (s, s0)) in spread.iter().zip(&spread0).enumerate() {
+                let kept = *s0 > 1e-9 * largest && *s0 > 1e-12 * mean0[j].abs();
+                let want = kept.then_some(s0.to_bits());
+                assert_eq!(s.map(f64::to_bits), want, "{frames} × {d}, {j}");
+            }
+        }
+    }
 
     #[test]
     fn resampling_by_hand() {
