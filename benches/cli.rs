@@ -10,6 +10,9 @@
 //!   Parquet file, snappy) against the same data as 1 000 CSV files, and on 200 ROS 2 bags × 2 000
 //!   JointState messages × 9 joints (zstd chunks).
 //!
+//! - the stages of `eval mocap_walk` in one process (`cargo bench --bench cli -- stages`), and
+//!   `eval` on 3 of its takes and `primos --version` whole process (the fixed cost).
+//!
 //! The 10 000 files are written once into a temporary folder (deterministic). Run:
 //! `cargo bench --bench cli`.
 
@@ -57,6 +60,7 @@ fn write_many(dir: &Path, m: usize) {
     }
 }
 
+/// `mocap_walk`'s folder, or without `../shared` a synthetic set of the same shape as CSV files.
 fn mocap() -> (PathBuf, Option<tempfile::TempDir>) {
     let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/datasets/mocap_walk");
     if shared.is_dir() {
@@ -65,9 +69,113 @@ fn mocap() -> (PathBuf, Option<tempfile::TempDir>) {
     eprintln!("no ../shared/datasets/mocap_walk: a synthetic set of the same shape");
     let dir = tempfile::tempdir().unwrap();
     let ds = primos::math::synthetic::wave_dataset(18, 62, 600).unwrap();
-    let path = dir.path().join("mocap.json");
-    std::fs::write(&path, primos::io::demos_to_json(&ds).unwrap()).unwrap();
-    (path, Some(dir))
+    for (i, d) in ds.demos().iter().enumerate() {
+        let text = primos::io::csv::demo_to_csv(ds.dofs(), d);
+        std::fs::write(dir.path().join(format!("demo_{i:03}.csv")), text).unwrap();
+    }
+    (dir.path().to_path_buf(), Some(dir))
+}
+
+/// The stages of `primos eval mocap_walk` in this process, one at a time (run with
+/// `RAYON_NUM_THREADS=1` for one thread): reading the bytes, what a UTF-8 check of them would
+/// cost, the numbers alone by `f64::from_str` and by the reader's parser, the CSV reader
+/// (records, numbers, the matrix), the dataset's checks, the fit, the PCA, and the whole
+/// evaluation of the defaults.
+fn stages(c: &mut Criterion) {
+    use primos::math::evaluation::{EvalRequest, evaluate};
+    use primos::math::{FitParams, PrincipalMovements, ProMp};
+    use std::hint::black_box;
+    let (walk, _keep) = mocap();
+    let paths = primos::io::files::expand_paths(std::slice::from_ref(&walk)).unwrap();
+    let files: Vec<Vec<u8>> = paths.iter().map(|p| std::fs::read(p).unwrap()).collect();
+    // every cell after the header, as the reader's fast path sees them
+    let cells: Vec<&[u8]> = files
+        .iter()
+        .flat_map(|f| f.split(|&b| b == b'\n').skip(1))
+        .flat_map(|line| {
+            line.strip_suffix(b"\r")
+                .unwrap_or(line)
+                .split(|&b| b == b',')
+        })
+        .filter(|c| !c.is_empty())
+        .collect();
+    let mut group = c.benchmark_group("stages of eval mocap_walk");
+    group.sample_size(20);
+    group.bench_function("read the files' bytes", |b| {
+        b.iter(|| {
+            paths
+                .iter()
+                .map(|p| std::fs::read(p).unwrap().len())
+                .sum::<usize>()
+        })
+    });
+    group.bench_function("UTF-8 check of the bytes (not done)", |b| {
+        b.iter(|| {
+            files
+                .iter()
+                .all(|f| std::str::from_utf8(black_box(f)).is_ok())
+        })
+    });
+    group.bench_function(format!("{} numbers by f64::from_str", cells.len()), |b| {
+        b.iter(|| {
+            cells
+                .iter()
+                .map(|c| {
+                    let text = std::str::from_utf8(c).unwrap();
+                    text.parse::<f64>()
+                        .unwrap_or_else(|e| panic!("{text:?}: {e}"))
+                })
+                .sum::<f64>()
+        })
+    });
+    group.bench_function(format!("{} numbers by io::decimal", cells.len()), |b| {
+        b.iter(|| {
+            cells
+                .iter()
+                .map(|c| primos::io::decimal::parse_f64(c).unwrap())
+                .sum::<f64>()
+        })
+    });
+    group.bench_function("parse_csv of every file (in memory)", |b| {
+        b.iter(|| {
+            files
+                .iter()
+                .map(|f| primos::io::csv::parse_csv("x.csv", "x", f).unwrap().demo)
+                .collect::<Vec<_>>()
+        })
+    });
+    let dataset = primos::io::files::load_dataset(std::slice::from_ref(&walk), None).unwrap();
+    group.bench_function("Dataset::new (the checks and spreads)", |b| {
+        b.iter_batched(
+            || dataset.demos().to_vec(),
+            |demos| primos::math::Dataset::new(dataset.dofs().to_vec(), demos).unwrap(),
+            criterion::BatchSize::LargeInput,
+        )
+    });
+    group.bench_function("load_dataset (read, parse, check)", |b| {
+        b.iter(|| primos::io::files::load_dataset(std::slice::from_ref(&walk), None).unwrap())
+    });
+    let params = FitParams::default();
+    group.bench_function("fit the ProMP (basis, ridge per take)", |b| {
+        b.iter(|| ProMp::fit(black_box(&dataset), &params).unwrap())
+    });
+    let promp = ProMp::fit(&dataset, &params).unwrap();
+    group.bench_function("PCA of the weights", |b| {
+        b.iter(|| PrincipalMovements::fit(black_box(&promp)))
+    });
+    let request = EvalRequest {
+        components: None,
+        loo: false,
+        cpca: None,
+        cpca_width: None,
+        normalisation: Default::default(),
+        bound: false,
+        bound_grid: None,
+    };
+    group.bench_function("evaluate the defaults (fit, PCA, every error)", |b| {
+        b.iter(|| evaluate(black_box(&dataset), &params, &request).unwrap())
+    });
+    group.finish();
 }
 
 fn cli(c: &mut Criterion) {
@@ -76,6 +184,21 @@ fn cli(c: &mut Criterion) {
     let mut group = c.benchmark_group("cli");
     group.sample_size(10);
     group.bench_function("eval mocap_walk", |b| b.iter(|| primos(&[eval, &walk])));
+    // a small set: what a script calling primos in a loop pays, start-up included
+    let three = tempfile::tempdir().unwrap();
+    for p in primos::io::files::expand_paths(std::slice::from_ref(&walk))
+        .unwrap()
+        .iter()
+        .take(3)
+    {
+        std::fs::copy(p, three.path().join(p.file_name().unwrap())).unwrap();
+    }
+    group.bench_function("eval 3 takes of mocap_walk", |b| {
+        b.iter(|| primos(&[eval, three.path()]))
+    });
+    group.bench_function("primos --version (start-up alone)", |b| {
+        b.iter(|| primos(&[Path::new("--version")]))
+    });
     let (per_demo, loo) = (Path::new("--per-demo"), Path::new("--loo"));
     group.bench_function("eval mocap_walk --per-demo --loo", |b| {
         b.iter(|| primos(&[eval, &walk, per_demo, loo]))
@@ -169,5 +292,5 @@ fn readers(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, cli, readers);
+criterion_group!(benches, cli, readers, stages);
 criterion_main!(benches);
