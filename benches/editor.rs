@@ -130,6 +130,8 @@ fn slider_mover() -> impl FnMut(&mut PrimosApp) {
 }
 
 fn editor_frames(c: &mut Criterion) {
+    // as the editor's launch sets it: a frame's freed memory kept for the next
+    primos::app::launch::native::keep_freed_memory();
     let mut builtin = PrimosApp::new(State::default()).unwrap();
     builtin.apply(Action::DrawSamples {
         count: 10,
