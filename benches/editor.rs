@@ -307,5 +307,86 @@ fn undo_redo(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, editor_frames, undo_redo, inspector_frames);
+/// The page's canvas in the browser test (web/test/browser.mjs), CSS pixels at 1 per point.
+const PAGE: egui::Vec2 = egui::vec2(1280.0, 800.0);
+
+/// The editor's own work in a frame (its `ui`: panels, plots, the arm's pose), timed alone
+/// while the frame also runs egui's passes and tessellation, as the page times it.
+fn ui_time(ctx: &egui::Context, app: &mut PrimosApp, t: f64) -> std::time::Duration {
+    let input = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, PAGE)),
+        time: Some(t),
+        predicted_dt: 1.0 / 60.0,
+        ..Default::default()
+    };
+    let mut spent = std::time::Duration::ZERO;
+    let mut out = ctx.run_ui(input, |ui| {
+        let start = std::time::Instant::now();
+        app.show(ui);
+        spent += start.elapsed();
+    });
+    out.textures_delta.clear();
+    black_box(ctx.tessellate(out.shapes, out.pixels_per_point));
+    spent
+}
+
+/// The native twins of the frames the browser test times in the page (`?selftest`,
+/// `window.primosFrames()`): the built-in set playing, and `mocap_walk`'s files dropped on the
+/// editor (no robot given: the editor's own pick), 50 samples (seed 1), playing. The browser
+/// test reads their medians (`target/criterion/wasm twin/…/new/estimates.json`) for the ratio
+/// of the page's time to the native one. Run: `cargo bench --bench editor -- "wasm twin"`.
+fn wasm_twin(c: &mut Criterion) {
+    let mut builtin = PrimosApp::new(State::default()).unwrap();
+    builtin.apply(Action::TogglePlay);
+    let mut apps = vec![("built-in set playing", builtin)];
+    let walk = shared().join("datasets/mocap_walk");
+    match primos::io::files::expand_paths(std::slice::from_ref(&walk)) {
+        Ok(paths) => {
+            let dropped = paths
+                .iter()
+                .map(|p| {
+                    let name = p.file_name().unwrap().to_string_lossy();
+                    Picked::from_bytes(name, std::fs::read(p).unwrap())
+                })
+                .collect();
+            let mut mocap = PrimosApp::new(State::default()).unwrap();
+            mocap.apply(Action::OpenFiles(dropped));
+            mocap.apply(Action::DrawSamples {
+                count: 50,
+                seed: Some(1),
+            });
+            mocap.apply(Action::TogglePlay);
+            apps.push(("mocap_walk 50 samples playing", mocap));
+        }
+        Err(e) => eprintln!("wasm twin: no mocap_walk ({e}), as the browser test skips it"),
+    }
+    let mut group = c.benchmark_group("wasm twin");
+    for (name, mut app) in apps {
+        let ctx = egui::Context::default();
+        let mut t = 0.0;
+        for _ in 0..5 {
+            t += 1.0 / 60.0;
+            ui_time(&ctx, &mut app, t);
+        }
+        group.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                (0..iters)
+                    .map(|_| {
+                        t += 1.0 / 60.0;
+                        ui_time(&ctx, &mut app, t)
+                    })
+                    .sum()
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    editor_frames,
+    undo_redo,
+    inspector_frames,
+    wasm_twin
+);
 criterion_main!(benches);

@@ -2,7 +2,8 @@
 // checks that the canvas draws the editor, that nothing panics or logs an error, that a key
 // press (space: play) changes what is drawn, and that the wasm build samples the same bits as
 // the native `primos sample` (the page's ?selftest output), and that ?open=PATH opens a session
-// served next to the page (the example dist/ ships, a lab's, a missing one).
+// served next to the page (the example dist/ ships, a lab's, a missing one); and prints the page's
+// frame times, the built-in set and mocap_walk playing, beside the native ones.
 //
 // usage: node browser.mjs DIST_DIR PRIMOS_BINARY OUT_DIR
 // Screenshots and the compared files land in OUT_DIR.
@@ -10,7 +11,7 @@
 import { chromium } from "playwright-core";
 import { execFileSync } from "node:child_process";
 import { createServer } from "node:http";
-import { cpSync, mkdirSync, readFileSync, writeFileSync, existsSync, statSync } from "node:fs";
+import { cpSync, mkdirSync, readFileSync, readdirSync, writeFileSync, existsSync, statSync } from "node:fs";
 import { dirname, extname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 
@@ -388,6 +389,83 @@ try {
   check(String(missing.state.message).includes(`${origin}/lab/missing.json: HTTP 404`) &&
     missing.state.name === "built-in pouring set",
     `a missing file is reported and the session stays: "${missing.state.message}"`);
+  // frame times: the page's requestAnimationFrame intervals and the editor's own CPU time per
+  // frame (its ui, timed inside the page: window.primosFrames), playing, for the built-in set and
+  // for mocap_walk dropped with 50 samples; beside the native time of the same frames on this
+  // machine (the editor bench's "wasm twin", which web/test/run runs first). Printed, not held
+  // to a threshold: SwiftShader paints slowly, and a shared machine's times wander.
+  const quantile = (xs, q) => {
+    const s = [...xs].sort((a, b) => a - b);
+    return s.length ? s[Math.min(s.length - 1, Math.floor(q * s.length))] : NaN;
+  };
+  const twin = (name) => {
+    const f = resolve("target/criterion/wasm twin", name, "new/estimates.json");
+    return existsSync(f) ? JSON.parse(readFileSync(f, "utf8")).median.point_estimate / 1e6 : null;
+  };
+  const timing = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  timing.on("pageerror", (e) => problems.push(`page error (frame times): ${e.message}`));
+  timing.on("console", (m) => {
+    if (m.type() === "error") problems.push(`console (frame times): ${m.text()}`);
+  });
+  await timing.goto(url);
+  await timing.waitForFunction(() => typeof window.primosFrames === "function", null, { timeout: 120000 });
+  const frames = async () => JSON.parse(await timing.evaluate(() => window.primosFrames()));
+  const measure = async (label) => {
+    await frames(); // the frames before are not this case's
+    const raf = await timing.evaluate((ms) => new Promise((done) => {
+      const intervals = [];
+      let last = null;
+      const end = performance.now() + ms;
+      const tick = (now) => {
+        if (last !== null) intervals.push(now - last);
+        last = now;
+        if (now < end) requestAnimationFrame(tick);
+        else done(intervals);
+      };
+      requestAnimationFrame(tick);
+    }), 4000);
+    const f = await frames();
+    const ui = quantile(f.ui_ms, 0.5);
+    const native = twin(label);
+    console.log(`frame times, ${label} (${f.demos} demonstrations, ${f.dofs} DoFs, ${f.plotted} plots, ` +
+      `${f.samples} samples): requestAnimationFrame intervals median ${quantile(raf, 0.5).toFixed(1)} ms, ` +
+      `p95 ${quantile(raf, 0.95).toFixed(1)} ms (${raf.length}); the editor's ui in wasm median ` +
+      `${ui.toFixed(2)} ms, p95 ${quantile(f.ui_ms, 0.95).toFixed(2)} ms (${f.ui_ms.length} frames); ` +
+      (native === null ? "native not measured (no target/criterion/wasm twin)"
+        : `native ${native.toFixed(2)} ms: wasm/native ${(ui / native).toFixed(2)}`));
+    return f;
+  };
+  await timing.evaluate(() => document.getElementById("primos").focus());
+  await timing.keyboard.press("Space");
+  const builtIn = await measure("built-in set playing");
+  check(builtIn.playing && builtIn.ui_ms.length > 10,
+    `the page times its frames while playing (${builtIn.ui_ms.length} frames of the built-in set)`);
+  const walk = resolve("../shared/datasets/mocap_walk");
+  if (existsSync(walk)) {
+    const files = readdirSync(walk).filter((n) => n.endsWith(".csv")).sort()
+      .map((n) => [n, readFileSync(join(walk, n), "utf8")]);
+    const dropped = await timing.evaluateHandle((files) => {
+      const dt = new DataTransfer();
+      for (const [name, text] of files) dt.items.add(new File([text], name, { type: "text/csv" }));
+      return dt;
+    }, files);
+    await timing.dispatchEvent("#primos", "dragover", { dataTransfer: dropped });
+    await timing.dispatchEvent("#primos", "drop", { dataTransfer: dropped });
+    await timing.waitForFunction((n) => document.title.includes(`${n} files`), files.length, { timeout: 60000 })
+      .catch(() => {});
+    await timing.evaluate(() => window.primosSamples(50));
+    await timing.waitForTimeout(1500);
+    if (!(await frames()).playing) await timing.keyboard.press("Space");
+    await timing.waitForTimeout(500);
+    const mocap = await measure("mocap_walk 50 samples playing");
+    check(mocap.playing && mocap.demos === files.length && mocap.dofs === 62 && mocap.samples === 50 &&
+      mocap.ui_ms.length > 10,
+      `the page times mocap_walk dropped in, playing: ${mocap.demos} takes, ${mocap.dofs} DoFs, ` +
+      `${mocap.samples} samples, ${mocap.ui_ms.length} frames`);
+  } else {
+    console.log("frame times of mocap_walk skipped: no ../shared/datasets/mocap_walk beside the checkout");
+  }
+  await timing.close();
   check(problems.length === 0, `no panic or error in the console${problems.length ? ":\n  " + problems.join("\n  ") : ""}`);
 } catch (e) {
   console.error(e);

@@ -209,6 +209,8 @@ pub fn start() {
                     }
                     if wants_selftest {
                         expose_record_hook(&app.inbox, &cc.egui_ctx);
+                        let timed = super::web_frames::Timed::new(app, &cc.egui_ctx);
+                        return Ok(Box::new(timed) as Box<dyn eframe::App>);
                     }
                     Ok(Box::new(app) as Box<dyn eframe::App>)
                 }),
