@@ -21,6 +21,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use eframe::egui;
 use primos::app::action::Picked;
 use primos::app::launch::native::Launch;
+use primos::app::timed_frame::timed_frame;
 use primos::app::{Action, PrimosApp, State};
 
 const SIZE: egui::Vec2 = egui::vec2(1400.0, 860.0);
@@ -307,31 +308,16 @@ fn undo_redo(c: &mut Criterion) {
     );
 }
 
-/// The page's canvas in the browser test (web/test/browser.mjs), CSS pixels at 1 per point.
-const PAGE: egui::Vec2 = egui::vec2(1280.0, 800.0);
-
-/// The editor's own work in a frame (its `ui`: panels, plots, the arm's pose), timed alone
-/// while the frame also runs egui's passes and tessellation, as the page times it.
+/// The editor's own work in a frame, as the page times it (`primos::app::timed_frame`).
 fn ui_time(ctx: &egui::Context, app: &mut PrimosApp, t: f64) -> std::time::Duration {
-    let input = egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, PAGE)),
-        time: Some(t),
-        predicted_dt: 1.0 / 60.0,
-        ..Default::default()
-    };
-    let mut spent = std::time::Duration::ZERO;
-    let mut out = ctx.run_ui(input, |ui| {
-        let start = std::time::Instant::now();
-        app.show(ui);
-        spent += start.elapsed();
-    });
-    out.textures_delta.clear();
-    black_box(ctx.tessellate(out.shapes, out.pixels_per_point));
-    spent
+    let epoch = std::time::Instant::now();
+    let now_ms = || epoch.elapsed().as_secs_f64() * 1e3;
+    std::time::Duration::from_secs_f64(timed_frame(ctx, app, t, &now_ms) / 1e3)
 }
 
 /// The native twins of the frames the browser test times in the page (`?selftest`,
-/// `window.primosFrames()`): the built-in set playing, and `mocap_walk`'s files dropped on the
+/// `window.primosFrames()` while it plays, `window.primosUiBench(n)` headless in the page, the
+/// same frames as here): the built-in set playing, and `mocap_walk`'s files dropped on the
 /// editor (no robot given: the editor's own pick), 50 samples (seed 1), playing. The browser
 /// test reads their medians (`target/criterion/wasm twin/…/new/estimates.json`) for the ratio
 /// of the page's time to the native one. Run: `cargo bench --bench editor -- "wasm twin"`.

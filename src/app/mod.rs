@@ -21,6 +21,7 @@ pub mod platform;
 pub mod plots;
 pub mod robot_ref;
 pub mod theme;
+pub mod timed_frame;
 pub mod view3d;
 
 use eframe::egui;

@@ -423,16 +423,24 @@ try {
         else done(intervals);
       };
       requestAnimationFrame(tick);
-    }), 4000);
+    }), 8000);
     const f = await frames();
     const ui = quantile(f.ui_ms, 0.5);
+    // the same frames headless in the page, back to back (the native twin's frames): the editor's
+    // work alone, the page's painting not sharing the cores meanwhile
+    const bench = JSON.parse(await timing.evaluate(() => window.primosUiBench(200)));
+    const alone = quantile(bench.ui_ms, 0.5);
     const native = twin(label);
+    const ratio = (x) => native === null ? "" : `, wasm/native ${(x / native).toFixed(2)}`;
     console.log(`frame times, ${label} (${f.demos} demonstrations, ${f.dofs} DoFs, ${f.plotted} plots, ` +
       `${f.samples} samples): requestAnimationFrame intervals median ${quantile(raf, 0.5).toFixed(1)} ms, ` +
-      `p95 ${quantile(raf, 0.95).toFixed(1)} ms (${raf.length}); the editor's ui in wasm median ` +
-      `${ui.toFixed(2)} ms, p95 ${quantile(f.ui_ms, 0.95).toFixed(2)} ms (${f.ui_ms.length} frames); ` +
+      `p95 ${quantile(raf, 0.95).toFixed(1)} ms (${raf.length}); the editor's ui in wasm while playing median ` +
+      `${ui.toFixed(2)} ms, p95 ${quantile(f.ui_ms, 0.95).toFixed(2)} ms (${f.ui_ms.length} frames${ratio(ui)}); ` +
+      `headless in the page median ${alone.toFixed(3)} ms, p95 ${quantile(bench.ui_ms, 0.95).toFixed(3)} ms ` +
+      `(${bench.ui_ms.length} frames${ratio(alone)}); ` +
       (native === null ? "native not measured (no target/criterion/wasm twin)"
-        : `native ${native.toFixed(2)} ms: wasm/native ${(ui / native).toFixed(2)}`));
+        : `native (criterion median) ${native.toFixed(3)} ms`));
+    check(bench.ui_ms.length === 200, `the page runs the editor's frames headless (${bench.ui_ms.length} of 200)`);
     return f;
   };
   await timing.evaluate(() => document.getElementById("primos").focus());

@@ -6,7 +6,11 @@
 //! not egui's tessellation, the painting or the GPU) with the page's `performance.now()`.
 //! `window.primosFrames()` hands the times since its last call over as JSON, with what the
 //! frames showed (playing, samples, demonstrations, DoFs, joints plotted);
-//! `window.primosSamples(n)` draws `n` samples (seed 1), as *Draw* does.
+//! `window.primosSamples(n)` draws `n` samples (seed 1), as *Draw* does;
+//! `window.primosUiBench(n)` runs `n` frames of the editor as it stands headless in the page,
+//! between two of the page's frames (after 5 to warm up; [`timed_frame`], the frames the native
+//! bench runs), and returns their `ui` times as JSON: the same work natively and in WASM, without
+//! the page's painting on the same cores.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -17,6 +21,7 @@ use eframe::wasm_bindgen::closure::Closure;
 use crate::app::PrimosApp;
 use crate::app::action::Action;
 use crate::app::platform::web::deliver;
+use crate::app::timed_frame::timed_frame;
 
 /// The frames' times not yet handed over are capped: a page left open keeps the latest.
 const KEPT: usize = 4096;
@@ -60,9 +65,10 @@ impl FrameLog {
     }
 }
 
-/// The editor, each `ui` call timed.
+/// The editor, each `ui` call timed. The page's hooks share it: they run between frames, on
+/// the page's one thread.
 pub struct Timed {
-    app: PrimosApp,
+    app: Rc<RefCell<PrimosApp>>,
     log: Rc<RefCell<FrameLog>>,
 }
 
@@ -91,10 +97,19 @@ impl Timed {
                 deliver(&inbox, Some(&ctx), action);
             })
         };
+        let app = Rc::new(RefCell::new(app));
+        let bench = {
+            let app = app.clone();
+            Closure::<dyn Fn(u32) -> String>::new(move |frames: u32| match app.try_borrow_mut() {
+                Ok(mut app) => bench_json(&mut app, frames),
+                Err(_) => String::from(r#"{"error":"the editor is in a frame"}"#),
+            })
+        };
         if let Some(window) = web_sys::window() {
             for (name, hook) in [
                 ("primosFrames", frames.as_ref()),
                 ("primosSamples", samples.as_ref()),
+                ("primosUiBench", bench.as_ref()),
             ] {
                 let _ = js_sys::Reflect::set(&window, &JsValue::from_str(name), hook);
             }
@@ -102,22 +117,49 @@ impl Timed {
         // the page keeps the hooks for its lifetime
         frames.forget();
         samples.forget();
+        bench.forget();
         Self { app, log }
     }
 }
 
+/// `frames` headless frames of `app` at 60 fps on a context of its own, after 5 to warm up:
+/// their `ui` times in ms, as JSON.
+fn bench_json(app: &mut PrimosApp, frames: u32) -> String {
+    let ctx = eframe::egui::Context::default();
+    let mut t = 0.0;
+    let mut ui_ms = Vec::with_capacity(frames as usize);
+    for i in 0..5 + frames {
+        t += 1.0 / 60.0;
+        let ms = timed_frame(&ctx, app, t, &now_ms);
+        if i >= 5 {
+            ui_ms.push(ms);
+        }
+    }
+    serde_json::json!({ "ui_ms": ui_ms }).to_string()
+}
+
 impl eframe::App for Timed {
     fn ui(&mut self, ui: &mut eframe::egui::Ui, frame: &mut eframe::Frame) {
+        // the hooks run between frames: the editor is free here
+        let Ok(mut app) = self.app.try_borrow_mut() else {
+            return;
+        };
         let start = now_ms();
-        self.app.ui(ui, frame);
-        self.log.borrow_mut().record(now_ms() - start, &self.app);
+        app.ui(ui, frame);
+        self.log.borrow_mut().record(now_ms() - start, &app);
     }
 
     fn auto_save_interval(&self) -> std::time::Duration {
-        self.app.auto_save_interval()
+        self.app
+            .try_borrow()
+            .map_or(std::time::Duration::from_secs(30), |app| {
+                app.auto_save_interval()
+            })
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        self.app.save(storage);
+        if let Ok(mut app) = self.app.try_borrow_mut() {
+            app.save(storage);
+        }
     }
 }
