@@ -21,7 +21,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use eframe::egui;
 use primos::app::action::Picked;
 use primos::app::launch::native::Launch;
-use primos::app::timed_frame::timed_frame;
+use primos::app::timed_frame::{PAGE, timed_frame};
 use primos::app::{Action, PrimosApp, State};
 
 const SIZE: egui::Vec2 = egui::vec2(1400.0, 860.0);
@@ -85,15 +85,7 @@ fn app_on(
 
 /// One frame with its tessellation; returns the number of primitives.
 fn frame(ctx: &egui::Context, app: &mut PrimosApp, t: f64) -> usize {
-    let input = egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, SIZE)),
-        time: Some(t),
-        predicted_dt: 1.0 / 60.0,
-        ..Default::default()
-    };
-    let mut out = ctx.run_ui(input, |ui| app.show(ui));
-    out.textures_delta.clear(); // no GPU here to upload the font atlas to
-    ctx.tessellate(out.shapes, out.pixels_per_point).len()
+    timed_frame(ctx, app, SIZE, t, &|| 0.0).primitives
 }
 
 /// Frames of `app`, playing, each after `before` (a slider move, or nothing).
@@ -312,7 +304,7 @@ fn undo_redo(c: &mut Criterion) {
 fn ui_time(ctx: &egui::Context, app: &mut PrimosApp, t: f64) -> std::time::Duration {
     let epoch = std::time::Instant::now();
     let now_ms = || epoch.elapsed().as_secs_f64() * 1e3;
-    std::time::Duration::from_secs_f64(timed_frame(ctx, app, t, &now_ms) / 1e3)
+    std::time::Duration::from_secs_f64(timed_frame(ctx, app, PAGE, t, &now_ms).ui_ms / 1e3)
 }
 
 /// The native twins of the frames the browser test times in the page (`?selftest`,

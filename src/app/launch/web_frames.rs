@@ -21,7 +21,7 @@ use eframe::wasm_bindgen::closure::Closure;
 use crate::app::PrimosApp;
 use crate::app::action::Action;
 use crate::app::platform::web::deliver;
-use crate::app::timed_frame::timed_frame;
+use crate::app::timed_frame::{PAGE, timed_frame};
 
 /// The frames' times not yet handed over are capped: a page left open keeps the latest.
 const KEPT: usize = 4096;
@@ -130,7 +130,7 @@ fn bench_json(app: &mut PrimosApp, frames: u32) -> String {
     let mut ui_ms = Vec::with_capacity(frames as usize);
     for i in 0..5 + frames {
         t += 1.0 / 60.0;
-        let ms = timed_frame(&ctx, app, t, &now_ms);
+        let ms = timed_frame(&ctx, app, PAGE, t, &now_ms).ui_ms;
         if i >= 5 {
             ui_ms.push(ms);
         }
