@@ -314,6 +314,8 @@ fn ui_time(ctx: &egui::Context, app: &mut PrimosApp, t: f64) -> std::time::Durat
 /// test reads their medians (`target/criterion/wasm twin/…/new/estimates.json`) for the ratio
 /// of the page's time to the native one. Run: `cargo bench --bench editor -- "wasm twin"`.
 fn wasm_twin(c: &mut Criterion) {
+    // as the native editor runs (and not only when editor_frames ran first)
+    primos::app::launch::native::keep_freed_memory();
     let mut builtin = PrimosApp::new(State::default()).unwrap();
     builtin.apply(Action::TogglePlay);
     let mut apps = vec![("built-in set playing", builtin)];
