@@ -79,38 +79,50 @@ fn open_input(path: &Path) -> Result<(std::fs::File, u64)> {
     Ok((f, meta.len()))
 }
 
-/// Reads the whole of `f` into `bytes` (cleared first), refusing more than [`MAX_FILE_BYTES`]
-/// however long the file claims to be (it may grow while read).
-fn read_capped((mut f, len): (std::fs::File, u64), path: &Path, bytes: &mut Vec<u8>) -> Result<()> {
+/// Reads the whole of `f` into the start of `buffer`, refusing more than [`MAX_FILE_BYTES`]
+/// however long the file claims to be (it may grow while read); returns how many bytes the
+/// file had. `buffer` only grows: what lies past those bytes is left as it was, so a buffer
+/// reused for many files is not zeroed again for each.
+fn read_capped(
+    (mut f, len): (std::fs::File, u64),
+    path: &Path,
+    buffer: &mut Vec<u8>,
+) -> Result<usize> {
     let read_error = |source| IoError::Read {
         file: path.display().to_string(),
         source,
     };
     // the length it has: read in one go (as std's read_to_end does for a file), not in chunks
     let len = len.min(MAX_FILE_BYTES) as usize;
-    bytes.clear();
-    bytes.resize(len, 0);
+    if buffer.len() < len {
+        buffer.resize(len, 0);
+    }
     let mut filled = 0;
     while filled < len {
-        match f.read(&mut bytes[filled..]) {
+        match f.read(&mut buffer[filled..len]) {
             Ok(0) => break,
             Ok(n) => filled += n,
             Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
             Err(e) => return Err(read_error(e)),
         }
     }
-    bytes.truncate(filled);
     // a file that grew while read: the rest, up to the cap
+    let mut rest = Vec::new();
     f.take(MAX_FILE_BYTES + 1 - filled as u64)
-        .read_to_end(bytes)
+        .read_to_end(&mut rest)
         .map_err(read_error)?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
+    if !rest.is_empty() {
+        buffer.truncate(filled);
+        buffer.extend_from_slice(&rest);
+        filled += rest.len();
+    }
+    if filled as u64 > MAX_FILE_BYTES {
         return Err(IoError::TooLarge {
             file: path.display().to_string(),
             max: MAX_FILE_BYTES,
         });
     }
-    Ok(())
+    Ok(filled)
 }
 
 /// Reads an input file: a regular file of at most [`MAX_FILE_BYTES`], noted so that no output
@@ -118,7 +130,8 @@ fn read_capped((mut f, len): (std::fs::File, u64), path: &Path, bytes: &mut Vec<
 pub fn read_file(path: &Path) -> Result<Vec<u8>> {
     let f = open_input(path)?;
     let mut bytes = Vec::new();
-    read_capped(f, path, &mut bytes)?;
+    let len = read_capped(f, path, &mut bytes)?;
+    bytes.truncate(len);
     Ok(bytes)
 }
 
@@ -189,9 +202,11 @@ thread_local! {
     static BUFFER: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// Reads an input file into `bytes` (cleared first, its capacity kept), like [`read_file`].
-fn read_into(path: &Path, bytes: &mut Vec<u8>) -> Result<()> {
-    read_capped(open_input(path)?, path, bytes)
+/// Reads an input file into the start of `buffer` (kept for the next), like [`read_file`]:
+/// the file's bytes.
+fn read_into<'b>(path: &Path, buffer: &'b mut Vec<u8>) -> Result<&'b [u8]> {
+    let len = read_capped(open_input(path)?, path, buffer)?;
+    Ok(&buffer[..len])
 }
 
 /// `true` for a file of demonstrations a folder contributes (SPEC §1, §11: bags too).
@@ -422,9 +437,9 @@ pub fn load_dataset_with(
     let inputs = expand_inputs(&paths)?;
     let asfs = skeletons_beside(&inputs, &asf_paths, options)?;
     let files = crate::math::parallel::map(&inputs, |input| match input {
-        Input::File(p) => BUFFER.with_borrow_mut(|bytes| {
+        Input::File(p) => BUFFER.with_borrow_mut(|buffer| {
             let file = p.display().to_string();
-            read_into(p, bytes)?;
+            let bytes = read_into(p, buffer)?;
             parse_file(&file, bytes, &options_for(&file, options, &asfs))
         }),
         Input::Folder(p) => parse_folder(&DiskFolder::new(p), options),
@@ -646,5 +661,28 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let e = read_file(dir.path()).unwrap_err().to_string();
         assert!(e.contains("not a regular file"), "{e}");
+    }
+
+    #[test]
+    fn a_reused_buffer_gives_each_file_its_own_bytes() {
+        let dir = tempfile::tempdir().unwrap();
+        let (long, short) = (dir.path().join("long.csv"), dir.path().join("short.csv"));
+        std::fs::write(&long, "t,x\n0,1\n1,2\n2,3\n").unwrap();
+        std::fs::write(&short, "t,y\n0,9\n").unwrap();
+        let mut buffer = Vec::new();
+        assert_eq!(
+            read_into(&long, &mut buffer).unwrap(),
+            b"t,x\n0,1\n1,2\n2,3\n"
+        );
+        // the short file after the long one: its bytes only, not the long one's tail
+        assert_eq!(read_into(&short, &mut buffer).unwrap(), b"t,y\n0,9\n");
+        assert_eq!(
+            read_into(&long, &mut buffer).unwrap(),
+            b"t,x\n0,1\n1,2\n2,3\n"
+        );
+        let empty = dir.path().join("empty.csv");
+        std::fs::write(&empty, "").unwrap();
+        assert_eq!(read_into(&empty, &mut buffer).unwrap(), b"");
+        assert_eq!(read_file(&short).unwrap(), b"t,y\n0,9\n");
     }
 }

@@ -5,6 +5,7 @@ use nalgebra::DMatrix;
 
 use crate::math::data::time::first_not_increasing;
 use crate::math::error::{MathError, Result};
+use crate::math::numeric::sums::{column_sums, largest_magnitude, slice_sums};
 
 /// One recorded movement: time stamps t₁ < … < t_T and values q (T×d, a column per DoF).
 #[derive(Debug, Clone, PartialEq)]
@@ -338,49 +339,32 @@ fn dof_spreads(demos: &[Demonstration], d: usize) -> (Vec<f64>, Vec<Option<f64>>
     (mean, spread)
 }
 
-/// `Σᵢ f(j, q[i, j])` for every column j of `q`, each sum from `start` in row order, as a fold
-/// down the column gives it (the same bits), eight columns at a time: eight independent chains
-/// of additions instead of one, each add no longer waiting on the one before.
-fn column_sums(q: &DMatrix<f64>, start: f64, f: impl Fn(usize, f64) -> f64) -> Vec<f64> {
-    const LANES: usize = 8;
-    let n = q.nrows();
-    let mut sums = vec![start; q.ncols()];
-    if n == 0 {
-        return sums;
-    }
-    let mut blocks = q.as_slice().chunks_exact(n * LANES);
-    for (b, block) in blocks.by_ref().enumerate() {
-        let mut acc = [start; LANES];
-        for i in 0..n {
-            for (k, a) in acc.iter_mut().enumerate() {
-                *a += f(b * LANES + k, block[k * n + i]);
-            }
-        }
-        sums[b * LANES..(b + 1) * LANES].copy_from_slice(&acc);
-    }
-    let done = q.ncols() - blocks.remainder().len() / n;
-    for (j, column) in blocks.remainder().chunks_exact(n).enumerate() {
-        sums[done + j] = column.iter().fold(start, |a, &x| a + f(done + j, x));
-    }
-    sums
-}
-
 /// Population standard deviation of every value of `demos`, in two passes for accuracy.
 /// Each pass sums per demonstration (in parallel where threads exist), then in order.
 /// The population std of every value, and the largest magnitude among them (found in the
 /// first pass, which reads every value anyway).
 fn two_pass_std(demos: &[Demonstration]) -> (f64, f64) {
+    fn slices(group: &[Demonstration]) -> Vec<&[f64]> {
+        group.iter().map(|d| d.q.as_slice()).collect()
+    }
     let count: usize = demos.iter().map(|d| d.q.len()).sum();
-    let sums = crate::math::numeric::parallel::map(demos, |d| {
-        let largest = d.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        (d.q.iter().sum::<f64>(), largest)
+    // one sum per demonstration (over its values in storage order), four side by side
+    let groups: Vec<&[Demonstration]> = demos.chunks(4).collect();
+    let firsts = crate::math::numeric::parallel::map(&groups, |group| {
+        let slices = slices(group);
+        let largest = slices
+            .iter()
+            .map(|s| largest_magnitude(s))
+            .fold(0.0f64, f64::max);
+        (slice_sums(&slices, -0.0, |v| v), largest)
     });
-    let largest = sums.iter().fold(0.0f64, |m, s| m.max(s.1));
-    let mean = sums.iter().map(|s| s.0).sum::<f64>() / count as f64;
-    let squares = crate::math::numeric::parallel::map(demos, |d| {
-        d.q.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>()
+    let largest = firsts.iter().fold(0.0f64, |m, s| m.max(s.1));
+    let mean = firsts.iter().flat_map(|s| &s.0).sum::<f64>() / count as f64;
+    let squares = crate::math::numeric::parallel::map(&groups, |group| {
+        slice_sums(&slices(group), -0.0, |v| (v - mean) * (v - mean))
     });
-    ((squares.iter().sum::<f64>() / count as f64).sqrt(), largest)
+    let total = squares.iter().flatten().sum::<f64>();
+    ((total / count as f64).sqrt(), largest)
 }
 
 #[cfg(test)]
@@ -589,5 +573,46 @@ mod tests {
         // values 1,3,5,7: mean 4, population variance (9+1+1+9)/4 = 5
         assert!((ds.value_std() - 5f64.sqrt()).abs() < 1e-15);
         assert_eq!(ds.total_frames(), 4);
+    }
+
+    #[test]
+    fn the_value_std_has_the_bits_of_one_plain_sum_per_demonstration() {
+        // what two_pass_std computed before its sums ran side by side
+        fn plain(demos: &[Demonstration]) -> (f64, f64) {
+            let count: usize = demos.iter().map(|d| d.q.len()).sum();
+            let largest = demos
+                .iter()
+                .flat_map(|d| d.q.iter())
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            let mean = demos.iter().map(|d| d.q.iter().sum::<f64>()).sum::<f64>() / count as f64;
+            let squares = demos
+                .iter()
+                .map(|d| d.q.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>())
+                .sum::<f64>();
+            ((squares / count as f64).sqrt(), largest)
+        }
+        let mut rng = crate::math::numeric::rng::Rng::new(23);
+        for (count, frames, d) in [(1, 2, 1), (3, 5, 2), (4, 9, 3), (5, 40, 7), (18, 31, 62)] {
+            let demos: Vec<Demonstration> = (0..count)
+                .map(|m| {
+                    let rows = frames + (m * 7) % 11;
+                    let q = DMatrix::from_fn(rows, d, |i, j| match (i + j + m) % 4 {
+                        0 => -0.0,
+                        1 => 1e4 * rng.normal(),
+                        _ => rng.normal() * 10f64.powi((j % 5) as i32 - 2),
+                    });
+                    let t = (0..rows).map(|k| k as f64).collect();
+                    Demonstration::new(format!("{m}"), t, q).unwrap()
+                })
+                .collect();
+            let (std, largest) = two_pass_std(&demos);
+            let (std0, largest0) = plain(&demos);
+            assert_eq!(std.to_bits(), std0.to_bits(), "{count} × {frames} × {d}");
+            assert_eq!(
+                largest.to_bits(),
+                largest0.to_bits(),
+                "{count} × {frames} × {d}"
+            );
+        }
     }
 }

@@ -8,6 +8,8 @@ use nalgebra::{Cholesky, Const, DMatrix, DVector, Dyn};
 use crate::math::data::dataset::Demonstration;
 use crate::math::error::{MathError, Result};
 use crate::math::fit::basis::{RbfBasis, phases};
+use crate::math::numeric::sums::column_sums;
+use crate::math::numeric::tr_mul::tr_mul;
 
 /// The sufficient statistics and weights of one demonstration's fit.
 ///
@@ -54,7 +56,7 @@ pub struct Design {
 
 impl Design {
     pub fn new(phi: DMatrix<f64>, ridge: f64) -> Self {
-        let gram = phi.tr_mul(&phi);
+        let gram = tr_mul(&phi, &phi);
         let factor = regularized_factor(&gram, ridge);
         let column_sums = DVector::from_fn(phi.ncols(), |i, _| phi.column(i).sum());
         Self {
@@ -84,7 +86,7 @@ impl Design {
             basis: self.phi.ncols(),
             ridge: self.ridge,
         };
-        let projection = self.phi.tr_mul(q);
+        let projection = tr_mul(&self.phi, q);
         let weights = self
             .factor
             .as_ref()
@@ -94,12 +96,13 @@ impl Design {
             return Err(singular());
         }
         let frames = q.nrows().max(1) as f64;
-        let value_means: Vec<f64> = q.column_iter().map(|c| c.sum() / frames).collect();
-        let centred_squares = q
-            .column_iter()
-            .zip(&value_means)
-            .map(|(c, m)| c.iter().map(|v| (v - m) * (v - m)).sum())
+        // each a fold down its column (nalgebra's `sum` from 0, std's from −0), eight at a time
+        let value_means: Vec<f64> = column_sums(q, 0.0, |_, v| v)
+            .into_iter()
+            .map(|s| s / frames)
             .collect();
+        let centred_squares =
+            column_sums(q, -0.0, |j, v| (v - value_means[j]) * (v - value_means[j]));
         Ok(DemoFit {
             gram: Arc::clone(&self.gram),
             projection,
@@ -176,5 +179,39 @@ mod tests {
         ));
         // with a ridge factor the same data fits
         assert!(fit_demo(&basis, 1e-6, &demo).is_ok());
+    }
+
+    #[test]
+    fn the_value_statistics_have_the_bits_of_a_fold_down_each_column() {
+        let params = FitParams::new(5, None, 1e-6).unwrap();
+        let basis = RbfBasis::new(&params);
+        let mut rng = crate::math::numeric::rng::Rng::new(8);
+        for (frames, d) in [(2, 1), (9, 3), (40, 8), (33, 13), (101, 62)] {
+            let t: Vec<f64> = (0..frames).map(|k| k as f64 * 0.01).collect();
+            let q = DMatrix::from_fn(frames, d, |i, j| match (i + j) % 3 {
+                0 => -0.0,
+                _ => rng.normal() * 10f64.powi((j % 4) as i32 - 1),
+            });
+            let demo = Demonstration::new("d", t.clone(), q.clone()).unwrap();
+            let fit = fit_demo(&basis, 1e-6, &demo).unwrap();
+            for (j, c) in q.column_iter().enumerate() {
+                let mean = c.sum() / frames as f64;
+                let squares: f64 = c.iter().map(|v| (v - mean) * (v - mean)).sum();
+                assert_eq!(
+                    fit.value_means[j].to_bits(),
+                    mean.to_bits(),
+                    "{frames} × {d}"
+                );
+                assert_eq!(
+                    fit.centred_squares[j].to_bits(),
+                    squares.to_bits(),
+                    "{frames} × {d}"
+                );
+            }
+            // ΦᵀΦ and Φᵀq as nalgebra's products give them
+            let phi = basis.matrix(&phases(&t));
+            assert_eq!(*fit.gram, phi.tr_mul(&phi));
+            assert_eq!(fit.projection, phi.tr_mul(&q));
+        }
     }
 }

@@ -6,3 +6,5 @@ pub mod linalg;
 pub(crate) mod parallel;
 pub mod rng;
 pub mod sizes;
+pub mod sums;
+pub mod tr_mul;
