@@ -510,12 +510,40 @@ pub fn write_text(path: &Path, text: &str) -> Result<()> {
 
 /// Writes bytes (a model, an image, a recording) to a file: never over a file this process
 /// read, and atomically (the old file stays whole when writing fails); a failure names it.
+///
+/// A symbolic link is followed: the file it names is replaced and the link stays a link. A
+/// path that is not a regular file (`/dev/stdout`, a named pipe, `/dev/null`) is written into
+/// as it is, since nothing can be renamed over it.
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
     refuse_inputs_as_outputs([path])?;
-    write_atomic(path, bytes, |f, b| f.write_all(b)).map_err(|source| IoError::Write {
+    let written = match std::fs::metadata(path) {
+        Ok(m) if !m.is_file() && !m.is_dir() => std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|mut f| f.write_all(bytes)),
+        _ => write_atomic(&link_target(path), bytes, |f, b| f.write_all(b)),
+    };
+    written.map_err(|source| IoError::Write {
         file: path.display().to_string(),
         source,
     })
+}
+
+/// The file a chain of symbolic links at `path` ends on (whether it exists or not), relative
+/// links read from the folder of the link; `path` itself when it is no link. Gives up after
+/// 40 links (a loop), where the rename then fails with the system's own words.
+fn link_target(path: &Path) -> PathBuf {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        let Ok(target) = std::fs::read_link(&p) else {
+            return p;
+        };
+        p = match p.parent() {
+            Some(dir) => dir.join(target),
+            None => target,
+        };
+    }
+    p
 }
 
 /// Writes `bytes` to a temporary file beside `path` with `write`, syncs it and renames it over
@@ -684,5 +712,65 @@ mod tests {
         std::fs::write(&empty, "").unwrap();
         assert_eq!(read_into(&empty, &mut buffer).unwrap(), b"");
         assert_eq!(read_file(&short).unwrap(), b"t,y\n0,9\n");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symbolic_link_is_written_through_and_stays_a_link() {
+        let dir = tempfile::tempdir().unwrap();
+        let real = dir.path().join("models");
+        std::fs::create_dir(&real).unwrap();
+        std::fs::write(real.join("model.json"), b"old").unwrap();
+        let link = dir.path().join("model.json");
+        std::os::unix::fs::symlink("models/model.json", &link).unwrap();
+        // a link to that link, by an absolute path
+        let link2 = dir.path().join("latest.json");
+        std::os::unix::fs::symlink(&link, &link2).unwrap();
+        write_bytes(&link2, b"new").unwrap();
+        assert!(link.symlink_metadata().unwrap().file_type().is_symlink());
+        assert!(link2.symlink_metadata().unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read(real.join("model.json")).unwrap(), b"new");
+        // a link to a file not there yet: the file is made, the link kept
+        let dangling = dir.path().join("next.json");
+        std::os::unix::fs::symlink("models/next.json", &dangling).unwrap();
+        write_bytes(&dangling, b"first").unwrap();
+        assert!(
+            dangling
+                .symlink_metadata()
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read(real.join("next.json")).unwrap(), b"first");
+        // no temporary file left anywhere
+        for d in [dir.path(), real.as_path()] {
+            for e in std::fs::read_dir(d).unwrap() {
+                let name = e.unwrap().file_name().to_string_lossy().to_string();
+                assert!(!name.ends_with(".tmp"), "{name}");
+            }
+        }
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_or_pipe_is_written_into_not_replaced() {
+        write_bytes(Path::new("/dev/null"), b"gone").unwrap();
+        let m = std::fs::symlink_metadata("/dev/null").unwrap();
+        assert!(!m.is_file() && !m.is_dir(), "/dev/null is still a device");
+        // a named pipe with a reader on the other end gets the bytes
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("out.pipe");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if !made.is_ok_and(|s| s.success()) {
+            eprintln!("skipped the named pipe: no mkfifo here");
+            return;
+        }
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(fifo).unwrap())
+        };
+        write_bytes(&fifo, b"through the pipe").unwrap();
+        assert_eq!(reader.join().unwrap(), b"through the pipe");
+        assert!(!std::fs::symlink_metadata(&fifo).unwrap().is_file());
     }
 }
