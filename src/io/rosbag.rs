@@ -257,13 +257,20 @@ fn frames(
     let use_log_time = messages.iter().all(|(_, _, s)| s.stamp_ns == 0);
     let mut dofs: Vec<String> = Vec::new();
     let mut index: HashMap<&str, usize> = HashMap::new();
+    // a topic's messages mostly name the same joints in the same order: each new list is
+    // looked up once, not every message
+    let mut seen: &[&str] = &[];
     for (_, _, s) in &messages {
+        if s.name.as_slice() == seen {
+            continue;
+        }
         for &n in &s.name {
             if !index.contains_key(n) {
                 index.insert(n, dofs.len());
                 dofs.push(n.to_string());
             }
         }
+        seen = &s.name;
     }
     let d = dofs.len();
     if d == 0 {
@@ -281,6 +288,8 @@ fn frames(
     let mut last_ns: Option<i128> = None;
     let mut rows: Vec<f64> = Vec::with_capacity(messages.len() * d);
     let mut latest = vec![f64::NAN; d];
+    // the columns of the last list of names seen (that of the message before, mostly)
+    let (mut seen, mut slots): (&[&str], Vec<usize>) = (&[], Vec::new());
     for (n, (file, log_time, s)) in messages.iter().enumerate() {
         let at = |why: String| {
             content(
@@ -298,13 +307,18 @@ fn frames(
                 s.position.len()
             )));
         }
-        for (joint, &p) in s.name.iter().zip(&s.position) {
+        if s.name.as_slice() != seen {
+            slots.clear();
+            slots.extend(s.name.iter().map(|joint| index[joint]));
+            seen = &s.name;
+        }
+        for ((joint, &p), &slot) in s.name.iter().zip(&s.position).zip(&slots) {
             if !p.is_finite() {
                 return Err(at(format!(
                     "the position of '{joint}' is {p}, not a finite number"
                 )));
             }
-            latest[index[joint]] = p;
+            latest[slot] = p;
         }
         let ns = stamp(*log_time, s);
         match last_ns {

@@ -398,6 +398,22 @@ fn bag_topics_and_joint_subsets() {
     assert_eq!(d.q()[(2, 0)], mixed[2].position[0]);
     assert_eq!(d.q()[(5, 2)], 3.0);
     assert_eq!(d.q()[(5, 0)], mixed[4].position[0]);
+    // the same joints named in another order from one message to the next
+    let mut swapped = joint_messages(6, &["a1", "a2"], 0.0);
+    for m in swapped.iter_mut().skip(1).step_by(2) {
+        m.names.reverse();
+        m.position.reverse();
+    }
+    let file = dir.path().join("swapped.mcap");
+    std::fs::write(&file, write_mcap(&[("/joint_states", &swapped)], None)).unwrap();
+    let read = load(std::slice::from_ref(&file), &bag_options(None)).unwrap();
+    assert_eq!(read.dofs(), ["a1", "a2"]);
+    for (f, m) in swapped.iter().enumerate() {
+        for (name, &p) in m.names.iter().zip(&m.position) {
+            let j = usize::from(name == "a2");
+            assert_eq!(read.demos()[0].q()[(f, j)], p, "frame {f}, {name}");
+        }
+    }
 }
 
 #[test]

@@ -156,7 +156,12 @@ fn demo_estimate(
 ) -> Estimate {
     stats_estimate(fit, weights.as_slice()).unwrap_or_else(|| {
         let mut e = SquaredError::default();
-        e.add(&reconstruct(promp, demo, weights), demo.q());
+        // Φ of the fit is the basis on this demonstration's phases (not computed again)
+        let rec = match fit.phi.nrows() == demo.frames() {
+            true => reconstruct_with(&fit.phi, weights, demo.q().ncols()),
+            false => reconstruct(promp, demo, weights),
+        };
+        e.add(&rec, demo.q());
         Estimate {
             sum: e.sum,
             scale: e.sum,

@@ -18,6 +18,8 @@ use crate::math::numeric::tr_mul::tr_mul;
 /// the time grid only (ΦᵀΦ, Φᵀ1) is shared by every demonstration recorded on it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DemoFit {
+    /// Φ of its time grid, T×n (what a reconstruction Ψω multiplies).
+    pub phi: Arc<DMatrix<f64>>,
     /// ΦᵀΦ, n×n.
     pub gram: Arc<DMatrix<f64>>,
     /// Φᵀq, n×d.
@@ -46,7 +48,7 @@ pub fn fit_design(phi: &DMatrix<f64>, ridge: f64, q: &DMatrix<f64>, name: &str) 
 /// shares: ΦᵀΦ, Φᵀ1 and the Cholesky factor of ΦᵀΦ + λI (Eq. 2's left side).
 #[derive(Debug, Clone)]
 pub struct Design {
-    phi: DMatrix<f64>,
+    phi: Arc<DMatrix<f64>>,
     ridge: f64,
     gram: Arc<DMatrix<f64>>,
     column_sums: Arc<DVector<f64>>,
@@ -60,7 +62,7 @@ impl Design {
         let factor = regularized_factor(&gram, ridge);
         let column_sums = DVector::from_fn(phi.ncols(), |i, _| phi.column(i).sum());
         Self {
-            phi,
+            phi: Arc::new(phi),
             ridge,
             gram: Arc::new(gram),
             column_sums: Arc::new(column_sums),
@@ -104,6 +106,7 @@ impl Design {
         let centred_squares =
             column_sums(q, -0.0, |j, v| (v - value_means[j]) * (v - value_means[j]));
         Ok(DemoFit {
+            phi: Arc::clone(&self.phi),
             gram: Arc::clone(&self.gram),
             projection,
             // ω stacked DoF-major: the n×d solution's column-major storage, no copy
