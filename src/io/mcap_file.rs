@@ -153,8 +153,28 @@ fn read_all(reader: impl Read, size: u64, what: &str) -> Result<Vec<u8>, String>
     Ok(out)
 }
 
-/// zstd frames one after another (a chunk may hold several).
-pub(crate) fn zstd(mut data: &[u8], size: u64) -> Result<Vec<u8>, String> {
+/// zstd frames one after another (a chunk may hold several), at most `size` + 1 bytes of them.
+/// Natively the C library does it (the `zstd` crate, which the Parquet reader links already),
+/// about three times as fast; in a browser `ruzstd`. The bytes are the same.
+#[cfg(not(target_arch = "wasm32"))]
+pub(crate) fn zstd(data: &[u8], size: u64) -> Result<Vec<u8>, String> {
+    if data.is_empty() {
+        return Ok(Vec::new());
+    }
+    let decoder = ::zstd::stream::read::Decoder::with_buffer(data)
+        .map_err(|e| format!("a zstd chunk does not decompress: {e}"))?;
+    read_all(decoder, size, "zstd")
+}
+
+/// zstd frames one after another (a chunk may hold several), at most `size` + 1 bytes of them.
+#[cfg(target_arch = "wasm32")]
+pub(crate) fn zstd(data: &[u8], size: u64) -> Result<Vec<u8>, String> {
+    zstd_in_rust(data, size)
+}
+
+/// [`zstd`] by `ruzstd`, frame by frame: what a browser runs (natively only its test's).
+#[cfg(any(target_arch = "wasm32", test))]
+fn zstd_in_rust(mut data: &[u8], size: u64) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
     while !data.is_empty() && (out.len() as u64) <= size {
         let decoder = ruzstd::decoding::StreamingDecoder::new(&mut data)
@@ -163,4 +183,37 @@ pub(crate) fn zstd(mut data: &[u8], size: u64) -> Result<Vec<u8>, String> {
         out.extend(read_all(decoder, left.saturating_sub(1), "zstd")?);
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_native_and_the_browser_zstd_give_the_same_bytes() {
+        // two frames one after another, as a chunk may hold them
+        let first: Vec<u8> = (0..40_000u32)
+            .flat_map(|i| (i % 251).to_le_bytes())
+            .collect();
+        let second = b"a second frame, short".repeat(9);
+        let mut data = ::zstd::bulk::compress(&first, 3).unwrap();
+        data.extend(::zstd::bulk::compress(&second, 19).unwrap());
+        let whole: Vec<u8> = first.iter().chain(&second).copied().collect();
+        let n = whole.len() as u64;
+        for size in [n, n + 10, n - 1, 100, 0] {
+            let native = zstd(&data, size).unwrap();
+            let rust = zstd_in_rust(&data, size).unwrap();
+            assert_eq!(native, rust, "size {size}");
+            // at most size + 1 bytes: a chunk that says less than it holds is seen by its caller
+            let kept = whole.len().min(size as usize + 1);
+            assert_eq!(native, whole[..kept], "size {size}");
+        }
+        assert_eq!(zstd(&[], 10).unwrap(), zstd_in_rust(&[], 10).unwrap());
+        // not zstd: both refuse it in words
+        for bad in [&b"not a zstd frame at all"[..], &data[..data.len() / 2]] {
+            let e = zstd(bad, n).unwrap_err();
+            assert!(e.starts_with("a zstd chunk does not decompress"), "{e}");
+            assert!(zstd_in_rust(bad, n).is_err());
+        }
+    }
 }
