@@ -166,15 +166,12 @@ pub(crate) fn zstd(data: &[u8], size: u64) -> Result<Vec<u8>, String> {
     read_all(decoder, size, "zstd")
 }
 
-/// zstd frames one after another (a chunk may hold several), at most `size` + 1 bytes of them.
 #[cfg(target_arch = "wasm32")]
-pub(crate) fn zstd(data: &[u8], size: u64) -> Result<Vec<u8>, String> {
-    zstd_in_rust(data, size)
-}
+pub(crate) use zstd_in_rust as zstd;
 
 /// [`zstd`] by `ruzstd`, frame by frame: what a browser runs (natively only its test's).
 #[cfg(any(target_arch = "wasm32", test))]
-fn zstd_in_rust(mut data: &[u8], size: u64) -> Result<Vec<u8>, String> {
+pub(crate) fn zstd_in_rust(mut data: &[u8], size: u64) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
     while !data.is_empty() && (out.len() as u64) <= size {
         let decoder = ruzstd::decoding::StreamingDecoder::new(&mut data)

@@ -377,7 +377,7 @@ impl<'a> Analysis<'a> {
             vec![match self.plan.normalisation {
                 Normalisation::Pooled => {
                     let (demo, fit) = (&self.dataset.demos()[i], &promp.fits()[i]);
-                    Errors::Pooled(nrmse::demo_squared_error(&promp, demo, fit, &fit.weights))
+                    Errors::Pooled(nrmse::demo_squared_error(demo, fit, &fit.weights))
                 }
                 Normalisation::PerDof => {
                     Errors::PerDof(per_dof::promp_errors(&self.dataset, &promp, i))

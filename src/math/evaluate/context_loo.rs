@@ -112,8 +112,8 @@ fn fold_errors(
         let prior = crate::math::fit::pro_primos::alpha_gaussian(&fold_alphas, nc)?;
         let predicted = model.predict(&prior, &query, None)?;
         let w = weights_of(mean, &omega.columns(0, nc).into_owned(), &predicted.mean);
-        out.push(demo_squared_error(promp, demo, fit, &w));
+        out.push(demo_squared_error(demo, fit, &w));
     }
-    out.push(demo_squared_error(promp, demo, fit, mean));
+    out.push(demo_squared_error(demo, fit, mean));
     Ok(out)
 }

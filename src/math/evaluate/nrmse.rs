@@ -92,7 +92,7 @@ pub(crate) fn reconstruct_with(
 pub fn promp_nrmse(dataset: &Dataset, promp: &ProMp) -> Result<f64> {
     let pairs: Vec<(&Demonstration, &DemoFit)> = dataset.demos().iter().zip(promp.fits()).collect();
     let err = parallel::map(&pairs, |(demo, fit)| {
-        demo_squared_error(promp, demo, fit, &fit.weights)
+        demo_squared_error(demo, fit, &fit.weights)
     })
     .into_iter()
     .fold(SquaredError::default(), SquaredError::merged);
@@ -147,21 +147,16 @@ fn stats_estimate(fit: &DemoFit, weights: &[f64]) -> Option<Estimate> {
 }
 
 /// The squared error of one demonstration for weights w: from the sufficient statistics where
-/// they are accurate, otherwise by reconstructing Ψw on its time stamps.
-fn demo_estimate(
-    promp: &ProMp,
-    demo: &Demonstration,
-    fit: &DemoFit,
-    weights: &DVector<f64>,
-) -> Estimate {
+/// they are accurate, otherwise by reconstructing Ψw on its time stamps with the Φ its fit
+/// (`fit`, this demonstration's) kept.
+fn demo_estimate(demo: &Demonstration, fit: &DemoFit, weights: &DVector<f64>) -> Estimate {
     stats_estimate(fit, weights.as_slice()).unwrap_or_else(|| {
+        debug_assert_eq!(fit.phi.nrows(), demo.frames(), "the fit of another take");
         let mut e = SquaredError::default();
-        // Φ of the fit is the basis on this demonstration's phases (not computed again)
-        let rec = match fit.phi.nrows() == demo.frames() {
-            true => reconstruct_with(&fit.phi, weights, demo.q().ncols()),
-            false => reconstruct(promp, demo, weights),
-        };
-        e.add(&rec, demo.q());
+        e.add(
+            &reconstruct_with(&fit.phi, weights, demo.q().ncols()),
+            demo.q(),
+        );
         Estimate {
             sum: e.sum,
             scale: e.sum,
@@ -172,13 +167,12 @@ fn demo_estimate(
 /// The squared reconstruction error of one demonstration for weights w: from the sufficient
 /// statistics where they are accurate, otherwise by reconstructing Ψw on its time stamps.
 pub(crate) fn demo_squared_error(
-    promp: &ProMp,
     demo: &Demonstration,
     fit: &DemoFit,
     weights: &DVector<f64>,
 ) -> SquaredError {
     SquaredError {
-        sum: demo_estimate(promp, demo, fit, weights).sum,
+        sum: demo_estimate(demo, fit, weights).sum,
         count: demo.q().len(),
     }
 }
@@ -201,7 +195,7 @@ pub(crate) fn primos_errors(
     let ridge = promp.params().ridge();
     let rhs = equations.rhs(fit);
     let alphas = equations.solve(&rhs, ridge, components)?;
-    let base = demo_estimate(promp, demo, fit, mean);
+    let base = demo_estimate(demo, fit, mean);
     let count = demo.q().len();
     Ok(components
         .iter()
@@ -213,7 +207,7 @@ pub(crate) fn primos_errors(
                 base.scale + 2.0 * lin.abs() + quad.abs(),
             ) {
                 Some(e) => e.sum,
-                None => demo_estimate(promp, demo, fit, &(mean + omega.columns(0, k) * a)).sum,
+                None => demo_estimate(demo, fit, &(mean + omega.columns(0, k) * a)).sum,
             };
             SquaredError { sum, count }
         })
@@ -310,7 +304,7 @@ mod tests {
             // the fit itself: small errors reconstruct where the statistics would cancel
             let mut exact = SquaredError::default();
             exact.add(&reconstruct(&promp, demo, &fit.weights), demo.q());
-            let e = demo_squared_error(&promp, demo, fit, &fit.weights);
+            let e = demo_squared_error(demo, fit, &fit.weights);
             assert_eq!(e.count, demo.q().len());
             assert!(
                 (e.sum - exact.sum).abs() <= 1e-9 * exact.sum.max(1e-300),
