@@ -179,6 +179,12 @@ fn read_rows(
     columns: &Columns,
     bytes: &[u8],
 ) -> Result<(Vec<f64>, DMatrix<f64>)> {
+    if records.simple
+        && let Some(rows) =
+            rows_in_pieces(columns, records.core.delimiter, &bytes[records.at..], PIECE)
+    {
+        return Ok(rows);
+    }
     let mut rows = Rows::new(columns, bytes);
     if records.simple {
         let delimiter = records.core.delimiter;
@@ -194,6 +200,88 @@ fn read_rows(
         }
     }
     Ok(rows.finish())
+}
+
+/// The fewest bytes of rows a piece read on its own thread holds ([`rows_in_pieces`]): a few
+/// thousand numbers, against the few microseconds of handing a piece to another thread. The
+/// browser has one thread, so there a file is one piece.
+const PIECE: usize = if cfg!(target_arch = "wasm32") {
+    usize::MAX
+} else {
+    64 * 1024
+};
+
+/// The rows of a quote-free file's `body` (everything after its header) read in pieces of at
+/// least `piece` bytes, cut at line ends, on as many threads as there are: the times and values
+/// [`read_rows`] gives, bit for bit. `None` (and nothing kept) where the body is one piece, or
+/// where any line is not a plain row of [`Rows::fast_row`] or the times do not increase across a
+/// cut: the file is then read line by line, which also names a problem at its line.
+fn rows_in_pieces(
+    columns: &Columns,
+    delimiter: u8,
+    body: &[u8],
+    piece: usize,
+) -> Option<(Vec<f64>, DMatrix<f64>)> {
+    if body.len() < piece.saturating_mul(2) {
+        return None;
+    }
+    let pieces = read_pieces(columns, delimiter, body, piece)?;
+    let rows: usize = pieces.iter().map(|p| p.t.len()).sum();
+    let mut t = Vec::with_capacity(rows);
+    for p in &pieces {
+        if let (Some(&previous), Some(&next)) = (t.last(), p.t.first())
+            && columns.time.is_some()
+            && first_not_increasing(&[previous, next]).is_some()
+        {
+            return None;
+        }
+        t.extend_from_slice(&p.t);
+    }
+    if columns.time.is_none() {
+        // SPEC §1: t_k = k over the whole file (each piece counted from its own first row)
+        for (k, tk) in t.iter_mut().enumerate() {
+            *tk = (k + 1) as f64;
+        }
+    }
+    let dofs = columns.dofs.len();
+    let mut q = vec![0.0; rows * dofs];
+    let mut first = 0;
+    for p in &pieces {
+        let n = p.t.len();
+        for c in 0..dofs {
+            q[c * rows + first..][..n].copy_from_slice(&p.q[c * p.stride..][..n]);
+        }
+        first += n;
+    }
+    Some((t, DMatrix::from_vec(rows, dofs, q)))
+}
+
+/// The pieces of `body`, in order: halved at the line end after its middle while both halves
+/// keep at least `piece` bytes, the halves read side by side.
+fn read_pieces(columns: &Columns, delimiter: u8, body: &[u8], piece: usize) -> Option<Vec<Rows>> {
+    let cut = (body.len() >= piece.saturating_mul(2))
+        .then(|| memchr::memchr(b'\n', &body[body.len() / 2..]))
+        .flatten()
+        .map(|p| body.len() / 2 + p + 1)
+        .filter(|&cut| cut + piece.max(1) <= body.len());
+    let Some(cut) = cut else {
+        let mut records = Records::new(delimiter, body);
+        let mut rows = Rows::new(columns, body);
+        while let Some((_, fields)) = records.next_line() {
+            if !rows.fast_row(fields, delimiter, columns) {
+                return None;
+            }
+        }
+        return Some(vec![rows]);
+    };
+    let (head, tail) = body.split_at(cut);
+    let (a, b) = crate::math::parallel::join(
+        || read_pieces(columns, delimiter, head, piece),
+        || read_pieces(columns, delimiter, tail, piece),
+    );
+    let mut a = a?;
+    a.extend(b?);
+    Some(a)
 }
 
 /// The rows read so far: the times, and the DoF values column-major with `stride` rows a
@@ -452,7 +540,8 @@ thread_local! {
     static CORES: std::cell::RefCell<Vec<(u8, csv_core::Reader)>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// A `csv_core` reader taken from the thread's cache (or built) and given back on drop.
+/// A `csv_core` reader taken from the thread's cache (or built) when first needed — a
+/// quote-free input never needs one — and given back on drop.
 struct CoreReader {
     delimiter: u8,
     reader: Option<csv_core::Reader>,
@@ -460,23 +549,31 @@ struct CoreReader {
 
 impl CoreReader {
     fn take(delimiter: u8) -> Self {
-        let cached = CORES.with(|c| {
-            let mut c = c.borrow_mut();
-            c.iter()
-                .position(|(d, _)| *d == delimiter)
-                .map(|i| c.swap_remove(i).1)
-        });
-        let mut reader = cached.unwrap_or_else(|| {
-            csv_core::ReaderBuilder::new()
-                .delimiter(delimiter)
-                .comment(Some(b'#'))
-                .build()
-        });
-        reader.reset();
         Self {
             delimiter,
-            reader: Some(reader),
+            reader: None,
         }
+    }
+
+    /// The reader, reset for a new input the first time.
+    fn reader(&mut self) -> &mut csv_core::Reader {
+        let delimiter = self.delimiter;
+        self.reader.get_or_insert_with(|| {
+            let cached = CORES.with(|c| {
+                let mut c = c.borrow_mut();
+                c.iter()
+                    .position(|(d, _)| *d == delimiter)
+                    .map(|i| c.swap_remove(i).1)
+            });
+            let mut reader = cached.unwrap_or_else(|| {
+                csv_core::ReaderBuilder::new()
+                    .delimiter(delimiter)
+                    .comment(Some(b'#'))
+                    .build()
+            });
+            reader.reset();
+            reader
+        })
     }
 }
 
@@ -568,7 +665,7 @@ impl<'a> Records<'a> {
         // csv_core reads from `at` and skips line ends and comments itself: this counts them
         self.skip_to_record();
         let line = self.line;
-        let core = self.core.reader.as_mut()?;
+        let core = self.core.reader();
         let (mut out, mut end) = (0, 0);
         loop {
             let (res, nin, nout, nend) = core.read_record(
@@ -856,6 +953,112 @@ mod tests {
             }
             assert!(taken > 3_000, "{header}: {taken}");
         }
+    }
+
+    /// The rows of `text` read in pieces of at least `piece` bytes, as [`read_rows`] would.
+    fn in_pieces(text: &str, piece: usize) -> Option<(Vec<f64>, DMatrix<f64>)> {
+        let bytes = text.as_bytes();
+        let (records, header) = read_header("x.csv", bytes).unwrap();
+        let columns = Columns::of("x.csv", header).unwrap();
+        assert!(records.simple);
+        rows_in_pieces(
+            &columns,
+            records.core.delimiter,
+            &bytes[records.at..],
+            piece,
+        )
+    }
+
+    fn bits(t: &[f64], q: &DMatrix<f64>) -> (Vec<u64>, Vec<u64>) {
+        (
+            t.iter().map(|x| x.to_bits()).collect(),
+            q.iter().map(|x| x.to_bits()).collect(),
+        )
+    }
+
+    /// A quote-free file of `rows` rows with comments, blank lines and `\r\n` ends between them.
+    fn recording(header: &str, delimiter: char, rows: usize, time: Option<usize>) -> String {
+        let mut rng = crate::math::rng::Rng::new(rows as u64);
+        let width = header.split(delimiter).count();
+        let mut text = format!("# made by a test\n{header}\n");
+        for k in 0..rows {
+            let cells: Vec<String> = (0..width)
+                .map(|j| match Some(j) == time {
+                    true => format!("{}", k as f64 * 0.01),
+                    false => format!("{}", rng.normal() * 10f64.powi((k % 9) as i32 - 4)),
+                })
+                .collect();
+            text.push_str(&cells.join(&delimiter.to_string()));
+            text.push_str(match k % 7 {
+                0 => "\r\n",
+                3 => "\n\n",
+                5 => "\n# between rows\n",
+                _ => "\n",
+            });
+        }
+        text
+    }
+
+    #[test]
+    fn pieces_of_any_size_read_the_rows_of_one_piece() {
+        for (header, delimiter, time) in [
+            ("t,a,b", ',', Some(0)),
+            ("a;b;time;c", ';', Some(2)),
+            ("x\ty", '\t', None),
+            ("q", ',', None),
+        ] {
+            for rows in [2, 3, 40, 300] {
+                let text = recording(header, delimiter, rows, time);
+                let whole = ok(&text).demo;
+                let expected = bits(whole.t(), whole.q());
+                let body = text.len() - text.find(header).unwrap() - header.len();
+                for piece in [1, 2, 5, 16, 100, 1000, 1 << 20] {
+                    match in_pieces(&text, piece) {
+                        Some((t, q)) => {
+                            assert!(body >= 2 * piece, "{header} {rows} {piece}");
+                            assert_eq!(bits(&t, &q), expected, "{header} {rows} {piece}");
+                        }
+                        None => assert!(body < 2 * piece, "{header} {rows} {piece}"),
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_line_the_pieces_cannot_take_leaves_the_file_to_the_line_by_line_reader() {
+        let text = recording("t,a,b", ',', 200, Some(0));
+        let lines: Vec<&str> = text.split_inclusive('\n').collect();
+        let rows: Vec<usize> = (0..lines.len())
+            .filter(|&i| lines[i].starts_with(|c: char| c.is_ascii_digit()))
+            .collect();
+        for &at in [rows[1], rows[2], rows[rows.len() / 2], rows[rows.len() - 1]].iter() {
+            // a time not after the one before, a cell that is not a number, a row with spaces
+            for broken in ["0,1,2\n", "5,x,2\n", " 9 , 1 , 2 \n"] {
+                let mut bad: Vec<&str> = lines.clone();
+                let later = format!("{}{}", lines[at], broken);
+                bad[at] = &later;
+                let bad = bad.concat();
+                for piece in [1, 3, 50, 400] {
+                    assert!(in_pieces(&bad, piece).is_none(), "{at} {broken:?} {piece}");
+                }
+            }
+        }
+        // end to end: a file large enough for pieces names the line of a time going back at a cut
+        let mut big = String::from("t,a\n");
+        for k in 0..40_000 {
+            big.push_str(&format!("{},{}\n", k, k as f64 * 0.5));
+        }
+        let middle = big.len() / 2;
+        let cut = middle + big[middle..].find('\n').unwrap() + 1;
+        let line = big[..cut].matches('\n').count() + 1;
+        big.insert_str(cut, "0,1\n");
+        let e = fail(&big);
+        assert!(
+            e.starts_with(&format!("x.csv: line {line}, column 1")),
+            "{e}"
+        );
+        assert!(ok(&big.replacen("0,1\n", "", 1)).demo.frames() == 40_000);
     }
 
     #[test]
