@@ -7,6 +7,7 @@ use crate::math::error::{MathError, Result};
 use crate::math::fit::promp::ProMp;
 use crate::math::fit::ridge::DemoFit;
 use crate::math::numeric::linalg::apply_sign_rule;
+use crate::math::numeric::tr_mul::tr_mul_into;
 
 /// Eigenvalues below this fraction of the largest are treated as zero (rank cut-off).
 pub(crate) const RANK_TOLERANCE: f64 = 1e-12;
@@ -180,6 +181,10 @@ pub fn alpha(
     Ok(out.pop().unwrap_or_else(|| DVector::zeros(omega.ncols())))
 }
 
+/// nalgebra multiplies matrices with more than this many rows and columns by `matrixmultiply`
+/// (its `SMALL_DIM`), smaller ones column by column.
+const SMALL_PRODUCT: usize = 5;
+
 /// Eq. 7's normal equations for one Ω, ω̄ and time grid: the left side Σ_d Ω_dᵀ(ΦᵀΦ)Ω_d over
 /// Ω's non-zero columns and the part Σ_d Ω_dᵀ(ΦᵀΦ)ω̄_d of the right side that does not depend on
 /// the demonstration, so demonstrations recorded on one grid share them. The equations of Ω's
@@ -204,7 +209,9 @@ impl NormalEquations {
         let om = DMatrix::from_fn(omega.nrows(), k, |r, c| omega[(r, active[c])]);
         let mut lhs = DMatrix::zeros(k, k);
         let mut offset = DVector::zeros(k);
-        if k > 0 {
+        if k > SMALL_PRODUCT && n > SMALL_PRODUCT {
+            (lhs, offset) = Self::stacked(&om, gram, mean, dofs);
+        } else if k > 0 {
             for d in 0..dofs {
                 let om_d = om.rows(d * n, n);
                 let g_om = gram * om_d;
@@ -218,6 +225,37 @@ impl NormalEquations {
             lhs,
             offset,
         }
+    }
+
+    /// The left side and the offset with every DoF's block of Ω side by side (n × d·k): one
+    /// product G·[Ω₁ … Ω_d], then Σ_d Ω_dᵀ(GΩ_d) and Σ_d (GΩ_d)ᵀω̄_d block by block — the bits of
+    /// the loop over the DoFs in [`Self::new`], whose products nalgebra hands to
+    /// `matrixmultiply` at these sizes (more than [`SMALL_PRODUCT`] rows and columns) one block
+    /// at a time.
+    fn stacked(
+        om: &DMatrix<f64>,
+        gram: &DMatrix<f64>,
+        mean: &DVector<f64>,
+        dofs: usize,
+    ) -> (DMatrix<f64>, DVector<f64>) {
+        let (n, k) = (gram.nrows(), om.ncols());
+        let side = DMatrix::from_fn(n, dofs * k, |i, c| om[((c / k) * n + i, c % k)]);
+        let g_side = gram * &side;
+        let (mut lhs, mut offset) = (DMatrix::zeros(k, k), DVector::zeros(k));
+        let (mut block, mut part) = (vec![0.0; k * k], vec![0.0; k]);
+        for d in 0..dofs {
+            let columns = d * n * k..(d + 1) * n * k;
+            let g_om = &g_side.as_slice()[columns.clone()];
+            tr_mul_into(&side.as_slice()[columns], g_om, n, &mut block);
+            for (l, b) in lhs.iter_mut().zip(&block) {
+                *l += b;
+            }
+            tr_mul_into(g_om, &mean.as_slice()[d * n..(d + 1) * n], n, &mut part);
+            for (o, p) in offset.iter_mut().zip(&part) {
+                *o += p;
+            }
+        }
+        (lhs, offset)
     }
 
     /// α of one demonstration (recorded on the grid these equations were made for) for Ω's
@@ -339,6 +377,39 @@ pub fn weights_of(mean: &DVector<f64>, omega: &DMatrix<f64>, alpha: &DVector<f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_stacked_products_have_the_bits_of_one_product_per_dof() {
+        let mut rng = crate::math::numeric::rng::Rng::new(3);
+        let bits = |m: &[f64]| m.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for (n, k, dofs) in [(6, 6, 1), (20, 10, 62), (7, 9, 3), (15, 6, 8), (33, 12, 2)] {
+            let a = DMatrix::from_fn(n, n, |_, _| rng.normal());
+            let gram = a.tr_mul(&a);
+            let om = DMatrix::from_fn(n * dofs, k, |i, j| match (i + j) % 9 {
+                0 => -0.0,
+                1 => 1e7 * rng.normal(),
+                _ => rng.normal() * 10f64.powi((i % 5) as i32 - 2),
+            });
+            let mean = DVector::from_fn(n * dofs, |_, _| rng.normal());
+            // the loop of `new` below the size where it stacks the blocks
+            let (mut lhs, mut offset) = (DMatrix::zeros(k, k), DVector::zeros(k));
+            for d in 0..dofs {
+                let om_d = om.rows(d * n, n);
+                let g_om = &gram * om_d;
+                lhs += om_d.tr_mul(&g_om);
+                offset += g_om.tr_mul(&mean.rows(d * n, n));
+            }
+            let (l, o) = NormalEquations::stacked(&om, &gram, &mean, dofs);
+            assert_eq!(bits(l.as_slice()), bits(lhs.as_slice()), "{n} {k} {dofs}");
+            assert_eq!(
+                bits(o.as_slice()),
+                bits(offset.as_slice()),
+                "{n} {k} {dofs}"
+            );
+            let eq = NormalEquations::new(&om, &gram, &mean);
+            assert_eq!(bits(eq.lhs.as_slice()), bits(lhs.as_slice()));
+        }
+    }
 
     #[test]
     fn nested_alphas_equal_one_projection_per_component_count() {

@@ -24,18 +24,33 @@ pub fn tr_mul(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
         b.ncols()
     );
     let mut out = DMatrix::zeros(a.ncols(), b.ncols());
-    let rows = a.nrows();
+    tr_mul_into(a.as_slice(), b.as_slice(), a.nrows(), out.as_mut_slice());
+    out
+}
+
+/// [`tr_mul`] of column-major slices whose columns are `rows` long (a: rows×m, b: rows×p), into
+/// `out` (m×p, column-major): the same bits, for blocks of columns of larger matrices.
+pub fn tr_mul_into(a: &[f64], b: &[f64], rows: usize, out: &mut [f64]) {
     if rows == 0 {
-        return out; // every entry is the empty sum, 0
+        out.fill(0.0); // every entry is the empty sum, 0
+        return;
     }
+    assert!(
+        a.len().is_multiple_of(rows)
+            && b.len().is_multiple_of(rows)
+            && out.len() == a.len() / rows * (b.len() / rows),
+        "tr_mul_into: {} and {} values in columns of {rows} into {}",
+        a.len(),
+        b.len(),
+        out.len()
+    );
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
         // SAFETY: the CPU supports AVX, checked just above.
-        unsafe { products_avx(a.as_slice(), b.as_slice(), rows, out.as_mut_slice()) };
-        return out;
+        unsafe { products_avx(a, b, rows, out) };
+        return;
     }
-    products(a.as_slice(), b.as_slice(), rows, out.as_mut_slice());
-    out
+    products(a, b, rows, out);
 }
 
 /// Every entry of `out` (m×p, column-major) from the columns (length `rows`) of `a` and `b`,
