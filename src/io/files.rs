@@ -437,11 +437,17 @@ pub fn load_dataset_with(
     let inputs = expand_inputs(&paths)?;
     let asfs = skeletons_beside(&inputs, &asf_paths, options)?;
     let files = crate::math::parallel::map(&inputs, |input| match input {
-        Input::File(p) => BUFFER.with_borrow_mut(|buffer| {
+        Input::File(p) => {
+            // taken out, not borrowed, while the file is parsed: a large file is parsed in
+            // pieces on the pool, and the thread waiting for a piece may run another file
+            // meanwhile, which then reads into a buffer of its own
+            let mut buffer = BUFFER.take();
             let file = p.display().to_string();
-            let bytes = read_into(p, buffer)?;
-            parse_file(&file, bytes, &options_for(&file, options, &asfs))
-        }),
+            let parsed = read_into(p, &mut buffer)
+                .and_then(|bytes| parse_file(&file, bytes, &options_for(&file, options, &asfs)));
+            BUFFER.set(buffer);
+            parsed
+        }
         Input::Folder(p) => parse_folder(&DiskFolder::new(p), options),
     })
     .into_iter()
@@ -689,6 +695,36 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let e = read_file(dir.path()).unwrap_err().to_string();
         assert!(e.contains("not a regular file"), "{e}");
+    }
+
+    #[test]
+    fn loads_side_by_side_of_files_read_in_pieces_each_get_their_own_bytes() {
+        // files large enough to be parsed in pieces on the pool, loaded by two threads at once
+        // many times: a thread waiting for a piece runs another file's read meanwhile, which
+        // must not find the thread's buffer in use (it once panicked: already borrowed)
+        let dir = tempfile::tempdir().unwrap();
+        let mut expected = Vec::new();
+        for f in 0..4 {
+            let mut text = String::from("t,a,b\n");
+            for k in 0..12_000 {
+                text.push_str(&format!("{k},{},{}\n", f * 100_000 + k, 0.5 * k as f64));
+            }
+            std::fs::write(dir.path().join(format!("demo_{f}.csv")), text).unwrap();
+            expected.push((0..12_000).map(|k| (f * 100_000 + k) as f64).sum::<f64>());
+        }
+        let folder = [dir.path().to_path_buf()];
+        std::thread::scope(|s| {
+            for _ in 0..2 {
+                s.spawn(|| {
+                    for _ in 0..15 {
+                        let ds = load_dataset(&folder, None).unwrap();
+                        let sums: Vec<f64> =
+                            ds.demos().iter().map(|d| d.q().column(0).sum()).collect();
+                        assert_eq!(sums, expected);
+                    }
+                });
+            }
+        });
     }
 
     #[test]
