@@ -289,6 +289,7 @@ impl DataArgs {
 
 /// Runs the command line; returns the process exit code.
 pub fn main() -> ExitCode {
+    crate::allocator::keep_freed_memory();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

@@ -189,35 +189,9 @@ fn write_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Str
     crate::io::files::write_bytes(path, &png).map_err(|e| e.to_string())
 }
 
-/// Keeps the memory a frame frees for the next frame (glibc's allocator; elsewhere nothing to
-/// do): `true` where both settings took.
-///
-/// egui copies every mesh of a frame into its output, the faint layers' cached ones too: with
-/// 50 samples in 6 plots that is a few MB of vertices a frame, in blocks above glibc's 128 KB
-/// mmap threshold. Each was mapped fresh, handed back to the system when the frame ended and
-/// faulted in, zeroed, at the next: about 70 % of that frame (criterion, 10.7 → 2.6 ms). With
-/// blocks up to 32 MB (glibc's most) taken from the heap, and the heap not trimmed below
-/// 128 MB, the next frame reuses the memory. Called at the editor's start, before its threads
-/// (the editor benchmark calls it too).
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
-pub fn keep_freed_memory() -> bool {
-    // SAFETY: mallopt only sets two of the allocator's thresholds (it takes its own lock); it
-    // is called before the window and its threads exist.
-    unsafe {
-        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20) == 1
-            && libc::mallopt(libc::M_TRIM_THRESHOLD, 128 << 20) == 1
-    }
-}
-
-/// [`keep_freed_memory`] where the allocator is not glibc's: nothing to set.
-#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-pub fn keep_freed_memory() -> bool {
-    false
-}
-
 /// Opens the editor window.
 pub fn run(launch: Launch) -> eframe::Result {
-    keep_freed_memory();
+    crate::allocator::keep_freed_memory();
     const SAMPLES: u16 = 4;
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
@@ -250,15 +224,4 @@ pub fn run(launch: Launch) -> eframe::Result {
             Ok(Box::new(NativeApp { app, shot }) as Box<dyn eframe::App>)
         }),
     )
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn the_allocator_settings_take_where_glibc_is() {
-        assert_eq!(
-            super::keep_freed_memory(),
-            cfg!(all(target_os = "linux", target_env = "gnu"))
-        );
-    }
 }
