@@ -2,8 +2,8 @@
 //!
 //! Layers, one way: [`math`] (no UI, no filesystem) → [`io`] (CSV/JSON) → [`robot`] (URDF, FK,
 //! meshes) → `render` (wgpu) → `app` (the egui editor) and the command line. The core (math, io,
-//! robot, [`theme`], [`allocator`]) builds without default features: `render`, `editor` and `cli` are cargo
-//! features, on by default.
+//! robot, [`theme`], [`allocator`]) builds without default features: `render`, `editor` and
+//! `cli` are cargo features, on by default.
 
 pub mod allocator;
 pub mod io;

@@ -259,11 +259,10 @@ fn rows_in_pieces(
 /// The pieces of `body`, in order: halved at the line end after its middle while both halves
 /// keep at least `piece` bytes, the halves read side by side.
 fn read_pieces(columns: &Columns, delimiter: u8, body: &[u8], piece: usize) -> Option<Vec<Rows>> {
-    let cut = (body.len() >= piece.saturating_mul(2))
-        .then(|| memchr::memchr(b'\n', &body[body.len() / 2..]))
-        .flatten()
-        .map(|p| body.len() / 2 + p + 1)
-        .filter(|&cut| cut + piece.max(1) <= body.len());
+    let middle = body.len() / 2;
+    let cut = memchr::memchr(b'\n', &body[middle..])
+        .map(|p| middle + p + 1)
+        .filter(|&cut| cut.saturating_add(piece.max(1)) <= body.len());
     let Some(cut) = cut else {
         let mut records = Records::new(delimiter, body);
         let mut rows = Rows::new(columns, body);
