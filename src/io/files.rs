@@ -92,25 +92,33 @@ fn read_capped(
         file: path.display().to_string(),
         source,
     };
-    // the length it has: read in one go (as std's read_to_end does for a file), not in chunks
+    // the length it has and one byte more, in one go (not in chunks): a regular file's read
+    // returns less than asked only at its end, so a file of the length it had is read by one
+    // call, without a second one to see the end (10 000 system calls on 10 000 files)
     let len = len.min(MAX_FILE_BYTES) as usize;
-    if buffer.len() < len {
-        buffer.resize(len, 0);
+    let asked = len + 1;
+    if buffer.len() < asked {
+        buffer.resize(asked, 0);
     }
     let mut filled = 0;
-    while filled < len {
-        match f.read(&mut buffer[filled..len]) {
+    while filled < asked {
+        match f.read(&mut buffer[filled..asked]) {
             Ok(0) => break,
             Ok(n) => filled += n,
             Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
             Err(e) => return Err(read_error(e)),
         }
+        if filled == len {
+            break;
+        }
     }
-    // a file that grew while read: the rest, up to the cap
+    // a file that grew while read (or claims no length, as /proc's do): the rest, up to the cap
     let mut rest = Vec::new();
-    f.take(MAX_FILE_BYTES + 1 - filled as u64)
-        .read_to_end(&mut rest)
-        .map_err(read_error)?;
+    if filled == asked {
+        f.take(MAX_FILE_BYTES + 1 - filled as u64)
+            .read_to_end(&mut rest)
+            .map_err(read_error)?;
+    }
     if !rest.is_empty() {
         buffer.truncate(filled);
         buffer.extend_from_slice(&rest);
@@ -239,7 +247,7 @@ impl DiskFolder {
         };
         let mut names: Vec<String> = entries
             .filter_map(|e| e.ok())
-            .filter(|e| e.path().is_dir() == folders)
+            .filter(|e| is_folder_entry(e) == folders)
             .filter_map(|e| e.file_name().to_str().map(str::to_string))
             .collect();
         names.sort();
@@ -277,6 +285,17 @@ pub fn is_dataset_folder(path: &Path) -> bool {
         || path.join(crate::io::rosbag::METADATA).is_file()
 }
 
+/// `true` for a folder entry that is a folder, or a link to one: from the entry's own type
+/// where the system gives it (no `stat` for each of 10 000 files), links followed.
+fn is_folder_entry(e: &std::fs::DirEntry) -> bool {
+    match e.file_type() {
+        Ok(t) if t.is_dir() => true,
+        Ok(t) if t.is_symlink() => e.path().is_dir(),
+        Ok(_) => false,
+        Err(_) => e.path().is_dir(),
+    }
+}
+
 /// One input of a command: a file, or a dataset folder (SPEC §11).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Input {
@@ -291,7 +310,7 @@ pub fn expand_inputs(paths: &[PathBuf]) -> Result<Vec<Input>> {
         std::fs::read_dir(p).is_ok_and(|entries| {
             entries
                 .filter_map(|e| e.ok())
-                .any(|e| e.path().is_dir() && is_dataset_folder(&e.path()))
+                .any(|e| is_folder_entry(&e) && is_dataset_folder(&e.path()))
         })
     };
     let folders = |p: &PathBuf| p.is_dir() && (is_dataset_folder(p) || has_bags(p));
@@ -314,8 +333,9 @@ pub fn expand_inputs(paths: &[PathBuf]) -> Result<Vec<Input>> {
                 all.extend(
                     entries
                         .filter_map(|e| e.ok())
+                        .filter(is_folder_entry)
                         .map(|e| e.path())
-                        .filter(|d| d.is_dir() && is_dataset_folder(d))
+                        .filter(|d| is_dataset_folder(d))
                         .map(Input::Folder),
                 );
             }
@@ -345,18 +365,21 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
                 file: p.display().to_string(),
                 source,
             })?;
-            // the entry's own type (no `stat` per file where the system tells it), links followed
-            let mut files: Vec<PathBuf> = entries
+            // the entry's own type (no `stat` per file where the system tells it), links followed;
+            // sorted by the names the entries carry (a path's name is parsed out of it anew at
+            // every comparison: a third of listing 10 000 files)
+            let mut files: Vec<(std::ffi::OsString, PathBuf)> = entries
                 .filter_map(|e| e.ok())
-                .filter(|e| is_demonstration_file(&e.file_name()))
-                .filter(|e| match e.file_type() {
+                .map(|e| (e.file_name(), e))
+                .filter(|(name, _)| is_demonstration_file(name))
+                .filter(|(_, e)| match e.file_type() {
                     Ok(t) if t.is_file() => true,
                     Ok(t) if t.is_symlink() => e.path().is_file(),
                     _ => false,
                 })
-                .map(|e| e.path())
+                .map(|(name, e)| (name, e.path()))
                 .collect();
-            files.sort_by(|a, b| a.file_name().cmp(&b.file_name()));
+            files.sort_by(|a, b| a.0.cmp(&b.0));
             if files.is_empty() {
                 return Err(IoError::content(
                     &p.display().to_string(),
@@ -364,7 +387,7 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
                     Problem::EmptyFolder,
                 ));
             }
-            out.extend(files);
+            out.extend(files.into_iter().map(|(_, path)| path));
         } else if is_contexts_file(&p.display().to_string()) {
             contexts.get_or_insert(p);
         } else {
@@ -695,6 +718,25 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let e = read_file(dir.path()).unwrap_err().to_string();
         assert!(e.contains("not a regular file"), "{e}");
+    }
+
+    #[test]
+    fn a_file_longer_or_shorter_than_its_length_said_is_read_to_its_end() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("grows.csv");
+        let text: Vec<u8> = (0..5000u32).map(|i| b'a' + (i % 26) as u8).collect();
+        std::fs::write(&path, &text).unwrap();
+        // the length the file had when opened, then one it grew past or shrank below since
+        for claimed in [5000, 0, 1, 4999, 5001, 9000] {
+            let mut buffer = vec![7; 3];
+            let f = std::fs::File::open(&path).unwrap();
+            let n = read_capped((f, claimed), &path, &mut buffer).unwrap();
+            assert_eq!(&buffer[..n], &text[..], "{claimed}");
+        }
+        let empty = dir.path().join("empty.csv");
+        std::fs::write(&empty, b"").unwrap();
+        assert_eq!(read_file(&empty).unwrap(), Vec::<u8>::new());
+        assert_eq!(read_file(&path).unwrap(), text);
     }
 
     #[test]
