@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::math::error::{MathError, Result};
 use crate::math::fit::promp::ProMp;
 use crate::math::fit::ridge::DemoFit;
+use crate::math::numeric::cholesky::solve_in_place;
 use crate::math::numeric::linalg::apply_sign_rule;
 use crate::math::numeric::tr_mul::tr_mul_into;
 
@@ -196,6 +197,50 @@ pub struct NormalEquations {
     omega: DMatrix<f64>,
     lhs: DMatrix<f64>,
     offset: DVector<f64>,
+    /// The factored left sides of the first ridge and component counts solved for: every
+    /// demonstration on the grid solves the same systems, factored once (see [`Factored`]).
+    factored: std::sync::OnceLock<Factored>,
+}
+
+/// Eq. 7's left sides for one ridge and the first k of Ω's columns, every k asked for: the
+/// ridge added and each factored once, for every demonstration on the grid.
+#[derive(Debug, Clone)]
+struct Factored {
+    ridge: u64,
+    ks: Vec<usize>,
+    /// Per k: the positions in `active` of its columns and their system's factor, or nothing
+    /// when none of its columns is active.
+    systems: Vec<Option<(Vec<usize>, SpdFactor)>>,
+}
+
+/// A symmetric positive definite system's factor: Cholesky, or LU where that fails.
+#[derive(Debug, Clone)]
+enum SpdFactor {
+    Cholesky(nalgebra::Cholesky<f64, nalgebra::Dyn>),
+    Lu(nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>),
+}
+
+impl SpdFactor {
+    /// The factor of `a`.
+    fn new(a: DMatrix<f64>) -> Self {
+        match a.clone().cholesky() {
+            Some(ch) => Self::Cholesky(ch),
+            None => Self::Lu(a.lu()),
+        }
+    }
+
+    /// x with a·x = b; `None` if the system is singular or x is not finite.
+    fn solve(&self, b: &DVector<f64>) -> Option<DVector<f64>> {
+        let x = match self {
+            Self::Cholesky(ch) => {
+                let mut x = b.clone();
+                solve_in_place(ch.l_dirty(), x.as_mut_slice());
+                x
+            }
+            Self::Lu(lu) => lu.solve(b)?,
+        };
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
 }
 
 impl NormalEquations {
@@ -224,6 +269,7 @@ impl NormalEquations {
             omega: om,
             lhs,
             offset,
+            factored: std::sync::OnceLock::new(),
         }
     }
 
@@ -276,22 +322,51 @@ impl NormalEquations {
         (0..self.active.len()).filter(move |&i| self.active[i] < k)
     }
 
-    /// α for Ω's first k columns, every k in `ks`, from the right side [`Self::rhs`].
-    pub fn solve(&self, rhs: &DVector<f64>, ridge: f64, ks: &[usize]) -> Result<Vec<DVector<f64>>> {
-        ks.iter()
+    /// The systems of `ridge` and every k in `ks`, factored.
+    fn factor(&self, ridge: f64, ks: &[usize]) -> Factored {
+        let systems = ks
+            .iter()
             .map(|&kk| {
-                let mut out = DVector::zeros(kk);
                 let take: Vec<usize> = self.leading(kk).collect();
                 if take.is_empty() {
-                    return Ok(out);
+                    return None;
                 }
                 let mut a =
                     DMatrix::from_fn(take.len(), take.len(), |i, j| self.lhs[(take[i], take[j])]);
                 for i in 0..take.len() {
                     a[(i, i)] += ridge;
                 }
+                Some((take, SpdFactor::new(a)))
+            })
+            .collect();
+        Factored {
+            ridge: ridge.to_bits(),
+            ks: ks.to_vec(),
+            systems,
+        }
+    }
+
+    /// α for Ω's first k columns, every k in `ks`, from the right side [`Self::rhs`]. The
+    /// systems are factored once for the first `ridge` and `ks` asked for (the same for every
+    /// demonstration on the grid), anew for any other.
+    pub fn solve(&self, rhs: &DVector<f64>, ridge: f64, ks: &[usize]) -> Result<Vec<DVector<f64>>> {
+        let kept = self.factored.get_or_init(|| self.factor(ridge, ks));
+        let fresh;
+        let factored = if kept.ridge == ridge.to_bits() && kept.ks == ks {
+            kept
+        } else {
+            fresh = self.factor(ridge, ks);
+            &fresh
+        };
+        ks.iter()
+            .zip(&factored.systems)
+            .map(|(&kk, system)| {
+                let mut out = DVector::zeros(kk);
+                let Some((take, factor)) = system else {
+                    return Ok(out);
+                };
                 let b = DVector::from_fn(take.len(), |i, _| rhs[take[i]]);
-                let sol = solve_spd(a, &b).ok_or(MathError::Singular {
+                let sol = factor.solve(&b).ok_or(MathError::Singular {
                     what: "the α projection of Eq. 7",
                 })?;
                 for (&i, &x) in take.iter().zip(sol.iter()) {
@@ -360,15 +435,6 @@ pub fn alphas_of(
     .collect()
 }
 
-/// Solves a symmetric positive definite system, falling back to LU; `None` if singular.
-pub(crate) fn solve_spd(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
-    let x = match a.clone().cholesky() {
-        Some(ch) => ch.solve(b),
-        None => a.lu().solve(b)?,
-    };
-    x.iter().all(|v| v.is_finite()).then_some(x)
-}
-
 /// ω = ω̄ + Ωα.
 pub fn weights_of(mean: &DVector<f64>, omega: &DMatrix<f64>, alpha: &DVector<f64>) -> DVector<f64> {
     mean + crate::math::numeric::linalg::matvec(omega, alpha)
@@ -431,6 +497,45 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn equations_shared_by_many_solves_answer_each_ridge_and_count_as_fresh_ones() {
+        let ds = crate::math::data::synthetic::wave_dataset(6, 3, 25).unwrap();
+        let params = crate::math::data::params::FitParams::new(7, None, 1e-6).unwrap();
+        let promp = ProMp::fit(&ds, &params).unwrap();
+        let pm = PrincipalMovements::fit(&promp);
+        let omega = pm.components(4).unwrap();
+        let bits = |a: &[DVector<f64>]| {
+            a.iter()
+                .flat_map(|v| v.iter().map(|x| x.to_bits()))
+                .collect::<Vec<_>>()
+        };
+        let fit = &promp.fits()[0];
+        let shared = NormalEquations::new(&omega, &fit.gram, pm.mean_weights());
+        // the first ridge and counts are factored and kept; others are factored anew
+        for (ridge, ks) in [
+            (1e-6, &[1, 4][..]),
+            (1e-2, &[4]),
+            (1e-6, &[1, 4]),
+            (1e-6, &[2]),
+        ] {
+            for fit in promp.fits() {
+                let fresh = NormalEquations::new(&omega, &fit.gram, pm.mean_weights());
+                let rhs = shared.rhs(fit);
+                assert_eq!(
+                    bits(&shared.solve(&rhs, ridge, ks).unwrap()),
+                    bits(&fresh.solve(&rhs, ridge, ks).unwrap()),
+                    "{ridge} {ks:?}"
+                );
+            }
+        }
+        // a system with no solution is reported for each solve, as before it was kept
+        let singular = NormalEquations::new(&omega, &(fit.gram.as_ref() * 0.0), pm.mean_weights());
+        for _ in 0..2 {
+            assert!(singular.solve(&shared.rhs(fit), 0.0, &[2]).is_err());
+        }
+    }
+
     use crate::math::data::dataset::Dataset;
     use crate::math::data::params::FitParams;
     use crate::math::data::synthetic::wave_dataset;

@@ -8,6 +8,7 @@ use nalgebra::{Cholesky, Const, DMatrix, DVector, Dyn};
 use crate::math::data::dataset::Demonstration;
 use crate::math::error::{MathError, Result};
 use crate::math::fit::basis::{RbfBasis, phases};
+use crate::math::numeric::cholesky::solve_in_place;
 use crate::math::numeric::sums::column_sums;
 use crate::math::numeric::tr_mul::tr_mul;
 
@@ -89,11 +90,9 @@ impl Design {
             ridge: self.ridge,
         };
         let projection = tr_mul(&self.phi, q);
-        let weights = self
-            .factor
-            .as_ref()
-            .ok_or_else(singular)?
-            .solve(&projection);
+        let factor = self.factor.as_ref().ok_or_else(singular)?;
+        let mut weights = projection.clone();
+        solve_in_place(factor.l_dirty(), weights.as_mut_slice());
         if !weights.iter().all(|v| v.is_finite()) {
             return Err(singular());
         }

@@ -1,6 +1,7 @@
 //! Numerical building blocks below the pipeline: dense linear algebra, rank-one downdates, the
 //! seeded RNG, optional parallelism and the size limits every request is checked against.
 
+pub mod cholesky;
 pub mod downdate;
 pub mod linalg;
 pub(crate) mod parallel;
