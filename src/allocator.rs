@@ -1,5 +1,4 @@
-//! The process's allocator settings: imports nothing; the editor and the command line call it
-//! first thing.
+//! The process's allocator settings: the editor and the command line call it first thing.
 
 /// Keeps the memory the program frees for what it allocates next (glibc's allocator; elsewhere
 /// nothing to do): `true` where both settings took.
@@ -20,6 +19,43 @@ pub fn keep_freed_memory() -> bool {
         libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20) == 1
             && libc::mallopt(libc::M_TRIM_THRESHOLD, 128 << 20) == 1
     }
+}
+
+/// How much of its heap each thread of the pool makes ready when it starts: address space only
+/// (no page of it is touched until used), just under [`keep_freed_memory`]'s 32 MB above which
+/// a block is mapped on its own instead.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+const THREAD_HEAP: usize = 31 << 20;
+
+/// Starts the thread pool with each thread's heap grown once: `true` where that took.
+///
+/// glibc gives every thread an arena of its own and grows it a page at a time, a system call
+/// (`mprotect`) each: reading 10 000 files the two threads made 15 300 of them, one per 4 KB
+/// of rows kept. A block of [`THREAD_HEAP`] allocated and freed when a thread starts leaves its
+/// heap that large (with [`keep_freed_memory`]'s trim threshold it is not given back), so the
+/// arena grows in one call. Called after [`keep_freed_memory`], before anything uses the pool.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+pub fn start_pool_with_grown_heaps() -> bool {
+    rayon::ThreadPoolBuilder::new()
+        .start_handler(|_| {
+            // SAFETY: a block of the C allocator's own, freed at once and never read (through
+            // `black_box`, which the compiler cannot see through: it would drop the pair)
+            unsafe {
+                let block = std::hint::black_box(libc::malloc(THREAD_HEAP));
+                if !block.is_null() {
+                    libc::free(block);
+                }
+            }
+        })
+        .build_global()
+        .is_ok()
+}
+
+/// [`start_pool_with_grown_heaps`] where the allocator is not glibc's: the pool starts as
+/// rayon starts it, when first used.
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+pub fn start_pool_with_grown_heaps() -> bool {
+    false
 }
 
 /// [`keep_freed_memory`] where the allocator is not glibc's: nothing to set.

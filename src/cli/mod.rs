@@ -301,6 +301,8 @@ pub fn main() -> ExitCode {
             };
         }
     };
+    // after the arguments are read: `--help` and `--version` start no threads
+    crate::allocator::start_pool_with_grown_heaps();
     let result = match cli.command {
         #[cfg(feature = "editor")]
         None => editor::launch(crate::app::launch::native::Launch::default()),
