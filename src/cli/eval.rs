@@ -5,7 +5,9 @@ use clap::Args;
 use super::{CliError, DataArgs};
 use serde::Serialize;
 
-use crate::math::evaluation::{EvalRequest, Evaluation, PerDemoReport, evaluate, per_demo_report};
+use crate::math::evaluation::{
+    EvalRequest, Evaluation, PerDemoReport, comparison, per_demo_report, report,
+};
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
@@ -104,7 +106,12 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         bound: a.bound,
         bound_grid: a.bound_grid.map(|g| g as usize),
     };
-    let report = evaluate(&dataset, &params, &request)?;
+    let mut job = comparison(&dataset, &params, &request)?;
+    job.run_to_end()?;
+    let report = report(&job, request.cpca_width);
+    // the process ends after the output: the fits go back to the system with it, at once, not
+    // freed block by block on one thread meanwhile (16 ms of 10 000 files' 0.36 s)
+    std::mem::forget(job);
     let per_demo = match a.per_demo {
         true => Some(per_demo_report(&dataset, &params, a.per_demo_components)?),
         false => None,
@@ -142,7 +149,9 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         context_loo,
         predict_loo,
     };
-    super::print_stdout(&crate::io::to_json("evaluation", &doc, true)?)
+    let printed = super::print_stdout(&crate::io::to_json("evaluation", &doc, true)?);
+    std::mem::forget(dataset); // as the fits above
+    printed
 }
 
 /// `--context-loo` over the n_c's of the evaluation.

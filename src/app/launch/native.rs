@@ -192,6 +192,7 @@ fn write_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Str
 /// Opens the editor window.
 pub fn run(launch: Launch) -> eframe::Result {
     crate::allocator::keep_freed_memory();
+    crate::allocator::start_pool_with_grown_heaps();
     const SAMPLES: u16 = 4;
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()

@@ -5,6 +5,7 @@ use nalgebra::DMatrix;
 
 use crate::math::data::time::first_not_increasing;
 use crate::math::error::{MathError, Result};
+use crate::math::numeric::parallel;
 use crate::math::numeric::sums::{column_sums, largest_magnitude, slice_sums};
 
 /// One recorded movement: time stamps t₁ < … < t_T and values q (T×d, a column per DoF).
@@ -318,15 +319,14 @@ fn dof_spreads(demos: &[Demonstration], d: usize) -> (Vec<f64>, Vec<Option<f64>>
             .map(|j| columns.iter().map(|c| c[j]).sum::<f64>())
             .collect()
     };
-    let sums = demos.iter().map(|demo| column_sums(&demo.q, 0.0, |_, x| x));
-    let mean: Vec<f64> = over_demos(sums.collect())
-        .into_iter()
-        .map(|s| s / count)
-        .collect();
-    let squares = demos
-        .iter()
-        .map(|demo| column_sums(&demo.q, -0.0, |j, x| (x - mean[j]).powi(2)));
-    let spread: Vec<f64> = over_demos(squares.collect())
+    // each demonstration's column sums on its own (side by side where threads exist), added up
+    // in order after
+    let sums = parallel::map(demos, |demo| column_sums(&demo.q, 0.0, |_, x| x));
+    let mean: Vec<f64> = over_demos(sums).into_iter().map(|s| s / count).collect();
+    let squares = parallel::map(demos, |demo| {
+        column_sums(&demo.q, -0.0, |j, x| (x - mean[j]).powi(2))
+    });
+    let spread: Vec<f64> = over_demos(squares)
         .into_iter()
         .map(|squares| (squares / count).sqrt())
         .collect();
@@ -350,7 +350,7 @@ fn two_pass_std(demos: &[Demonstration]) -> (f64, f64) {
     let count: usize = demos.iter().map(|d| d.q.len()).sum();
     // one sum per demonstration (over its values in storage order), four side by side
     let groups: Vec<&[Demonstration]> = demos.chunks(4).collect();
-    let firsts = crate::math::numeric::parallel::map(&groups, |group| {
+    let firsts = parallel::map(&groups, |group| {
         let slices = slices(group);
         let largest = slices
             .iter()
@@ -360,7 +360,7 @@ fn two_pass_std(demos: &[Demonstration]) -> (f64, f64) {
     });
     let largest = firsts.iter().fold(0.0f64, |m, s| m.max(s.1));
     let mean = firsts.iter().flat_map(|s| &s.0).sum::<f64>() / count as f64;
-    let squares = crate::math::numeric::parallel::map(&groups, |group| {
+    let squares = parallel::map(&groups, |group| {
         slice_sums(&slices(group), -0.0, |v| (v - mean) * (v - mean))
     });
     let total = squares.iter().flatten().sum::<f64>();
