@@ -49,7 +49,9 @@ impl Demonstration {
         {
             return Err(MathError::TimeNotIncreasing { name, frame });
         }
-        if let Some(idx) = q.iter().position(|v| !v.is_finite()) {
+        if !all_finite(q.as_slice())
+            && let Some(idx) = q.iter().position(|v| !v.is_finite())
+        {
             let (frame, dof) = (idx % q.nrows(), idx / q.nrows());
             return Err(MathError::NotFinite {
                 name,
@@ -310,6 +312,14 @@ impl Dataset {
     }
 }
 
+/// `true` when every value is finite: eight at a time without a branch each (the values of every
+/// file read pass here; the position of a bad one is looked for only when there is one).
+fn all_finite(values: &[f64]) -> bool {
+    values
+        .chunks(8)
+        .all(|c| c.iter().fold(true, |ok, v| ok & v.is_finite()))
+}
+
 /// [`Dataset::dof_spreads`], from the demonstrations.
 fn dof_spreads(demos: &[Demonstration], d: usize) -> (Vec<f64>, Vec<Option<f64>>) {
     let count = demos.iter().map(|demo| demo.frames()).sum::<usize>() as f64;
@@ -524,6 +534,26 @@ mod tests {
             Demonstration::new("a", vec![0.0, 1.0], nan),
             Err(MathError::NotFinite { frame: 1, .. })
         ));
+        // a value that is not finite anywhere (in a block of eight or the rest) is found there
+        for len in [1, 7, 8, 9, 16, 23] {
+            for at in 0..len {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut values = vec![1.5; 2 * len];
+                    values[len + at] = bad;
+                    assert!(!all_finite(&values));
+                    let q = DMatrix::from_vec(len, 2, values);
+                    let t = (0..len.max(2)).map(|k| k as f64).collect::<Vec<_>>();
+                    if len >= 2 {
+                        let e = Demonstration::new("a", t, q);
+                        assert!(
+                            matches!(e, Err(MathError::NotFinite { frame, .. }) if frame == at),
+                            "{len} {at}"
+                        );
+                    }
+                }
+            }
+            assert!(all_finite(&vec![f64::MAX; len]));
+        }
     }
 
     #[test]
