@@ -10,6 +10,7 @@ use crate::math::fit::primos::NormalEquations;
 use crate::math::fit::primos::PrincipalMovements;
 use crate::math::fit::promp::ProMp;
 use crate::math::fit::ridge::DemoFit;
+use crate::math::numeric::linalg::gemv;
 use crate::math::numeric::parallel;
 
 /// Below this fraction of the full scatter's top eigenvalue, a fold's top eigenvalue is mostly
@@ -80,7 +81,7 @@ impl LeaveOneOut {
         }
         let pairs = pairs
             .into_iter()
-            .map(|(l, y)| (l / others, &self.directions * y))
+            .map(|(l, y)| (l / others, gemv(&self.directions, y.as_slice())))
             .collect();
         let total = (self.total_scatter - rho * x.norm_squared()).max(0.0) / others;
         let mean = &self.mean - &x / others;

@@ -65,17 +65,20 @@ pub fn top_eigenpairs(
         return None;
     }
     let active_norm2: f64 = active.iter().map(|&l| u[l] * u[l]).sum();
+    // the active poles and weights gathered once; each evaluation's quotients computed apart
+    // from their sum (they do not depend on each other: vector instructions take four at a
+    // time) and summed in order after, the bits of one pass that does both
+    let poles: Vec<f64> = active.iter().map(|&l| d[l]).collect();
+    let weights: Vec<f64> = active.iter().map(|&l| u[l] * u[l]).collect();
+    let mut quotients = vec![0.0; active.len()];
+    let mut secular = |origin: f64, tau: f64| {
+        secular_quotients(&weights, &poles, origin, tau, &mut quotients);
+        1.0 - rho * quotients.iter().copied().sum::<f64>()
+    };
     for j in 0..roots {
         let hi = d[active[j]];
         let lower_pole = active.get(j + 1).map(|&l| d[l]);
         let lo = lower_pole.unwrap_or(hi - rho * active_norm2);
-        let secular = |origin: f64, tau: f64| {
-            1.0 - rho
-                * active
-                    .iter()
-                    .map(|&l| u[l] * u[l] / ((d[l] - origin) - tau))
-                    .sum::<f64>()
-        };
         let mid = 0.5 * (lo + hi);
         // the root is above the midpoint when the (decreasing) function is still positive there
         let (origin, mut a, mut b) = match lower_pole {
@@ -109,6 +112,31 @@ pub fn top_eigenpairs(
     pairs.sort_by(|x, y| y.0.total_cmp(&x.0));
     pairs.truncate(k);
     Some(pairs)
+}
+
+/// The secular equation's terms u_l² / ((d_l − origin) − τ), into `out`: with AVX where the CPU
+/// has it (four divisions at a time instead of two, each the same division).
+fn secular_quotients(weights: &[f64], poles: &[f64], origin: f64, tau: f64, out: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU supports AVX, checked just above.
+        unsafe { quotients_avx(weights, poles, origin, tau, out) };
+        return;
+    }
+    quotients(weights, poles, origin, tau, out);
+}
+
+#[inline(always)]
+fn quotients(weights: &[f64], poles: &[f64], origin: f64, tau: f64, out: &mut [f64]) {
+    for ((q, &w), &p) in out.iter_mut().zip(weights).zip(poles) {
+        *q = w / ((p - origin) - tau);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn quotients_avx(weights: &[f64], poles: &[f64], origin: f64, tau: f64, out: &mut [f64]) {
+    quotients(weights, poles, origin, tau, out);
 }
 
 #[cfg(test)]

@@ -235,6 +235,54 @@ pub fn matvec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
     out
 }
 
+/// `a · x` with the bits of nalgebra's product of a matrix and a vector (its `gemv`): the first
+/// column times x₀, then each next column times x_j added, element by element — in plain loops
+/// over the columns' slices, which the compiler turns into vector instructions (nalgebra's
+/// strided loop it does not: leave-one-out's ten of these per fold were a fifth of its time).
+pub fn gemv(a: &DMatrix<f64>, x: &[f64]) -> DVector<f64> {
+    let rows = a.nrows();
+    assert_eq!(
+        a.ncols(),
+        x.len(),
+        "gemv: {} columns, {} values",
+        a.ncols(),
+        x.len()
+    );
+    let mut out = vec![0.0; rows];
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU supports AVX, checked just above.
+        unsafe { gemv_avx(a.as_slice(), x, &mut out) };
+        return DVector::from_vec(out);
+    }
+    gemv_columns(a.as_slice(), x, &mut out);
+    DVector::from_vec(out)
+}
+
+/// [`gemv`]'s loops over `a`'s columns (column-major, `out.len()` rows each).
+#[inline(always)]
+fn gemv_columns(a: &[f64], x: &[f64], out: &mut [f64]) {
+    let mut columns = a.chunks_exact(out.len().max(1)).zip(x);
+    if let Some((column, &x0)) = columns.next() {
+        for (o, &v) in out.iter_mut().zip(column) {
+            *o = v * x0;
+        }
+    }
+    for (column, &xj) in columns {
+        for (o, &v) in out.iter_mut().zip(column) {
+            *o += v * xj;
+        }
+    }
+}
+
+/// [`gemv_columns`] compiled for AVX: four products and sums at a time instead of two (each
+/// still a product then a sum, as without it).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn gemv_avx(a: &[f64], x: &[f64], out: &mut [f64]) {
+    gemv_columns(a, x, out);
+}
+
 /// X·Xᵀ, summed over blocks of X's columns in parallel where threads exist (a wide X: the
 /// weight covariance of many demonstrations). The blocks are fixed by X's shape only, so the
 /// result does not depend on the number of threads.
@@ -267,6 +315,26 @@ pub fn symmetrize(m: &mut DMatrix<f64>) {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn gemv_has_the_bits_of_nalgebras_product() {
+        let mut rng = crate::math::numeric::rng::Rng::new(23);
+        for (rows, cols) in [(1, 1), (3, 1), (1, 5), (7, 9), (160, 10), (33, 160)] {
+            let a = DMatrix::from_fn(rows, cols, |i, j| match (i + 2 * j) % 13 {
+                0 => -0.0,
+                1 => 0.0,
+                _ => rng.normal() * 10f64.powi(((i * j) % 9) as i32 - 4),
+            });
+            let x = DVector::from_fn(cols, |j, _| if j % 5 == 3 { -0.0 } else { rng.normal() });
+            let ours = gemv(&a, x.as_slice());
+            let theirs = &a * &x;
+            let bits = |v: &DVector<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&ours), bits(&theirs), "{rows} × {cols}");
+        }
+        // by hand: [[1, 2], [3, 4]]·(1, −1) = (−1, −1)
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(gemv(&a, &[1.0, -1.0]).as_slice(), &[-1.0, -1.0]);
+    }
+
     use super::*;
 
     #[test]
