@@ -541,9 +541,9 @@ mod tests {
                     let mut values = vec![1.5; 2 * len];
                     values[len + at] = bad;
                     assert!(!all_finite(&values));
-                    let q = DMatrix::from_vec(len, 2, values);
-                    let t = (0..len.max(2)).map(|k| k as f64).collect::<Vec<_>>();
                     if len >= 2 {
+                        let q = DMatrix::from_vec(len, 2, values);
+                        let t = (0..len).map(|k| k as f64).collect::<Vec<_>>();
                         let e = Demonstration::new("a", t, q);
                         assert!(
                             matches!(e, Err(MathError::NotFinite { frame, .. }) if frame == at),

@@ -477,12 +477,23 @@ mod tests {
         }
     }
 
+    /// The ProMP and PCA of a synthetic set of `demos` waves of `dofs` DoFs on `frames` frames,
+    /// with `basis` functions and ridge 10⁻⁶.
+    fn fitted(
+        demos: usize,
+        dofs: usize,
+        frames: usize,
+        basis: usize,
+    ) -> (ProMp, PrincipalMovements) {
+        let ds = wave_dataset(demos, dofs, frames).unwrap();
+        let promp = ProMp::fit(&ds, &FitParams::new(basis, None, 1e-6).unwrap()).unwrap();
+        let pm = PrincipalMovements::fit(&promp);
+        (promp, pm)
+    }
+
     #[test]
     fn nested_alphas_equal_one_projection_per_component_count() {
-        let ds = crate::math::data::synthetic::wave_dataset(8, 2, 30).unwrap();
-        let params = crate::math::data::params::FitParams::new(6, None, 1e-6).unwrap();
-        let promp = ProMp::fit(&ds, &params).unwrap();
-        let pm = PrincipalMovements::fit(&promp);
+        let (promp, pm) = fitted(8, 2, 30, 6);
         // more columns than the rank: the trailing ones are zero and get α = 0
         let ks = [1, 3, 2, 7];
         let omega = pm.components(7).unwrap();
@@ -500,10 +511,7 @@ mod tests {
 
     #[test]
     fn equations_shared_by_many_solves_answer_each_ridge_and_count_as_fresh_ones() {
-        let ds = crate::math::data::synthetic::wave_dataset(6, 3, 25).unwrap();
-        let params = crate::math::data::params::FitParams::new(7, None, 1e-6).unwrap();
-        let promp = ProMp::fit(&ds, &params).unwrap();
-        let pm = PrincipalMovements::fit(&promp);
+        let (promp, pm) = fitted(6, 3, 25, 7);
         let omega = pm.components(4).unwrap();
         let bits = |a: &[DVector<f64>]| {
             a.iter()
