@@ -153,7 +153,11 @@ impl Dataset {
             }
         }
         // squares of larger values overflow (NRMSE, PCA): refused in words, naming the DoF
-        let (value_std, largest) = two_pass_std(&demos);
+        let Spreads {
+            value_std,
+            largest,
+            dof_spreads,
+        } = spreads(&demos, dofs.len());
         if largest > MAX_MAGNITUDE {
             for d in &demos {
                 let Some(idx) = d.q.iter().position(|v| v.abs() > MAX_MAGNITUDE) else {
@@ -168,7 +172,6 @@ impl Dataset {
                 });
             }
         }
-        let dof_spreads = dof_spreads(&demos, dofs.len());
         Ok(Self {
             dofs,
             demos,
@@ -320,61 +323,78 @@ fn all_finite(values: &[f64]) -> bool {
         .all(|c| c.iter().fold(true, |ok, v| ok & v.is_finite()))
 }
 
-/// [`Dataset::dof_spreads`], from the demonstrations.
-fn dof_spreads(demos: &[Demonstration], d: usize) -> (Vec<f64>, Vec<Option<f64>>) {
-    let count = demos.iter().map(|demo| demo.frames()).sum::<usize>() as f64;
+/// What [`Dataset::new`] measures of the values: the population std of every value
+/// ([`Dataset::value_std`]) and the largest magnitude among them, and each DoF's mean and
+/// spread ([`Dataset::dof_spreads`]).
+struct Spreads {
+    value_std: f64,
+    largest: f64,
+    dof_spreads: (Vec<f64>, Vec<Option<f64>>),
+}
+
+/// [`Spreads`] in two passes over the values (a mean, then the squares about it, for accuracy),
+/// each pass one job per group of demonstrations (in parallel where threads exist) that takes
+/// both the whole demonstration's sum and its column sums; the demonstrations' sums are then
+/// added in order. Every sum keeps its own order (a fold over the demonstration's values in
+/// storage order, a fold down each column), whatever the grouping: the bits do not depend on it.
+fn spreads(demos: &[Demonstration], d: usize) -> Spreads {
+    fn slices(group: &[Demonstration]) -> Vec<&[f64]> {
+        group.iter().map(|d| d.q.as_slice()).collect()
+    }
     // each DoF's sum over the demonstrations (in order) of each one's column sum
-    let over_demos = |columns: Vec<Vec<f64>>| -> Vec<f64> {
+    let over_demos = |columns: Vec<&Vec<f64>>| -> Vec<f64> {
         (0..d)
             .map(|j| columns.iter().map(|c| c[j]).sum::<f64>())
             .collect()
     };
-    // each demonstration's column sums on its own (side by side where threads exist), added up
-    // in order after
-    let sums = parallel::map(demos, |demo| column_sums(&demo.q, 0.0, |_, x| x));
-    let mean: Vec<f64> = over_demos(sums).into_iter().map(|s| s / count).collect();
-    let squares = parallel::map(demos, |demo| {
-        column_sums(&demo.q, -0.0, |j, x| (x - mean[j]).powi(2))
-    });
-    let spread: Vec<f64> = over_demos(squares)
-        .into_iter()
-        .map(|squares| (squares / count).sqrt())
-        .collect();
-    let largest = spread.iter().copied().fold(0.0, f64::max);
-    let spread = spread
-        .into_iter()
-        .zip(&mean)
-        .map(|(s, m)| (s > 1e-9 * largest && s > 1e-12 * m.abs()).then_some(s))
-        .collect();
-    (mean, spread)
-}
-
-/// Population standard deviation of every value of `demos`, in two passes for accuracy.
-/// Each pass sums per demonstration (in parallel where threads exist), then in order.
-/// The population std of every value, and the largest magnitude among them (found in the
-/// first pass, which reads every value anyway).
-fn two_pass_std(demos: &[Demonstration]) -> (f64, f64) {
-    fn slices(group: &[Demonstration]) -> Vec<&[f64]> {
-        group.iter().map(|d| d.q.as_slice()).collect()
-    }
     let count: usize = demos.iter().map(|d| d.q.len()).sum();
-    // one sum per demonstration (over its values in storage order), four side by side
-    let groups: Vec<&[Demonstration]> = demos.chunks(4).collect();
+    let frames = demos.iter().map(|demo| demo.frames()).sum::<usize>() as f64;
+    // four whole-demonstration sums side by side; a group each where there are few, so that
+    // every thread has one
+    let side = if demos.len() >= 8 { 4 } else { 1 };
+    let groups: Vec<&[Demonstration]> = demos.chunks(side).collect();
     let firsts = parallel::map(&groups, |group| {
         let slices = slices(group);
         let largest = slices
             .iter()
             .map(|s| largest_magnitude(s))
             .fold(0.0f64, f64::max);
-        (slice_sums(&slices, -0.0, |v| v), largest)
+        let columns: Vec<Vec<f64>> = group
+            .iter()
+            .map(|demo| column_sums(&demo.q, 0.0, |_, x| x))
+            .collect();
+        (slice_sums(&slices, -0.0, |v| v), largest, columns)
     });
     let largest = firsts.iter().fold(0.0f64, |m, s| m.max(s.1));
     let mean = firsts.iter().flat_map(|s| &s.0).sum::<f64>() / count as f64;
-    let squares = parallel::map(&groups, |group| {
-        slice_sums(&slices(group), -0.0, |v| (v - mean) * (v - mean))
+    let dof_mean: Vec<f64> = over_demos(firsts.iter().flat_map(|s| &s.2).collect())
+        .into_iter()
+        .map(|s| s / frames)
+        .collect();
+    let seconds = parallel::map(&groups, |group| {
+        let columns: Vec<Vec<f64>> = group
+            .iter()
+            .map(|demo| column_sums(&demo.q, -0.0, |j, x| (x - dof_mean[j]).powi(2)))
+            .collect();
+        let squares = slice_sums(&slices(group), -0.0, |v| (v - mean) * (v - mean));
+        (squares, columns)
     });
-    let total = squares.iter().flatten().sum::<f64>();
-    ((total / count as f64).sqrt(), largest)
+    let total = seconds.iter().flat_map(|s| &s.0).sum::<f64>();
+    let spread: Vec<f64> = over_demos(seconds.iter().flat_map(|s| &s.1).collect())
+        .into_iter()
+        .map(|squares| (squares / frames).sqrt())
+        .collect();
+    let widest = spread.iter().copied().fold(0.0, f64::max);
+    let spread = spread
+        .into_iter()
+        .zip(&dof_mean)
+        .map(|(s, m)| (s > 1e-9 * widest && s > 1e-12 * m.abs()).then_some(s))
+        .collect();
+    Spreads {
+        value_std: (total / count as f64).sqrt(),
+        largest,
+        dof_spreads: (dof_mean, spread),
+    }
 }
 
 #[cfg(test)]
@@ -414,7 +434,9 @@ mod tests {
             (600, 62),
             (2, 23),
         ] {
-            let demos: Vec<Demonstration> = (0..3)
+            // three demonstrations are grouped one by one, eleven four at a time
+            let count = if d % 2 == 0 { 11 } else { 3 };
+            let demos: Vec<Demonstration> = (0..count)
                 .map(|m| {
                     let q = DMatrix::from_fn(frames + m, d, |i, j| match (i + j) % 5 {
                         0 => -0.0,
@@ -430,15 +452,15 @@ mod tests {
                     }
                 })
                 .collect();
-            let (mean, spread) = dof_spreads(&demos, d);
+            let (mean, spread) = spreads(&demos, d).dof_spreads;
             let (mean0, spread0) = dof_spreads_column_by_column(&demos, d);
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&mean), bits(&mean0), "{frames} × {d}");
+            assert_eq!(bits(&mean), bits(&mean0), "{count} × {frames} × {d}");
             let largest = spread0.iter().copied().fold(0.0, f64::max);
             for (j, (s, s0)) in spread.iter().zip(&spread0).enumerate() {
                 let kept = *s0 > 1e-9 * largest && *s0 > 1e-12 * mean0[j].abs();
                 let want = kept.then_some(s0.to_bits());
-                assert_eq!(s.map(f64::to_bits), want, "{frames} × {d}, {j}");
+                assert_eq!(s.map(f64::to_bits), want, "{count} × {frames} × {d}, {j}");
             }
         }
     }
@@ -607,7 +629,7 @@ mod tests {
 
     #[test]
     fn the_value_std_has_the_bits_of_one_plain_sum_per_demonstration() {
-        // what two_pass_std computed before its sums ran side by side
+        // what the value std was computed as before its sums ran side by side
         fn plain(demos: &[Demonstration]) -> (f64, f64) {
             let count: usize = demos.iter().map(|d| d.q.len()).sum();
             let largest = demos
@@ -635,7 +657,11 @@ mod tests {
                     Demonstration::new(format!("{m}"), t, q).unwrap()
                 })
                 .collect();
-            let (std, largest) = two_pass_std(&demos);
+            let Spreads {
+                value_std: std,
+                largest,
+                ..
+            } = spreads(&demos, demos[0].q.ncols());
             let (std0, largest0) = plain(&demos);
             assert_eq!(std.to_bits(), std0.to_bits(), "{count} × {frames} × {d}");
             assert_eq!(
