@@ -3,6 +3,7 @@
 
 pub mod cholesky;
 pub mod downdate;
+pub mod exp;
 pub mod linalg;
 pub(crate) mod parallel;
 pub mod rng;
