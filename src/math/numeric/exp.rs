@@ -46,15 +46,15 @@ fn exp_in_place_avx2(values: &mut [f64]) {
 #[target_feature(enable = "avx2")]
 fn exp4(x: std::arch::x86_64::__m256d) -> Option<std::arch::x86_64::__m256d> {
     use std::arch::x86_64::*;
-    // e_exp.c's constants
-    const LN2HI: f64 = 6.93147180369123816490e-01;
-    const LN2LO: f64 = 1.90821492927058770002e-10;
-    const INVLN2: f64 = 1.44269504088896338700e+00;
-    const P1: f64 = 1.66666666666666019037e-01;
-    const P2: f64 = -2.77777777770155933842e-03;
-    const P3: f64 = 6.61375632143793436117e-05;
-    const P4: f64 = -1.65339022054652515390e-06;
-    const P5: f64 = 4.13813679705723846039e-08;
+    // e_exp.c's constants, by their bits (as its comments give them)
+    const LN2HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+    const INVLN2: f64 = f64::from_bits(0x3ff7_1547_652b_82fe);
+    const P1: f64 = f64::from_bits(0x3fc5_5555_5555_553e);
+    const P2: f64 = f64::from_bits(0xbf66_c16c_16be_bd93);
+    const P3: f64 = f64::from_bits(0x3f11_566a_af25_de2c);
+    const P4: f64 = f64::from_bits(0xbebb_bd41_c5d2_6bf1);
+    const P5: f64 = f64::from_bits(0x3e66_3769_72be_a4d0);
     let splat = _mm256_set1_pd;
     let words = _mm256_set1_epi64x;
     // the high word of |x|, which e_exp.c branches on
@@ -167,10 +167,10 @@ mod tests {
             -0.5 * std::f64::consts::LN_2,
             1.5 * std::f64::consts::LN_2,
             -1.5 * std::f64::consts::LN_2,
-            708.396_418_532_264_1,
-            -708.396_418_532_264_1,
+            708.396_418_532_264,
+            -708.396_418_532_264,
             709.782_712_893_384,
-            -745.133_219_101_941_1,
+            -745.133_219_101_941,
             -746.0,
             710.0,
             f64::INFINITY,
