@@ -53,7 +53,7 @@ pub fn start_pool_with_grown_heaps() -> bool {
 /// 21 800 faults reading 10 000 files. Where the kernel gives huge pages to the blocks that ask
 /// (`/sys/kernel/mm/transparent_hugepage/enabled` `madvise` or `always`), a fault brings in
 /// 2 MB: 21 800 → 8 000 faults there, 2 700 → 1 400 for `eval mocap_walk`, whose run fell by
-/// an eighth. Address space only still: no page is touched here.
+/// about 14 %. Address space only still: no page is touched here.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn grow_this_threads_heap() -> Option<std::ops::Range<usize>> {
     // SAFETY: a block of the C allocator's own, freed at once and never read (through
