@@ -52,7 +52,13 @@ function serve() {
       res.writeHead(path === "/favicon.ico" ? 204 : 404).end();
       return;
     }
-    res.writeHead(200, { "content-type": TYPES[extname(file)] ?? "application/octet-stream" });
+    // cross-origin isolated (COOP + COEP): the page's performance.now() then ticks in 5 µs
+    // steps, not 100 µs, so that a frame of ~1 ms is timed to a few per cent
+    res.writeHead(200, {
+      "content-type": TYPES[extname(file)] ?? "application/octet-stream",
+      "cross-origin-opener-policy": "same-origin",
+      "cross-origin-embedder-policy": "require-corp",
+    });
     res.end(readFileSync(file));
   });
   return new Promise((ok) => server.listen(0, "127.0.0.1", () => ok(server)));
@@ -410,6 +416,23 @@ try {
   await timing.goto(url);
   await timing.waitForFunction(() => typeof window.primosFrames === "function", null, { timeout: 120000 });
   const frames = async () => JSON.parse(await timing.evaluate(() => window.primosFrames()));
+  // the page's clock, which times every frame below
+  const clock = await timing.evaluate(() => ({
+    isolated: globalThis.crossOriginIsolated === true,
+    // the clock's step: the smallest nonzero difference of successive readings
+    step: (() => {
+      let step = Infinity;
+      for (let i = 0, last = performance.now(); i < 20000; i++) {
+        const now = performance.now();
+        if (now > last) step = Math.min(step, now - last);
+        last = now;
+      }
+      return step;
+    })(),
+  }));
+  check(clock.isolated && clock.step <= 0.02,
+    `the timing page is cross-origin isolated, its clock fine (${(1000 * clock.step).toFixed(1)} µs a step)`);
+  const [BLOCKS, PER_BLOCK] = [7, 100];
   const measure = async (label) => {
     await frames(); // the frames before are not this case's
     const raf = await timing.evaluate((ms) => new Promise((done) => {
@@ -427,20 +450,37 @@ try {
     const f = await frames();
     const ui = quantile(f.ui_ms, 0.5);
     // the same frames headless in the page, back to back (the native twin's frames): the editor's
-    // work alone, the page's painting not sharing the cores meanwhile
-    const bench = JSON.parse(await timing.evaluate(() => window.primosUiBench(200)));
-    const alone = quantile(bench.ui_ms, 0.5);
+    // work alone, without the page's painting on the same cores. All in one call, so that no
+    // frame of the page is painted in between: first 3 s of the same frames, discarded, as
+    // criterion warms up (meanwhile SwiftShader finishes the frames the page handed it, ~0.3 s
+    // each on both cores, and V8 compiles the hot wasm functions anew, optimised, in the
+    // background), then BLOCKS blocks of PER_BLOCK frames, each block's mean set beside
+    // criterion's median of the native samples' means (the median of the blocks' means: a block
+    // the shared machine slowed does not move it)
+    const blocks = await timing.evaluate(([count, each]) => {
+      const start = performance.now();
+      while (performance.now() - start < 3000) window.primosUiBench(20);
+      return Array.from({ length: count }, () => JSON.parse(window.primosUiBench(each)).ui_ms);
+    }, [BLOCKS, PER_BLOCK]);
+    const all = blocks.flat();
+    const mean = (xs) => xs.reduce((a, b) => a + b, 0) / xs.length;
+    const alone = quantile(blocks.map(mean), 0.5);
     const native = twin(label);
     const ratio = (x) => native === null ? "" : `, wasm/native ${(x / native).toFixed(2)}`;
+    // while playing, SwiftShader paints the page's frames on the same two cores: not the same work
+    const painting = (x) => native === null ? "" : `, ${(x / native).toFixed(2)}× native with the painting`;
     console.log(`frame times, ${label} (${f.demos} demonstrations, ${f.dofs} DoFs, ${f.plotted} plots, ` +
       `${f.samples} samples): requestAnimationFrame intervals median ${quantile(raf, 0.5).toFixed(1)} ms, ` +
       `p95 ${quantile(raf, 0.95).toFixed(1)} ms (${raf.length}); the editor's ui in wasm while playing median ` +
-      `${ui.toFixed(2)} ms, p95 ${quantile(f.ui_ms, 0.95).toFixed(2)} ms (${f.ui_ms.length} frames${ratio(ui)}); ` +
-      `headless in the page median ${alone.toFixed(3)} ms, p95 ${quantile(bench.ui_ms, 0.95).toFixed(3)} ms ` +
-      `(${bench.ui_ms.length} frames${ratio(alone)}); ` +
+      `${ui.toFixed(2)} ms, p95 ${quantile(f.ui_ms, 0.95).toFixed(2)} ms (${f.ui_ms.length} frames${painting(ui)}); ` +
+      `headless in the page: the median of ${BLOCKS} blocks' means ${alone.toFixed(3)} ms (blocks ` +
+      `${blocks.map((x) => mean(x).toFixed(3)).join(", ")}), a frame's median ${quantile(all, 0.5).toFixed(3)} ms, ` +
+      `p95 ${quantile(all, 0.95).toFixed(3)} ms (${all.length} frames${ratio(alone)}; the page's clock ` +
+      `${(1000 * clock.step).toFixed(1)} µs a step, ${clock.isolated ? "" : "not "}cross-origin isolated); ` +
       (native === null ? "native not measured (no target/criterion/wasm twin)"
         : `native (criterion median) ${native.toFixed(3)} ms`));
-    check(bench.ui_ms.length === 200, `the page runs the editor's frames headless (${bench.ui_ms.length} of 200)`);
+    check(all.length === BLOCKS * PER_BLOCK,
+      `the page runs the editor's frames headless (${all.length} of ${BLOCKS * PER_BLOCK})`);
     return f;
   };
   await timing.evaluate(() => document.getElementById("primos").focus());
