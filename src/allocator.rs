@@ -39,6 +39,7 @@ const THREAD_HEAP: usize = 31 << 20;
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 pub fn start_pool_with_grown_heaps() -> bool {
     rayon::ThreadPoolBuilder::new()
+        .stack_size(POOL_STACK)
         .start_handler(|_| {
             grow_this_threads_heap();
         })
@@ -92,12 +93,21 @@ unsafe fn huge_pages_for(block: std::ops::Range<usize>) -> Option<std::ops::Rang
     (took == 0).then_some(first..end)
 }
 
-/// [`start_pool_with_grown_heaps`] where the allocator is not glibc's: the pool starts as
-/// rayon starts it, when first used.
+/// [`start_pool_with_grown_heaps`] where the allocator is not glibc's: the pool with its
+/// threads' stacks as large, the heaps as the allocator grows them (`false`: not grown).
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 pub fn start_pool_with_grown_heaps() -> bool {
+    let _ = rayon::ThreadPoolBuilder::new()
+        .stack_size(POOL_STACK)
+        .build_global();
     false
 }
+
+/// The stack of each of the pool's threads: the main thread's usual 8 MB (address space only),
+/// since the command line runs its commands on them
+/// ([`crate::math::numeric::parallel::on_a_worker`]), not rayon's default 2 MB.
+#[cfg(not(target_arch = "wasm32"))]
+const POOL_STACK: usize = 8 << 20;
 
 /// [`keep_freed_memory`] where the allocator is not glibc's: nothing to set.
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]

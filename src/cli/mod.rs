@@ -312,19 +312,9 @@ pub fn main() -> ExitCode {
         )),
         #[cfg(feature = "editor")]
         Some(Command::Editor(a)) => editor::run(&a),
-        Some(Command::Eval(a)) => eval::run(&a),
-        Some(Command::Fit(a)) => fit::run(&a),
-        Some(Command::Sample(a)) => sample::run(&a),
-        Some(Command::Predict(a)) => predict::run(&a),
-        Some(Command::Experiment(a)) => experiment::run(&a),
-        Some(Command::Figures(a)) => figures::run(&a),
-        Some(Command::Convert(a)) => convert::run(&a),
-        Some(Command::Fk(a)) => robot::fk(&a),
-        #[cfg(feature = "render")]
-        Some(Command::Render(a)) => match a.trajectory() {
-            Some(trajectory) => record::record(&a, trajectory),
-            None => robot::render(&a),
-        },
+        // the rest on one of the pool's threads: its parallel maps then split from there, this
+        // thread waits once instead of at every map (a sleep and a wake-up each)
+        Some(command) => crate::math::numeric::parallel::on_a_worker(move || run(command)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -332,5 +322,27 @@ pub fn main() -> ExitCode {
             eprintln!("primos: error: {e}");
             ExitCode::from(2)
         }
+    }
+}
+
+/// Runs a command ([`main`] runs it on one of the pool's threads, the editor excepted: that
+/// keeps the main thread, which its windows need).
+fn run(command: Command) -> Result<(), CliError> {
+    match command {
+        #[cfg(feature = "editor")]
+        Command::Editor(a) => editor::run(&a),
+        Command::Eval(a) => eval::run(&a),
+        Command::Fit(a) => fit::run(&a),
+        Command::Sample(a) => sample::run(&a),
+        Command::Predict(a) => predict::run(&a),
+        Command::Experiment(a) => experiment::run(&a),
+        Command::Figures(a) => figures::run(&a),
+        Command::Convert(a) => convert::run(&a),
+        Command::Fk(a) => robot::fk(&a),
+        #[cfg(feature = "render")]
+        Command::Render(a) => match a.trajectory() {
+            Some(trajectory) => record::record(&a, trajectory),
+            None => robot::render(&a),
+        },
     }
 }
