@@ -54,7 +54,9 @@ pub fn start_pool_with_grown_heaps() -> bool {
 /// 21 800 faults reading 10 000 files. Where the kernel gives huge pages to the blocks that ask
 /// (`/sys/kernel/mm/transparent_hugepage/enabled` `madvise` or `always`), a fault brings in
 /// 2 MB: 21 800 → 8 000 faults there, 2 700 → 1 400 for `eval mocap_walk`, whose run fell by
-/// about 14 %. Address space only still: no page is touched here.
+/// about 14 %; with the heap's next blocks moved past its first huge page (below), 1 270 →
+/// 240 and 868 → 240 for 3 takes (−14 % and −19 %). Address space only still: no page is
+/// touched here.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn grow_this_threads_heap() -> Option<std::ops::Range<usize>> {
     // SAFETY: a block of the C allocator's own, freed at once and never read (through
@@ -66,9 +68,26 @@ fn grow_this_threads_heap() -> Option<std::ops::Range<usize>> {
         }
         let advised = huge_pages_for(block as usize..block as usize + THREAD_HEAP);
         libc::free(block);
+        // The heap's first huge page also holds the arena's own header, whose page is in use
+        // already, so the kernel fills that one with 4 KB pages whatever the advice: a small
+        // set's blocks all fell there (eval on 3 takes: 620 faults of 4 KB). A block up to the
+        // first advised page, kept and never touched (address space only), starts the heap's
+        // next blocks at it.
+        if let Some(range) = &advised {
+            let before = range.start - block as usize;
+            if before > PAD_SLACK {
+                std::hint::black_box(libc::malloc(before - PAD_SLACK));
+            }
+        }
         advised
     }
 }
+
+/// What the block before the first advised huge page leaves of the room up to it: the
+/// allocator's bookkeeping of that block and of the next (16 bytes each on 64-bit glibc),
+/// with room to spare.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+const PAD_SLACK: usize = 64;
 
 /// The size of a transparent huge page (x86-64's and aarch64's with 4 KB pages; where it is
 /// larger the advice covers no whole page and is not given).
@@ -172,6 +191,57 @@ mod tests {
             covered,
             advised.end - advised.start,
             "the advised range is mapped whole"
+        );
+    }
+
+    /// A thread's blocks after its heap is grown start at the first advised huge page, not in
+    /// the heap's first one (which the arena's header shares and the kernel fills in 4 KB
+    /// pages). Run in a fresh process (this test binary again, this test alone), so that the
+    /// thread's arena is a new one, as the pool's threads' are, not one a finished test left.
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    #[test]
+    fn a_grown_heaps_blocks_start_at_its_first_huge_page() {
+        const NAME: &str = "allocator::tests::a_grown_heaps_blocks_start_at_its_first_huge_page";
+        const CHILD: &str = "PRIMOS_TEST_FRESH_PROCESS";
+        if std::env::var_os(CHILD).is_none() {
+            let out = std::process::Command::new(std::env::current_exe().unwrap())
+                .args(["--exact", NAME, "--test-threads=1", "--nocapture"])
+                .env(CHILD, "1")
+                .output()
+                .unwrap();
+            let said = String::from_utf8_lossy(&out.stdout);
+            assert!(
+                out.status.success(),
+                "{said}{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            assert!(
+                said.contains("1 passed"),
+                "the fresh process ran it: {said}"
+            );
+            return;
+        }
+        assert!(super::keep_freed_memory());
+        let grown = std::thread::spawn(|| {
+            let advised = super::grow_this_threads_heap()?;
+            // SAFETY: a block of the allocator's own, freed at once, never read
+            let next = unsafe {
+                let block = std::hint::black_box(libc::malloc(1000));
+                libc::free(block);
+                block as usize
+            };
+            Some((advised, next))
+        })
+        .join()
+        .unwrap();
+        let Some((advised, next)) = grown else {
+            eprintln!("skipped: this kernel gives no transparent huge pages (madvise refused)");
+            return;
+        };
+        assert!(
+            next + 4096 > advised.start && next < advised.start + 4096,
+            "the next block at {next:x}, the first huge page at {:x}",
+            advised.start
         );
     }
 }
