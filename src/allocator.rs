@@ -21,9 +21,11 @@ pub fn keep_freed_memory() -> bool {
     }
 }
 
-/// How much of its heap each thread of the pool makes ready when it starts: address space only
-/// (no page of it is touched until used), just under [`keep_freed_memory`]'s 32 MB above which
-/// a block is mapped on its own instead.
+/// How much of its heap each thread of the pool makes ready when it starts, in each of two
+/// blocks: address space only (no page of it is touched until used), just under
+/// [`keep_freed_memory`]'s 32 MB above which a block is mapped on its own instead. Two make
+/// 62 MB, nearly all of the 64 MB a thread's heap can span (glibc's `HEAP_MAX_SIZE`, twice
+/// the largest threshold) before the arena maps another.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 const THREAD_HEAP: usize = 31 << 20;
 
@@ -55,26 +57,37 @@ pub fn start_pool_with_grown_heaps() -> bool {
 /// (`/sys/kernel/mm/transparent_hugepage/enabled` `madvise` or `always`), a fault brings in
 /// 2 MB: 21 800 → 8 000 faults there, 2 700 → 1 400 for `eval mocap_walk`, whose run fell by
 /// about 14 %; with the heap's next blocks moved past its first huge page (below), 1 270 →
-/// 240 and 868 → 240 for 3 takes (−14 % and −19 %). Address space only still: no page is
-/// touched here.
+/// 240 and 868 → 240 for 3 takes (−14 % and −19 %); with two blocks, 7 900 → 790 for 10 000
+/// files (−4 %). Address space only still: no page is touched here.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn grow_this_threads_heap() -> Option<std::ops::Range<usize>> {
-    // SAFETY: a block of the C allocator's own, freed at once and never read (through
-    // `black_box`, which the compiler cannot see through: it would drop the pair)
+    // SAFETY: blocks of the C allocator's own, freed at once and never read (through
+    // `black_box`, which the compiler cannot see through: it would drop the pairs)
     unsafe {
-        let block = std::hint::black_box(libc::malloc(THREAD_HEAP));
-        if block.is_null() {
+        let first = std::hint::black_box(libc::malloc(THREAD_HEAP));
+        if first.is_null() {
             return None;
         }
-        let advised = huge_pages_for(block as usize..block as usize + THREAD_HEAP);
-        libc::free(block);
+        let second = std::hint::black_box(libc::malloc(THREAD_HEAP));
+        // the second block right after the first in the same heap (its bookkeeping in between,
+        // part of the blocks held): both advised as one range. 10 000 files filled one thread's
+        // heap past the first block's 31 MB in 4 KB pages (6 600 faults)
+        let start = first as usize;
+        let next = start + THREAD_HEAP;
+        let end = match second as usize {
+            s if !second.is_null() && s >= next && s - next <= PAD_SLACK => s + THREAD_HEAP,
+            _ => next,
+        };
+        let advised = huge_pages_for(start..end);
+        libc::free(second);
+        libc::free(first);
         // The heap's first huge page also holds the arena's own header, whose page is in use
         // already, so the kernel fills that one with 4 KB pages whatever the advice: a small
         // set's blocks all fell there (eval on 3 takes: 620 faults of 4 KB). A block up to the
         // first advised page, kept and never touched (address space only), starts the heap's
         // next blocks at it.
         if let Some(range) = &advised {
-            let before = range.start - block as usize;
+            let before = range.start - start;
             if before > PAD_SLACK {
                 std::hint::black_box(libc::malloc(before - PAD_SLACK));
             }
@@ -159,10 +172,12 @@ mod tests {
             eprintln!("skipped: this kernel gives no transparent huge pages (madvise refused)");
             return;
         };
-        // all of the block but the huge pages it starts and ends within
+        // all of a block at least but the huge pages it starts and ends within (both blocks in
+        // a new arena: tested in a fresh process below; a finished test's arena may hold less room)
         assert!(
             advised.end - advised.start
-                >= super::THREAD_HEAP / super::HUGE_PAGE * super::HUGE_PAGE - super::HUGE_PAGE
+                >= super::THREAD_HEAP / super::HUGE_PAGE * super::HUGE_PAGE - super::HUGE_PAGE,
+            "{advised:x?}"
         );
         let smaps = std::fs::read_to_string("/proc/self/smaps").unwrap();
         // each mapping: its "start-end ..." line, then its fields, VmFlags last
@@ -194,8 +209,8 @@ mod tests {
         );
     }
 
-    /// A thread's blocks after its heap is grown start at the first advised huge page, not in
-    /// the heap's first one (which the arena's header shares and the kernel fills in 4 KB
+    /// A new thread's heap is advised over both blocks, and its blocks after it is grown start
+    /// at the first advised huge page, not in the heap's first one (which the arena's header shares and the kernel fills in 4 KB
     /// pages). Run in a fresh process (this test binary again, this test alone), so that the
     /// thread's arena is a new one, as the pool's threads' are, not one a finished test left.
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
@@ -242,6 +257,12 @@ mod tests {
             next + 4096 > advised.start && next < advised.start + 4096,
             "the next block at {next:x}, the first huge page at {:x}",
             advised.start
+        );
+        // both blocks advised as one range, but the huge pages it starts and ends within
+        assert!(
+            advised.end - advised.start
+                >= 2 * super::THREAD_HEAP / super::HUGE_PAGE * super::HUGE_PAGE - super::HUGE_PAGE,
+            "{advised:x?}"
         );
     }
 }
