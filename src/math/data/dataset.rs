@@ -349,9 +349,10 @@ fn spreads(demos: &[Demonstration], d: usize) -> Spreads {
     };
     let count: usize = demos.iter().map(|d| d.q.len()).sum();
     let frames = demos.iter().map(|demo| demo.frames()).sum::<usize>() as f64;
-    // four whole-demonstration sums side by side; a group each where there are few, so that
-    // every thread has one
-    let side = if demos.len() >= 8 { 4 } else { 1 };
+    // up to four whole-demonstration sums side by side (four chains of additions at once
+    // instead of one: a sum's every add waits on the one before), in two groups at least, so
+    // that both threads have one: 3 takes in groups of 2 and 1, a chain's time instead of two
+    let side = demos.len().div_ceil(2).clamp(1, 4);
     let groups: Vec<&[Demonstration]> = demos.chunks(side).collect();
     let firsts = parallel::map(&groups, |group| {
         let slices = slices(group);
@@ -434,7 +435,7 @@ mod tests {
             (600, 62),
             (2, 23),
         ] {
-            // three demonstrations are grouped one by one, eleven four at a time
+            // three demonstrations are grouped two and one, eleven four at a time
             let count = if d % 2 == 0 { 11 } else { 3 };
             let demos: Vec<Demonstration> = (0..count)
                 .map(|m| {
