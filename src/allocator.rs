@@ -127,7 +127,10 @@ unsafe fn huge_pages_for(block: std::ops::Range<usize>) -> Option<std::ops::Rang
 
 /// [`start_pool_with_grown_heaps`] where the allocator is not glibc's: the pool with its
 /// threads' stacks as large, the heaps as the allocator grows them (`false`: not grown).
-#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+#[cfg(all(
+    not(all(target_os = "linux", target_env = "gnu")),
+    not(target_arch = "wasm32")
+))]
 pub fn start_pool_with_grown_heaps() -> bool {
     let _ = rayon::ThreadPoolBuilder::new()
         .stack_size(POOL_STACK)
@@ -135,9 +138,14 @@ pub fn start_pool_with_grown_heaps() -> bool {
     false
 }
 
+/// [`start_pool_with_grown_heaps`] in a browser: no threads, no pool.
+#[cfg(target_arch = "wasm32")]
+pub fn start_pool_with_grown_heaps() -> bool {
+    false
+}
+
 /// The stack of each of the pool's threads: the main thread's usual 8 MB (address space only),
-/// since the command line runs its commands on them
-/// ([`crate::math::numeric::parallel::on_a_worker`]), not rayon's default 2 MB.
+/// since the command line runs its commands on them, not rayon's default 2 MB.
 #[cfg(not(target_arch = "wasm32"))]
 const POOL_STACK: usize = 8 << 20;
 
