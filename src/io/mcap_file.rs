@@ -156,14 +156,33 @@ fn read_all(reader: impl Read, size: u64, what: &str) -> Result<Vec<u8>, String>
 /// zstd frames one after another (a chunk may hold several), at most `size` + 1 bytes of them.
 /// Natively the C library does it (the `zstd` crate, which the Parquet reader links already),
 /// about three times as fast; in a browser `ruzstd`. The bytes are the same.
+///
+/// Each thread keeps one decompression context for every chunk it reads ([`ZSTD_CONTEXT`]).
 #[cfg(not(target_arch = "wasm32"))]
 pub(crate) fn zstd(data: &[u8], size: u64) -> Result<Vec<u8>, String> {
     if data.is_empty() {
         return Ok(Vec::new());
     }
-    let decoder = ::zstd::stream::read::Decoder::with_buffer(data)
-        .map_err(|e| format!("a zstd chunk does not decompress: {e}"))?;
-    read_all(decoder, size, "zstd")
+    ZSTD_CONTEXT.with_borrow_mut(|slot| {
+        let context = match slot {
+            Some(context) => context,
+            None => slot.insert(::zstd::zstd_safe::DCtx::try_create().ok_or_else(|| {
+                "a zstd chunk does not decompress: no memory for its decoder".to_string()
+            })?),
+        };
+        // a context's session is reset first: nothing of a chunk before that failed midway
+        let decoder = ::zstd::stream::read::Decoder::with_context(data, context);
+        read_all(decoder, size, "zstd")
+    })
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+thread_local! {
+    /// The calling thread's zstd decompression context, made at its first chunk. A new one for
+    /// every chunk cost a third of reading 200 bags: the C library's `ZSTD_createDCtx` asks the
+    /// CPU for its features (`cpuid`, which a virtual machine traps) every time.
+    static ZSTD_CONTEXT: std::cell::RefCell<Option<::zstd::zstd_safe::DCtx<'static>>> =
+        const { std::cell::RefCell::new(None) };
 }
 
 #[cfg(target_arch = "wasm32")]
@@ -211,6 +230,10 @@ mod tests {
             let e = zstd(bad, n).unwrap_err();
             assert!(e.starts_with("a zstd chunk does not decompress"), "{e}");
             assert!(zstd_in_rust(bad, n).is_err());
+            // the thread's context, left midway by the failure (and by the short reads above),
+            // gives the next chunk whole
+            assert_eq!(zstd(&data, n).unwrap(), whole);
+            assert_eq!(zstd(&data, 100).unwrap(), whole[..101]);
         }
     }
 }
