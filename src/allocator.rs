@@ -57,8 +57,8 @@ pub fn start_pool_with_grown_heaps() -> bool {
 /// (`/sys/kernel/mm/transparent_hugepage/enabled` `madvise` or `always`), a fault brings in
 /// 2 MB: 21 800 → 8 000 faults there, 2 700 → 1 400 for `eval mocap_walk`, whose run fell by
 /// about 14 %; with the heap's next blocks moved past its first huge page (below), 1 270 →
-/// 240 and 868 → 240 for 3 takes (−14 % and −19 %); with two blocks, 7 900 → 790 for 10 000
-/// files (−4 %). Address space only still: no page is touched here.
+/// 240 and 868 → 240 for 3 takes (−14 % and −19 %); with two blocks, 7 900 → 800–1 300 for
+/// 10 000 files (−4 %). Address space only still: no page is touched here.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn grow_this_threads_heap() -> Option<std::ops::Range<usize>> {
     // SAFETY: blocks of the C allocator's own, freed at once and never read (through
@@ -74,9 +74,14 @@ fn grow_this_threads_heap() -> Option<std::ops::Range<usize>> {
         // heap past the first block's 31 MB in 4 KB pages (6 600 faults)
         let start = first as usize;
         let next = start + THREAD_HEAP;
-        let end = match second as usize {
-            s if !second.is_null() && s >= next && s - next <= PAD_SLACK => s + THREAD_HEAP,
-            _ => next,
+        let follows = !second.is_null()
+            && (second as usize)
+                .checked_sub(next)
+                .is_some_and(|gap| gap <= PAD_SLACK);
+        let end = if follows {
+            second as usize + THREAD_HEAP
+        } else {
+            next
         };
         let advised = huge_pages_for(start..end);
         libc::free(second);
@@ -218,9 +223,10 @@ mod tests {
     }
 
     /// A new thread's heap is advised over both blocks, and its blocks after it is grown start
-    /// at the first advised huge page, not in the heap's first one (which the arena's header shares and the kernel fills in 4 KB
-    /// pages). Run in a fresh process (this test binary again, this test alone), so that the
-    /// thread's arena is a new one, as the pool's threads' are, not one a finished test left.
+    /// at the first advised huge page, not in the heap's first one (which the arena's header
+    /// shares and the kernel fills in 4 KB pages). Run in a fresh process (this test binary
+    /// again, this test alone), so that the thread's arena is a new one, as the pool's
+    /// threads' are, not one a finished test left.
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     #[test]
     fn a_grown_heaps_blocks_start_at_its_first_huge_page() {

@@ -310,8 +310,9 @@ pub fn main() -> ExitCode {
         None => Err(CliError::Usage(
             "this primos was built without the editor: name a command (see --help)".into(),
         )),
+        // the editor keeps this thread (its windows need it)
         #[cfg(feature = "editor")]
-        Some(Command::Editor(a)) => editor::run(&a),
+        Some(command @ Command::Editor(_)) => run(command),
         // the rest on one of the pool's threads: its parallel maps then split from there, this
         // thread waits once instead of at every map (a sleep and a wake-up each)
         Some(command) => on_a_worker(move || run(command)),
