@@ -123,8 +123,6 @@ fn slider_mover() -> impl FnMut(&mut PrimosApp) {
 }
 
 fn editor_frames(c: &mut Criterion) {
-    // as the editor's launch sets it: a frame's freed memory kept for the next
-    primos::allocator::keep_freed_memory();
     let mut builtin = PrimosApp::new(State::default()).unwrap();
     builtin.apply(Action::DrawSamples {
         count: 10,
@@ -314,8 +312,6 @@ fn ui_time(ctx: &egui::Context, app: &mut PrimosApp, t: f64) -> std::time::Durat
 /// test reads their medians (`target/criterion/wasm twin/…/new/estimates.json`) for the ratio
 /// of the page's time to the native one. Run: `cargo bench --bench editor -- "wasm twin"`.
 fn wasm_twin(c: &mut Criterion) {
-    // as the native editor runs (and not only when editor_frames ran first)
-    primos::allocator::keep_freed_memory();
     let mut builtin = PrimosApp::new(State::default()).unwrap();
     builtin.apply(Action::TogglePlay);
     let mut apps = vec![("built-in set playing", builtin)];

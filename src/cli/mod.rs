@@ -287,9 +287,20 @@ impl DataArgs {
     }
 }
 
+/// The stack of each of the pool's threads: the main thread's usual size, as the commands run
+/// on one of them ([`on_a_worker`]).
+const POOL_STACK: usize = 8 << 20;
+
+/// Starts the thread pool with [`POOL_STACK`]-sized stacks (once; a pool already started is
+/// kept).
+fn start_pool() {
+    let _ = rayon::ThreadPoolBuilder::new()
+        .stack_size(POOL_STACK)
+        .build_global();
+}
+
 /// Runs the command line; returns the process exit code.
 pub fn main() -> ExitCode {
-    crate::allocator::keep_freed_memory();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -302,7 +313,7 @@ pub fn main() -> ExitCode {
         }
     };
     // after the arguments are read: `--help` and `--version` start no threads
-    crate::allocator::start_pool_with_grown_heaps();
+    start_pool();
     let result = match cli.command {
         #[cfg(feature = "editor")]
         None => editor::launch(crate::app::launch::native::Launch::default()),
