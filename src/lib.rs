@@ -7,6 +7,8 @@
 //! core (math, io, robot, [`theme`]) builds without default features: `render`, `editor` and
 //! `cli` are cargo features, on by default.
 
+#![forbid(unsafe_code)]
+
 pub use primos_io as io;
 pub use primos_math as math;
 pub use primos_robot as robot;

@@ -1,5 +1,7 @@
 //! The `primos` command line (SPEC §8) natively; in a browser (built by trunk) the editor.
 
+#![forbid(unsafe_code)]
+
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> std::process::ExitCode {
     primos::cli::main()

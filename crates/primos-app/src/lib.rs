@@ -8,6 +8,8 @@
 //! the message bar. [`platform`] holds what differs natively and in a browser, [`launch`] the
 //! entry points, [`view3d`] the 3D view; `docs/ARCHITECTURE.md` draws the whole house.
 
+#![forbid(unsafe_code)]
+
 pub mod action;
 pub mod apply;
 pub mod editor;

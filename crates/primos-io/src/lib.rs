@@ -2,6 +2,8 @@
 //! bags, model and trajectory JSON.
 //! Parsing works on bytes (the browser has no filesystem); `files` adds paths and folders.
 
+#![forbid(unsafe_code)]
+
 pub mod amc;
 pub mod asf;
 pub mod bvh;

@@ -8,6 +8,8 @@
 //! their real paths and never import in a cycle (`module_cycles.py`); the re-exports below keep
 //! the short paths (`math::basis`, `math::ProMp`) for callers outside the core.
 
+#![forbid(unsafe_code)]
+
 pub mod data;
 pub mod error;
 pub mod evaluate;

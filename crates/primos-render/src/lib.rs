@@ -1,6 +1,8 @@
 //! Drawing robots with wgpu (WGSL in `shaders/`): primitives and meshes, an orbit camera, and one
 //! renderer used offscreen (CLI, tests) and inside the editor.
 
+#![forbid(unsafe_code)]
+
 pub mod camera;
 pub mod geometry;
 pub mod offscreen;

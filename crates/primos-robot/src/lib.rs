@@ -1,6 +1,8 @@
 //! Robots from URDF (SPEC §10) and motion-capture skeletons (ASF, BVH: SPEC §12): the kinematic tree, meshes, forward kinematics, the DoF → joint
 //! mapping, and the built-in Franka Panda made of primitive shapes.
 
+#![forbid(unsafe_code)]
+
 pub mod asf;
 pub mod bvh;
 pub mod cmu;

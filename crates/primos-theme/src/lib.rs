@@ -2,6 +2,8 @@
 //! 3D paths (`app::theme` turns them into egui colours), the command line's SVG/PNG plots and the
 //! tests use these constants, so a curve has the same colour wherever it appears.
 
+#![forbid(unsafe_code)]
+
 /// A colour in sRGB with straight (unmultiplied) alpha.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Rgba {

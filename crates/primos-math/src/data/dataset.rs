@@ -6,7 +6,6 @@ use nalgebra::DMatrix;
 use crate::data::time::first_not_increasing;
 use crate::error::{MathError, Result};
 use crate::numeric::parallel;
-use crate::numeric::sums::{column_sums, largest_magnitude, slice_sums};
 
 /// One recorded movement: time stamps t₁ < … < t_T and values q (T×d, a column per DoF).
 #[derive(Debug, Clone, PartialEq)]
@@ -333,55 +332,49 @@ struct Spreads {
 }
 
 /// [`Spreads`] in two passes over the values (a mean, then the squares about it, for accuracy),
-/// each pass one job per group of demonstrations (in parallel where threads exist) that takes
-/// both the whole demonstration's sum and its column sums; the demonstrations' sums are then
-/// added in order. Every sum keeps its own order (a fold over the demonstration's values in
-/// storage order, a fold down each column), whatever the grouping: the bits do not depend on it.
+/// each pass one job per demonstration (in parallel where threads exist) that takes both the
+/// whole demonstration's sum and its column sums (`primos_kernels`' order); the demonstrations'
+/// sums are then added in order, so the result does not depend on the thread count.
 fn spreads(demos: &[Demonstration], d: usize) -> Spreads {
-    fn slices(group: &[Demonstration]) -> Vec<&[f64]> {
-        group.iter().map(|d| d.q.as_slice()).collect()
-    }
     // each DoF's sum over the demonstrations (in order) of each one's column sum
-    let over_demos = |columns: Vec<&Vec<f64>>| -> Vec<f64> {
+    let over_demos = |columns: &[Vec<f64>]| -> Vec<f64> {
         (0..d)
             .map(|j| columns.iter().map(|c| c[j]).sum::<f64>())
             .collect()
     };
     let count: usize = demos.iter().map(|d| d.q.len()).sum();
     let frames = demos.iter().map(|demo| demo.frames()).sum::<usize>() as f64;
-    // up to four whole-demonstration sums side by side (four chains of additions at once
-    // instead of one: a sum's every add waits on the one before), in two groups at least, so
-    // that both threads have one: 3 takes in groups of 2 and 1, a chain's time instead of two
-    let side = demos.len().div_ceil(2).clamp(1, 4);
-    let groups: Vec<&[Demonstration]> = demos.chunks(side).collect();
-    let firsts = parallel::map(&groups, |group| {
-        let slices = slices(group);
-        let largest = slices
-            .iter()
-            .map(|s| largest_magnitude(s))
-            .fold(0.0f64, f64::max);
-        let columns: Vec<Vec<f64>> = group
-            .iter()
-            .map(|demo| column_sums(&demo.q, 0.0, |_, x| x))
-            .collect();
-        (slice_sums(&slices, -0.0, |v| v), largest, columns)
+    let column_sums = |demo: &Demonstration, f: &(dyn Fn(usize, f64) -> f64 + Sync)| -> Vec<f64> {
+        demo.q
+            .column_iter()
+            .enumerate()
+            .map(|(j, c)| primos_kernels::sum_of(c.as_slice(), |x| f(j, x)))
+            .collect()
+    };
+    let firsts = parallel::map(demos, |demo| {
+        let values = demo.q.as_slice();
+        let columns = column_sums(demo, &|_, x| x);
+        (
+            primos_kernels::sum(values),
+            primos_kernels::max_abs(values),
+            columns,
+        )
     });
     let largest = firsts.iter().fold(0.0f64, |m, s| m.max(s.1));
-    let mean = firsts.iter().flat_map(|s| &s.0).sum::<f64>() / count as f64;
-    let dof_mean: Vec<f64> = over_demos(firsts.iter().flat_map(|s| &s.2).collect())
+    let mean = firsts.iter().map(|s| s.0).sum::<f64>() / count as f64;
+    let columns: Vec<Vec<f64>> = firsts.into_iter().map(|s| s.2).collect();
+    let dof_mean: Vec<f64> = over_demos(&columns)
         .into_iter()
         .map(|s| s / frames)
         .collect();
-    let seconds = parallel::map(&groups, |group| {
-        let columns: Vec<Vec<f64>> = group
-            .iter()
-            .map(|demo| column_sums(&demo.q, -0.0, |j, x| (x - dof_mean[j]).powi(2)))
-            .collect();
-        let squares = slice_sums(&slices(group), -0.0, |v| (v - mean) * (v - mean));
+    let seconds = parallel::map(demos, |demo| {
+        let squares = primos_kernels::sum_of(demo.q.as_slice(), |v| (v - mean) * (v - mean));
+        let columns = column_sums(demo, &|j, x| (x - dof_mean[j]) * (x - dof_mean[j]));
         (squares, columns)
     });
-    let total = seconds.iter().flat_map(|s| &s.0).sum::<f64>();
-    let spread: Vec<f64> = over_demos(seconds.iter().flat_map(|s| &s.1).collect())
+    let total = seconds.iter().map(|s| s.0).sum::<f64>();
+    let columns: Vec<Vec<f64>> = seconds.into_iter().map(|s| s.1).collect();
+    let spread: Vec<f64> = over_demos(&columns)
         .into_iter()
         .map(|squares| (squares / frames).sqrt())
         .collect();
@@ -402,7 +395,7 @@ fn spreads(demos: &[Demonstration], d: usize) -> Spreads {
 mod tests {
     use super::*;
 
-    /// The spreads as they were computed before [`column_sums`]: one fold down each column.
+    /// The spreads by their definition: one fold down each column of every demonstration.
     fn dof_spreads_column_by_column(demos: &[Demonstration], d: usize) -> (Vec<f64>, Vec<f64>) {
         let count = demos.iter().map(|demo| demo.frames()).sum::<usize>() as f64;
         let mean: Vec<f64> = (0..d)
@@ -424,7 +417,7 @@ mod tests {
     }
 
     #[test]
-    fn the_spreads_have_the_bits_of_one_fold_down_each_column() {
+    fn the_spreads_agree_with_one_fold_down_each_column() {
         let mut rng = crate::numeric::rng::Rng::new(11);
         for (frames, d) in [
             (1, 1),
@@ -435,7 +428,6 @@ mod tests {
             (600, 62),
             (2, 23),
         ] {
-            // three demonstrations are grouped two and one, eleven four at a time
             let count = if d % 2 == 0 { 11 } else { 3 };
             let demos: Vec<Demonstration> = (0..count)
                 .map(|m| {
@@ -453,16 +445,38 @@ mod tests {
                     }
                 })
                 .collect();
-            let (mean, spread) = spreads(&demos, d).dof_spreads;
+            let all = spreads(&demos, d);
+            let (mean, spread) = &all.dof_spreads;
             let (mean0, spread0) = dof_spreads_column_by_column(&demos, d);
-            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&mean), bits(&mean0), "{count} × {frames} × {d}");
-            let largest = spread0.iter().copied().fold(0.0, f64::max);
-            for (j, (s, s0)) in spread.iter().zip(&spread0).enumerate() {
-                let kept = *s0 > 1e-9 * largest && *s0 > 1e-12 * mean0[j].abs();
-                let want = kept.then_some(s0.to_bits());
-                assert_eq!(s.map(f64::to_bits), want, "{count} × {frames} × {d}, {j}");
+            for j in 0..d {
+                let scale: f64 = demos
+                    .iter()
+                    .flat_map(|demo| demo.q.column(j).iter().map(|x| x.abs()).collect::<Vec<_>>())
+                    .fold(0.0, f64::max);
+                assert!(
+                    (mean[j] - mean0[j]).abs() <= 1e-14 * scale,
+                    "{count} × {frames} × {d}, {j}"
+                );
+                if let Some(s) = spread[j] {
+                    assert!(
+                        (s - spread0[j]).abs() <= 1e-12 * spread0[j],
+                        "{count} × {frames} × {d}, {j}"
+                    );
+                }
             }
+            let largest = demos
+                .iter()
+                .flat_map(|demo| demo.q.iter().map(|x| x.abs()).collect::<Vec<_>>())
+                .fold(0.0, f64::max);
+            assert_eq!(all.largest, largest);
+            // one thread or several: the same bits
+            let one = rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .build()
+                .unwrap();
+            let alone = one.install(|| spreads(&demos, d));
+            assert_eq!(alone.value_std.to_bits(), all.value_std.to_bits());
+            assert_eq!(alone.dof_spreads, all.dof_spreads);
         }
     }
 
@@ -629,8 +643,8 @@ mod tests {
     }
 
     #[test]
-    fn the_value_std_has_the_bits_of_one_plain_sum_per_demonstration() {
-        // what the value std was computed as before its sums ran side by side
+    fn the_value_std_agrees_with_one_plain_sum_per_demonstration() {
+        // the value std by its definition: a plain fold over every value
         fn plain(demos: &[Demonstration]) -> (f64, f64) {
             let count: usize = demos.iter().map(|d| d.q.len()).sum();
             let largest = demos
@@ -664,7 +678,10 @@ mod tests {
                 ..
             } = spreads(&demos, demos[0].q.ncols());
             let (std0, largest0) = plain(&demos);
-            assert_eq!(std.to_bits(), std0.to_bits(), "{count} × {frames} × {d}");
+            assert!(
+                (std - std0).abs() <= 1e-13 * std0,
+                "{count} × {frames} × {d}: {std} against {std0}"
+            );
             assert_eq!(
                 largest.to_bits(),
                 largest0.to_bits(),

@@ -10,7 +10,7 @@ use crate::fit::primos::NormalEquations;
 use crate::fit::primos::PrincipalMovements;
 use crate::fit::promp::ProMp;
 use crate::fit::ridge::DemoFit;
-use crate::numeric::linalg::gemv;
+use crate::numeric::linalg::matvec;
 use crate::numeric::parallel;
 
 /// Below this fraction of the full scatter's top eigenvalue, a fold's top eigenvalue is mostly
@@ -80,7 +80,7 @@ impl LeaveOneOut {
         }
         let pairs = pairs
             .into_iter()
-            .map(|(l, y)| (l / others, gemv(&self.directions, y.as_slice())))
+            .map(|(l, y)| (l / others, matvec(&self.directions, y.as_slice())))
             .collect();
         let total = (self.total_scatter - rho * x.norm_squared()).max(0.0) / others;
         let mean = &self.mean - &x / others;

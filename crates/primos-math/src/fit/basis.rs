@@ -4,7 +4,6 @@
 use nalgebra::DMatrix;
 
 use crate::data::params::FitParams;
-use crate::numeric::exp::exp_in_place;
 
 /// Phase of every time stamp, z_k = (t_k − t₁)/(t_T − t₁) (SPEC §2).
 ///
@@ -92,8 +91,7 @@ impl RbfBasis {
     ///
     /// The exponents are shifted by their maximum before `exp` (the same ratio b_i/Σb_j), so a
     /// tiny width far from every center gives a valid partition of unity instead of 0/0.
-    /// `libm::exp` keeps the bits identical on every platform (native and wasm), four at a time
-    /// where the CPU has AVX2 ([`exp_in_place`], the same bits).
+    /// `libm::exp` keeps the bits identical on every platform (native and wasm).
     pub fn eval_into(&self, z: f64, out: &mut [f64]) {
         let inv = 1.0 / (2.0 * self.width);
         let mut max_e = f64::NEG_INFINITY;
@@ -108,7 +106,9 @@ impl RbfBasis {
         for o in out.iter_mut() {
             *o -= max_e;
         }
-        exp_in_place(out);
+        for o in out.iter_mut() {
+            *o = libm::exp(*o);
+        }
         let mut sum = 0.0;
         for o in out.iter() {
             sum += *o;

@@ -6,9 +6,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::error::{MathError, Result};
 use crate::fit::promp::ProMp;
 use crate::fit::ridge::DemoFit;
-use crate::numeric::cholesky::solve_in_place;
-use crate::numeric::linalg::apply_sign_rule;
-use crate::numeric::tr_mul::tr_mul_into;
+use crate::numeric::linalg::{apply_sign_rule, cholesky_solve};
 
 /// Eigenvalues below this fraction of the largest are treated as zero (rank cut-off).
 pub(crate) const RANK_TOLERANCE: f64 = 1e-12;
@@ -182,10 +180,6 @@ pub fn alpha(
     Ok(out.pop().unwrap_or_else(|| DVector::zeros(omega.ncols())))
 }
 
-/// nalgebra multiplies matrices with more than this many rows and columns by `matrixmultiply`
-/// (its `SMALL_DIM`), smaller ones column by column.
-const SMALL_PRODUCT: usize = 5;
-
 /// Eq. 7's normal equations for one Ω, ω̄ and time grid: the left side Σ_d Ω_dᵀ(ΦᵀΦ)Ω_d over
 /// Ω's non-zero columns and the part Σ_d Ω_dᵀ(ΦᵀΦ)ω̄_d of the right side that does not depend on
 /// the demonstration, so demonstrations recorded on one grid share them. The equations of Ω's
@@ -234,7 +228,7 @@ impl SpdFactor {
         let x = match self {
             Self::Cholesky(ch) => {
                 let mut x = b.clone();
-                solve_in_place(ch.l_dirty(), x.as_mut_slice());
+                cholesky_solve(ch.l_dirty(), x.as_mut_slice());
                 x
             }
             Self::Lu(lu) => lu.solve(b)?,
@@ -252,18 +246,7 @@ impl NormalEquations {
             .collect();
         let k = active.len();
         let om = DMatrix::from_fn(omega.nrows(), k, |r, c| omega[(r, active[c])]);
-        let mut lhs = DMatrix::zeros(k, k);
-        let mut offset = DVector::zeros(k);
-        if k > SMALL_PRODUCT && n > SMALL_PRODUCT {
-            (lhs, offset) = Self::stacked(&om, gram, mean, dofs);
-        } else if k > 0 {
-            for d in 0..dofs {
-                let om_d = om.rows(d * n, n);
-                let g_om = gram * om_d;
-                lhs += om_d.tr_mul(&g_om);
-                offset += g_om.tr_mul(&mean.rows(d * n, n));
-            }
-        }
+        let (lhs, offset) = Self::stacked(&om, gram, mean, dofs);
         Self {
             active,
             omega: om,
@@ -274,10 +257,7 @@ impl NormalEquations {
     }
 
     /// The left side and the offset with every DoF's block of Ω side by side (n × d·k): one
-    /// product G·[Ω₁ … Ω_d], then Σ_d Ω_dᵀ(GΩ_d) and Σ_d (GΩ_d)ᵀω̄_d block by block — the bits of
-    /// the loop over the DoFs in [`Self::new`], whose products nalgebra hands to
-    /// `matrixmultiply` at these sizes (more than [`SMALL_PRODUCT`] rows and columns) one block
-    /// at a time.
+    /// product G·[Ω₁ … Ω_d], then Σ_d Ω_dᵀ(GΩ_d) and Σ_d (GΩ_d)ᵀω̄_d block by block.
     fn stacked(
         om: &DMatrix<f64>,
         gram: &DMatrix<f64>,
@@ -292,11 +272,11 @@ impl NormalEquations {
         for d in 0..dofs {
             let columns = d * n * k..(d + 1) * n * k;
             let g_om = &g_side.as_slice()[columns.clone()];
-            tr_mul_into(&side.as_slice()[columns], g_om, n, &mut block);
+            primos_kernels::tr_mul(&side.as_slice()[columns], g_om, n, &mut block);
             for (l, b) in lhs.iter_mut().zip(&block) {
                 *l += b;
             }
-            tr_mul_into(g_om, &mean.as_slice()[d * n..(d + 1) * n], n, &mut part);
+            primos_kernels::tr_mul(g_om, &mean.as_slice()[d * n..(d + 1) * n], n, &mut part);
             for (o, p) in offset.iter_mut().zip(&part) {
                 *o += p;
             }
@@ -437,7 +417,7 @@ pub fn alphas_of(
 
 /// ω = ω̄ + Ωα.
 pub fn weights_of(mean: &DVector<f64>, omega: &DMatrix<f64>, alpha: &DVector<f64>) -> DVector<f64> {
-    mean + crate::numeric::linalg::matvec(omega, alpha)
+    mean + crate::numeric::linalg::matvec(omega, alpha.as_slice())
 }
 
 #[cfg(test)]
@@ -445,9 +425,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_stacked_products_have_the_bits_of_one_product_per_dof() {
+    fn the_stacked_products_agree_with_one_product_per_dof() {
         let mut rng = crate::numeric::rng::Rng::new(3);
-        let bits = |m: &[f64]| m.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let close = |ours: &[f64], theirs: &[f64]| {
+            let scale = theirs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            ours.len() == theirs.len()
+                && ours.iter().zip(theirs).all(|(a, b)| (a - b).abs() <= 1e-12 * scale)
+        };
         for (n, k, dofs) in [(6, 6, 1), (20, 10, 62), (7, 9, 3), (15, 6, 8), (33, 12, 2)] {
             let a = DMatrix::from_fn(n, n, |_, _| rng.normal());
             let gram = a.tr_mul(&a);
@@ -457,7 +441,7 @@ mod tests {
                 _ => rng.normal() * 10f64.powi((i % 5) as i32 - 2),
             });
             let mean = DVector::from_fn(n * dofs, |_, _| rng.normal());
-            // the loop of `new` below the size where it stacks the blocks
+            // Σ_d Ω_dᵀ(GΩ_d) and Σ_d (GΩ_d)ᵀω̄_d, one DoF at a time by nalgebra's products
             let (mut lhs, mut offset) = (DMatrix::zeros(k, k), DVector::zeros(k));
             for d in 0..dofs {
                 let om_d = om.rows(d * n, n);
@@ -466,14 +450,10 @@ mod tests {
                 offset += g_om.tr_mul(&mean.rows(d * n, n));
             }
             let (l, o) = NormalEquations::stacked(&om, &gram, &mean, dofs);
-            assert_eq!(bits(l.as_slice()), bits(lhs.as_slice()), "{n} {k} {dofs}");
-            assert_eq!(
-                bits(o.as_slice()),
-                bits(offset.as_slice()),
-                "{n} {k} {dofs}"
-            );
+            assert!(close(l.as_slice(), lhs.as_slice()), "{n} {k} {dofs}");
+            assert!(close(o.as_slice(), offset.as_slice()), "{n} {k} {dofs}");
             let eq = NormalEquations::new(&om, &gram, &mean);
-            assert_eq!(bits(eq.lhs.as_slice()), bits(lhs.as_slice()));
+            assert!(close(eq.lhs.as_slice(), lhs.as_slice()), "{n} {k} {dofs}");
         }
     }
 

@@ -8,9 +8,7 @@ use nalgebra::{Cholesky, Const, DMatrix, DVector, Dyn};
 use crate::data::dataset::Demonstration;
 use crate::error::{MathError, Result};
 use crate::fit::basis::{RbfBasis, phases};
-use crate::numeric::cholesky::solve_in_place;
-use crate::numeric::sums::column_sums;
-use crate::numeric::tr_mul::tr_mul;
+use crate::numeric::linalg::{cholesky_solve, tr_mul};
 
 /// The sufficient statistics and weights of one demonstration's fit.
 ///
@@ -61,7 +59,9 @@ impl Design {
     pub fn new(phi: DMatrix<f64>, ridge: f64) -> Self {
         let gram = tr_mul(&phi, &phi);
         let factor = regularized_factor(&gram, ridge);
-        let column_sums = DVector::from_fn(phi.ncols(), |i, _| phi.column(i).sum());
+        let column_sums = DVector::from_fn(phi.ncols(), |i, _| {
+            primos_kernels::sum(phi.column(i).as_slice())
+        });
         Self {
             phi: Arc::new(phi),
             ridge,
@@ -92,18 +92,20 @@ impl Design {
         let projection = tr_mul(&self.phi, q);
         let factor = self.factor.as_ref().ok_or_else(singular)?;
         let mut weights = projection.clone();
-        solve_in_place(factor.l_dirty(), weights.as_mut_slice());
+        cholesky_solve(factor.l_dirty(), weights.as_mut_slice());
         if !weights.iter().all(|v| v.is_finite()) {
             return Err(singular());
         }
         let frames = q.nrows().max(1) as f64;
-        // each a fold down its column (nalgebra's `sum` from 0, std's from −0), eight at a time
-        let value_means: Vec<f64> = column_sums(q, 0.0, |_, v| v)
-            .into_iter()
-            .map(|s| s / frames)
+        let value_means: Vec<f64> = q
+            .column_iter()
+            .map(|c| primos_kernels::sum(c.as_slice()) / frames)
             .collect();
-        let centred_squares =
-            column_sums(q, -0.0, |j, v| (v - value_means[j]) * (v - value_means[j]));
+        let centred_squares = q
+            .column_iter()
+            .zip(&value_means)
+            .map(|(c, &m)| primos_kernels::sum_of(c.as_slice(), |v| (v - m) * (v - m)))
+            .collect();
         Ok(DemoFit {
             phi: Arc::clone(&self.phi),
             gram: Arc::clone(&self.gram),
@@ -184,7 +186,7 @@ mod tests {
     }
 
     #[test]
-    fn the_value_statistics_have_the_bits_of_a_fold_down_each_column() {
+    fn the_value_statistics_and_products_agree_with_direct_computations() {
         let params = FitParams::new(5, None, 1e-6).unwrap();
         let basis = RbfBasis::new(&params);
         let mut rng = crate::numeric::rng::Rng::new(8);
@@ -199,21 +201,23 @@ mod tests {
             for (j, c) in q.column_iter().enumerate() {
                 let mean = c.sum() / frames as f64;
                 let squares: f64 = c.iter().map(|v| (v - mean) * (v - mean)).sum();
-                assert_eq!(
-                    fit.value_means[j].to_bits(),
-                    mean.to_bits(),
+                let scale = c.iter().map(|v| v.abs()).sum::<f64>() / frames as f64;
+                assert!(
+                    (fit.value_means[j] - mean).abs() <= 1e-15 * scale,
                     "{frames} × {d}"
                 );
-                assert_eq!(
-                    fit.centred_squares[j].to_bits(),
-                    squares.to_bits(),
+                assert!(
+                    (fit.centred_squares[j] - squares).abs() <= 1e-13 * (squares + 1e-300),
                     "{frames} × {d}"
                 );
             }
-            // ΦᵀΦ and Φᵀq as nalgebra's products give them
+            // ΦᵀΦ and Φᵀq as nalgebra's products give them, to round-off
             let phi = basis.matrix(&phases(&t));
-            assert_eq!(*fit.gram, phi.tr_mul(&phi));
-            assert_eq!(fit.projection, phi.tr_mul(&q));
+            let close = |ours: &DMatrix<f64>, theirs: &DMatrix<f64>| {
+                (ours - theirs).abs().max() <= 1e-13 * (1.0 + theirs.abs().max())
+            };
+            assert!(close(&fit.gram, &phi.tr_mul(&phi)), "{frames} × {d}");
+            assert!(close(&fit.projection, &phi.tr_mul(&q)), "{frames} × {d}");
         }
     }
 }

@@ -150,7 +150,7 @@ impl Gaussian {
     /// successive draws are the successive samples of [`Self::sample`].
     pub fn draw(&self, factor: &DMatrix<f64>, rng: &mut Rng) -> DVector<f64> {
         let eps = DVector::from_fn(self.dim(), |_, _| rng.normal());
-        &self.mean + matvec(factor, &eps)
+        &self.mean + matvec(factor, eps.as_slice())
     }
 }
 

@@ -5,7 +5,6 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::error::{MathError, Result};
 use crate::fit::basis::{RbfBasis, uniform_phases};
-use crate::numeric::linalg::matmul_slices;
 
 pub use crate::numeric::sizes::MAX_VALUES;
 
@@ -126,7 +125,7 @@ impl Synthesizer {
             *out = DMatrix::zeros(self.steps(), self.dofs);
         }
         let (t, n) = self.phi.shape();
-        matmul_slices(
+        primos_kernels::matmul(
             self.phi.as_slice(),
             t,
             n,

@@ -65,15 +65,11 @@ pub fn top_eigenpairs(
         return None;
     }
     let active_norm2: f64 = active.iter().map(|&l| u[l] * u[l]).sum();
-    // the active poles and weights gathered once; each evaluation's quotients computed apart
-    // from their sum (they do not depend on each other: vector instructions take four at a
-    // time) and summed in order after, the bits of one pass that does both
+    // the active poles and weights gathered once, for the many evaluations of the bisections
     let poles: Vec<f64> = active.iter().map(|&l| d[l]).collect();
     let weights: Vec<f64> = active.iter().map(|&l| u[l] * u[l]).collect();
-    let mut quotients = vec![0.0; active.len()];
-    let mut secular = |origin: f64, tau: f64| {
-        secular_quotients(&weights, &poles, origin, tau, &mut quotients);
-        1.0 - rho * quotients.iter().copied().sum::<f64>()
+    let secular = |origin: f64, tau: f64| {
+        1.0 - rho * primos_kernels::sum_of_pairs(&weights, &poles, |w, p| w / ((p - origin) - tau))
     };
     for j in 0..roots {
         let hi = d[active[j]];
@@ -112,31 +108,6 @@ pub fn top_eigenpairs(
     pairs.sort_by(|x, y| y.0.total_cmp(&x.0));
     pairs.truncate(k);
     Some(pairs)
-}
-
-/// The secular equation's terms u_l² / ((d_l − origin) − τ), into `out`: with AVX where the CPU
-/// has it (four divisions at a time instead of two, each the same division).
-fn secular_quotients(weights: &[f64], poles: &[f64], origin: f64, tau: f64, out: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU supports AVX, checked just above.
-        unsafe { quotients_avx(weights, poles, origin, tau, out) };
-        return;
-    }
-    quotients(weights, poles, origin, tau, out);
-}
-
-#[inline(always)]
-fn quotients(weights: &[f64], poles: &[f64], origin: f64, tau: f64, out: &mut [f64]) {
-    for ((q, &w), &p) in out.iter_mut().zip(weights).zip(poles) {
-        *q = w / ((p - origin) - tau);
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn quotients_avx(weights: &[f64], poles: &[f64], origin: f64, tau: f64, out: &mut [f64]) {
-    quotients(weights, poles, origin, tau, out);
 }
 
 #[cfg(test)]

@@ -1,8 +1,9 @@
-//! Small dense kernels the core needs beyond nalgebra: a deterministic symmetric eigen-solver
-//! and a deterministic matrix product, so that sampling gives the same bits natively and in wasm.
+//! Dense linear algebra on nalgebra's matrices beyond nalgebra itself: a deterministic symmetric
+//! eigen-solver, and the products and solves of `primos_kernels` (one summation order, the same
+//! bits on every target) on `DMatrix`.
 //!
 //! nalgebra's large products go through `matrixmultiply`, which picks FMA kernels at run time on
-//! x86; these loops use plain multiply-then-add in a fixed order, which every target rounds alike.
+//! x86; where a result must be the same natively and in wasm (sampling), the kernels' are used.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -110,177 +111,62 @@ pub fn apply_sign_rule(v: &mut [f64]) {
     }
 }
 
-/// `out = a · b` for column-major matrices, summing over the inner index in increasing order
-/// with separate multiply and add: the same bits on every target.
-pub fn matmul_into(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
-    let (rows, inner) = a.shape();
-    let cols = b.ncols();
-    debug_assert_eq!(b.nrows(), inner);
-    if out.shape() != (rows, cols) {
-        *out = DMatrix::zeros(rows, cols);
-    }
-    matmul_slices(
+/// `a · b` in the kernels' fixed order (`primos_kernels::matmul`: the same bits on every target,
+/// which sampling needs natively and in wasm).
+pub fn matmul(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    assert_eq!(
+        a.ncols(),
+        b.nrows(),
+        "matmul: {:?} · {:?}",
+        a.shape(),
+        b.shape()
+    );
+    let mut out = DMatrix::zeros(a.nrows(), b.ncols());
+    primos_kernels::matmul(
         a.as_slice(),
-        rows,
-        inner,
+        a.nrows(),
+        a.ncols(),
         b.as_slice(),
-        cols,
+        b.ncols(),
         out.as_mut_slice(),
     );
-}
-
-/// The kernel of [`matmul_into`] on column-major slices: `a` is rows×inner, `b` inner×cols,
-/// `out` rows×cols.
-///
-/// Each output entry is `((0 + a₀b₀) + a₁b₁) + …` in increasing inner index. Rows are taken in
-/// blocks held in registers, so every output is written once and `a` streams from cache.
-pub fn matmul_slices(
-    a: &[f64],
-    rows: usize,
-    inner: usize,
-    b: &[f64],
-    cols: usize,
-    out: &mut [f64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU supports AVX, checked just above.
-        unsafe { matmul_avx(a, rows, inner, b, cols, out) };
-        return;
-    }
-    matmul_kernel(a, rows, inner, b, cols, out);
-}
-
-/// The same kernel compiled with AVX (wider registers, no FMA): every entry is still computed
-/// as separate multiplies and adds in the same order, so the bits do not change.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn matmul_avx(a: &[f64], rows: usize, inner: usize, b: &[f64], cols: usize, out: &mut [f64]) {
-    matmul_kernel(a, rows, inner, b, cols, out);
-}
-
-#[inline(always)]
-fn matmul_kernel(a: &[f64], rows: usize, inner: usize, b: &[f64], cols: usize, out: &mut [f64]) {
-    const BLOCK: usize = 8;
-    assert!(a.len() >= rows * inner && b.len() >= inner * cols && out.len() >= rows * cols);
-    let full = rows - rows % BLOCK;
-    let zero = [0.0f64; BLOCK];
-    let mut j = 0;
-    // two output columns at a time: each block of `a` loaded once serves both
-    while j + 1 < cols {
-        let (b0, b1) = (
-            &b[j * inner..(j + 1) * inner],
-            &b[(j + 1) * inner..(j + 2) * inner],
-        );
-        let (head, tail) = out[j * rows..(j + 2) * rows].split_at_mut(rows);
-        let mut r = 0;
-        while r < full {
-            let mut acc0 = [0.0f64; BLOCK];
-            let mut acc1 = [0.0f64; BLOCK];
-            for k in 0..inner {
-                let ak: &[f64; BLOCK] = a[k * rows + r..k * rows + r + BLOCK]
-                    .try_into()
-                    .unwrap_or(&zero);
-                let (x0, x1) = (b0[k], b1[k]);
-                for l in 0..BLOCK {
-                    acc0[l] += ak[l] * x0;
-                    acc1[l] += ak[l] * x1;
-                }
-            }
-            head[r..r + BLOCK].copy_from_slice(&acc0);
-            tail[r..r + BLOCK].copy_from_slice(&acc1);
-            r += BLOCK;
-        }
-        for rr in full..rows {
-            let (mut s0, mut s1) = (0.0, 0.0);
-            for k in 0..inner {
-                s0 += a[k * rows + rr] * b0[k];
-                s1 += a[k * rows + rr] * b1[k];
-            }
-            head[rr] = s0;
-            tail[rr] = s1;
-        }
-        j += 2;
-    }
-    if j < cols {
-        let bj = &b[j * inner..(j + 1) * inner];
-        let oc = &mut out[j * rows..(j + 1) * rows];
-        for (rr, o) in oc.iter_mut().enumerate() {
-            let mut acc = 0.0;
-            for (k, &bkj) in bj.iter().enumerate() {
-                acc += a[k * rows + rr] * bkj;
-            }
-            *o = acc;
-        }
-    }
-}
-
-/// `a · b` as a new matrix (see [`matmul_into`]).
-pub fn matmul(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
-    let mut out = DMatrix::zeros(a.nrows(), b.ncols());
-    matmul_into(a, b, &mut out);
     out
 }
 
-/// `a · x` in the fixed summation order of [`matmul_into`].
-pub fn matvec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
-    let rows = a.nrows();
-    let mut out = DVector::zeros(rows);
-    for (k, &xk) in x.iter().enumerate() {
-        let col = a.column(k);
-        for (o, &v) in out.iter_mut().zip(col.iter()) {
-            *o += v * xk;
-        }
-    }
-    out
-}
-
-/// `a · x` with the bits of nalgebra's product of a matrix and a vector (its `gemv`): the first
-/// column times x₀, then each next column times x_j added, element by element — in plain loops
-/// over the columns' slices, which the compiler turns into vector instructions (nalgebra's
-/// strided loop it does not: leave-one-out's ten of these per fold were a fifth of its time).
-pub fn gemv(a: &DMatrix<f64>, x: &[f64]) -> DVector<f64> {
-    let rows = a.nrows();
+/// `a · x` in the kernels' fixed order (`primos_kernels::gemv`).
+pub fn matvec(a: &DMatrix<f64>, x: &[f64]) -> DVector<f64> {
     assert_eq!(
         a.ncols(),
         x.len(),
-        "gemv: {} columns, {} values",
+        "matvec: {} columns, {} values",
         a.ncols(),
         x.len()
     );
-    let mut out = vec![0.0; rows];
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU supports AVX, checked just above.
-        unsafe { gemv_avx(a.as_slice(), x, &mut out) };
-        return DVector::from_vec(out);
-    }
-    gemv_columns(a.as_slice(), x, &mut out);
-    DVector::from_vec(out)
+    let mut out = DVector::zeros(a.nrows());
+    primos_kernels::gemv(a.as_slice(), x, out.as_mut_slice());
+    out
 }
 
-/// [`gemv`]'s loops over `a`'s columns (column-major, `out.len()` rows each).
-#[inline(always)]
-fn gemv_columns(a: &[f64], x: &[f64], out: &mut [f64]) {
-    let mut columns = a.chunks_exact(out.len().max(1)).zip(x);
-    if let Some((column, &x0)) = columns.next() {
-        for (o, &v) in out.iter_mut().zip(column) {
-            *o = v * x0;
-        }
-    }
-    for (column, &xj) in columns {
-        for (o, &v) in out.iter_mut().zip(column) {
-            *o += v * xj;
-        }
-    }
+/// `aᵀ · b`, every entry a dot product of columns in the kernels' order
+/// (`primos_kernels::tr_mul`).
+pub fn tr_mul(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    assert_eq!(
+        a.nrows(),
+        b.nrows(),
+        "tr_mul: {:?} against {:?}",
+        a.shape(),
+        b.shape()
+    );
+    let mut out = DMatrix::zeros(a.ncols(), b.ncols());
+    primos_kernels::tr_mul(a.as_slice(), b.as_slice(), a.nrows(), out.as_mut_slice());
+    out
 }
 
-/// [`gemv_columns`] compiled for AVX: four products and sums at a time instead of two (each
-/// still a product then a sum, as without it).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn gemv_avx(a: &[f64], x: &[f64], out: &mut [f64]) {
-    gemv_columns(a, x, out);
+/// Solves L·Lᵀ·X = B in place for the lower factor `l` (only its lower triangle and diagonal
+/// are read, as nalgebra's `l_dirty` leaves them) and B's columns, column-major in `b`
+/// (`primos_kernels::cholesky_solve`).
+pub fn cholesky_solve(l: &DMatrix<f64>, b: &mut [f64]) {
+    primos_kernels::cholesky_solve(l.as_slice(), l.nrows(), b);
 }
 
 /// X·Xᵀ, summed over blocks of X's columns in parallel where threads exist (a wide X: the
@@ -316,23 +202,60 @@ pub fn symmetrize(m: &mut DMatrix<f64>) {
 #[cfg(test)]
 mod tests {
     #[test]
-    fn gemv_has_the_bits_of_nalgebras_product() {
+    fn the_kernels_wrappers_agree_with_nalgebra() {
         let mut rng = crate::numeric::rng::Rng::new(23);
-        for (rows, cols) in [(1, 1), (3, 1), (1, 5), (7, 9), (160, 10), (33, 160)] {
-            let a = DMatrix::from_fn(rows, cols, |i, j| match (i + 2 * j) % 13 {
-                0 => -0.0,
-                1 => 0.0,
-                _ => rng.normal() * 10f64.powi(((i * j) % 9) as i32 - 4),
-            });
-            let x = DVector::from_fn(cols, |j, _| if j % 5 == 3 { -0.0 } else { rng.normal() });
-            let ours = gemv(&a, x.as_slice());
-            let theirs = &a * &x;
-            let bits = |v: &DVector<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&ours), bits(&theirs), "{rows} × {cols}");
+        for (rows, inner, cols) in [
+            (1, 1, 1),
+            (3, 1, 2),
+            (1, 5, 1),
+            (7, 9, 4),
+            (160, 10, 7),
+            (33, 160, 5),
+        ] {
+            let a = DMatrix::from_fn(rows, inner, |_, _| rng.normal());
+            let b = DMatrix::from_fn(inner, cols, |_, _| rng.normal());
+            let x = DVector::from_fn(inner, |_, _| rng.normal());
+            let close = |ours: &DMatrix<f64>, theirs: &DMatrix<f64>| {
+                assert_eq!(ours.shape(), theirs.shape());
+                let scale = 1.0 + theirs.abs().max();
+                assert!(
+                    (ours - theirs).abs().max() < 1e-13 * scale * inner as f64,
+                    "{rows} × {inner} × {cols}"
+                );
+            };
+            close(&matmul(&a, &b), &(&a * &b));
+            let v = matvec(&a, x.as_slice());
+            close(
+                &DMatrix::from_column_slice(rows, 1, v.as_slice()),
+                &DMatrix::from_column_slice(rows, 1, (&a * &x).as_slice()),
+            );
+            let c = DMatrix::from_fn(rows, cols, |_, _| rng.normal());
+            close(&tr_mul(&a, &c), &a.tr_mul(&c));
         }
         // by hand: [[1, 2], [3, 4]]·(1, −1) = (−1, −1)
         let a = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 3.0, 4.0]);
-        assert_eq!(gemv(&a, &[1.0, -1.0]).as_slice(), &[-1.0, -1.0]);
+        assert_eq!(matvec(&a, &[1.0, -1.0]).as_slice(), &[-1.0, -1.0]);
+    }
+
+    #[test]
+    fn cholesky_solve_agrees_with_nalgebras() {
+        let mut rng = crate::numeric::rng::Rng::new(11);
+        for n in [1, 4, 20] {
+            let a = DMatrix::from_fn(n + 3, n, |_, _| rng.normal());
+            let mut spd = a.tr_mul(&a);
+            for i in 0..n {
+                spd[(i, i)] += 1e-3;
+            }
+            let b = DMatrix::from_fn(n, 3, |_, _| rng.normal());
+            let chol = spd.clone().cholesky().expect("positive definite");
+            let mut ours = b.clone();
+            cholesky_solve(chol.l_dirty(), ours.as_mut_slice());
+            let theirs = chol.solve(&b);
+            assert!(
+                (&ours - &theirs).abs().max() < 1e-9 * (1.0 + theirs.abs().max()),
+                "{n}"
+            );
+        }
     }
 
     use super::*;
@@ -411,6 +334,6 @@ mod tests {
         }
         let a = DMatrix::from_fn(7, 5, |i, j| (i as f64 + 1.0) * 0.3 - j as f64 * 0.7);
         let x = DVector::from_fn(5, |i, _| i as f64 - 2.0);
-        assert!((matvec(&a, &x) - &a * &x).abs().max() < 1e-12);
+        assert!((matvec(&a, x.as_slice()) - &a * &x).abs().max() < 1e-12);
     }
 }
