@@ -39,6 +39,10 @@ pub fn gemv(a: &[f64], x: &[f64], out: &mut [f64]) {
 
 /// `out = Aᵀ·B` for column-major `a` (rows × m) and `b` (rows × p) into `out` (m × p): entry
 /// (i, j) is the dot product of column i of `a` with column j of `b` ([`crate::dot`]'s bits).
+///
+/// Four columns of `a` are taken at a time, interleaved row by row into a scratch copy, so that
+/// one value of a column of `b` meets the four in one register (the compiler vectorises across
+/// the four entries, each keeping its own eight partial sums: the bits of one dot product).
 #[multiversion(targets("x86_64+avx"))]
 pub fn tr_mul(a: &[f64], b: &[f64], rows: usize, out: &mut [f64]) {
     if rows == 0 {
@@ -55,52 +59,44 @@ pub fn tr_mul(a: &[f64], b: &[f64], rows: usize, out: &mut [f64]) {
         out.len()
     );
     let m = a.len() / rows;
-    let columns: Vec<&[f64]> = b.chunks_exact(rows).collect();
-    // four columns of `b` against each column of `a` at once: each block of `a` is loaded once
-    // for all four, and every entry keeps its own partial sums (the bits of one dot product)
-    let mut blocks = columns.chunks_exact(4);
-    let mut j = 0;
-    for block in blocks.by_ref() {
-        let block = [block[0], block[1], block[2], block[3]];
-        for (i, ai) in a.chunks_exact(rows).enumerate() {
-            for (c, d) in dots4(ai, block).into_iter().enumerate() {
-                out[(j + c) * m + i] = d;
+    let mut four: Vec<[f64; 4]> = vec![[0.0; 4]; rows];
+    let mut i = 0;
+    while i + 4 <= m {
+        for (k, row) in four.iter_mut().enumerate() {
+            for c in 0..4 {
+                row[c] = a[(i + c) * rows + k];
             }
         }
-        j += 4;
-    }
-    for (c, bj) in blocks.remainder().iter().enumerate() {
-        for (i, ai) in a.chunks_exact(rows).enumerate() {
-            out[(j + c) * m + i] = crate::dot(ai, bj);
-        }
-    }
-}
-
-/// The dot products of `a` with four columns of its length, each in the crate's order.
-#[inline(always)]
-fn dots4(a: &[f64], b: [&[f64]; 4]) -> [f64; 4] {
-    let n = a.len();
-    let full = n - n % LANES;
-    let mut s = [[0.0f64; LANES]; 4];
-    for (k, x) in a[..full].chunks_exact(LANES).enumerate() {
-        let at = k * LANES;
-        for c in 0..4 {
-            let y = &b[c][at..at + LANES];
-            for l in 0..LANES {
-                s[c][l] += x[l] * y[l];
+        let (blocks, tail) = four.as_chunks::<LANES>();
+        for (j, bj) in b.chunks_exact(rows).enumerate() {
+            let (ys, y_tail) = bj.as_chunks::<LANES>();
+            let mut s = [[0.0f64; 4]; LANES];
+            for (x, y) in blocks.iter().zip(ys) {
+                for l in 0..LANES {
+                    for c in 0..4 {
+                        s[l][c] += x[l][c] * y[l];
+                    }
+                }
+            }
+            for c in 0..4 {
+                let lanes = [
+                    s[0][c], s[1][c], s[2][c], s[3][c], s[4][c], s[5][c], s[6][c], s[7][c],
+                ];
+                let mut total = crate::reduce::combine(&lanes);
+                for (x, y) in tail.iter().zip(y_tail) {
+                    total += x[c] * y;
+                }
+                out[j * m + i + c] = total;
             }
         }
+        i += 4;
     }
-    let mut out = [0.0f64; 4];
-    for c in 0..4 {
-        let p = &s[c];
-        let mut total = ((p[0] + p[4]) + (p[2] + p[6])) + ((p[1] + p[5]) + (p[3] + p[7]));
-        for (x, y) in a[full..].iter().zip(&b[c][full..n]) {
-            total += x * y;
+    for i in i..m {
+        let ai = &a[i * rows..(i + 1) * rows];
+        for (j, bj) in b.chunks_exact(rows).enumerate() {
+            out[j * m + i] = crate::dot(ai, bj);
         }
-        out[c] = total;
     }
-    out
 }
 
 #[cfg(test)]

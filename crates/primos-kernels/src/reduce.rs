@@ -5,22 +5,22 @@ use crate::LANES;
 
 /// The crate's combination of the partial sums: `((s₀ + s₄) + (s₂ + s₆)) + ((s₁ + s₅) + (s₃ + s₇))`.
 #[inline(always)]
-fn combine(s: &[f64; LANES]) -> f64 {
+pub(crate) fn combine(s: &[f64; LANES]) -> f64 {
     ((s[0] + s[4]) + (s[2] + s[6])) + ((s[1] + s[5]) + (s[3] + s[7]))
 }
 
 /// Σᵢ f(xᵢ) in the crate's order.
 #[inline(always)]
 pub fn sum_of(x: &[f64], f: impl Fn(f64) -> f64) -> f64 {
-    let full = x.len() - x.len() % LANES;
+    let (blocks, tail) = x.as_chunks::<LANES>();
     let mut s = [0.0f64; LANES];
-    for block in x[..full].chunks_exact(LANES) {
+    for block in blocks {
         for l in 0..LANES {
             s[l] += f(block[l]);
         }
     }
     let mut total = combine(&s);
-    for &v in &x[full..] {
+    for &v in tail {
         total += f(v);
     }
     total
@@ -30,19 +30,16 @@ pub fn sum_of(x: &[f64], f: impl Fn(f64) -> f64) -> f64 {
 #[inline(always)]
 pub fn sum_of_pairs(x: &[f64], y: &[f64], f: impl Fn(f64, f64) -> f64) -> f64 {
     let n = x.len().min(y.len());
-    let (x, y) = (&x[..n], &y[..n]);
-    let full = n - n % LANES;
+    let (xs, x_tail) = x[..n].as_chunks::<LANES>();
+    let (ys, y_tail) = y[..n].as_chunks::<LANES>();
     let mut s = [0.0f64; LANES];
-    for (a, b) in x[..full]
-        .chunks_exact(LANES)
-        .zip(y[..full].chunks_exact(LANES))
-    {
+    for (a, b) in xs.iter().zip(ys) {
         for l in 0..LANES {
             s[l] += f(a[l], b[l]);
         }
     }
     let mut total = combine(&s);
-    for (&a, &b) in x[full..].iter().zip(&y[full..]) {
+    for (&a, &b) in x_tail.iter().zip(y_tail) {
         total += f(a, b);
     }
     total

@@ -344,16 +344,13 @@ fn spreads(demos: &[Demonstration], d: usize) -> Spreads {
     };
     let count: usize = demos.iter().map(|d| d.q.len()).sum();
     let frames = demos.iter().map(|demo| demo.frames()).sum::<usize>() as f64;
-    let column_sums = |demo: &Demonstration, f: &(dyn Fn(usize, f64) -> f64 + Sync)| -> Vec<f64> {
-        demo.q
-            .column_iter()
-            .enumerate()
-            .map(|(j, c)| primos_kernels::sum_of(c.as_slice(), |x| f(j, x)))
-            .collect()
-    };
     let firsts = parallel::map(demos, |demo| {
         let values = demo.q.as_slice();
-        let columns = column_sums(demo, &|_, x| x);
+        let columns: Vec<f64> = demo
+            .q
+            .column_iter()
+            .map(|c| primos_kernels::sum(c.as_slice()))
+            .collect();
         (
             primos_kernels::sum(values),
             primos_kernels::max_abs(values),
@@ -369,7 +366,12 @@ fn spreads(demos: &[Demonstration], d: usize) -> Spreads {
         .collect();
     let seconds = parallel::map(demos, |demo| {
         let squares = primos_kernels::sum_of(demo.q.as_slice(), |v| (v - mean) * (v - mean));
-        let columns = column_sums(demo, &|j, x| (x - dof_mean[j]) * (x - dof_mean[j]));
+        let columns: Vec<f64> = demo
+            .q
+            .column_iter()
+            .zip(&dof_mean)
+            .map(|(c, &m)| primos_kernels::sum_of(c.as_slice(), |x| (x - m) * (x - m)))
+            .collect();
         (squares, columns)
     });
     let total = seconds.iter().map(|s| s.0).sum::<f64>();
