@@ -24,6 +24,11 @@ use primos::app::launch::native::Launch;
 use primos::app::timed_frame::{PAGE, timed_frame};
 use primos::app::{Action, PrimosApp, State};
 
+/// The native editor's allocator (the binary's, src/main.rs): frames free and reuse megabytes of
+/// vertices, which is the allocator's work as much as the editor's.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const SIZE: egui::Vec2 = egui::vec2(1400.0, 860.0);
 
 fn shared() -> PathBuf {

@@ -2,6 +2,13 @@
 
 #![forbid(unsafe_code)]
 
+/// The allocator of the binary only (library users keep their own): mimalloc reuses the memory
+/// an editor frame or a fit frees, where glibc's malloc maps a block above 128 KB afresh and
+/// clears it again at the next (docs/PERFORMANCE.md has the measurements).
+#[cfg(not(target_arch = "wasm32"))]
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> std::process::ExitCode {
     primos::cli::main()

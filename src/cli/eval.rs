@@ -109,9 +109,7 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
     let mut job = comparison(&dataset, &params, &request)?;
     job.run_to_end()?;
     let report = report(&job, request.cpca_width);
-    // the process ends after the output: the fits go back to the system with it, at once, not
-    // freed block by block on one thread meanwhile (16 ms of 10 000 files' 0.36 s)
-    std::mem::forget(job);
+    drop(job);
     let per_demo = match a.per_demo {
         true => Some(per_demo_report(&dataset, &params, a.per_demo_components)?),
         false => None,
@@ -149,9 +147,7 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         context_loo,
         predict_loo,
     };
-    let printed = super::print_stdout(&crate::io::to_json("evaluation", &doc, true)?);
-    std::mem::forget(dataset); // as the fits above
-    printed
+    super::print_stdout(&crate::io::to_json("evaluation", &doc, true)?)
 }
 
 /// `--context-loo` over the n_c's of the evaluation.

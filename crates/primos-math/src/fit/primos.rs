@@ -430,7 +430,10 @@ mod tests {
         let close = |ours: &[f64], theirs: &[f64]| {
             let scale = theirs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             ours.len() == theirs.len()
-                && ours.iter().zip(theirs).all(|(a, b)| (a - b).abs() <= 1e-12 * scale)
+                && ours
+                    .iter()
+                    .zip(theirs)
+                    .all(|(a, b)| (a - b).abs() <= 1e-12 * scale)
         };
         for (n, k, dofs) in [(6, 6, 1), (20, 10, 62), (7, 9, 3), (15, 6, 8), (33, 12, 2)] {
             let a = DMatrix::from_fn(n, n, |_, _| rng.normal());
