@@ -144,7 +144,12 @@ fn stages(c: &mut Criterion) {
                 .collect::<Vec<_>>()
         })
     });
-    let dataset = primos::io::files::load_dataset(std::slice::from_ref(&walk), None).unwrap();
+    let dataset = primos::io::files::load_dataset(
+        std::slice::from_ref(&walk),
+        None,
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap();
     group.bench_function("Dataset::new (the checks and spreads)", |b| {
         b.iter_batched(
             || dataset.demos().to_vec(),
@@ -153,7 +158,14 @@ fn stages(c: &mut Criterion) {
         )
     });
     group.bench_function("load_dataset (read, parse, check)", |b| {
-        b.iter(|| primos::io::files::load_dataset(std::slice::from_ref(&walk), None).unwrap())
+        b.iter(|| {
+            primos::io::files::load_dataset(
+                std::slice::from_ref(&walk),
+                None,
+                &primos::io::files::Inputs::new(),
+            )
+            .unwrap()
+        })
     });
     let params = FitParams::default();
     group.bench_function("fit the ProMP (basis, ridge per take)", |b| {

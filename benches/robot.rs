@@ -135,10 +135,22 @@ fn load_and_render(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("load URDF + DAE meshes", |b| {
         b.iter(|| {
-            black_box(primos::robot::load_urdf_file(&urdf, std::slice::from_ref(&robots)).unwrap())
+            black_box(
+                primos::robot::load_urdf_file(
+                    &urdf,
+                    std::slice::from_ref(&robots),
+                    &primos::io::files::Inputs::new(),
+                )
+                .unwrap(),
+            )
         })
     });
-    let (robot, _) = primos::robot::load_urdf_file(&urdf, std::slice::from_ref(&robots)).unwrap();
+    let (robot, _) = primos::robot::load_urdf_file(
+        &urdf,
+        std::slice::from_ref(&robots),
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap();
     if let Ok(mut off) = Offscreen::new() {
         eprintln!(
             "adapter: {} (MSAA ×{})",

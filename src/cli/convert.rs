@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use super::{CliError, DataArgs};
-use crate::io::files::{create_output_dir, write_text};
+use super::CliError;
+use super::options::data::DataArgs;
+use crate::io::files::{Inputs, create_output_dir, write_text};
 
 #[derive(Args, Debug)]
 pub struct ConvertArgs {
@@ -51,22 +52,28 @@ fn is_json(path: &Path) -> bool {
 }
 
 pub fn run(a: &ConvertArgs) -> Result<(), CliError> {
+    let data = a.data.resolve()?;
     let json = is_json(&a.output);
     if json {
-        a.data.refuse_overwriting(&a.output)?;
+        data.refuse_overwriting(&a.output)?;
     } else {
-        a.data.refuse_output_folder(&a.output)?;
+        data.refuse_output_folder(&a.output)?;
     }
-    let dataset = a.data.load()?;
+    let inputs = Inputs::new();
+    let dataset = data.load(&inputs)?;
     if json {
-        write_text(&a.output, &crate::io::demos_to_json(&dataset)?)?;
+        write_text(&a.output, &crate::io::demos_to_json(&dataset)?, &inputs)?;
     } else {
         create_output_dir(&a.output)?;
         let mut taken = HashSet::new();
         for demo in dataset.demos() {
             let name = file_name(demo.name(), &mut taken);
             let path = a.output.join(format!("{name}.csv"));
-            write_text(&path, &crate::io::csv::demo_to_csv(dataset.dofs(), demo))?;
+            write_text(
+                &path,
+                &crate::io::csv::demo_to_csv(dataset.dofs(), demo),
+                &inputs,
+            )?;
         }
     }
     eprintln!(

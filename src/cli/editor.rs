@@ -7,7 +7,9 @@ use clap::Args;
 
 use super::CliError;
 use super::args::parse_size;
+use super::options::data::FormatArgs;
 use crate::app::launch::native::Launch;
+use crate::io::files::Inputs;
 
 #[derive(Args, Debug)]
 pub struct EditorArgs {
@@ -16,7 +18,7 @@ pub struct EditorArgs {
     #[arg(value_name = "FILES")]
     files: Vec<PathBuf>,
     #[command(flatten)]
-    formats: super::FormatArgs,
+    formats: FormatArgs,
     /// A robot to show instead of the built-in Panda.
     #[arg(long, value_name = "URDF")]
     urdf: Option<PathBuf>,
@@ -46,7 +48,8 @@ pub fn run(a: &EditorArgs) -> Result<(), CliError> {
         samples: a.samples,
         screenshot: a.screenshot.clone(),
         size: [a.size.0 as f32, a.size.1 as f32],
-        read_options: a.formats.options()?,
+        // the skeleton's file: the editor keeps its own files in use, from what it opens
+        read_options: a.formats.options(&Inputs::new())?,
         context_position: a.context_position.clone(),
     };
     launch(options)

@@ -2,9 +2,12 @@
 
 use clap::Args;
 
-use super::{CliError, DataArgs};
 use serde::Serialize;
 
+use super::CliError;
+use super::options::contexts::{ContextArgs, parse_ridge};
+use super::options::data::{Data, DataArgs, NrmseArg, PrepArgs};
+use crate::io::files::Inputs;
 use crate::math::evaluation::{
     EvalRequest, Evaluation, PerDemoReport, comparison, per_demo_report, report,
 };
@@ -19,14 +22,14 @@ pub struct EvalArgs {
     #[arg(long)]
     context_loo: bool,
     #[command(flatten)]
-    contexts: super::context::ContextArgs,
+    contexts: ContextArgs,
     /// Also how well a new demonstration's beginning predicts the rest (SPEC §13): per n_c and
     /// fraction F, fold i refits on the others, observes the first ⌈F·T_i⌉ frames of i,
     /// estimates the duration and predicts the rest ("predict_loo").
     #[arg(long, value_name = "F[,F…]", value_delimiter = ',', value_parser = super::args::parse_finite)]
     predict_loo: Option<Vec<f64>>,
     /// σ² of the observed frames in --predict-loo (default 1e-4).
-    #[arg(long, value_name = "V", requires = "predict_loo", value_parser = super::context::parse_ridge)]
+    #[arg(long, value_name = "V", requires = "predict_loo", value_parser = parse_ridge)]
     noise: Option<f64>,
     /// Numbers of principal movements n_c to evaluate (comma-separated).
     /// Default: 1,2,3,5,8,10, without those above n·d.
@@ -58,7 +61,7 @@ pub struct EvalArgs {
     /// How errors become an NRMSE: pooled (SPEC §7: RMSE over every entry / std of every entry)
     /// or per-dof (the mean over the DoFs that vary of RMSE_j / std_j).
     #[arg(long, value_name = "HOW", default_value = "pooled")]
-    nrmse: super::NrmseArg,
+    nrmse: NrmseArg,
     /// Also the least pooled NRMSE any model of n_c shared principal movements can reach in
     /// reconstructing these data (training, not leave-one-out), whatever its basis: the
     /// truncated SVD of the takes on one phase grid (Eckart–Young), as "bound" in every PriMos row.
@@ -71,7 +74,7 @@ pub struct EvalArgs {
     #[arg(long, value_name = "N", requires = "bound", value_parser = clap::value_parser!(u32).range(2..=100_000))]
     bound_grid: Option<u32>,
     #[command(flatten)]
-    prep: super::PrepArgs,
+    prep: PrepArgs,
     /// Add the demonstration inspector's table: per demonstration its training and held-out
     /// error, outlier score and flag, Mahalanobis distance and α (see the README).
     #[arg(long)]
@@ -94,9 +97,9 @@ struct EvalDoc<'a> {
 }
 
 pub fn run(a: &EvalArgs) -> Result<(), CliError> {
-    let params = a.data.params()?;
-    let dataset = a.data.load()?;
-    let dataset = a.prep.apply(dataset)?;
+    let data = a.data.resolve()?;
+    let prep = a.prep.resolve()?;
+    let params = &data.params;
     let request = EvalRequest {
         components: a.components.clone(),
         loo: a.loo,
@@ -106,19 +109,22 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
         bound: a.bound,
         bound_grid: a.bound_grid.map(|g| g as usize),
     };
-    let mut job = comparison(&dataset, &params, &request)?;
+    let inputs = Inputs::new();
+    let dataset = prep.apply(data.load(&inputs)?)?;
+    let mut job = comparison(&dataset, params, &request)?;
     job.run_to_end()?;
     let report = report(&job, request.cpca_width);
     drop(job);
     let per_demo = match a.per_demo {
-        true => Some(per_demo_report(&dataset, &params, a.per_demo_components)?),
+        true => Some(per_demo_report(&dataset, params, a.per_demo_components)?),
         false => None,
     };
     let context_loo = match a.context_loo {
         true => Some(context_loo(
             a,
+            &data,
             &dataset,
-            &params,
+            &inputs,
             &report
                 .primos
                 .iter()
@@ -130,7 +136,7 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
     let predict_loo = match &a.predict_loo {
         Some(fractions) => {
             let components: Vec<usize> = report.primos.iter().map(|r| r.components).collect();
-            let promp = crate::math::ProMp::fit(&dataset, &params)?;
+            let promp = crate::math::ProMp::fit(&dataset, params)?;
             Some(crate::math::predict_loo::predict_loo(
                 &dataset,
                 &promp,
@@ -153,20 +159,21 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
 /// `--context-loo` over the n_c's of the evaluation.
 fn context_loo(
     a: &EvalArgs,
+    data: &Data,
     dataset: &crate::math::Dataset,
-    params: &crate::math::FitParams,
+    inputs: &Inputs,
     components: &[usize],
 ) -> Result<Vec<crate::math::evaluate::context_loo::ContextLooRow>, CliError> {
     use crate::math::evaluate::context_loo::{ContextTable, context_loo};
     let Some(c) = a
         .contexts
-        .for_dataset(&a.data.data, dataset, Some("--context-loo"))?
+        .for_dataset(&data.paths, dataset, Some("--context-loo"), inputs)?
     else {
         return Err(CliError::Usage(
             "--context-loo needs the demonstrations' contexts".into(),
         ));
     };
-    let promp = crate::math::ProMp::fit(dataset, params)?;
+    let promp = crate::math::ProMp::fit(dataset, &data.params)?;
     let table = ContextTable {
         names: &c.names,
         values: &c.values,

@@ -9,10 +9,12 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
+use super::CliError;
+use super::options::contexts::ContextArgs;
+use super::options::data::{DataArgs, NrmseArg, PrepArgs};
 use super::plot::{self, Curve};
 use super::reference::{Comparison, Reference};
-use super::{CliError, DataArgs};
-use crate::io::files::write_text;
+use crate::io::files::{Inputs, write_bytes, write_text};
 use crate::math::context_loo::ContextLooRow;
 use crate::math::evaluation::{
     EvalRequest, Evaluation, PerDemoReport, comparison, per_demo_report, report,
@@ -44,9 +46,9 @@ pub struct ExperimentArgs {
     /// How errors become an NRMSE: pooled (SPEC §7: RMSE over every entry / std of every entry)
     /// or per-dof (the mean over the DoFs that vary of RMSE_j / std_j).
     #[arg(long, value_name = "HOW", default_value = "pooled")]
-    nrmse: super::NrmseArg,
+    nrmse: NrmseArg,
     #[command(flatten)]
-    prep: super::PrepArgs,
+    prep: PrepArgs,
     /// Also the least pooled NRMSE any model of n_c shared principal movements can reach on
     /// these data (see eval --bound): "bound" in every PriMos row, a purple curve in both plots.
     #[arg(long)]
@@ -76,7 +78,7 @@ pub struct ExperimentArgs {
     /// With contexts (a contexts.csv beside the data, or --contexts): the context leave-one-out
     /// curve too (eval --context-loo), unless --no-loo.
     #[command(flatten)]
-    contexts: super::context::ContextArgs,
+    contexts: ContextArgs,
     /// Fractions F of the prediction curve (eval --predict-loo): a new demonstration completed
     /// from its first F (prediction.svg/png, "predict_loo"), unless --no-loo.
     #[arg(long, value_name = "F[,F…]", value_delimiter = ',', default_value = "0.2,0.4,0.6,0.8", value_parser = super::args::parse_finite)]
@@ -134,16 +136,19 @@ const EXPERIMENT_FILES: [&str; 7] = [
 ];
 
 pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
-    let params = a.data.params()?;
-    a.data.refuse_output_folder(&a.out)?;
-    let dataset = a.data.load()?;
+    let data = a.data.resolve()?;
+    let prep = a.prep.resolve()?;
+    data.refuse_output_folder(&a.out)?;
+    let inputs = Inputs::new();
+    let dataset = data.load(&inputs)?;
     // none of the files it will write may be one it read
     let outputs: Vec<PathBuf> = EXPERIMENT_FILES.iter().map(|f| a.out.join(f)).collect();
-    crate::io::files::refuse_inputs_as_outputs(outputs.iter().map(PathBuf::as_path))?;
-    let dataset = a.prep.apply(dataset)?;
-    let (report, per_demo) = compare(a, &dataset, &params)?;
-    let context_loo = curves::context_curve(a, &dataset, &params, &report)?;
-    let predict_loo = curves::prediction_curve(a, &dataset, &params, &report)?;
+    inputs.refuse_as_outputs(outputs.iter().map(PathBuf::as_path))?;
+    let dataset = prep.apply(dataset)?;
+    let params = &data.params;
+    let (report, per_demo) = compare(a, &dataset, params)?;
+    let context_loo = curves::context_curve(a, &data, &dataset, &report, &inputs)?;
+    let predict_loo = curves::prediction_curve(a, &dataset, params, &report)?;
 
     crate::io::files::create_output_dir(&a.out)?;
     let cpca_front = front(report.cpca.iter().map(|r| (r.params, r.nrmse)));
@@ -164,13 +169,21 @@ pub fn run(a: &ExperimentArgs) -> Result<(), CliError> {
     write_text(
         &a.out.join("experiment.json"),
         &crate::io::to_json("experiment report", &doc, true)?,
+        &inputs,
     )?;
-    write_figures(a, &report, cpca_front, &primos, doc.context_loo.as_deref())?;
+    let figures = Figures {
+        report: &report,
+        cpca_front,
+        primos: &primos,
+        context_loo: doc.context_loo.as_deref(),
+    };
+    write_figures(a, &figures, &inputs)?;
     if let Some(rows) = &doc.predict_loo {
         let title = format!("{} demonstrations, {} DoFs", report.demos, report.dofs);
         for ext in ["svg", "png"] {
             let file = a.out.join(format!("prediction.{ext}"));
-            super::plot_prediction::prediction_vs_fraction(&file, &title, rows)?;
+            let bytes = super::plot_prediction::prediction_vs_fraction(&file, &title, rows)?;
+            write_bytes(&file, &bytes, &inputs)?;
         }
     }
     eprintln!(
@@ -232,15 +245,19 @@ fn compare(
     Ok((evaluation, per_demo))
 }
 
+/// What the experiment's figures draw.
+struct Figures<'a> {
+    report: &'a Evaluation,
+    cpca_front: Vec<FrontPoint>,
+    primos: &'a [(usize, f64)],
+    context_loo: Option<&'a [ContextLooRow]>,
+}
+
 /// fig3 (NRMSE against parameters: PriMos, CPCA's front, leave-one-out, the bound, the
 /// published points) and the components figure, as SVG and PNG.
-fn write_figures(
-    a: &ExperimentArgs,
-    report: &Evaluation,
-    cpca_front: Vec<FrontPoint>,
-    primos: &[(usize, f64)],
-    context_loo: Option<&[ContextLooRow]>,
-) -> Result<(), CliError> {
+fn write_figures(a: &ExperimentArgs, f: &Figures, inputs: &Inputs) -> Result<(), CliError> {
+    let (report, primos, context_loo) = (f.report, f.primos, f.context_loo);
+    let cpca_front = f.cpca_front.clone();
     let loo: Vec<(usize, f64)> = report
         .primos
         .iter()
@@ -324,7 +341,9 @@ fn write_figures(
     };
     for ext in ["svg", "png"] {
         let file = a.out.join(format!("fig3.{ext}"));
-        super::plot_fig3::params_vs_nrmse(&file, &title, &fig3, &references, promp, axes)?;
+        let bytes =
+            super::plot_fig3::params_vs_nrmse(&file, &title, &fig3, &references, promp, axes)?;
+        write_bytes(&file, &bytes, inputs)?;
         let file = a.out.join(format!("components.{ext}"));
         let mut curves = vec![Curve::new(
             "PriMos",
@@ -340,7 +359,8 @@ fn write_figures(
         }
         curves.extend(bound_curve.clone());
         curves.extend(context_curves.iter().cloned());
-        plot::nrmse_vs_components(&file, &title, &curves, promp.1)?;
+        let bytes = plot::nrmse_vs_components(&file, &title, &curves, promp.1)?;
+        write_bytes(&file, &bytes, inputs)?;
     }
     Ok(())
 }

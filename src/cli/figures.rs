@@ -9,8 +9,9 @@ use clap::Args;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use super::{CliError, DataArgs};
-use crate::io::files::write_text;
+use super::CliError;
+use super::options::data::DataArgs;
+use crate::io::files::{Inputs, write_bytes, write_text};
 use crate::math::bands::{Band, Method, Models, Sampled, sample_methods, variance_bands};
 
 #[derive(Args, Debug)]
@@ -139,12 +140,8 @@ const FIGURES_FILES: [&str; 6] = [
 ];
 
 pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
-    let params = a.data.params()?;
-    a.data.refuse_output_folder(&a.out)?;
-    let dataset = a.data.load()?;
-    // none of the files it will write may be one it read
-    let outputs: Vec<std::path::PathBuf> = FIGURES_FILES.iter().map(|f| a.out.join(f)).collect();
-    crate::io::files::refuse_inputs_as_outputs(outputs.iter().map(|p| p.as_path()))?;
+    let data = a.data.resolve()?;
+    let params = &data.params;
     if a.steps < 2 {
         return Err(CliError::Usage("--steps must be at least 2".into()));
     }
@@ -154,10 +151,16 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
         ));
     }
     crate::math::trajectory::check_size(&[(a.steps, "step", "steps")])?;
+    data.refuse_output_folder(&a.out)?;
+    let inputs = Inputs::new();
+    let dataset = data.load(&inputs)?;
+    // none of the files it will write may be one it read
+    let outputs: Vec<std::path::PathBuf> = FIGURES_FILES.iter().map(|f| a.out.join(f)).collect();
+    inputs.refuse_as_outputs(outputs.iter().map(|p| p.as_path()))?;
     let grid = crate::math::basis::uniform_phases(a.steps);
     let names = dataset.dofs().to_vec();
     let weight_dim = params.basis() * names.len();
-    let models = Models::fit(&dataset, &params, &a.components)?;
+    let models = Models::fit(&dataset, params, &a.components)?;
     let bands = variance_bands(&models, &grid)?;
     let dofs = chosen(&names, a.dofs.as_deref(), &bands[0])?;
     let drawn: Vec<String> = dofs.iter().map(|&j| names[j].clone()).collect();
@@ -182,6 +185,7 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
     write_text(
         &a.out.join("variance.json"),
         &crate::io::to_json("variance figure", &variance, true)?,
+        &inputs,
     )?;
     let demo_spread = demonstrations_range(&dataset);
     let samples = SamplesDoc {
@@ -199,23 +203,15 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
     write_text(
         &a.out.join("samples.json"),
         &crate::io::to_json("samples comparison", &samples, true)?,
+        &inputs,
     )?;
     for ext in ["svg", "png"] {
-        super::plot_bands::variance(
-            &a.out.join(format!("variance.{ext}")),
-            &grid,
-            &drawn,
-            &dofs,
-            &bands,
-        )?;
-        super::plot_bands::samples(
-            &a.out.join(format!("samples.{ext}")),
-            &grid,
-            &drawn,
-            &dofs,
-            &envelope,
-            &sampled,
-        )?;
+        let file = a.out.join(format!("variance.{ext}"));
+        let bytes = super::plot_bands::variance(&file, &grid, &drawn, &dofs, &bands)?;
+        write_bytes(&file, &bytes, &inputs)?;
+        let file = a.out.join(format!("samples.{ext}"));
+        let bytes = super::plot_bands::samples(&file, &grid, &drawn, &dofs, &envelope, &sampled)?;
+        write_bytes(&file, &bytes, &inputs)?;
     }
     eprintln!(
         "primos: wrote variance.json/.svg/.png and samples.json/.svg/.png to {}",

@@ -4,8 +4,10 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{CliError, DataArgs};
-use crate::io::files::write_text;
+use super::CliError;
+use super::options::contexts::ContextArgs;
+use super::options::data::DataArgs;
+use crate::io::files::{Inputs, write_text};
 use crate::io::model_to_json;
 use crate::math::ProPrimos;
 
@@ -17,7 +19,7 @@ pub struct FitArgs {
     #[command(flatten)]
     data: DataArgs,
     #[command(flatten)]
-    contexts: super::context::ContextArgs,
+    contexts: ContextArgs,
     /// Number of principal movements n_c to keep.
     #[arg(long, value_name = "K", default_value_t = DEFAULT_FIT_COMPONENTS)]
     components: usize,
@@ -30,15 +32,18 @@ pub struct FitArgs {
 }
 
 pub fn run(a: &FitArgs) -> Result<(), CliError> {
-    let params = a.data.params()?;
-    a.data.refuse_overwriting(&a.output)?;
-    let dataset = a.data.load()?;
-    let contexts = a.contexts.for_dataset(&a.data.data, &dataset, None)?;
+    let data = a.data.resolve()?;
+    data.refuse_overwriting(&a.output)?;
+    let inputs = Inputs::new();
+    let dataset = data.load(&inputs)?;
+    let contexts = a
+        .contexts
+        .for_dataset(&data.paths, &dataset, None, &inputs)?;
     let model = match &contexts {
-        None => ProPrimos::fit(&dataset, &params, a.components)?,
+        None => ProPrimos::fit(&dataset, &data.params, a.components)?,
         Some(c) => ProPrimos::fit_with_contexts(
             &dataset,
-            &params,
+            &data.params,
             a.components,
             &c.names,
             &c.values,
@@ -46,7 +51,7 @@ pub fn run(a: &FitArgs) -> Result<(), CliError> {
         )?,
     }
     .with_noise(a.noise)?;
-    write_text(&a.output, &model_to_json(&model)?)?;
+    write_text(&a.output, &model_to_json(&model)?, &inputs)?;
     if let (Some(c), Some(cm)) = (&contexts, model.context()) {
         let dropped = match cm.dropped.is_empty() {
             true => String::new(),

@@ -1,8 +1,13 @@
-//! The `primos` command line (SPEC §8): `eval`, `fit`, `sample`, `experiment`.
-//! Every error is printed once, in plain words, on stderr, with exit code 2.
+//! The `primos` command line (SPEC §8). `main` parses the arguments (clap), each command turns
+//! its own into resolved settings before any file is read, and runs; every error is printed
+//! once, in plain words, on stderr, with exit code 2.
+//!
+//! A file per command (`eval`, `fit`, `sample`, `predict`, `experiment`, `figures`, `convert`,
+//! `fk`, `render`, `editor`); what several share — argument groups and what they resolve to —
+//! is in [`options`], the small languages of single arguments in [`args`], the plots in
+//! `plot*`. A command uses those and the library crates, never another command.
 
 mod args;
-mod context;
 mod convert;
 #[cfg(feature = "editor")]
 mod editor;
@@ -10,21 +15,21 @@ mod eval;
 mod experiment;
 mod figures;
 mod fit;
+mod fk;
+mod options;
 mod plot;
 mod plot_bands;
 mod plot_fig3;
 mod plot_prediction;
 mod predict;
-#[cfg(feature = "render")]
-mod record;
 mod reference;
-mod robot;
+#[cfg(feature = "render")]
+mod render;
 mod sample;
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Parser, Subcommand};
 use thiserror::Error;
 
 use crate::io::IoError;
@@ -110,181 +115,15 @@ enum Command {
     /// demonstration, or as one primos.demonstrations JSON file.
     Convert(convert::ConvertArgs),
     /// Forward kinematics of a URDF: the world position of every link, as JSON.
-    Fk(robot::FkArgs),
+    Fk(fk::FkArgs),
     /// Draw a URDF robot headless (software rendering works) and write a PNG image, or record it
     /// playing a trajectory as an animated GIF or numbered PNGs.
     #[cfg(feature = "render")]
-    Render(robot::RenderArgs),
+    Render(render::RenderArgs),
     /// Open the editor (what `primos` alone does), optionally on files, a robot, or to write a
     /// screenshot.
     #[cfg(feature = "editor")]
     Editor(editor::EditorArgs),
-}
-
-/// `--nrmse`: how eval and experiment turn errors into an NRMSE.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum NrmseArg {
-    /// SPEC §7: RMSE over every entry / std of every entry of the set.
-    Pooled,
-    /// The mean over the DoFs that vary of RMSE_j / std_j.
-    PerDof,
-}
-
-impl From<NrmseArg> for crate::math::per_dof::Normalisation {
-    fn from(a: NrmseArg) -> Self {
-        match a {
-            NrmseArg::Pooled => Self::Pooled,
-            NrmseArg::PerDof => Self::PerDof,
-        }
-    }
-}
-
-/// How eval and experiment prepare the demonstrations before the fits (choices a comparison may
-/// make; none by default, as SPEC §7 measures).
-#[derive(Args, Debug, Clone)]
-pub struct PrepArgs {
-    /// Resample every demonstration to T frames evenly spread over its own duration (linear in
-    /// between) first, so that every take weighs alike in a pooled error however long it is.
-    #[arg(long, value_name = "T")]
-    resample: Option<usize>,
-    /// Standardise every DoF over the whole set first ((q − mean) / std per DoF), so that fits
-    /// and NRMSE weigh every DoF alike whatever its unit.
-    #[arg(long)]
-    standardize: bool,
-}
-
-impl PrepArgs {
-    /// The dataset resampled, then standardised, as asked.
-    fn apply(&self, dataset: crate::math::Dataset) -> Result<crate::math::Dataset, CliError> {
-        let dataset = match self.resample {
-            Some(t) if t < 2 => {
-                return Err(CliError::Usage(format!(
-                    "--resample {t}: at least 2 frames are needed"
-                )));
-            }
-            Some(t) => dataset.resampled(t)?,
-            None => dataset,
-        };
-        Ok(if self.standardize {
-            dataset.standardized()?
-        } else {
-            dataset
-        })
-    }
-}
-
-/// Options shared by every command that reads demonstrations.
-#[derive(Args, Debug, Clone)]
-pub struct DataArgs {
-    /// Demonstration files (.csv, .json, .mcap) or folders of them, LeRobot dataset folders
-    /// (meta/info.json) and ROS 2 bag folders (metadata.yaml).
-    #[arg(required = true, value_name = "DATA")]
-    data: Vec<PathBuf>,
-    /// Number of basis functions n.
-    #[arg(long, value_name = "N", default_value_t = crate::math::params::DEFAULT_BASIS)]
-    basis: usize,
-    /// Width h of every basis function (a variance on the phase axis 0…1).
-    /// Default: 1/(n·√(2n)).
-    #[arg(long, value_name = "H")]
-    width: Option<f64>,
-    /// Ridge factor λ of the regression (Eq. 2) and of the α projection (Eq. 7).
-    #[arg(long, value_name = "L", default_value_t = crate::math::params::DEFAULT_RIDGE)]
-    ridge: f64,
-    /// Keep only these DoF columns, in this order (comma-separated names).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = args::parse_name)]
-    columns: Option<Vec<String>>,
-    /// Leave out these demonstrations (comma-separated names: a CSV file's stem, a JSON
-    /// demonstration's name).
-    #[arg(long, value_name = "NAMES", value_delimiter = ',', value_parser = args::parse_name)]
-    exclude: Option<Vec<String>>,
-    #[command(flatten)]
-    formats: FormatArgs,
-}
-
-/// The LeRobot and ROS 2 bag readers' choices (SPEC §11).
-#[derive(Args, Debug, Clone, Default)]
-pub struct FormatArgs {
-    /// LeRobot: the float vector feature read as the values (default observation.state; e.g.
-    /// action).
-    #[arg(long, value_name = "KEY", value_parser = args::parse_name)]
-    lerobot_key: Option<String>,
-    /// LeRobot: only these episodes (comma-separated indices or ranges: 0-9,15).
-    #[arg(long, value_name = "LIST", value_parser = args::parse_episodes)]
-    episodes: Option<crate::io::EpisodeSet>,
-    /// LeRobot: only the episodes of this task (its text, exactly).
-    #[arg(long, value_name = "TEXT")]
-    task: Option<String>,
-    /// ROS 2 bags: the topic of the sensor_msgs/msg/JointState messages (default: the only
-    /// JointState topic).
-    #[arg(long, value_name = "NAME", value_parser = args::parse_name)]
-    topic: Option<String>,
-    /// AMC motions: the ASF skeleton they are on (default: the ASF in the same folder).
-    #[arg(long, value_name = "FILE.asf")]
-    skeleton: Option<std::path::PathBuf>,
-    /// AMC motions: frames per second (default 120, the CMU database's rate).
-    #[arg(long, value_name = "HZ", value_parser = args::parse_fps)]
-    fps: Option<f64>,
-}
-
-impl FormatArgs {
-    pub(crate) fn options(&self) -> Result<crate::io::ReadOptions, CliError> {
-        let skeleton = match &self.skeleton {
-            Some(p) => Some(crate::io::amc::SkeletonText {
-                file: p.display().to_string(),
-                text: crate::io::files::read_text(p)?,
-            }),
-            None => None,
-        };
-        Ok(crate::io::ReadOptions {
-            lerobot_key: self.lerobot_key.clone(),
-            episodes: self.episodes.clone(),
-            task: self.task.clone(),
-            topic: self.topic.clone(),
-            skeleton,
-            fps: self.fps,
-        })
-    }
-}
-
-impl DataArgs {
-    fn params(&self) -> Result<crate::math::FitParams, CliError> {
-        Ok(crate::math::FitParams::new(
-            self.basis, self.width, self.ridge,
-        )?)
-    }
-
-    fn load(&self) -> Result<crate::math::Dataset, CliError> {
-        let dataset = crate::io::files::load_dataset_with(
-            &self.data,
-            self.columns.as_deref(),
-            &self.formats.options()?,
-        )?;
-        Ok(match &self.exclude {
-            Some(names) => dataset.excluding(names)?,
-            None => dataset,
-        })
-    }
-
-    /// Refuses an output file that is one of the demonstrations' files (`fit d.csv -o d.csv`,
-    /// or a hard link to one), before any is read.
-    fn refuse_overwriting(&self, output: &std::path::Path) -> Result<(), CliError> {
-        // a dataset folder's files are noted as they are read, and refused when written
-        let inputs: Vec<PathBuf> = crate::io::files::expand_inputs(&self.data)?
-            .into_iter()
-            .filter_map(|i| match i {
-                crate::io::files::Input::File(p) => Some(p),
-                crate::io::files::Input::Folder(_) => None,
-            })
-            .collect();
-        Ok(crate::io::files::refuse_output_over(output, &inputs)?)
-    }
-
-    /// Refuses an output folder that is the demonstrations' folder, before any is read.
-    fn refuse_output_folder(&self, dir: &std::path::Path) -> Result<(), CliError> {
-        Ok(crate::io::files::refuse_data_folder_as_output(
-            dir, &self.data,
-        )?)
-    }
 }
 
 /// The stack of each of the pool's threads: the main thread's usual size, as the commands run
@@ -350,12 +189,9 @@ fn run(command: Command) -> Result<(), CliError> {
         Command::Experiment(a) => experiment::run(&a),
         Command::Figures(a) => figures::run(&a),
         Command::Convert(a) => convert::run(&a),
-        Command::Fk(a) => robot::fk(&a),
+        Command::Fk(a) => fk::run(&a),
         #[cfg(feature = "render")]
-        Command::Render(a) => match a.trajectory() {
-            Some(trajectory) => record::record(&a, trajectory),
-            None => robot::render(&a),
-        },
+        Command::Render(a) => render::run(&a),
     }
 }
 

@@ -56,13 +56,13 @@ pub(super) fn plot_error(file: &Path, e: impl std::fmt::Display) -> CliError {
     }
 }
 
-/// Draws with an SVG or a PNG backend depending on the extension, in memory, then writes the
-/// file through the one writer (never over an input, atomically).
+/// Draws with an SVG or a PNG backend depending on `file`'s extension, in memory: the file's
+/// bytes, for the command to write through the one writer (never over an input, atomically).
 pub(super) fn with_backend(
     file: &Path,
     draw: impl Fn(DrawingArea<SVGBackend, Shift>) -> Result<(), String>,
     draw_png: impl Fn(DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
-) -> Result<(), CliError> {
+) -> Result<Vec<u8>, CliError> {
     register_font();
     let is_svg = file
         .extension()
@@ -83,7 +83,7 @@ pub(super) fn with_backend(
         }
         png_bytes(&rgb, SIZE).map_err(|e| plot_error(file, e))?
     };
-    Ok(crate::io::files::write_bytes(file, &bytes)?)
+    Ok(bytes)
 }
 
 /// An RGB picture as PNG bytes.
@@ -191,7 +191,7 @@ pub fn nrmse_vs_components(
     title: &str,
     curves: &[Curve],
     promp: f64,
-) -> Result<(), CliError> {
+) -> Result<Vec<u8>, CliError> {
     with_backend(
         file,
         |r| components_plot(r, title, curves, promp),

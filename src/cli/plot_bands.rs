@@ -174,7 +174,7 @@ pub fn variance(
     names: &[String],
     dofs: &[usize],
     bands: &[Band],
-) -> Result<(), CliError> {
+) -> Result<Vec<u8>, CliError> {
     with_backend(
         file,
         |r| variance_panels(r, grid, names, dofs, bands),
@@ -190,7 +190,7 @@ pub fn samples(
     dofs: &[usize],
     envelope: &Envelope,
     sampled: &[Sampled],
-) -> Result<(), CliError> {
+) -> Result<Vec<u8>, CliError> {
     with_backend(
         file,
         |r| sample_panels(r, grid, names, dofs, envelope, sampled),

@@ -34,7 +34,7 @@ pub fn params_vs_nrmse(
     references: &[Curve],
     promp: (usize, f64),
     axes: Axes,
-) -> Result<(), CliError> {
+) -> Result<Vec<u8>, CliError> {
     let figure = Figure {
         title,
         curves,

@@ -167,6 +167,6 @@ pub fn prediction_vs_fraction(
     file: &Path,
     title: &str,
     rows: &[PredictLooRow],
-) -> Result<(), CliError> {
+) -> Result<Vec<u8>, CliError> {
     with_backend(file, |r| draw(r, title, rows), |r| draw(r, title, rows))
 }

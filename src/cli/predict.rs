@@ -8,7 +8,13 @@ use clap::Args;
 use nalgebra::DMatrix;
 
 use super::CliError;
-use crate::io::files::write_text;
+use super::args::apply_map;
+use super::options::DEFAULT_STEPS;
+use super::options::contexts::parse_ridge;
+use super::options::data::FormatArgs;
+use super::options::model::load_model;
+use super::options::robot::conversion;
+use crate::io::files::{Inputs, write_text};
 use crate::io::{NamedTrajectory, PredictionReport, Trajectories, trajectories_to_json};
 use crate::math::prediction::{DEFAULT_NOISE, Observation, default_grid, duration_grid, predict};
 use crate::math::rng::Rng;
@@ -50,14 +56,14 @@ pub struct PredictArgs {
     #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = super::args::parse_name, conflicts_with = "observed_ee")]
     observed_dofs: Option<Vec<String>>,
     /// σ² of the observed values (default 1e-4).
-    #[arg(long, value_name = "V", value_parser = super::context::parse_ridge)]
+    #[arg(long, value_name = "V", value_parser = parse_ridge)]
     noise: Option<f64>,
     /// The durations tried, LO:HI:N (D_j = LO + j(HI − LO)/(N − 1)). Default: 0.5× to 2× the
     /// model's duration, 61 values.
     #[arg(long, value_name = "LO:HI:N", value_parser = parse_durations)]
     durations: Option<(f64, f64, usize)>,
     /// Time steps T of the predicted movement.
-    #[arg(long, value_name = "T", default_value_t = super::sample::DEFAULT_STEPS)]
+    #[arg(long, value_name = "T", default_value_t = DEFAULT_STEPS)]
     steps: usize,
     /// Also this many samples of the conditioned α distribution.
     #[arg(long, value_name = "N", value_parser = super::args::parse_count)]
@@ -66,7 +72,7 @@ pub struct PredictArgs {
     #[arg(long, value_name = "S", default_value_t = 0)]
     seed: u64,
     #[command(flatten)]
-    formats: super::FormatArgs,
+    formats: FormatArgs,
     /// Where to write the prediction (JSON, format primos.trajectories).
     #[arg(short, long, value_name = "OUT.json")]
     output: PathBuf,
@@ -96,8 +102,9 @@ fn observation(
     a: &PredictArgs,
     file: &Path,
     model: &crate::math::ProPrimos,
+    inputs: &Inputs,
 ) -> Result<Frames, CliError> {
-    let (dataset, demo) = one_take(a, file, "--observed")?;
+    let (dataset, demo) = one_take(a, file, "--observed", inputs)?;
     let names: Vec<&String> = match &a.observed_dofs {
         Some(list) => list.iter().collect(),
         None => model.dofs().iter().collect(),
@@ -135,22 +142,23 @@ fn observation(
 }
 
 pub fn run(a: &PredictArgs) -> Result<(), CliError> {
-    let mut inputs = vec![a.model.clone()];
-    inputs.extend(
+    let mut given = vec![a.model.clone()];
+    given.extend(
         a.observed
             .iter()
             .chain(&a.observed_ee)
             .chain(&a.urdf)
             .cloned(),
     );
-    crate::io::files::refuse_output_over(&a.output, &inputs)?;
+    crate::io::files::refuse_output_over(&a.output, &given)?;
     if a.steps < 2 {
         return Err(CliError::Usage(format!(
             "--steps {}: a movement needs at least 2 steps",
             a.steps
         )));
     }
-    let model = super::sample::load_model(&a.model)?;
+    let inputs = Inputs::new();
+    let model = load_model(&a.model, &inputs)?;
     let grid = match a.durations {
         Some((lo, hi, n)) => duration_grid(lo, hi, n)?,
         None => default_grid(model.duration())?,
@@ -158,7 +166,7 @@ pub fn run(a: &PredictArgs) -> Result<(), CliError> {
     let noise = a.noise.unwrap_or(DEFAULT_NOISE);
     let (p, frames) = match (&a.observed, &a.observed_ee) {
         (Some(file), _) => {
-            let (t, y, dofs) = observation(a, file, &model)?;
+            let (t, y, dofs) = observation(a, file, &model, &inputs)?;
             let obs = Observation {
                 t: &t,
                 y: &y,
@@ -168,7 +176,7 @@ pub fn run(a: &PredictArgs) -> Result<(), CliError> {
                 .map_err(durations_hint)?;
             (p, t.len())
         }
-        (None, Some(file)) => hand_prediction(a, file, &model, noise, &grid)?,
+        (None, Some(file)) => hand_prediction(a, file, &model, (noise, &grid), &inputs)?,
         (None, None) => {
             return Err(CliError::Usage(
                 "give the frames seen: --observed FILE, or --observed-ee FILE with --urdf".into(),
@@ -176,7 +184,7 @@ pub fn run(a: &PredictArgs) -> Result<(), CliError> {
         }
     };
     let out = prediction_file(a, &model, &p, frames, noise)?;
-    write_text(&a.output, &trajectories_to_json(&out)?)?;
+    write_text(&a.output, &trajectories_to_json(&out)?, &inputs)?;
     eprintln!(
         "primos: {} frames from t = {} s: the movement lasts {:.4} s (best of {} durations) → {}",
         frames,
@@ -203,9 +211,14 @@ fn one_take(
     a: &PredictArgs,
     file: &Path,
     option: &str,
+    inputs: &Inputs,
 ) -> Result<(crate::math::Dataset, crate::math::Demonstration), CliError> {
-    let dataset =
-        crate::io::files::load_dataset_with(&[file.to_path_buf()], None, &a.formats.options()?)?;
+    let dataset = crate::io::files::load_dataset_with(
+        &[file.to_path_buf()],
+        None,
+        &a.formats.options(inputs)?,
+        inputs,
+    )?;
     let [demo] = dataset.demos() else {
         return Err(CliError::Usage(format!(
             "{option} {}: it holds {} demonstrations; give the file of one",
@@ -223,8 +236,8 @@ fn hand_prediction(
     a: &PredictArgs,
     file: &Path,
     model: &crate::math::ProPrimos,
-    noise: f64,
-    grid: &[f64],
+    (noise, grid): (f64, &[f64]),
+    inputs: &Inputs,
 ) -> Result<(crate::math::prediction::Prediction, usize), CliError> {
     use crate::robot::hand::{HandFrames, predict_hand};
     let Some(urdf) = &a.urdf else {
@@ -232,10 +245,10 @@ fn hand_prediction(
             "--observed-ee needs --urdf ROBOT.urdf: the hand is seen through its kinematics".into(),
         ));
     };
-    let robot = crate::robot::load_urdf_kinematics(urdf)?;
+    let robot = crate::robot::load_urdf_kinematics(urdf, inputs)?;
     let mut mapping = crate::robot::mapping::map_dofs(model.dofs(), &robot);
     if let Some(spec) = &a.map {
-        super::args::apply_map(spec, model.dofs(), &robot, &mut mapping)?;
+        apply_map(spec, model.dofs(), &robot, &mut mapping)?;
     }
     let link = match &a.link {
         None => robot.end_effector(),
@@ -246,7 +259,7 @@ fn hand_prediction(
             ))
         })?,
     };
-    let (dataset, demo) = one_take(a, file, "--observed-ee")?;
+    let (dataset, demo) = one_take(a, file, "--observed-ee", inputs)?;
     let mut columns = [0; 3];
     for (c, axis) in columns.iter_mut().zip(["x", "y", "z"]) {
         *c = dataset.dofs().iter().position(|d| d == axis).ok_or_else(|| {
@@ -265,7 +278,7 @@ fn hand_prediction(
     let mean = model
         .synthesizer(&crate::math::basis::uniform_phases(100))
         .trajectory(model.mean_weights())?;
-    let conversion = super::robot::conversion(
+    let conversion = conversion(
         a.units.as_deref(),
         None,
         model.dofs(),

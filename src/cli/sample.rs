@@ -7,15 +7,16 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use super::args::{apply_map, parse_via, parse_via_ee};
-use crate::io::files::write_text;
-use crate::io::{SampleRequest, parse_model, sample_trajectories, trajectories_to_json};
+use super::args::{RootScale, apply_map, parse_via, parse_via_ee};
+use super::options::DEFAULT_STEPS;
+use super::options::contexts::{context_from, parse_context, parse_ridge};
+use super::options::model::load_model;
+use super::options::robot::conversion;
+use crate::io::files::{Inputs, write_text};
+use crate::io::{SampleRequest, sample_trajectories, trajectories_to_json};
 use crate::robot::load_urdf_kinematics;
 use crate::robot::mapping::map_dofs;
 use crate::robot::sample::{OnRobot, default_attempts, sample_on_robot};
-
-/// Default number of time steps of `sample`.
-pub const DEFAULT_STEPS: usize = 100;
 
 #[derive(Args, Debug)]
 pub struct SampleArgs {
@@ -73,7 +74,7 @@ pub struct SampleArgs {
     /// the ground over the mean movement). Default: 1, unless the figure floats or sinks more
     /// than 5 cm — then auto, said on stderr.
     #[arg(long, value_name = "S|auto", requires = "urdf", value_parser = super::args::parse_root_scale)]
-    root_scale: Option<super::robot::RootScale>,
+    root_scale: Option<RootScale>,
     /// Keep only samples within every position and velocity limit of the robot, drawing until
     /// --count are found or --max-attempts draws.
     #[arg(long, requires_all = ["urdf", "count"])]
@@ -106,7 +107,7 @@ pub struct SampleArgs {
     #[arg(long, value_name = "NAME", requires = "context_from")]
     row: Option<String>,
     /// The context ridge ρ, over the model's.
-    #[arg(long, value_name = "RHO", value_parser = super::context::parse_ridge)]
+    #[arg(long, value_name = "RHO", value_parser = parse_ridge)]
     context_ridge: Option<f64>,
     /// Co-activate with a second model of the same DoFs (SPEC §5): per step the product of the
     /// two step Gaussians raised to their activations; writes trajectory `coactivation` with its
@@ -120,31 +121,11 @@ pub struct SampleArgs {
     coactivate: Option<PathBuf>,
     /// The activations (a₁, a₂) in [0, 1]: "a1,a2" at every step, or blend (a₁ = 1 − z,
     /// a₂ = z over the phase z).
-    #[arg(long, value_name = "a1,a2|blend", requires = "coactivate")]
-    activation: Option<String>,
+    #[arg(long, value_name = "a1,a2|blend", requires = "coactivate", value_parser = parse_activation)]
+    activation: Option<Activation>,
     /// σ² added to both step covariances in co-activation (default 1e-6).
     #[arg(long, value_name = "V", requires = "coactivate", value_parser = super::args::parse_finite)]
     noise: Option<f64>,
-}
-
-/// A model file, or a session standing for its fit (its data with its settings, or its model).
-pub(super) fn load_model(path: &std::path::Path) -> Result<crate::math::ProPrimos, CliError> {
-    let src = crate::io::files::read_source(path)?;
-    if !crate::io::session::is_session(&src.bytes) {
-        return Ok(parse_model(&src.file, &src.bytes)?);
-    }
-    Ok(
-        crate::io::session::parse_session_data(&src.file, &src.bytes)?
-            .fitted_model()
-            .map_err(|e| {
-                // the session's settings or data cannot be fitted: say which file
-                crate::io::IoError::content(
-                    &src.file,
-                    crate::io::Location::default(),
-                    crate::io::Problem::Invalid(e),
-                )
-            })?,
-    )
 }
 
 /// `--activation`: constant "a1,a2", or blend.
@@ -154,15 +135,11 @@ enum Activation {
     Blend,
 }
 
-fn parse_activation(text: &str) -> Result<Activation, CliError> {
+fn parse_activation(text: &str) -> Result<Activation, String> {
     if text.trim().eq_ignore_ascii_case("blend") {
         return Ok(Activation::Blend);
     }
-    let bad = || {
-        CliError::Usage(format!(
-            "--activation '{text}': give \"a1,a2\" (two numbers in [0, 1], not both 0) or blend"
-        ))
-    };
+    let bad = || format!("'{text}': give \"a1,a2\" (two numbers in [0, 1], not both 0) or blend");
     let values: Vec<f64> = text
         .split(',')
         .map(|v| v.trim().parse::<f64>().map_err(|_| bad()))
@@ -175,15 +152,46 @@ fn parse_activation(text: &str) -> Result<Activation, CliError> {
     }
 }
 
+/// What `--coactivate` runs with, checked before a model is read.
+struct Coactivation {
+    activation: Activation,
+    noise: f64,
+    steps: usize,
+}
+
+impl Coactivation {
+    fn resolve(a: &SampleArgs) -> Result<Self, CliError> {
+        let noise = a.noise.unwrap_or(1e-6);
+        if noise < 0.0 {
+            return Err(CliError::Usage(format!(
+                "--noise {noise}: a variance cannot be negative"
+            )));
+        }
+        if a.steps < 2 {
+            return Err(CliError::Usage(format!(
+                "--steps {}: a trajectory needs at least 2 steps",
+                a.steps
+            )));
+        }
+        Ok(Self {
+            activation: a.activation.unwrap_or(Activation::Blend),
+            noise,
+            steps: a.steps,
+        })
+    }
+}
+
 /// `sample A --coactivate B --activation …`: the co-activated mean and per-step standard
 /// deviations on the grid t_k = D·k/(T−1) (D: `--duration`, else A's), σ² = `--noise` added to
 /// both step covariances.
 fn coactivation(
     a: &SampleArgs,
+    co: &Coactivation,
     first: &crate::math::ProPrimos,
     second_path: &std::path::Path,
+    inputs: &Inputs,
 ) -> Result<crate::io::Trajectories, CliError> {
-    let second = load_model(second_path)?;
+    let second = load_model(second_path, inputs)?;
     if second.dofs() != first.dofs() {
         return Err(CliError::Usage(format!(
             "--coactivate {}: its DoFs ({}) are not the first model's ({}); co-activation needs \
@@ -193,19 +201,7 @@ fn coactivation(
             crate::io::error::name_list(first.dofs().iter().map(String::as_str)),
         )));
     }
-    let activation = parse_activation(a.activation.as_deref().unwrap_or("blend"))?;
-    let noise = a.noise.unwrap_or(1e-6);
-    if noise < 0.0 {
-        return Err(CliError::Usage(format!(
-            "--noise {noise}: a variance cannot be negative"
-        )));
-    }
-    let steps = a.steps;
-    if steps < 2 {
-        return Err(CliError::Usage(format!(
-            "--steps {steps}: a trajectory needs at least 2 steps"
-        )));
-    }
+    let (activation, noise, steps) = (co.activation, co.noise, co.steps);
     let duration = a.duration.unwrap_or_else(|| first.duration());
     let phases: Vec<f64> = (0..steps).map(|k| k as f64 / (steps - 1) as f64).collect();
     let activations: Vec<(f64, f64)> = phases
@@ -245,6 +241,7 @@ fn coactivation(
 fn conditioned_on_context(
     a: &SampleArgs,
     model: crate::math::ProPrimos,
+    inputs: &Inputs,
 ) -> Result<(crate::math::ProPrimos, bool), CliError> {
     if a.context.is_none() && a.context_from.is_none() {
         if a.context_ridge.is_some() {
@@ -258,8 +255,8 @@ fn conditioned_on_context(
         return Err(crate::math::MathError::NoContextModel.into());
     };
     let values = match (&a.context, &a.context_from, &a.row) {
-        (Some(spec), _, _) => super::context::parse_context(spec, cm)?,
-        (None, Some(file), Some(row)) => super::context::context_from(file, row, cm)?,
+        (Some(spec), _, _) => parse_context(spec, cm)?,
+        (None, Some(file), Some(row)) => context_from(file, row, cm, inputs)?,
         _ => {
             return Err(CliError::Usage(
                 "--context-from FILE needs --row NAME: the demonstration whose context to use"
@@ -273,11 +270,13 @@ fn conditioned_on_context(
 
 pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     crate::io::files::refuse_output_over(&a.output, std::slice::from_ref(&a.model))?;
-    let model = load_model(&a.model)?;
+    let inputs = Inputs::new();
     if let Some(second) = &a.coactivate {
+        let co = Coactivation::resolve(a)?;
         crate::io::files::refuse_output_over(&a.output, std::slice::from_ref(second))?;
-        let out = coactivation(a, &model, second)?;
-        write_text(&a.output, &trajectories_to_json(&out)?)?;
+        let model = load_model(&a.model, &inputs)?;
+        let out = coactivation(a, &co, &model, second, &inputs)?;
+        write_text(&a.output, &trajectories_to_json(&out)?, &inputs)?;
         eprintln!(
             "primos: co-activation of {} and {} ({} steps) → {}",
             a.model.display(),
@@ -287,7 +286,8 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
         );
         return Ok(());
     }
-    let (model, band) = conditioned_on_context(a, model)?;
+    let model = load_model(&a.model, &inputs)?;
+    let (model, band) = conditioned_on_context(a, model, &inputs)?;
     let vias = a
         .via
         .iter()
@@ -305,7 +305,7 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let out = match &a.urdf {
         None => sample_trajectories(&model, &request)?,
         Some(urdf) => {
-            let robot = load_urdf_kinematics(urdf)?;
+            let robot = load_urdf_kinematics(urdf, &inputs)?;
             let mut mapping = map_dofs(model.dofs(), &robot);
             if let Some(spec) = &a.map {
                 apply_map(spec, model.dofs(), &robot, &mut mapping)?;
@@ -322,7 +322,7 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
                 model.dofs().len(),
             )
             .trajectory(model.mean_weights())?;
-            let conversion = super::robot::conversion(
+            let conversion = conversion(
                 a.units.as_deref(),
                 a.root_scale,
                 model.dofs(),
@@ -355,6 +355,6 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
             sampled.trajectories
         }
     };
-    write_text(&a.output, &trajectories_to_json(&out)?)?;
+    write_text(&a.output, &trajectories_to_json(&out)?, &inputs)?;
     Ok(())
 }

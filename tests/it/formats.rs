@@ -19,7 +19,8 @@ fn names() -> serde_json::Value {
 }
 
 fn load(paths: &[PathBuf], options: &ReadOptions) -> Result<Dataset, String> {
-    load_dataset_with(paths, None, options).map_err(|e| e.to_string())
+    load_dataset_with(paths, None, options, &primos::io::files::Inputs::new())
+        .map_err(|e| e.to_string())
 }
 
 /// The same episodes as one CSV file each in `dir`.

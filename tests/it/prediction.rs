@@ -21,7 +21,12 @@ fn params() -> FitParams {
 fn model_in(dir: &Path) -> ProPrimos {
     let data = tempfile::tempdir().unwrap();
     write_demos(data.path(), 7);
-    let ds = primos::io::files::load_dataset(&[data.path().to_path_buf()], None).unwrap();
+    let ds = primos::io::files::load_dataset(
+        &[data.path().to_path_buf()],
+        None,
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap();
     let m = ProPrimos::fit(&ds, &params(), 3).unwrap();
     std::fs::write(dir.join("model.json"), model_to_json(&m).unwrap()).unwrap();
     m
@@ -197,7 +202,12 @@ fn the_prediction_leave_one_out_equals_refitting_every_fold() {
     let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     let rows = doc["predict_loo"].as_array().unwrap();
     assert_eq!(rows.len(), 4);
-    let ds = primos::io::files::load_dataset(&[dir.path().to_path_buf()], None).unwrap();
+    let ds = primos::io::files::load_dataset(
+        &[dir.path().to_path_buf()],
+        None,
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap();
     let std = ds.value_std();
     for row in rows {
         let nc = row["components"].as_u64().unwrap() as usize;
@@ -326,7 +336,9 @@ fn the_hand_seen_is_enough_to_find_the_duration_through_the_kinematics() {
     let ds = primos::math::synthetic::pouring_dataset(9).unwrap();
     let m = ProPrimos::fit(&ds, &FitParams::default(), 3).unwrap();
     std::fs::write(dir.path().join("model.json"), model_to_json(&m).unwrap()).unwrap();
-    let robot = primos::robot::load_urdf_kinematics(Path::new(URDF)).unwrap();
+    let robot =
+        primos::robot::load_urdf_kinematics(Path::new(URDF), &primos::io::files::Inputs::new())
+            .unwrap();
     let mapping = primos::robot::mapping::map_dofs(m.dofs(), &robot);
     assert!(mapping.iter().all(Option::is_some));
     // α at 0.8σ of each component, 4.4 s (grid 2:6:21), 30 frames over its first 60 %

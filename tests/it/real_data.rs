@@ -11,7 +11,12 @@ fn mocap_primos_beats_cpca_and_improves_with_components() {
     let Some(dir) = common::datasets() else {
         return;
     };
-    let ds = load_dataset(&[dir.join("mocap_walk")], None).unwrap();
+    let ds = load_dataset(
+        &[dir.join("mocap_walk")],
+        None,
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap();
     assert_eq!(ds.len(), 18);
     assert_eq!(ds.dof_count(), 62);
     let params = FitParams::default();
@@ -55,13 +60,23 @@ fn panda_loads_and_skips_contexts() {
     let Some(dir) = common::datasets() else {
         return;
     };
-    let ds = load_dataset(&[dir.join("panda_reach_target")], None).unwrap();
+    let ds = load_dataset(
+        &[dir.join("panda_reach_target")],
+        None,
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap();
     assert_eq!(ds.len(), 200);
     assert_eq!(
         ds.dofs(),
         &["d0", "d1", "d2", "d3", "d4", "d5", "d6", "gripper"]
     );
     let cols: Vec<String> = (0..7).map(|i| format!("d{i}")).collect();
-    let ds = load_dataset(&[dir.join("panda_reach_target")], Some(&cols)).unwrap();
+    let ds = load_dataset(
+        &[dir.join("panda_reach_target")],
+        Some(&cols),
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap();
     assert_eq!(ds.dof_count(), 7);
 }

@@ -119,7 +119,8 @@ fn meshed_panda_draws() {
     let Some(mut off) = offscreen() else { return };
     let robots = datasets.parent().unwrap().join("robots");
     let urdf = robots.join("example-robot-data/robots/panda_description/urdf/panda.urdf");
-    let (robot, _) = primos::robot::load_urdf_file(&urdf, &[robots]).unwrap();
+    let (robot, _) =
+        primos::robot::load_urdf_file(&urdf, &[robots], &primos::io::files::Inputs::new()).unwrap();
     let q = vec![0.0; robot.joints.len()];
     let img = draw(&mut off, &robot, &q, &[]);
     assert!(covered(&img) > 320 * 240 / 60);

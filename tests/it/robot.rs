@@ -60,8 +60,12 @@ fn real_panda_with_meshes_agrees_with_builtin() {
     };
     let robots = datasets.parent().unwrap().join("robots");
     let urdf = robots.join("example-robot-data/robots/panda_description/urdf/panda.urdf");
-    let (real, warnings) =
-        primos::robot::load_urdf_file(&urdf, std::slice::from_ref(&robots)).unwrap();
+    let (real, warnings) = primos::robot::load_urdf_file(
+        &urdf,
+        std::slice::from_ref(&robots),
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap();
     assert!(warnings.is_empty(), "{warnings:?}");
     let meshes = real
         .links
@@ -92,7 +96,8 @@ fn real_panda_with_meshes_agrees_with_builtin() {
         }
     }
     // without package paths too: example-robot-data is a folder above the URDF's
-    let (alone, warnings) = primos::robot::load_urdf_file(&urdf, &[]).unwrap();
+    let (alone, warnings) =
+        primos::robot::load_urdf_file(&urdf, &[], &primos::io::files::Inputs::new()).unwrap();
     assert!(warnings.is_empty(), "{warnings:?}");
     assert_eq!(mesh_count(&alone), meshes);
 }
@@ -241,8 +246,12 @@ fn bad_robot_files_are_clear_errors() {
         "{}",
         msg(&nan_mimic)
     );
-    let err = primos::robot::load_urdf_file(std::path::Path::new("/nonexistent/robot.urdf"), &[])
-        .unwrap_err();
+    let err = primos::robot::load_urdf_file(
+        std::path::Path::new("/nonexistent/robot.urdf"),
+        &[],
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap_err();
     assert!(
         err.to_string()
             .contains("/nonexistent/robot.urdf: cannot read it")
@@ -473,7 +482,8 @@ fn a_ur5_style_layout_finds_its_meshes_without_flags() {
     assert!(text.contains("package://example-robot-data/robots/ur_description/meshes/"));
     let urdf = ur.join("urdf/ur5_robot.urdf");
     std::fs::write(&urdf, text).unwrap();
-    let loaded = primos::robot::load_urdf_found(&urdf, &[]).unwrap();
+    let loaded =
+        primos::robot::load_urdf_found(&urdf, &[], &primos::io::files::Inputs::new()).unwrap();
     assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
     assert!(mesh_count(&loaded.robot) >= 10);
     // the folder that holds the package, to remember as a package path
@@ -587,7 +597,7 @@ fn xacro_files_say_to_expand_them_first() {
     let tmp = tempfile::tempdir().unwrap();
     let file = tmp.path().join("arm.urdf.xacro");
     std::fs::write(&file, "<robot name=\"a\"><link name=\"l\"/></robot>").unwrap();
-    let e = primos::robot::load_urdf_file(&file, &[])
+    let e = primos::robot::load_urdf_file(&file, &[], &primos::io::files::Inputs::new())
         .unwrap_err()
         .to_string();
     assert!(e.contains("xacro") && e.contains("expand it first"), "{e}");

@@ -654,3 +654,45 @@ fn the_editor_reads_the_feature_and_episodes_it_was_launched_with() {
     );
     assert_eq!(h.state().editor().edit_state(), before);
 }
+
+#[test]
+fn a_session_saves_over_the_file_it_was_opened_from_never_over_its_demonstrations() {
+    let data = tempfile::tempdir().unwrap();
+    crate::common::write_demos(data.path(), 4);
+    let place = tempfile::tempdir().unwrap();
+    let session = place.path().join("reach.session.json");
+    let mut h = harness();
+    let app = h.state_mut();
+    app.apply(Action::OpenPaths(vec![data.path().to_path_buf()]));
+    assert_eq!(app.message(), None);
+    app.save_session_to(&session).unwrap();
+    // a demonstration file in use is never replaced, and stays as it was
+    let demo = data.path().join("demo_000.csv");
+    let before = std::fs::read(&demo).unwrap();
+    let refused = app.save_session_to(&demo).unwrap_err().to_string();
+    assert!(
+        refused.contains("is the input") && refused.contains("demo_000.csv"),
+        "{refused}"
+    );
+    assert_eq!(std::fs::read(&demo).unwrap(), before);
+    // the session opened from its file, edited and saved back to it: the ordinary Save
+    app.apply(Action::OpenPaths(vec![session.clone()]));
+    assert_eq!(app.message(), None);
+    app.apply(Action::SetSlider {
+        component: 0,
+        value: 1.3,
+    });
+    app.save_session_to(&session).unwrap();
+    let saved = std::fs::read_to_string(&session).unwrap();
+    assert_eq!(saved, app.session_text_in(Some(place.path())).unwrap());
+    assert!(saved.contains("1.3"), "the edit is in the file");
+    // written atomically: nothing left beside it
+    let names: Vec<String> = std::fs::read_dir(place.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["reach.session.json"]);
+    // its data came with the session file: a demonstration file it once came from is no
+    // longer in use
+    app.save_session_to(&demo).unwrap();
+}

@@ -334,7 +334,12 @@ fn the_shared_amc_walk_reads_back_and_stands_on_the_ground() {
         return;
     };
     let dir = data.join("mocap_skeleton");
-    let ds = primos::io::files::load_dataset(&[dir.join("walk_01.amc")], None).unwrap();
+    let ds = primos::io::files::load_dataset(
+        &[dir.join("walk_01.amc")],
+        None,
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap();
     assert_eq!(ds.len(), 1);
     let d = &ds.demos()[0];
     assert_eq!(d.q().nrows(), 343);
@@ -360,8 +365,12 @@ fn the_shared_amc_walk_reads_back_and_stands_on_the_ground() {
     let lowest = robot.lowest_over(&frames, 1.0);
     assert!(lowest.abs() < primos::robot::ground::OFF_GROUND, "{lowest}");
     // the paper's preprocessed CSVs float or sink: the scale found puts them on the ground
-    let walk =
-        primos::io::files::load_dataset(&[data.join("mocap_walk/demo_001.csv")], None).unwrap();
+    let walk = primos::io::files::load_dataset(
+        &[data.join("mocap_walk/demo_001.csv")],
+        None,
+        &primos::io::files::Inputs::new(),
+    )
+    .unwrap();
     let frames = frames_on(&robot, walk.dofs(), walk.demos()[0].q());
     assert!(robot.lowest_over(&frames, 1.0).abs() > 0.1);
     let s = robot.ground_scale(&frames).unwrap();

@@ -15,6 +15,7 @@ pub mod apply;
 pub mod editor;
 pub mod error;
 pub mod history;
+pub mod in_use;
 pub mod jobs;
 pub mod launch;
 mod logic;
@@ -116,6 +117,8 @@ pub struct PrimosApp {
     recording: Option<RecordingJob>,
     /// What the LeRobot and bag readers are asked for (`primos editor --lerobot-key …`).
     read_options: primos_io::ReadOptions,
+    /// The files on disk the data and the robot on show came from: no save replaces them.
+    in_use: in_use::FilesInUse,
     /// The page's GPU device (a browser has no other to record with).
     #[cfg(target_arch = "wasm32")]
     render_state: Option<eframe::egui_wgpu::RenderState>,
@@ -158,6 +161,7 @@ impl PrimosApp {
             link: None,
             recording: None,
             read_options: primos_io::ReadOptions::default(),
+            in_use: in_use::FilesInUse::default(),
             #[cfg(target_arch = "wasm32")]
             render_state: None,
         })
@@ -199,6 +203,11 @@ impl PrimosApp {
 
     pub fn state_mut(&mut self) -> &mut State {
         &mut self.state
+    }
+
+    /// The files on disk the data and the robot on show came from: what no save replaces.
+    pub fn files_in_use(&self) -> primos_io::files::Inputs {
+        self.in_use.all()
     }
 
     /// What the message bar says.

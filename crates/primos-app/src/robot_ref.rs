@@ -198,8 +198,13 @@ impl RobotRef {
     }
 
     /// The robot it names, with what the user should know (mesh warnings, a stand-in).
-    /// Relative paths are taken from `dir`, the session file's folder (natively).
-    pub fn load(&self, dir: Option<&std::path::Path>) -> Result<(Robot, Vec<String>), AppError> {
+    /// Relative paths are taken from `dir`, the session file's folder (natively); the files
+    /// read from disk are noted in `read`.
+    pub fn load(
+        &self,
+        dir: Option<&std::path::Path>,
+        read: &primos_io::files::Inputs,
+    ) -> Result<(Robot, Vec<String>), AppError> {
         let builtin = || -> Result<Robot, AppError> { Ok(primos_robot::panda::builtin_panda()?.0) };
         let said = |robot: Robot, w: Vec<Warning>| {
             let notes = warnings_message(&robot, &w).into_iter().collect();
@@ -229,7 +234,7 @@ impl RobotRef {
                     None => std::path::PathBuf::from(p),
                 };
                 let paths: Vec<_> = package_paths.iter().map(at).collect();
-                match primos_robot::load_urdf_file(&at(urdf), &paths) {
+                match primos_robot::load_urdf_file(&at(urdf), &paths, read) {
                     Ok((robot, warnings)) => Ok(said(robot, warnings)),
                     // the data and edits are worth opening without their robot
                     Err(e) => Ok((

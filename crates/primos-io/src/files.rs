@@ -3,10 +3,11 @@
 //!
 //! Nothing is lost: every file primos reads goes through [`read_file`], which takes regular files
 //! only, at most [`MAX_FILE_BYTES`], and notes the file's identity (device and inode, so a hard
-//! link or another spelling of the path is the same file); every file primos writes goes
-//! through [`write_bytes`], which refuses a target that is one of those inputs and writes
-//! atomically — a temporary file in the same folder, flushed and synced, then renamed over the
-//! target, so a failure (a full disk) leaves the old file as it was.
+//! link or another spelling of the path is the same file) in the [`Inputs`] the caller hands
+//! it — a command's own set, or the editor's set of the files in use; every file primos writes
+//! goes through [`write_bytes`], which refuses a target that is one of the [`Inputs`] it is
+//! given and writes atomically — a temporary file in the same folder, flushed and synced, then
+//! renamed over the target, so a failure (a full disk) leaves the old file as it was.
 
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -47,13 +48,96 @@ impl FileId {
     }
 }
 
-/// Every file this process has read, with the name it was read by: what no output may replace
-/// (a set: 10 000 files are noted in linear time).
-static INPUTS: Mutex<Option<std::collections::HashSet<(FileId, String)>>> = Mutex::new(None);
+/// The files a run has read, each with the name it was read by: what its outputs must not
+/// replace. A command owns one for its whole run and hands it to every read and every write;
+/// the editor keeps one for the files in use (its demonstrations), so a session or a model it
+/// opened may be saved over, a demonstration file never. Shared by the threads that read files
+/// side by side (a set: 10 000 files are noted in linear time).
+#[derive(Debug, Default)]
+pub struct Inputs(Mutex<std::collections::HashSet<(FileId, String)>>);
+
+impl Inputs {
+    /// No file read yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The files at `paths` as they are now (each existing regular file noted by its identity):
+    /// for bytes that were read before it was known what they are (the editor's picks).
+    pub fn of_files<'a>(paths: impl IntoIterator<Item = &'a Path>) -> Self {
+        let inputs = Self::new();
+        for path in paths {
+            if let Ok(meta) = std::fs::metadata(path)
+                && meta.is_file()
+            {
+                inputs.note(FileId::of(&meta, path), path.display().to_string());
+            }
+        }
+        inputs
+    }
+
+    fn note(&self, id: FileId, name: String) {
+        if let Ok(mut seen) = self.0.lock() {
+            seen.insert((id, name));
+        }
+    }
+
+    /// Every input of `other` noted here too.
+    pub fn extend(&self, other: Inputs) {
+        let other = other.0.into_inner().unwrap_or_else(|e| e.into_inner());
+        if let Ok(mut seen) = self.0.lock() {
+            seen.extend(other);
+        }
+    }
+
+    /// How many files have been noted.
+    pub fn len(&self) -> usize {
+        self.0.lock().map_or(0, |seen| seen.len())
+    }
+
+    /// `true` before any file is noted.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The input `path` is, if it is one: the name it was read by. An input counts while it is
+    /// still there as it was read (a deleted file's inode may be given to a new one).
+    fn input_at(&self, path: &Path) -> Option<String> {
+        let meta = std::fs::metadata(path).ok()?;
+        let id = FileId::of(&meta, path);
+        let seen = self.0.lock().ok()?;
+        seen.iter()
+            .filter(|(known, _)| *known == id)
+            .find(|(_, name)| {
+                let read = Path::new(name);
+                std::fs::metadata(read).is_ok_and(|m| FileId::of(&m, read) == id)
+            })
+            .map(|(_, name)| name.clone())
+    }
+
+    /// Refuses every one of `outputs` that is one of these inputs (the same file however
+    /// named: another path, a link); call it before long work with every file a command will
+    /// write.
+    pub fn refuse_as_outputs<'a>(&self, outputs: impl IntoIterator<Item = &'a Path>) -> Result<()> {
+        for output in outputs {
+            if let Some(input) = self.input_at(output) {
+                return Err(over_input(output, input));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Clone for Inputs {
+    fn clone(&self) -> Self {
+        let seen = self.0.lock().map(|s| s.clone()).unwrap_or_default();
+        Self(Mutex::new(seen))
+    }
+}
 
 /// Opens `path` for reading: a regular file (not a folder, a device or a pipe) of at most
-/// [`MAX_FILE_BYTES`], noted as an input; with the length it has now.
-fn open_input(path: &Path) -> Result<(std::fs::File, u64)> {
+/// [`MAX_FILE_BYTES`], noted in `inputs`; with the length it has now.
+fn open_input(path: &Path, inputs: &Inputs) -> Result<(std::fs::File, u64)> {
     let file = path.display().to_string();
     let read_error = |source| IoError::Read {
         file: file.clone(),
@@ -70,12 +154,7 @@ fn open_input(path: &Path) -> Result<(std::fs::File, u64)> {
             max: MAX_FILE_BYTES,
         });
     }
-    if let Ok(mut inputs) = INPUTS.lock() {
-        let id = FileId::of(&meta, path);
-        inputs
-            .get_or_insert_with(Default::default)
-            .insert((id, file));
-    }
+    inputs.note(FileId::of(&meta, path), file);
     Ok((f, meta.len()))
 }
 
@@ -133,10 +212,10 @@ fn read_capped(
     Ok(filled)
 }
 
-/// Reads an input file: a regular file of at most [`MAX_FILE_BYTES`], noted so that no output
-/// replaces it.
-pub fn read_file(path: &Path) -> Result<Vec<u8>> {
-    let f = open_input(path)?;
+/// Reads an input file: a regular file of at most [`MAX_FILE_BYTES`], noted in `inputs` so that
+/// no output written with them replaces it.
+pub fn read_file(path: &Path, inputs: &Inputs) -> Result<Vec<u8>> {
+    let f = open_input(path, inputs)?;
     let mut bytes = Vec::new();
     let len = read_capped(f, path, &mut bytes)?;
     bytes.truncate(len);
@@ -144,8 +223,8 @@ pub fn read_file(path: &Path) -> Result<Vec<u8>> {
 }
 
 /// [`read_file`] as text.
-pub fn read_text(path: &Path) -> Result<String> {
-    String::from_utf8(read_file(path)?).map_err(|_| {
+pub fn read_text(path: &Path, inputs: &Inputs) -> Result<String> {
+    String::from_utf8(read_file(path, inputs)?).map_err(|_| {
         IoError::content(
             &path.display().to_string(),
             Location::default(),
@@ -155,28 +234,11 @@ pub fn read_text(path: &Path) -> Result<String> {
 }
 
 /// Reads a file into a [`Source`].
-pub fn read_source(path: &Path) -> Result<Source> {
+pub fn read_source(path: &Path, inputs: &Inputs) -> Result<Source> {
     Ok(Source {
         file: path.display().to_string(),
-        bytes: read_file(path)?,
+        bytes: read_file(path, inputs)?,
     })
-}
-
-/// The input `path` is, if it is one: the name it was read by. An input counts while it is
-/// still there as it was read (a deleted file's inode may be given to a new one).
-fn input_at(path: &Path) -> Option<String> {
-    let meta = std::fs::metadata(path).ok()?;
-    let id = FileId::of(&meta, path);
-    let inputs = INPUTS.lock().ok()?;
-    inputs
-        .as_ref()?
-        .iter()
-        .filter(|(known, _)| *known == id)
-        .find(|(_, name)| {
-            let read = Path::new(name);
-            std::fs::metadata(read).is_ok_and(|m| FileId::of(&m, read) == id)
-        })
-        .map(|(_, name)| name.clone())
 }
 
 /// The refusal of `output`, which is the input `input` (named as it was read); a JSON input
@@ -193,17 +255,6 @@ fn over_input(output: &Path, input: String) -> IoError {
     }
 }
 
-/// Refuses every one of `outputs` that is a file this process read (the same file however
-/// named: another path, a link); call it before long work with every file a command will write.
-pub fn refuse_inputs_as_outputs<'a>(outputs: impl IntoIterator<Item = &'a Path>) -> Result<()> {
-    for output in outputs {
-        if let Some(input) = input_at(output) {
-            return Err(over_input(output, input));
-        }
-    }
-    Ok(())
-}
-
 thread_local! {
     /// The bytes of the file being read: one buffer per thread, reused, as fresh memory for
     /// every file costs more (page faults) than reading it.
@@ -212,8 +263,8 @@ thread_local! {
 
 /// Reads an input file into the start of `buffer` (kept for the next), like [`read_file`]:
 /// the file's bytes.
-fn read_into<'b>(path: &Path, buffer: &'b mut Vec<u8>) -> Result<&'b [u8]> {
-    let len = read_capped(open_input(path)?, path, buffer)?;
+fn read_into<'b>(path: &Path, buffer: &'b mut Vec<u8>, inputs: &Inputs) -> Result<&'b [u8]> {
+    let len = read_capped(open_input(path, inputs)?, path, buffer)?;
     Ok(&buffer[..len])
 }
 
@@ -228,17 +279,19 @@ fn is_demonstration_file(name: &std::ffi::OsStr) -> bool {
         && !is_contexts_file(&name)
 }
 
-/// A folder on disk read as a [`Folder`]: every file through [`read_file`] (noted as an input).
-pub struct DiskFolder {
+/// A folder on disk read as a [`Folder`]: every file through [`read_file`] (noted in `inputs`).
+pub struct DiskFolder<'a> {
     root: PathBuf,
     name: String,
+    inputs: &'a Inputs,
 }
 
-impl DiskFolder {
-    pub fn new(root: &Path) -> Self {
+impl<'a> DiskFolder<'a> {
+    pub fn new(root: &Path, inputs: &'a Inputs) -> Self {
         Self {
             root: root.to_path_buf(),
             name: root.display().to_string(),
+            inputs,
         }
     }
     fn entries(&self, rel: &str, folders: bool) -> Vec<String> {
@@ -255,17 +308,17 @@ impl DiskFolder {
     }
 }
 
-impl Folder for DiskFolder {
+impl Folder for DiskFolder<'_> {
     fn name(&self) -> &str {
         &self.name
     }
     fn read(&self, rel: &str) -> Result<Vec<u8>> {
-        read_file(&self.root.join(rel))
+        read_file(&self.root.join(rel), self.inputs)
     }
     fn parquet(&self, rel: &str) -> Result<crate::parquet_table::ParquetFile> {
         // its footer now, each column chunk asked for when read: never the whole file at once
         let path = self.root.join(rel);
-        let (f, _) = open_input(&path)?;
+        let (f, _) = open_input(&path, self.inputs)?;
         crate::parquet_table::ParquetFile::open_file(&path.display().to_string(), f)
     }
     fn has(&self, rel: &str) -> bool {
@@ -434,14 +487,19 @@ pub fn contexts_beside(paths: &[PathBuf]) -> Option<PathBuf> {
 }
 
 /// Reads and parses a contexts file.
-pub fn read_contexts(path: &Path) -> Result<crate::contexts::Contexts> {
-    let src = read_source(path)?;
+pub fn read_contexts(path: &Path, inputs: &Inputs) -> Result<crate::contexts::Contexts> {
+    let src = read_source(path, inputs)?;
     crate::contexts::parse_contexts(&src.file, &src.bytes)
 }
 
-/// Loads a dataset from files and folders, restricted to `columns` when given.
-pub fn load_dataset(paths: &[PathBuf], columns: Option<&[String]>) -> Result<Dataset> {
-    load_dataset_with(paths, columns, &ReadOptions::default())
+/// Loads a dataset from files and folders, restricted to `columns` when given; every file read
+/// is noted in `inputs`.
+pub fn load_dataset(
+    paths: &[PathBuf],
+    columns: Option<&[String]>,
+    inputs: &Inputs,
+) -> Result<Dataset> {
+    load_dataset_with(paths, columns, &ReadOptions::default(), inputs)
 }
 
 /// [`load_dataset`] with the LeRobot and bag readers' options (SPEC §11).
@@ -449,6 +507,7 @@ pub fn load_dataset_with(
     paths: &[PathBuf],
     columns: Option<&[String]>,
     options: &ReadOptions,
+    inputs: &Inputs,
 ) -> Result<Dataset> {
     // many small files: read them in parallel where threads exist
     // each file is read and parsed in one step, its bytes dropped before the next
@@ -456,21 +515,21 @@ pub fn load_dataset_with(
         .iter()
         .cloned()
         .partition(|p| p.is_file() && crate::amc::is_asf_file(&p.display().to_string()));
-    let inputs = expand_inputs(&paths)?;
-    let asfs = skeletons_beside(&inputs, &asf_paths, options)?;
-    let files = primos_math::parallel::map(&inputs, |input| match input {
+    let data = expand_inputs(&paths)?;
+    let asfs = skeletons_beside(&data, &asf_paths, options, inputs)?;
+    let files = primos_math::parallel::map(&data, |input| match input {
         Input::File(p) => {
             // taken out, not borrowed, while the file is parsed: a large file is parsed in
             // pieces on the pool, and the thread waiting for a piece may run another file
             // meanwhile, which then reads into a buffer of its own
             let mut buffer = BUFFER.take();
             let file = p.display().to_string();
-            let parsed = read_into(p, &mut buffer)
+            let parsed = read_into(p, &mut buffer, inputs)
                 .and_then(|bytes| parse_file(&file, bytes, &options_for(&file, options, &asfs)));
             BUFFER.set(buffer);
             parsed
         }
-        Input::Folder(p) => parse_folder(&DiskFolder::new(p), options),
+        Input::Folder(p) => parse_folder(&DiskFolder::new(p, inputs), options),
     })
     .into_iter()
     .collect::<Result<Vec<_>>>()?;
@@ -480,11 +539,12 @@ pub fn load_dataset_with(
 /// The skeletons AMC motions may be on (SPEC §12), unless `--skeleton` names one: the ASF files
 /// given as DATA and those in the folders of the AMC files.
 fn skeletons_beside(
-    inputs: &[Input],
+    data: &[Input],
     given: &[PathBuf],
     options: &ReadOptions,
+    inputs: &Inputs,
 ) -> Result<Vec<SkeletonText>> {
-    let amc_folders: std::collections::BTreeSet<PathBuf> = inputs
+    let amc_folders: std::collections::BTreeSet<PathBuf> = data
         .iter()
         .filter_map(|i| match i {
             Input::File(p) if crate::amc::is_amc_file(&p.display().to_string()) => {
@@ -525,25 +585,25 @@ fn skeletons_beside(
         .map(|p| {
             Ok(SkeletonText {
                 file: p.display().to_string(),
-                text: read_text(p)?,
+                text: read_text(p, inputs)?,
             })
         })
         .collect()
 }
 
-/// Writes text to a file.
-pub fn write_text(path: &Path, text: &str) -> Result<()> {
-    write_bytes(path, text.as_bytes())
+/// Writes text to a file ([`write_bytes`]).
+pub fn write_text(path: &Path, text: &str, inputs: &Inputs) -> Result<()> {
+    write_bytes(path, text.as_bytes(), inputs)
 }
 
-/// Writes bytes (a model, an image, a recording) to a file: never over a file this process
-/// read, and atomically (the old file stays whole when writing fails); a failure names it.
+/// Writes bytes (a model, an image, a recording) to a file: never over one of `inputs`, and
+/// atomically (the old file stays whole when writing fails); a failure names it.
 ///
 /// A symbolic link is followed: the file it names is replaced and the link stays a link. A
 /// path that is not a regular file (`/dev/stdout`, a named pipe, `/dev/null`) is written into
 /// as it is, since nothing can be renamed over it.
-pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
-    refuse_inputs_as_outputs([path])?;
+pub fn write_bytes(path: &Path, bytes: &[u8], inputs: &Inputs) -> Result<()> {
+    inputs.refuse_as_outputs([path])?;
     let written = match std::fs::metadata(path) {
         Ok(m) if !m.is_file() && !m.is_dir() => std::fs::OpenOptions::new()
             .write(true)
@@ -698,24 +758,61 @@ mod tests {
         std::fs::write(&data, "t,a\n0,1\n1,2\n").unwrap();
         let link = dir.path().join("out.json");
         std::fs::hard_link(&data, &link).unwrap();
-        read_file(&data).unwrap();
-        let e = write_bytes(&link, b"{}").unwrap_err().to_string();
+        let inputs = Inputs::new();
+        read_file(&data, &inputs).unwrap();
+        let e = write_bytes(&link, b"{}", &inputs).unwrap_err().to_string();
         assert!(e.contains("is the input") && e.contains("demo.csv"), "{e}");
         assert_eq!(std::fs::read(&data).unwrap(), b"t,a\n0,1\n1,2\n");
         // another file is written as asked
-        write_bytes(&dir.path().join("other.json"), b"{}").unwrap();
+        write_bytes(&dir.path().join("other.json"), b"{}", &inputs).unwrap();
+    }
+
+    #[test]
+    fn the_inputs_refused_are_those_of_the_set_handed_to_the_writer() {
+        let dir = tempfile::tempdir().unwrap();
+        let (session, data) = (dir.path().join("a.session.json"), dir.path().join("d.csv"));
+        std::fs::write(&session, b"{}").unwrap();
+        std::fs::write(&data, b"t,a\n0,1\n").unwrap();
+        // the session read into a set of its own, the demonstrations into the one kept
+        let (opened, in_use) = (Inputs::new(), Inputs::new());
+        read_file(&session, &opened).unwrap();
+        read_file(&data, &in_use).unwrap();
+        assert_eq!((opened.len(), in_use.len()), (1, 1));
+        assert!(write_bytes(&session, b"x", &opened).is_err());
+        assert!(write_bytes(&data, b"lost", &in_use).is_err());
+        // one set taken into another refuses both
+        let both = in_use.clone();
+        both.extend(opened.clone());
+        assert_eq!(both.len(), 2);
+        assert!(both.refuse_as_outputs([session.as_path()]).is_err());
+        // the set handed over decides: the session is written over, the data are not
+        write_bytes(&session, b"{\"saved\":1}", &in_use).unwrap();
+        assert_eq!(std::fs::read(&session).unwrap(), b"{\"saved\":1}");
+        assert_eq!(std::fs::read(&data).unwrap(), b"t,a\n0,1\n");
+        // a file replaced since it was read (a new inode) is no longer that input
+        opened.refuse_as_outputs([session.as_path()]).unwrap();
+        assert!(
+            Inputs::of_files([data.as_path()])
+                .refuse_as_outputs([data.as_path()])
+                .is_err()
+        );
+        assert!(Inputs::new().is_empty());
     }
 
     #[cfg(unix)]
     #[test]
     fn only_regular_files_are_read() {
-        let e = read_file(Path::new("/dev/zero")).unwrap_err().to_string();
+        let e = read_file(Path::new("/dev/zero"), &Inputs::new())
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("/dev/zero") && e.contains("not a regular file"),
             "{e}"
         );
         let dir = tempfile::tempdir().unwrap();
-        let e = read_file(dir.path()).unwrap_err().to_string();
+        let e = read_file(dir.path(), &Inputs::new())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("not a regular file"), "{e}");
     }
 
@@ -734,8 +831,8 @@ mod tests {
         }
         let empty = dir.path().join("empty.csv");
         std::fs::write(&empty, b"").unwrap();
-        assert_eq!(read_file(&empty).unwrap(), Vec::<u8>::new());
-        assert_eq!(read_file(&path).unwrap(), text);
+        assert_eq!(read_file(&empty, &Inputs::new()).unwrap(), Vec::<u8>::new());
+        assert_eq!(read_file(&path, &Inputs::new()).unwrap(), text);
     }
 
     #[test]
@@ -758,7 +855,7 @@ mod tests {
             for _ in 0..2 {
                 s.spawn(|| {
                     for _ in 0..15 {
-                        let ds = load_dataset(&folder, None).unwrap();
+                        let ds = load_dataset(&folder, None, &Inputs::new()).unwrap();
                         let sums: Vec<f64> =
                             ds.demos().iter().map(|d| d.q().column(0).sum()).collect();
                         assert_eq!(sums, expected);
@@ -776,19 +873,22 @@ mod tests {
         std::fs::write(&short, "t,y\n0,9\n").unwrap();
         let mut buffer = Vec::new();
         assert_eq!(
-            read_into(&long, &mut buffer).unwrap(),
+            read_into(&long, &mut buffer, &Inputs::new()).unwrap(),
             b"t,x\n0,1\n1,2\n2,3\n"
         );
         // the short file after the long one: its bytes only, not the long one's tail
-        assert_eq!(read_into(&short, &mut buffer).unwrap(), b"t,y\n0,9\n");
         assert_eq!(
-            read_into(&long, &mut buffer).unwrap(),
+            read_into(&short, &mut buffer, &Inputs::new()).unwrap(),
+            b"t,y\n0,9\n"
+        );
+        assert_eq!(
+            read_into(&long, &mut buffer, &Inputs::new()).unwrap(),
             b"t,x\n0,1\n1,2\n2,3\n"
         );
         let empty = dir.path().join("empty.csv");
         std::fs::write(&empty, "").unwrap();
-        assert_eq!(read_into(&empty, &mut buffer).unwrap(), b"");
-        assert_eq!(read_file(&short).unwrap(), b"t,y\n0,9\n");
+        assert_eq!(read_into(&empty, &mut buffer, &Inputs::new()).unwrap(), b"");
+        assert_eq!(read_file(&short, &Inputs::new()).unwrap(), b"t,y\n0,9\n");
     }
 
     #[cfg(unix)]
@@ -803,14 +903,14 @@ mod tests {
         // a link to that link, by an absolute path
         let link2 = dir.path().join("latest.json");
         std::os::unix::fs::symlink(&link, &link2).unwrap();
-        write_bytes(&link2, b"new").unwrap();
+        write_bytes(&link2, b"new", &Inputs::new()).unwrap();
         assert!(link.symlink_metadata().unwrap().file_type().is_symlink());
         assert!(link2.symlink_metadata().unwrap().file_type().is_symlink());
         assert_eq!(std::fs::read(real.join("model.json")).unwrap(), b"new");
         // a link to a file not there yet: the file is made, the link kept
         let dangling = dir.path().join("next.json");
         std::os::unix::fs::symlink("models/next.json", &dangling).unwrap();
-        write_bytes(&dangling, b"first").unwrap();
+        write_bytes(&dangling, b"first", &Inputs::new()).unwrap();
         assert!(
             dangling
                 .symlink_metadata()
@@ -831,7 +931,7 @@ mod tests {
     #[cfg(unix)]
     #[test]
     fn a_device_or_pipe_is_written_into_not_replaced() {
-        write_bytes(Path::new("/dev/null"), b"gone").unwrap();
+        write_bytes(Path::new("/dev/null"), b"gone", &Inputs::new()).unwrap();
         let m = std::fs::symlink_metadata("/dev/null").unwrap();
         assert!(!m.is_file() && !m.is_dir(), "/dev/null is still a device");
         // a named pipe with a reader on the other end gets the bytes
@@ -846,7 +946,7 @@ mod tests {
             let fifo = fifo.clone();
             std::thread::spawn(move || std::fs::read(fifo).unwrap())
         };
-        write_bytes(&fifo, b"through the pipe").unwrap();
+        write_bytes(&fifo, b"through the pipe", &Inputs::new()).unwrap();
         assert_eq!(reader.join().unwrap(), b"through the pipe");
         assert!(!std::fs::symlink_metadata(&fifo).unwrap().is_file());
     }

@@ -1,8 +1,6 @@
 //! Robots from URDF (SPEC §10) and motion-capture skeletons (ASF, BVH: SPEC §12): the kinematic tree, meshes, forward kinematics, the DoF → joint
 //! mapping, and the built-in Franka Panda made of primitive shapes.
 
-#![forbid(unsafe_code)]
-
 pub mod asf;
 pub mod bvh;
 pub mod cmu;
@@ -25,6 +23,8 @@ pub mod task;
 pub mod units;
 pub mod urdf;
 pub mod xml_depth;
+
+use primos_io::files::Inputs;
 
 pub use error::{RobotError, Warning};
 pub use mesh::{FileMeshes, MemoryMeshes, MeshSource, NoMeshes, TriMesh};
@@ -58,12 +58,13 @@ pub fn builtin(path: &std::path::Path) -> Option<Result<Robot, RobotError>> {
 }
 
 /// Loads a URDF file from disk, meshes resolved against its folder, the package paths, the
-/// environment and the folders above it ([`packages`]).
+/// environment and the folders above it ([`packages`]); the files read are noted in `inputs`.
 pub fn load_urdf_file(
     path: &std::path::Path,
     package_paths: &[std::path::PathBuf],
+    inputs: &Inputs,
 ) -> Result<(Robot, Vec<Warning>), RobotError> {
-    load_urdf_found(path, package_paths).map(|l| (l.robot, l.warnings))
+    load_urdf_found(path, package_paths, inputs).map(|l| (l.robot, l.warnings))
 }
 
 /// A robot loaded from disk, and the package-holding folders its meshes were found in.
@@ -78,6 +79,7 @@ pub struct LoadedUrdf {
 pub fn load_urdf_found(
     path: &std::path::Path,
     package_paths: &[std::path::PathBuf],
+    inputs: &Inputs,
 ) -> Result<LoadedUrdf, RobotError> {
     if let Some(robot) = builtin(path) {
         return Ok(LoadedUrdf {
@@ -94,30 +96,37 @@ pub fn load_urdf_found(
             file: path.display().to_string(),
         });
     }
-    let (file, text) = read_urdf(path)?;
+    let (file, text) = read_urdf(path, inputs)?;
     let dir = path.parent().unwrap_or(std::path::Path::new(""));
     let meshes = FileMeshes::new(dir, package_paths);
-    let (robot, warnings) = Robot::from_description(&file, &text, &meshes)?;
+    let loaded = Robot::from_description(&file, &text, &meshes);
+    let FileMeshes {
+        found_roots,
+        inputs: meshes_read,
+        ..
+    } = meshes;
+    inputs.extend(meshes_read);
+    let (robot, warnings) = loaded?;
     Ok(LoadedUrdf {
         robot,
         warnings,
-        package_roots: meshes.found_roots.into_inner().into_iter().collect(),
+        package_roots: found_roots.into_inner().into_iter().collect(),
     })
 }
 
 /// Loads only the kinematics of a URDF file (joints, links, limits): no mesh is read, so none
 /// can be missing.
-pub fn load_urdf_kinematics(path: &std::path::Path) -> Result<Robot, RobotError> {
+pub fn load_urdf_kinematics(path: &std::path::Path, inputs: &Inputs) -> Result<Robot, RobotError> {
     if let Some(robot) = builtin(path) {
         return robot;
     }
-    let (file, text) = read_urdf(path)?;
+    let (file, text) = read_urdf(path, inputs)?;
     // every warning is about a mesh, which kinematics do not need
     Robot::from_description(&file, &text, &NoMeshes).map(|(robot, _)| robot)
 }
 
-fn read_urdf(path: &std::path::Path) -> Result<(String, String), RobotError> {
+fn read_urdf(path: &std::path::Path, inputs: &Inputs) -> Result<(String, String), RobotError> {
     let file = path.display().to_string();
-    let text = primos_io::files::read_text(path)?;
+    let text = primos_io::files::read_text(path, inputs)?;
     Ok((file, text))
 }

@@ -6,6 +6,8 @@ use std::cell::RefCell;
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
+use primos_io::files::Inputs;
+
 use super::collada::{Asset, read_asset};
 use super::error::Warning;
 use super::packages::{Candidate, PackageSearch};
@@ -64,6 +66,8 @@ pub struct FileMeshes {
     pub packages: PackageSearch,
     /// The package-holding folders that resolved a URI (for the editor to remember).
     pub found_roots: RefCell<BTreeSet<PathBuf>>,
+    /// The mesh files read, for the caller's [`Inputs`] (outputs must not replace them).
+    pub inputs: Inputs,
 }
 
 impl FileMeshes {
@@ -74,6 +78,7 @@ impl FileMeshes {
             base_dir: base_dir.to_path_buf(),
             packages: PackageSearch::from_env(package_paths, base_dir),
             found_roots: RefCell::default(),
+            inputs: Inputs::new(),
         }
     }
 
@@ -130,7 +135,7 @@ impl MeshSource for FileMeshes {
                 if let Some(root) = &c.root {
                     self.found_roots.borrow_mut().insert(root.clone());
                 }
-                return primos_io::files::read_file(&c.path)
+                return primos_io::files::read_file(&c.path, &self.inputs)
                     .map(|b| (c.path.display().to_string(), b))
                     .map_err(|e| Warning(format!("mesh '{uri}': {e}")));
             }

@@ -7,6 +7,8 @@
 
 use std::path::{Path, PathBuf};
 
+use primos_io::files::Inputs;
+
 /// One place a URI may be, and the folder holding the package there when there is one (a
 /// folder that works as a package path, for the editor to remember).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -105,7 +107,8 @@ fn absolute(p: &Path) -> PathBuf {
 
 /// The `<name>` in `dir/package.xml`, when there is one.
 fn package_xml_name(dir: &Path) -> Option<String> {
-    let text = primos_io::files::read_text(&dir.join("package.xml")).ok()?;
+    // a look for a name, not an input of the run (nothing primos writes goes into a package)
+    let text = primos_io::files::read_text(&dir.join("package.xml"), &Inputs::new()).ok()?;
     let start = text.find("<name>")? + "<name>".len();
     let end = start + text[start..].find("</name>")?;
     let name = text[start..end].trim();

@@ -3,6 +3,8 @@
 
 use super::ExperimentArgs;
 use crate::cli::CliError;
+use crate::cli::options::data::Data;
+use crate::io::files::Inputs;
 use crate::math::context_loo::ContextLooRow;
 use crate::math::evaluation::Evaluation;
 use crate::math::predict_loo::PredictLooRow;
@@ -11,14 +13,15 @@ use crate::math::predict_loo::PredictLooRow;
 /// leave-one-out is not skipped).
 pub(super) fn context_curve(
     a: &ExperimentArgs,
+    data: &Data,
     dataset: &crate::math::Dataset,
-    params: &crate::math::FitParams,
     report: &Evaluation,
+    inputs: &Inputs,
 ) -> Result<Option<Vec<ContextLooRow>>, CliError> {
     if a.no_loo {
         return Ok(None);
     }
-    let Some(c) = a.contexts.for_dataset(&a.data.data, dataset, None)? else {
+    let Some(c) = a.contexts.for_dataset(&data.paths, dataset, None, inputs)? else {
         return Ok(None);
     };
     eprintln!(
@@ -26,7 +29,7 @@ pub(super) fn context_curve(
         c.file.display(),
         c.names.len()
     );
-    let promp = crate::math::ProMp::fit(dataset, params)?;
+    let promp = crate::math::ProMp::fit(dataset, &data.params)?;
     let components: Vec<usize> = report.primos.iter().map(|r| r.components).collect();
     let table = crate::math::context_loo::ContextTable {
         names: &c.names,

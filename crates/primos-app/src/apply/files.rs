@@ -12,6 +12,7 @@ use crate::error::{AppError, Feedback, Outcome, quiet};
 use crate::platform::dialogs;
 use crate::robot_ref::{EmbeddedRobot, PickedThenDisk, RobotRef};
 use primos_io::Source;
+use primos_io::files::Inputs;
 use primos_robot::MemoryMeshes;
 
 /// Mesh extensions a robot pick may carry.
@@ -50,6 +51,7 @@ impl PrimosApp {
                 })
                 .collect();
             self.load_sources(&sources)?;
+            self.in_use.data = picked_files(&files, |f| !matches!(f.extension().as_str(), "asf"));
             return self.open_robot(&files, skeleton);
         }
         // a session embeds a model or demonstrations: recognise it first
@@ -68,6 +70,7 @@ impl PrimosApp {
                 file: f.name.clone(),
             });
         }
+        let in_use = picked_files(&files, |_| true);
         let sources: Vec<Source> = files
             .into_iter()
             .map(|f| Source {
@@ -75,7 +78,9 @@ impl PrimosApp {
                 bytes: f.bytes,
             })
             .collect();
-        self.load_sources(&sources)
+        let installed = self.load_sources(&sources)?;
+        self.in_use.data = in_use;
+        Ok(installed)
     }
 
     /// Replaces the demonstrations (keeps the session when the files are bad).
@@ -162,7 +167,7 @@ impl PrimosApp {
         .map_err(AppError::Fit)?;
         self.install_editor(editor);
         if let Some(source) = builtin {
-            let (robot, notes) = source.load(None)?;
+            let (robot, notes) = source.load(None, &Inputs::new())?;
             let said = self.install_robot(robot, &[], source);
             return Ok(match (said, notes.is_empty()) {
                 (Feedback::Notice(n), _) => Feedback::Notice(n),
@@ -198,9 +203,12 @@ impl PrimosApp {
         {
             // on disk alone: package:// and relative paths resolve around the file
             let package_paths = self.state.robot.package_paths();
-            let loaded = primos_robot::load_urdf_found(path, &package_paths)?;
+            let read = Inputs::new();
+            let loaded = primos_robot::load_urdf_found(path, &package_paths, &read)?;
             let source = RobotRef::urdf(path, &package_paths);
-            return Ok(self.install_loaded(loaded, source));
+            let installed = self.install_loaded(loaded, source);
+            self.in_use.robot = read;
+            return Ok(installed);
         }
         let text = std::str::from_utf8(&file.bytes).map_err(|_| AppError::NotText {
             file: file.name.clone(),
@@ -216,7 +224,13 @@ impl PrimosApp {
         };
         let (robot, warnings, mut embedded) = EmbeddedRobot::load(&file.name, text, &source)?;
         embedded.name = file.file_name().to_string();
-        Ok(self.install_robot(robot, &warnings, RobotRef::Embedded(embedded)))
+        let installed = self.install_robot(robot, &warnings, RobotRef::Embedded(embedded));
+        self.in_use.robot = picked_files(files, |_| true);
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(disk) = disk {
+            self.in_use.robot.extend(disk.inputs);
+        }
+        Ok(installed)
     }
 
     /// Replaces the session by a saved model (SPEC model file); keeps it when the file is bad.
@@ -242,16 +256,18 @@ impl PrimosApp {
             Input::Folder(_) => true,
             Input::File(p) => amc(p),
         }) {
-            let dataset = load_dataset_with(paths, None, &self.read_options)?;
+            let read = Inputs::new();
+            let dataset = load_dataset_with(paths, None, &self.read_options, &read)?;
             let name = match paths {
                 [one] => one.display().to_string(),
                 many => format!("{} folders", many.len()),
             };
             let mut installed = self.install_dataset(dataset, name)?;
             if let Some(file) = primos_io::files::contexts_beside(paths) {
-                let source = primos_io::files::read_source(&file)?;
+                let source = primos_io::files::read_source(&file, &read)?;
                 installed = self.attach_contexts(&source, installed)?;
             }
+            self.in_use.data = read;
             // an ASF picked with its motions is their robot too
             let asf =
                 |p: &&std::path::PathBuf| primos_io::amc::is_asf_file(&p.display().to_string());
@@ -270,7 +286,8 @@ impl PrimosApp {
         let files = expanded
             .into_iter()
             .map(|path| {
-                let source = primos_io::files::read_source(&path)?;
+                // what they are is known once read: `open_files` notes the data among them
+                let source = primos_io::files::read_source(&path, &Inputs::new())?;
                 Ok(Picked {
                     name: source.file,
                     path: Some(path),
@@ -288,13 +305,16 @@ impl PrimosApp {
         urdf: &std::path::Path,
         package_paths: &[std::path::PathBuf],
     ) -> Outcome {
-        let loaded = primos_robot::load_urdf_found(urdf, package_paths)?;
+        let read = Inputs::new();
+        let loaded = primos_robot::load_urdf_found(urdf, package_paths, &read)?;
         let source = match urdf.to_str() {
             Some(primos_robot::cmu::CMU_NAME) => RobotRef::BuiltinCmu,
             Some(primos_robot::cmu::PANDA_NAME) => RobotRef::Builtin,
             _ => RobotRef::urdf(urdf, package_paths),
         };
-        Ok(self.install_loaded(loaded, source))
+        let installed = self.install_loaded(loaded, source);
+        self.in_use.robot = read;
+        Ok(installed)
     }
 
     /// A second primitive to co-activate with (SPEC §13): a model file, or a session standing
@@ -327,7 +347,8 @@ impl PrimosApp {
             else {
                 return Ok(Feedback::Quiet);
             };
-            let source = primos_io::files::read_source(&path)?;
+            // a model to co-activate with: read, not in use (the session does not keep it)
+            let source = primos_io::files::read_source(&path, &Inputs::new())?;
             return self.coactivate_with(Picked {
                 name: source.file,
                 path: Some(path),
@@ -376,4 +397,14 @@ impl PrimosApp {
             None => Ok(Feedback::Quiet),
         }
     }
+}
+
+/// The files on disk among `files` that `keep` takes: what a pick puts in use.
+fn picked_files(files: &[Picked], keep: impl Fn(&Picked) -> bool) -> Inputs {
+    Inputs::of_files(
+        files
+            .iter()
+            .filter(|f| keep(f))
+            .filter_map(|f| f.path.as_deref()),
+    )
 }

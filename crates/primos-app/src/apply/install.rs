@@ -25,6 +25,8 @@ impl PrimosApp {
     pub(crate) fn install_editor(&mut self, editor: Editor) {
         self.state.settings = self.fit_settings();
         self.editor = editor;
+        // the data on show came with the editor; callers that read them from files say which
+        self.in_use.data = primos_io::files::Inputs::new();
         self.history.clear();
         self.link = None;
         self.analysis = None;
@@ -41,6 +43,8 @@ impl PrimosApp {
         source: RobotRef,
     ) -> Feedback {
         self.robot_source = source;
+        // the robot's files, if it has any, are said by the caller that read them
+        self.in_use.robot = primos_io::files::Inputs::new();
         self.link = None;
         let meshes = warnings_message(&robot, warnings);
         let conditioned = self.editor.set_robot(Arc::new(robot));

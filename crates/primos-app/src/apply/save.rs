@@ -17,7 +17,7 @@ impl PrimosApp {
         {
             let _ = mime;
             if let Some(path) = dialogs::save_file(default_name, None) {
-                primos_io::files::write_bytes(&path, bytes)?;
+                primos_io::files::write_bytes(&path, bytes, &self.in_use.all())?;
             }
             Ok(Feedback::Quiet)
         }
@@ -33,18 +33,15 @@ impl PrimosApp {
         }
     }
 
-    /// Saves the session: natively where the user picks (URDF paths then relative to that
-    /// folder where they can be), a download in the browser.
+    /// Saves the session: natively where the user picks ([`Self::save_session_to`]), a
+    /// download in the browser.
     pub(crate) fn save_session(&mut self) -> Outcome {
         #[cfg(not(target_arch = "wasm32"))]
         {
-            if let Some(path) =
-                dialogs::save_file("session.json", Some(crate::action::FileKind::Session))
-            {
-                let text = self.session_text_in(path.parent())?;
-                primos_io::files::write_text(&path, &text)?;
+            match dialogs::save_file("session.json", Some(crate::action::FileKind::Session)) {
+                Some(path) => self.save_session_to(&path),
+                None => Ok(Feedback::Quiet),
             }
-            Ok(Feedback::Quiet)
         }
         #[cfg(target_arch = "wasm32")]
         {
@@ -58,7 +55,7 @@ impl PrimosApp {
         #[cfg(not(target_arch = "wasm32"))]
         {
             if let Some(path) = dialogs::save_file(default_name, None) {
-                primos_io::files::write_text(&path, &text)?;
+                primos_io::files::write_text(&path, &text, &self.in_use.all())?;
             }
             Ok(Feedback::Quiet)
         }
@@ -66,6 +63,18 @@ impl PrimosApp {
         {
             self.save_bytes(default_name, text.as_bytes(), "application/json")
         }
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl PrimosApp {
+    /// Writes the session to `path` (URDF paths relative to its folder where they can be),
+    /// atomically: over any file but those in use (the demonstrations' and the robot's) — a
+    /// session opened from `path` is saved back to it.
+    pub fn save_session_to(&mut self, path: &std::path::Path) -> Outcome {
+        let text = self.session_text_in(path.parent())?;
+        primos_io::files::write_text(path, &text, &self.in_use.all())?;
+        Ok(Feedback::Quiet)
     }
 }
 

@@ -100,7 +100,8 @@ impl PrimosApp {
             file: file.to_string(),
             reason: e.to_string(),
         })?;
-        let (robot, notices) = head.robot.load(dir)?;
+        let robot_read = primos_io::files::Inputs::new();
+        let (robot, notices) = head.robot.load(dir, &robot_read)?;
         let robot = Arc::new(robot);
         let state = &head.state;
         let mut editor = match (data.dataset, data.model) {
@@ -143,6 +144,8 @@ impl PrimosApp {
         editor.restore(state)?;
         editor.set_phase(head.phase);
         self.install_editor(editor);
+        // its data were in the session file; its robot may be files on disk
+        self.in_use.robot = robot_read;
         #[cfg(not(target_arch = "wasm32"))]
         {
             self.robot_source = head.robot.resolved_in(dir);

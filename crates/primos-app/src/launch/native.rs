@@ -140,8 +140,9 @@ impl eframe::App for NativeApp {
         if !shot.requested {
             shot.requested = true;
             let (path, done) = (shot.path.clone(), shot.done.clone());
+            let in_use = self.app.files_in_use();
             ctx.request_screenshot(move |image| {
-                let result = write_png(&path, &image);
+                let result = write_png(&path, &image, &in_use);
                 if let Ok(mut d) = done.lock() {
                     *d = Some(result);
                 }
@@ -172,7 +173,11 @@ impl eframe::App for NativeApp {
     }
 }
 
-fn write_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), String> {
+fn write_png(
+    path: &std::path::Path,
+    image: &egui::ColorImage,
+    in_use: &primos_io::files::Inputs,
+) -> Result<(), String> {
     let [w, h] = image.size;
     let rgba: Vec<u8> = image
         .pixels
@@ -186,7 +191,7 @@ fn write_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Str
     }
     .to_png()
     .map_err(|e| e.to_string())?;
-    primos_io::files::write_bytes(path, &png).map_err(|e| e.to_string())
+    primos_io::files::write_bytes(path, &png, in_use).map_err(|e| e.to_string())
 }
 
 /// Opens the editor window.

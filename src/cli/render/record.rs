@@ -4,10 +4,10 @@
 
 use std::path::Path;
 
-use super::CliError;
-use super::robot::RenderArgs;
-use crate::io::files::read_source;
-use crate::io::files::write_bytes;
+use super::RenderArgs;
+use crate::cli::CliError;
+use crate::cli::options::robot::conversion;
+use crate::io::files::{Inputs, read_source, write_bytes};
 use crate::io::{NamedTrajectory, Trajectories, parse_trajectories};
 use crate::math::generate::trajectory::Synthesizer;
 use crate::render::Polyline;
@@ -102,16 +102,17 @@ fn figure_poses(
 /// Records `a`'s robot playing the trajectory in `file` (a trajectories file, or a model's mean
 /// movement with `--principal K` as ghosts beside it).
 pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
-    let fps = a.fps();
+    let fps = a.fps;
     if !(fps.is_finite() && (1.0..=100.0).contains(&fps)) {
         return Err(CliError::Usage(format!(
             "--fps {fps}: a recording has 1 to 100 frames per second"
         )));
     }
-    let (robot, _) = a.robot().load()?;
-    let src = read_source(file)?;
-    let trajectories = movement(&src, a.principal())?;
-    let (gif, frames_dir, name) = a.recording();
+    let inputs = Inputs::new();
+    let (robot, _) = a.robot.load(&inputs)?;
+    let src = read_source(file, &inputs)?;
+    let trajectories = movement(&src, a.principal)?;
+    let (gif, frames_dir, name) = (a.gif.as_ref(), a.frames.as_ref(), a.name.as_deref());
     let chosen = match name {
         Some(n) => trajectories.trajectories.iter().find(|t| t.name == n),
         None => trajectories.trajectories.first(),
@@ -140,16 +141,16 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
     );
     let mapping = map_dofs(&trajectories.dofs, &robot);
     // the data's units onto the joints (--units), a skeleton's root scale
-    let conversion = super::robot::conversion(
-        a.units(),
-        a.root_scale(),
+    let conversion = conversion(
+        a.units.as_deref(),
+        a.root_scale,
         &trajectories.dofs,
         &robot,
         &mapping,
         &chosen.q,
     )?;
     let q = conversion.matrix_to_robot(&chosen.q);
-    let ghosts: Vec<_> = match a.principal() {
+    let ghosts: Vec<_> = match a.principal {
         Some(_) => trajectories.trajectories[1..]
             .iter()
             .map(|g| conversion.matrix_to_robot(&g.q))
@@ -157,14 +158,14 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
         None => Vec::new(),
     };
     let times = frame_times(t0, t1, fps)?;
-    let (w, h) = a.size();
+    let (w, h) = a.size;
     crate::render::recording::check_recording_size(times.len(), w, h)?;
     // none of the files it will write may be one it read (before the long rendering)
     if let Some(gif) = gif {
-        crate::io::files::refuse_inputs_as_outputs([gif.as_path()])?;
+        inputs.refuse_as_outputs([gif.as_path()])?;
     }
     let poses = figure_poses(&robot, &mapping, t, &q, &ghosts, times);
-    let paths = if a.draws_path() {
+    let paths = if a.path {
         let ee = robot.end_effector();
         let points = (0..q.nrows())
             .map(|k| {
@@ -194,16 +195,16 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
         &robot,
         &poses,
         &camera,
-        a.size(),
+        a.size,
         &paths,
         |done, _| bar.set_position(done as u64),
     )?;
     bar.finish_and_clear();
     if let Some(gif) = gif {
-        write_bytes(gif, &encode_gif(&images, fps)?)?;
+        write_bytes(gif, &encode_gif(&images, fps)?, &inputs)?;
     }
     if let Some(dir) = frames_dir {
-        write_frames(dir, &images)?;
+        write_frames(dir, &images, &inputs)?;
     }
     eprintln!(
         "primos: {} frames at {fps} fps ({:.2} s of '{}')",
@@ -216,18 +217,22 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
 
 /// Writes the frames as `frame_0000.png`, … into `dir`: every one encoded first, none over an
 /// input, and when writing one fails (a full disk) the frames this run wrote are removed again.
-fn write_frames(dir: &Path, images: &[crate::render::offscreen::Image]) -> Result<(), CliError> {
+fn write_frames(
+    dir: &Path,
+    images: &[crate::render::offscreen::Image],
+    inputs: &Inputs,
+) -> Result<(), CliError> {
     let files: Vec<std::path::PathBuf> = (0..images.len())
         .map(|k| dir.join(format!("frame_{k:04}.png")))
         .collect();
-    crate::io::files::refuse_inputs_as_outputs(files.iter().map(|f| f.as_path()))?;
+    inputs.refuse_as_outputs(files.iter().map(|f| f.as_path()))?;
     let pngs = images
         .iter()
         .map(|image| image.to_png())
         .collect::<Result<Vec<_>, _>>()?;
     crate::io::files::create_output_dir(dir)?;
     for (k, (file, png)) in files.iter().zip(&pngs).enumerate() {
-        if let Err(e) = write_bytes(file, png) {
+        if let Err(e) = write_bytes(file, png, inputs) {
             for written in &files[..k] {
                 let _ = std::fs::remove_file(written);
             }

@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use clap::Args;
 use nalgebra::DMatrix;
 
-use super::CliError;
+use crate::cli::CliError;
+use crate::io::files::Inputs;
 use crate::math::Dataset;
 use crate::math::fit::context::ContextModel;
 
@@ -27,7 +28,7 @@ pub struct ContextArgs {
     #[arg(long, value_name = "FILE.csv")]
     contexts: Option<PathBuf>,
     /// Use only these context columns (comma-separated names).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = super::args::parse_name)]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = crate::cli::args::parse_name)]
     context_columns: Option<Vec<String>>,
     /// The ridge ρ of the context regression. Default: chosen from 1e-4, 1e-3, …, 1e4 by
     /// leave-one-out.
@@ -59,6 +60,7 @@ impl ContextArgs {
         data: &[PathBuf],
         dataset: &Dataset,
         required: Option<&str>,
+        inputs: &Inputs,
     ) -> Result<Option<DatasetContexts>, CliError> {
         if self.no_contexts {
             return match required {
@@ -84,7 +86,7 @@ impl ContextArgs {
                  the data: give --contexts FILE.csv"
             )));
         };
-        let contexts = crate::io::files::read_contexts(&file)?;
+        let contexts = crate::io::files::read_contexts(&file, inputs)?;
         let demos: Vec<&str> = dataset.demos().iter().map(|d| d.name()).collect();
         let (names, values) = contexts.for_demos(&demos, self.context_columns.as_deref())?;
         Ok(Some(DatasetContexts {
@@ -141,8 +143,9 @@ pub fn context_from(
     file: &std::path::Path,
     row: &str,
     model: &ContextModel,
+    inputs: &Inputs,
 ) -> Result<Vec<f64>, CliError> {
-    let contexts = crate::io::files::read_contexts(file)?;
+    let contexts = crate::io::files::read_contexts(file, inputs)?;
     let Some((_, values, _)) = contexts.rows.iter().find(|r| r.0 == row) else {
         return Err(CliError::Usage(format!(
             "--row {row}: {} has no row for a demonstration of that name",
