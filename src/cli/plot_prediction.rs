@@ -59,6 +59,19 @@ fn draw<DB: DrawingBackend>(
         .try_into()
         .map_err(|_| "two panels")?;
     let ncs = components(rows);
+    errors_panel(&left, rows, &ncs)?;
+    durations_panel(&right, rows, &ncs)?;
+    root.present().map_err(err)
+}
+
+/// The left panel: the NRMSE of the rest against the fraction seen, the prediction's and the
+/// mean movement's, per n_c.
+fn errors_panel<DB: DrawingBackend>(
+    left: &DrawingArea<DB, Shift>,
+    rows: &[PredictLooRow],
+    ncs: &[usize],
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let positive = |v: &f64| v.is_finite() && *v > 0.0;
     let values: Vec<f64> = rows
         .iter()
@@ -73,7 +86,7 @@ fn draw<DB: DrawingBackend>(
     let hi = values.iter().copied().fold(0.0, f64::max).max(lo * 10.0);
     // log10 of the NRMSE on a linear axis, labelled with the NRMSE: even labels in any decade,
     // and room above the curves for the legend
-    let mut chart = ChartBuilder::on(&left)
+    let mut chart = ChartBuilder::on(left)
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(70)
@@ -115,14 +128,23 @@ fn draw<DB: DrawingBackend>(
                 .map_err(err)?;
         }
     }
-    legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(err)
+}
+
+/// The right panel: the duration's error against the fraction seen, per n_c.
+fn durations_panel<DB: DrawingBackend>(
+    right: &DrawingArea<DB, Shift>,
+    rows: &[PredictLooRow],
+    ncs: &[usize],
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let top = rows
         .iter()
         .map(|r| r.duration_error)
         .filter(|v| v.is_finite())
         .fold(0.0, f64::max)
         .max(0.01);
-    let mut chart = ChartBuilder::on(&right)
+    let mut chart = ChartBuilder::on(right)
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
@@ -158,8 +180,7 @@ fn draw<DB: DrawingBackend>(
             GREY.stroke_width(1),
         )))
         .map_err(err)?;
-    legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(err)?;
-    root.present().map_err(err)
+    legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(err)
 }
 
 /// The prediction figure of `eval --predict-loo`'s rows, as SVG or PNG by the extension.

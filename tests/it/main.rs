@@ -25,6 +25,8 @@ mod editor_prediction;
 #[cfg(feature = "editor")]
 mod editor_robot;
 mod formats;
+#[cfg(feature = "cli")]
+mod layout;
 #[cfg(all(feature = "cli", feature = "render"))]
 mod nothing_lost;
 #[cfg(feature = "editor")]

@@ -248,7 +248,7 @@ impl RobotRef {
             }
             #[cfg(target_arch = "wasm32")]
             Self::Urdf { urdf, .. } => {
-                let _ = dir;
+                let _ = (dir, read);
                 Ok((
                     builtin()?,
                     vec![format!(
