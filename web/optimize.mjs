@@ -1,21 +1,33 @@
-// Shrinks trunk's bundle with wasm-opt -Oz from npm's binaryen (a current build: Debian's
-// wasm-opt 108 is the one that broke the bundle, STACK.md) and puts the new file's hash in
-// index.html's integrity attribute. Prints the sizes before and after, raw and gzipped.
+// trunk's post-build hook (Trunk.toml): shrinks a release bundle with wasm-opt -Oz from npm's
+// binaryen (a current build: Debian's wasm-opt 108 is the one that broke the bundle) and puts
+// the new file's hash in index.html's integrity attribute, so that `trunk build --release`
+// writes what a lab hosts and what the browser test checks. Prints the sizes before and after,
+// raw and gzipped. binaryen is installed into web/node_modules on first use (npm ci, from
+// web/package-lock.json). A debug build (`trunk serve`, `trunk build`) is left as it is.
 //
-//   node web/test/optimize.mjs dist
+//   node web/optimize.mjs [DIR]     (DIR: trunk's staging folder in the hook, else dist)
 import { execFileSync } from "node:child_process";
 import { createHash } from "node:crypto";
-import { readdirSync, readFileSync, renameSync, writeFileSync } from "node:fs";
+import { existsSync, readdirSync, readFileSync, renameSync, writeFileSync } from "node:fs";
 import { join, dirname } from "node:path";
 import { fileURLToPath } from "node:url";
 import { gzipSync } from "node:zlib";
 
-const dist = process.argv[2] ?? "dist";
+if (process.env.TRUNK_PROFILE && process.env.TRUNK_PROFILE !== "release") {
+  console.log("web/optimize.mjs: a debug build, left unoptimised");
+  process.exit(0);
+}
+const dist = process.argv[2] ?? process.env.TRUNK_STAGING_DIR ?? "dist";
 const wasmName = readdirSync(dist).find((f) => f.endsWith(".wasm"));
 if (!wasmName) throw new Error(`no .wasm in ${dist}`);
 const wasm = join(dist, wasmName);
 const here = dirname(fileURLToPath(import.meta.url));
 const wasmOpt = join(here, "node_modules", "binaryen", "bin", "wasm-opt");
+if (!existsSync(wasmOpt)) {
+  console.log("web/optimize.mjs: installing binaryen into web/node_modules (npm ci)");
+  const npm = process.platform === "win32" ? "npm.cmd" : "npm";
+  execFileSync(npm, ["ci", "--prefix", here, "--no-audit", "--no-fund", "--silent"], { stdio: "inherit" });
+}
 
 const sri = (bytes) => "sha384-" + createHash("sha384").update(bytes).digest("base64");
 const sizes = (bytes) => `${bytes.length} bytes raw, ${gzipSync(bytes, { level: 9 }).length} bytes gzipped`;
