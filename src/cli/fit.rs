@@ -51,6 +51,15 @@ pub fn run(a: &FitArgs) -> Result<(), CliError> {
         )?,
     }
     .with_noise(a.noise)?;
+    // the units the data were recorded in travel with the model, to whatever meets a robot
+    let recorded = data.recorded_units(&dataset, &inputs);
+    let model = match recorded {
+        Some((units, note)) => {
+            eprintln!("primos: {note}");
+            model.with_units(Some(units))?
+        }
+        None => model,
+    };
     write_text(&a.output, &model_to_json(&model)?, &inputs)?;
     if let (Some(c), Some(cm)) = (&contexts, model.context()) {
         let dropped = match cm.dropped.is_empty() {

@@ -3,7 +3,7 @@
 //! once, in plain words, on stderr, with exit code 2.
 //!
 //! A file per command (`eval`, `fit`, `sample`, `predict`, `experiment`, `figures`, `convert`,
-//! `fk`, `render`, `editor`); what several share — argument groups and what they resolve to —
+//! `example`, `fk`, `render`, `editor`); what several share — argument groups and what they resolve to —
 //! is in [`options`], the small languages of single arguments in [`args`], the plots in
 //! `plot*`. A command uses those and the library crates, never another command.
 
@@ -12,6 +12,7 @@ mod convert;
 #[cfg(feature = "editor")]
 mod editor;
 mod eval;
+mod example;
 mod experiment;
 mod figures;
 mod fit;
@@ -86,7 +87,7 @@ pub(crate) fn print_stdout(text: &str) -> Result<(), CliError> {
                   .csv, .json and .mcap file and every bag folder in it, sorted by name (a contexts.csv, in a \
                   folder or a list, is skipped).\n\nRun `primos` without a command to \
                   open the interactive editor.",
-    after_help = "Examples:\n  primos eval ../shared/datasets/mocap_walk --loo\n  primos fit demos/ --components 5 -o model.json\n  primos sample model.json --count 10 --seed 1 -o samples.json\n  primos experiment demos/ --out results/"
+    after_help = "Examples (from the repository's folder):\n  primos eval examples/walk --loo\n  primos example reach -o reach\n  primos fit reach --components 5 -o reach.json\n  primos sample reach.json --context \"x=0.5,y=0.2,z=0.4\" --count 10 --seed 1 -o samples.json\n  primos experiment examples/walk --out results"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -114,6 +115,9 @@ enum Command {
     /// Write any demonstrations (CSV, JSON, LeRobot, ROS 2 bags) as a folder of CSV files, one per
     /// demonstration, or as one primos.demonstrations JSON file.
     Convert(convert::ConvertArgs),
+    /// Write a built-in demonstration set as files: `pouring` (the editor's) or `reach` (on the
+    /// built-in Panda, with each reach's target in contexts.csv).
+    Example(example::ExampleArgs),
     /// Forward kinematics of a URDF: the world position of every link, as JSON.
     Fk(fk::FkArgs),
     /// Draw a URDF robot headless (software rendering works) and write a PNG image, or record it
@@ -189,6 +193,7 @@ fn run(command: Command) -> Result<(), CliError> {
         Command::Experiment(a) => experiment::run(&a),
         Command::Figures(a) => figures::run(&a),
         Command::Convert(a) => convert::run(&a),
+        Command::Example(a) => example::run(&a),
         Command::Fk(a) => fk::run(&a),
         #[cfg(feature = "render")]
         Command::Render(a) => render::run(&a),

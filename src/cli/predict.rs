@@ -280,6 +280,7 @@ fn hand_prediction(
         .trajectory(model.mean_weights())?;
     let conversion = conversion(
         a.units.as_deref(),
+        model.units(),
         None,
         model.dofs(),
         &robot,

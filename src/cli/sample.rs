@@ -324,6 +324,7 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
             .trajectory(model.mean_weights())?;
             let conversion = conversion(
                 a.units.as_deref(),
+                model.units(),
                 a.root_scale,
                 model.dofs(),
                 &robot,

@@ -358,6 +358,18 @@ fn lerobot_ranges_drive_an_so101_by_name_and_reach_a_task_target_through_the_uni
         model.to_str().unwrap(),
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
+    // the set's robot_type (so101_follower) fixes its units: said, and kept in the model
+    assert!(
+        stderr(&out).contains("units from robot_type so101_follower: range"),
+        "{}",
+        stderr(&out)
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    assert_eq!(
+        doc["units"],
+        serde_json::json!({"from": "robot_type so101_follower", "dofs": ["range", "range", "range"]})
+    );
     let path = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
     let sample = |extra: &[&str], out_name: &str| {
         let mut args = vec![
@@ -379,8 +391,9 @@ fn lerobot_ranges_drive_an_so101_by_name_and_reach_a_task_target_through_the_uni
             stderr(&out),
         )
     };
-    // the names match once `.pos` is dropped; without --units the values cannot be radians
-    let (plain, said) = sample(&[], "plain.json");
+    // the names match once `.pos` is dropped; --units rad takes the values as radians, which
+    // they cannot be
+    let (plain, said) = sample(&["--units", "rad"], "plain.json");
     assert_eq!(
         plain["robot"]["joints"],
         serde_json::json!(["shoulder_pan", "elbow_flex", "gripper"])
@@ -389,9 +402,16 @@ fn lerobot_ranges_drive_an_so101_by_name_and_reach_a_task_target_through_the_uni
         said.contains("cannot be radians on 'shoulder_pan'"),
         "{said}"
     );
-    // in range units: −100…100 within the joints' limits, no such warning
-    let (ranged, said) = sample(&["--units", "range"], "ranged.json");
+    // without --units: the model's units, said; −100…100 within the joints' limits
+    let (ranged, said) = sample(&[], "ranged.json");
     assert!(!said.contains("cannot be radians"), "{said}");
+    assert!(
+        said.contains("units from robot_type so101_follower: range")
+            && said.contains("(the model's data)"),
+        "{said}"
+    );
+    let (given, _) = sample(&["--units", "range"], "given.json");
+    assert_eq!(given["trajectories"], ranged["trajectories"]);
     let mean = &ranged["trajectories"][0];
     assert_eq!(
         mean["q"], plain["trajectories"][0]["q"],

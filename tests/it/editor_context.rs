@@ -204,7 +204,12 @@ fn dragging_the_context_target_in_3d_moves_three_columns_and_the_movement_follow
         .editor()
         .context_target()
         .expect("a target while conditioned");
-    assert_eq!(target.as_slice(), app.editor().context_values());
+    // drawn in the robot's world: the columns less the origin estimated from the demonstrations
+    let origin = app.editor().context_origin().expect("an origin").at;
+    let values = app.editor().context_values();
+    for k in 0..3 {
+        assert!((target[k] - (values[k] - origin[k])).abs() < 1e-12);
+    }
     let view = *app.state().arm.view().expect("the 3D view is drawn");
     let (start, depth) = view.screen(target).unwrap();
     assert!(view.rect.contains(start), "the target is in the view");
@@ -213,9 +218,10 @@ fn dragging_the_context_target_in_3d_moves_three_columns_and_the_movement_follow
     let app = h.state();
     let dragged = view.world(end, depth).unwrap();
     let values = app.editor().context_values().to_vec();
+    let origin = nalgebra::Vector3::from(origin);
     assert!(
-        (nalgebra::Vector3::from_column_slice(&values) - dragged).norm() < 1e-6,
-        "{values:?} vs {dragged}"
+        (nalgebra::Vector3::from_column_slice(&values) - origin - dragged).norm() < 1e-6,
+        "{values:?} vs {dragged} + {origin}"
     );
     assert!(
         app.editor().task_vias().is_empty(),
@@ -235,4 +241,110 @@ fn dragging_the_context_target_in_3d_moves_three_columns_and_the_movement_follow
     // the whole drag is one undo step
     h.state_mut().apply(Action::Undo);
     assert_eq!(h.state().editor().edit_state(), before);
+}
+
+/// The built-in reach set on the built-in Panda with its contexts in a frame whose origin is the
+/// robot's base moved by `base`: contexts = the end effector's final position + `base`.
+fn write_reaches_moved(dir: &std::path::Path, base: [f64; 3]) -> usize {
+    let set = primos::math::synthetic::reach_dataset(primos::math::synthetic::REACH_DEMOS).unwrap();
+    let (robot, _) = primos::robot::panda::builtin_panda().unwrap();
+    let hand = robot.end_effector();
+    let mut contexts = String::from("demo,x,y,z\n");
+    for demo in set.demos() {
+        std::fs::write(
+            dir.join(format!("{}.csv", demo.name())),
+            primos::io::csv::demo_to_csv(set.dofs(), demo),
+        )
+        .unwrap();
+        let last = demo.q().nrows() - 1;
+        let named: Vec<(String, f64)> = set
+            .dofs()
+            .iter()
+            .enumerate()
+            .map(|(c, d)| (d.clone(), demo.q()[(last, c)]))
+            .collect();
+        let p = robot.forward(&robot.joint_values(&named).unwrap())[hand]
+            .translation
+            .vector;
+        contexts.push_str(&format!(
+            "{},{},{},{}\n",
+            demo.name(),
+            p.x + base[0],
+            p.y + base[1],
+            p.z + base[2]
+        ));
+    }
+    std::fs::write(dir.join("contexts.csv"), contexts).unwrap();
+    set.len()
+}
+
+#[test]
+fn the_target_frame_is_estimated_from_the_demonstrations_or_given_and_sessions_keep_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [-0.25, -0.01, 0.64];
+    let count = write_reaches_moved(dir.path(), base);
+    let mut h = harness();
+    h.state_mut()
+        .apply(Action::OpenPaths(vec![dir.path().to_path_buf()]));
+    assert!(
+        h.state().editor().context_origin().is_none(),
+        "no position columns yet"
+    );
+    h.state_mut()
+        .apply(Action::SetContextPosition(Some([0, 1, 2])));
+    h.run();
+    let e = h.state().editor();
+    let origin = e.context_origin().expect("estimated");
+    for (at, want) in origin.at.iter().zip(base) {
+        assert!((at - want).abs() < 1e-9, "{:?}", origin.at);
+    }
+    let (used, residual) = origin.estimated.expect("estimated, not given");
+    assert_eq!(used, count);
+    assert!(residual < 1e-9, "{residual}");
+    // the target drawn at the mean context is the mean of the hands' final positions
+    let target = e.context_target().unwrap();
+    let mean = e.context_model().unwrap().mean.clone();
+    for k in 0..3 {
+        assert!((target[k] - (mean[k] - base[k])).abs() < 1e-9);
+    }
+    assert!(
+        h.query_by_label_contains(&format!(
+            "target frame: base at (-0.25, -0.01, 0.64) m from the {count} demonstrations' final end-effector positions, mean residual 0.0 cm"
+        ))
+        .is_some()
+    );
+    // given (--context-origin), said so; a session keeps the given origin
+    use primos::app::launch::native::Launch;
+    let mut h = harness();
+    h.state_mut().apply_launch(&Launch {
+        files: vec![dir.path().to_path_buf()],
+        context_position: Some(vec!["x".into(), "y".into(), "z".into()]),
+        context_origin: Some([0.0, 0.0, 0.5]),
+        ..Launch::default()
+    });
+    h.run();
+    let e = h.state().editor();
+    assert_eq!(e.context_origin().unwrap().at, [0.0, 0.0, 0.5]);
+    assert_eq!(e.context_origin().unwrap().estimated, None);
+    assert!(
+        h.query_by_label_contains("target frame: base at (0.00, 0.00, 0.50) m, as given")
+            .is_some()
+    );
+    let text = h.state().session_text().unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        doc["state"]["context_origin"],
+        serde_json::json!([0.0, 0.0, 0.5])
+    );
+    let mut other = harness();
+    other
+        .state_mut()
+        .apply(Action::OpenFiles(vec![Picked::from_bytes(
+            "reach.session.json",
+            text.into_bytes(),
+        )]));
+    assert_eq!(
+        other.state().editor().context_origin().unwrap().at,
+        [0.0, 0.0, 0.5]
+    );
 }

@@ -316,3 +316,59 @@ fn the_editor_keeps_the_package_folders_that_worked() {
         .apply(Action::OpenPaths(vec![arm.join("urdf/arm.urdf")]));
     assert_eq!(h.state().state().robot.package_paths().len(), 2);
 }
+
+/// Every link origin of the figures on show over the whole movement (21 phases), projected
+/// through the 3D view as last drawn: how many are outside the view, and the first few in words.
+fn links_outside_the_view(app: &PrimosApp) -> (usize, Vec<String>) {
+    let view = *app.state().arm.view().expect("the 3D view is drawn");
+    let e = app.editor();
+    let robot = e.robot();
+    let mut outside = Vec::new();
+    for k in 0..=20 {
+        let phase = k as f64 / 20.0;
+        for (i, pose) in e.figures_at(phase).iter().enumerate() {
+            let p = pose.translation.vector;
+            let inside = view.screen(p).is_some_and(|(s, _)| view.rect.contains(s));
+            if !inside {
+                let link = &robot.links[i % robot.links.len()].name;
+                outside.push(format!("{link} at phase {phase}: {:?}", p.as_slice()));
+            }
+        }
+    }
+    let count = outside.len();
+    outside.truncate(5);
+    (count, outside)
+}
+
+/// No link outside the view.
+const ALL_IN: (usize, Vec<String>) = (0, Vec::new());
+
+#[test]
+fn the_view_frames_every_link_over_the_movement_at_start_and_on_reset() {
+    // the built-in Panda's pourings: the arm's whole reach
+    let mut h = harness();
+    h.run_steps(3);
+    assert_eq!(links_outside_the_view(h.state()), ALL_IN);
+    // the paper's MoCap walks, shipped with the repository, on the built-in person: head and
+    // feet over the whole walk (the figure is scaled onto the ground after it is built)
+    let walks = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/walk");
+    h.state_mut().apply(Action::OpenPaths(vec![walks]));
+    h.run_steps(3);
+    let e = h.state().editor();
+    assert_eq!(e.robot().name, "CMU skeleton (built in)");
+    assert!(e.root_scale() != 1.0, "the walk is scaled onto the ground");
+    assert_eq!(links_outside_the_view(h.state()), ALL_IN);
+    // the user's own view loses the figure; *reset view* frames it again
+    h.state_mut()
+        .state_mut()
+        .arm
+        .camera
+        .as_mut()
+        .unwrap()
+        .zoom(0.05);
+    h.run_steps(2);
+    assert!(links_outside_the_view(h.state()).0 > 0);
+    h.state_mut().apply(Action::FrameCamera);
+    h.run_steps(3);
+    assert_eq!(links_outside_the_view(h.state()), ALL_IN);
+}

@@ -25,6 +25,7 @@ mod editor_prediction;
 #[cfg(feature = "editor")]
 mod editor_robot;
 mod formats;
+mod glyphs;
 #[cfg(feature = "cli")]
 mod layout;
 #[cfg(all(feature = "cli", feature = "render"))]

@@ -483,9 +483,16 @@ fn lerobot_sets_and_bags_open_from_disk_and_from_a_link_with_their_tasks() {
     );
     let mut h = harness();
     h.state_mut().apply(Action::OpenPaths(vec![set.clone()]));
-    assert_eq!(h.state().message(), None);
+    // the fixture's robot_type (so101_follower) fixes its units, and is said: nothing else is
+    assert!(
+        says_only_units(h.state().message()),
+        "{:?}",
+        h.state().message()
+    );
     assert_eq!(h.state().editor().dataset().unwrap().len(), 5);
-    // the Demonstrations tab shows each episode's task
+    // the Demonstrations tab shows each episode's task (the message bar drawn first: the tabs
+    // move down by its line)
+    h.run();
     h.get_by_label("Demonstrations").click();
     h.run_steps(12);
     assert!(h.query_by_label("task").is_some());
@@ -508,7 +515,14 @@ fn lerobot_sets_and_bags_open_from_disk_and_from_a_link_with_their_tasks() {
         result: Ok(Vec::new()),
         files: files.clone(),
     }));
-    assert_eq!(h.state().message(), None);
+    // the fetched metadata's robot_type fixes the units as on disk
+    assert!(
+        h.state()
+            .message()
+            .is_some_and(|m| says_only_units(Some(m))),
+        "{:?}",
+        h.state().message()
+    );
     let ds = h.state().editor().dataset().unwrap();
     assert_eq!(ds.len(), 5);
     assert_eq!(ds.demos()[1].task(), Some("place"));
@@ -554,10 +568,15 @@ fn units_per_dof_drive_the_arm_undo_and_stay_in_the_session() {
         package_paths: Vec::new(),
     });
     assert_eq!(h.state().message(), None);
-    // LeRobot's ranges are no radians: the mapping panel says so
-    h.run_steps(4);
-    h.get_by_label("Joint mapping (3 of 3 DoFs drive a joint)")
-        .click();
+    // the set's robot_type fixed the units (range); taken back to radians, one DoF at a time
+    assert_eq!(h.state().editor().units(), [Unit::Range; 3]);
+    for dof in 0..3 {
+        h.state_mut().apply(Action::SetUnit {
+            dof,
+            unit: Unit::Rad,
+        });
+    }
+    // LeRobot's ranges are no radians: the mapping section opens itself and says so
     h.run_steps(4);
     assert!(
         h.query_by_label_contains("cannot be radians on 'shoulder_pan'")
@@ -607,6 +626,51 @@ fn units_per_dof_drive_the_arm_undo_and_stay_in_the_session() {
 }
 
 #[test]
+fn a_lerobot_robot_type_sets_the_units_and_says_so_and_units_rad_keeps_radians() {
+    use primos::app::launch::native::Launch;
+    use primos::robot::units::Unit;
+    let dir = tempfile::tempdir().unwrap();
+    let (set, urdf) = crate::common::so101_set(dir.path(), 6, 40);
+    let launch = |units: Option<&str>| Launch {
+        files: vec![set.clone()],
+        urdf: Some(urdf.clone()),
+        units: units.map(str::to_string),
+        ..Launch::default()
+    };
+    // by default: the convention of so101_follower, said in the message bar, no warning
+    let mut h = harness();
+    h.state_mut().apply_launch(&launch(None));
+    let said = h.state().message().unwrap_or_default().to_string();
+    assert!(
+        said.starts_with(
+            "units from robot_type so101_follower: range (−100…100 onto the joint's limits"
+        ),
+        "{said}"
+    );
+    assert!(said.contains("--units rad to keep radians"), "{said}");
+    assert_eq!(h.state().editor().units(), [Unit::Range; 3]);
+    h.run_steps(4);
+    assert!(h.query_by_label_contains("cannot be radians").is_none());
+    // the limits shaded are the joints' in the data's units: −100…100 for the body
+    assert_eq!(
+        h.state().editor().dof_bounds()[0].range,
+        Some((-100.0, 100.0))
+    );
+    // --units rad: taken as radians, which they cannot be; the mapping opens to say so unasked
+    let mut h = harness();
+    h.state_mut().apply_launch(&launch(Some("rad")));
+    assert_eq!(h.state().editor().units(), [Unit::Rad; 3]);
+    let said = h.state().message().unwrap_or_default().to_string();
+    assert!(said.contains("--units rad"), "{said}");
+    h.run_steps(4);
+    assert!(
+        h.query_by_label_contains("cannot be radians on 'shoulder_pan'")
+            .is_some(),
+        "the Joint mapping section is open"
+    );
+}
+
+#[test]
 fn the_editor_reads_the_feature_and_episodes_it_was_launched_with() {
     use crate::common::formats::*;
     use primos::app::launch::native::Launch;
@@ -631,7 +695,12 @@ fn the_editor_reads_the_feature_and_episodes_it_was_launched_with() {
         },
         ..Launch::default()
     });
-    assert_eq!(h.state().message(), None);
+    // the fixture's robot_type (so101_follower) fixes its units, and is said: nothing else is
+    assert!(
+        says_only_units(h.state().message()),
+        "{:?}",
+        h.state().message()
+    );
     let ds = h.state().editor().dataset().unwrap();
     assert_eq!(ds.len(), 3);
     assert_eq!(ds.demos()[0].name(), "episode_000001");
@@ -695,4 +764,11 @@ fn a_session_saves_over_the_file_it_was_opened_from_never_over_its_demonstration
     // its data came with the session file: a demonstration file it once came from is no
     // longer in use
     app.save_session_to(&demo).unwrap();
+}
+
+/// What the editor says after opening the LeRobot fixture, whose robot_type fixes its units:
+/// nothing, or those units alone.
+fn says_only_units(message: Option<&str>) -> bool {
+    message
+        .is_none_or(|m| m.starts_with("units from robot_type so101_follower:") && !m.contains('\n'))
 }

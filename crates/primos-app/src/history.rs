@@ -252,6 +252,7 @@ mod tests {
             context: None,
             context_ridge: None,
             context_position: None,
+            context_origin: None,
         }
     }
 

@@ -456,6 +456,19 @@ pub fn expand_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
     }
 }
 
+/// The one `robot_type` of the LeRobot dataset folders among `paths` (SPEC §11; see
+/// [`crate::lerobot::robot_type`]): `None` when none is a LeRobot folder naming one, or when two
+/// name different robots. A file that cannot be read names none (reading the data says why).
+pub fn lerobot_robot_type(paths: &[PathBuf], inputs: &Inputs) -> Option<String> {
+    let sources: Vec<crate::Source> = paths
+        .iter()
+        .map(|p| p.join(crate::lerobot::INFO))
+        .filter(|info| info.is_file())
+        .filter_map(|info| read_source(&info, inputs).ok())
+        .collect();
+    crate::lerobot::robot_type_of_sources(&sources)
+}
+
 /// The `contexts.csv` of the demonstrations `paths` (SPEC §13): one given in the list, else one
 /// in a folder given, else one beside the first file given; `None` when there is none.
 pub fn contexts_beside(paths: &[PathBuf]) -> Option<PathBuf> {

@@ -93,6 +93,25 @@ pub fn read_lerobot(folder: &dyn Folder, options: &ReadOptions) -> Result<FileDe
     })
 }
 
+/// The `robot_type` that the bytes of a `meta/info.json` name (`so101_follower`, …), if they are
+/// JSON and name one: what recorded the data, and so the units of its values (SPEC §11).
+pub fn robot_type(info_json: &[u8]) -> Option<String> {
+    let doc: Value = serde_json::from_slice(info_json).ok()?;
+    let name = doc.get("robot_type")?.as_str()?.trim();
+    (!name.is_empty()).then(|| name.to_string())
+}
+
+/// The one `robot_type` of the LeRobot datasets among `sources` (their `meta/info.json` files):
+/// `None` when there is none, or when two datasets name different robots.
+pub fn robot_type_of_sources(sources: &[crate::Source]) -> Option<String> {
+    let mut found = sources
+        .iter()
+        .filter(|s| s.file.ends_with(INFO))
+        .map(|s| robot_type(&s.bytes));
+    let first = found.next()??;
+    found.all(|t| t.as_deref() == Some(&first)).then_some(first)
+}
+
 /// `meta/info.json`: the version, the data files' template and the feature's DoF names.
 fn read_info(folder: &dyn Folder, key: &str) -> Result<Info> {
     let file = folder.shown(INFO);

@@ -7,6 +7,7 @@ use serde::Serialize;
 use super::error::{Problem, Result};
 use super::schema::{Node, document, text};
 use primos_math::fit::context::ContextModel;
+use primos_math::fit::pro_primos::DataUnits;
 use primos_math::params::FitParams;
 use primos_math::pro_primos::{ModelParts, ProPrimos};
 
@@ -38,6 +39,16 @@ struct ModelDoc<'a> {
     sigma_alpha: Vec<Vec<f64>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     context: Option<ContextDoc<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    units: Option<UnitsDoc<'a>>,
+}
+
+/// The `"units"` member (SPEC §11): the units the data were recorded in, a name per DoF, and
+/// where they came from.
+#[derive(Serialize)]
+struct UnitsDoc<'a> {
+    from: &'a str,
+    dofs: &'a [String],
 }
 
 /// The `"context"` member (SPEC §13): the columns kept and dropped, their standardisation,
@@ -116,6 +127,22 @@ fn context_from_node(node: Node<'_>, nc: usize) -> Result<ContextModel> {
     Ok(model)
 }
 
+/// The units of a `"units"` member: every name one `--units` takes.
+fn units_from_node(node: Node<'_>) -> Result<DataUnits> {
+    let from = node.field("from")?.string("units.from")?.to_string();
+    let dofs_node = node.field("dofs")?;
+    let dofs = dofs_node.strings("units.dofs")?;
+    if let Some(bad) = dofs
+        .iter()
+        .find(|u| !matches!(u.as_str(), "rad" | "deg" | "range"))
+    {
+        return Err(dofs_node.error(Problem::Table(format!(
+            "units.dofs: '{bad}' is not a unit (rad, deg or range)"
+        ))));
+    }
+    Ok(DataUnits { from, dofs })
+}
+
 /// Serializes a model (pretty-printed, DoF-major weight vectors).
 pub fn model_to_json(model: &ProPrimos) -> Result<String> {
     let omega = model.components();
@@ -142,6 +169,10 @@ pub fn model_to_json(model: &ProPrimos) -> Result<String> {
         mu_alpha: model.alpha_distribution().mean.as_slice(),
         sigma_alpha: super::rows(&model.alpha_distribution().cov),
         context: model.context().map(ContextDoc::from),
+        units: model.units().map(|u| UnitsDoc {
+            from: &u.from,
+            dofs: &u.dofs,
+        }),
     };
     super::to_json("model", &doc, true)
 }
@@ -247,6 +278,7 @@ pub(super) fn model_from_node(root: Node<'_>) -> Result<ProPrimos> {
             .optional("context")
             .map(|c| context_from_node(c, nc))
             .transpose()?,
+        units: root.optional("units").map(units_from_node).transpose()?,
         components,
         dofs,
     };

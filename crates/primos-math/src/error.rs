@@ -60,6 +60,8 @@ pub enum MathError {
         observed: f64,
         longest: f64,
     },
+    #[error("the model's units name {units} DoF(s) but the model has {dofs}")]
+    UnitsShape { dofs: usize, units: usize },
     #[error("the context model does not fit the model: {0}")]
     ContextShape(String),
     #[error(

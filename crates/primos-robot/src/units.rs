@@ -239,6 +239,64 @@ impl Conversion {
     }
 }
 
+/// The units LeRobot's `robot_type` fixes (SPEC §11), for the arms whose convention is known —
+/// the SO-100/SO-101 and Koch followers and leaders: their motors record LeRobot's normalised
+/// range (−100…100 for the body, 0…100 for a gripper), or degrees where the recording used them,
+/// which a DoF shows by passing ±100. `largest[d]` is the largest |value| of DoF d. `None` for
+/// any other robot: its data are taken as they are (radians).
+pub fn from_robot_type(robot_type: &str, largest: &[f64]) -> Option<Vec<Unit>> {
+    let known = robot_type.to_ascii_lowercase().replace(['-', ' '], "_");
+    let arm = ["so100", "so101", "so_100", "so_101", "koch"]
+        .iter()
+        .any(|prefix| known.starts_with(prefix));
+    arm.then(|| {
+        largest
+            .iter()
+            .map(|&m| if m > 100.0 { Unit::Deg } else { Unit::Range })
+            .collect()
+    })
+}
+
+/// Units, in words for stderr and the editor's message bar, with where they came from (`from`:
+/// `robot_type so101_follower`) and the way back to radians.
+pub fn units_note(from: &str, units: &[Unit], dofs: &[String]) -> String {
+    let degrees: Vec<&str> = dofs
+        .iter()
+        .zip(units)
+        .filter(|(_, u)| **u == Unit::Deg)
+        .map(|(d, _)| d.as_str())
+        .collect();
+    let ranged = units.contains(&Unit::Range);
+    let mut said = format!("units from {from}: ");
+    if ranged {
+        said.push_str("range (−100…100 onto the joint's limits, a gripper's 0…100)");
+    }
+    if !degrees.is_empty() {
+        if ranged {
+            said.push_str("; ");
+        }
+        said.push_str(&format!("degrees for {} (past ±100)", degrees.join(", ")));
+    }
+    if !from.starts_with("--units") {
+        said.push_str("; --units rad to keep radians");
+    }
+    said
+}
+
+/// `units` where `robot` can take them: a DoF in range units whose joint has no limits to map
+/// −100…100 onto is left in radians (for units no one asked for, such as a model's recorded
+/// ones: `--units range` on such a joint is an error instead).
+pub fn where_usable(units: &[Unit], robot: &Robot, mapping: &[Option<usize>]) -> Vec<Unit> {
+    units
+        .iter()
+        .enumerate()
+        .map(|(d, &u)| match driven(robot, mapping, d) {
+            Some(joint) if u == Unit::Range && joint.limits.is_none() => Unit::Rad,
+            _ => u,
+        })
+        .collect()
+}
+
 /// DoFs whose values cannot be radians on a revolute joint (beyond ±2π: degrees or a
 /// normalised range, by their size), each in words with the way out.
 pub fn not_radians(
@@ -276,6 +334,30 @@ pub fn not_radians(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_known_arm_s_robot_type_gives_range_and_degrees_past_100() {
+        let units = from_robot_type("so101_follower", &[99.9, 100.0, 140.0]).unwrap();
+        assert_eq!(units, vec![Unit::Range, Unit::Range, Unit::Deg]);
+        for t in [
+            "so100_leader",
+            "SO101-follower",
+            "koch_follower",
+            "koch_leader",
+        ] {
+            assert!(from_robot_type(t, &[1.0]).is_some(), "{t}");
+        }
+        for t in ["aloha", "panda", "xarm", ""] {
+            assert_eq!(from_robot_type(t, &[50.0]), None, "{t}");
+        }
+        let dofs = ["a".to_string(), "b".to_string(), "c".to_string()];
+        let said = units_note("robot_type so101_follower", &units, &dofs);
+        assert_eq!(
+            said,
+            "units from robot_type so101_follower: range (−100…100 onto the joint's limits, a \
+             gripper's 0…100); degrees for c (past ±100); --units rad to keep radians"
+        );
+    }
 
     fn two_joint() -> Robot {
         let urdf = r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>

@@ -195,6 +195,24 @@ impl Data {
         })
     }
 
+    /// The units the data were recorded in, when a LeRobot dataset's `robot_type` fixes them
+    /// (SPEC §11, [`crate::robot::units::from_robot_type`]), with the words that say so.
+    pub fn recorded_units(
+        &self,
+        dataset: &Dataset,
+        inputs: &Inputs,
+    ) -> Option<(crate::math::pro_primos::DataUnits, String)> {
+        let robot_type = crate::io::files::lerobot_robot_type(&self.paths, inputs)?;
+        let units = crate::robot::units::from_robot_type(&robot_type, &dataset.largest_values())?;
+        let from = format!("robot_type {robot_type}");
+        let note = crate::robot::units::units_note(&from, &units, dataset.dofs());
+        let units = crate::math::pro_primos::DataUnits {
+            from,
+            dofs: units.iter().map(|u| u.name().to_string()).collect(),
+        };
+        Some((units, note))
+    }
+
     /// Refuses an output file that is one of the demonstrations' files (`fit d.csv -o d.csv`,
     /// or a hard link to one), before any is read.
     pub fn refuse_overwriting(&self, output: &Path) -> Result<(), CliError> {

@@ -45,21 +45,37 @@ impl RobotArgs {
     }
 }
 
-/// How the data's values drive the robot's joints: `--units`, then a skeleton's root scale
-/// (`--root-scale`; by default the ground rule of `robot::ground`, said on stderr when it
-/// applies). `frames` are data frames the figure should stand on the ground over.
+/// How the data's values drive the robot's joints: `--units`, else the units the model's data
+/// were recorded in (`recorded`, said on stderr), then a skeleton's root scale (`--root-scale`;
+/// by default the ground rule of `robot::ground`, said on stderr when it applies). `frames` are
+/// data frames the figure should stand on the ground over.
+#[allow(clippy::too_many_arguments)]
 pub fn conversion(
     units: Option<&str>,
+    recorded: Option<&crate::math::pro_primos::DataUnits>,
     root_scale: Option<RootScale>,
     dofs: &[String],
     robot: &Robot,
     mapping: &[Option<usize>],
     frames: &nalgebra::DMatrix<f64>,
 ) -> Result<crate::robot::units::Conversion, CliError> {
-    use crate::robot::units::{Conversion, parse_units};
-    let mut c = match units {
-        Some(spec) => Conversion::new(&parse_units(spec, dofs)?, dofs, robot, mapping)?,
-        None => Conversion::identity(dofs.len()),
+    use crate::robot::units::{Conversion, Unit, parse_units, units_note, where_usable};
+    let mut c = match (units, recorded) {
+        (Some(spec), _) => Conversion::new(&parse_units(spec, dofs)?, dofs, robot, mapping)?,
+        (None, Some(recorded)) => {
+            let named: Vec<Unit> = recorded
+                .dofs
+                .iter()
+                .map(|u| Unit::parse(u).unwrap_or_default())
+                .collect();
+            let usable = where_usable(&named, robot, mapping);
+            eprintln!(
+                "primos: {} (the model's data)",
+                units_note(&recorded.from, &usable, dofs)
+            );
+            Conversion::new(&usable, dofs, robot, mapping)?
+        }
+        (None, None) => Conversion::identity(dofs.len()),
     };
     if robot.root_translation_joints().is_empty() {
         return Ok(c);

@@ -141,8 +141,14 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
     );
     let mapping = map_dofs(&trajectories.dofs, &robot);
     // the data's units onto the joints (--units), a skeleton's root scale
+    // a model's data may have said their units (a trajectories file keeps the model's values)
+    let recorded = crate::io::model::looks_like_model(&src.bytes)
+        .then(|| crate::io::parse_model(&src.file, &src.bytes).ok())
+        .flatten()
+        .and_then(|m| m.units().cloned());
     let conversion = conversion(
         a.units.as_deref(),
+        recorded.as_ref(),
         a.root_scale,
         &trajectories.dofs,
         &robot,

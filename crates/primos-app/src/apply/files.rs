@@ -107,7 +107,8 @@ impl PrimosApp {
         let contexts = sources
             .iter()
             .find(|s| primos_io::demos::is_contexts_file(&s.file));
-        let installed = self.install_dataset(dataset, name)?;
+        let robot_type = primos_io::lerobot::robot_type_of_sources(sources);
+        let installed = self.install_dataset(dataset, name, robot_type)?;
         match contexts {
             Some(c) => self.attach_contexts(c, installed),
             None => Ok(installed),
@@ -149,8 +150,33 @@ impl PrimosApp {
     }
 
     /// Replaces the demonstrations by `dataset`, named `name` (the session stays when its fit
-    /// fails).
-    fn install_dataset(&mut self, dataset: primos_math::Dataset, name: String) -> Outcome {
+    /// fails); a LeRobot `robot_type` that fixes the values' units sets them, and says so first.
+    fn install_dataset(
+        &mut self,
+        dataset: primos_math::Dataset,
+        name: String,
+        robot_type: Option<String>,
+    ) -> Outcome {
+        let recorded = robot_type.and_then(|t| {
+            let units = primos_robot::units::from_robot_type(&t, &dataset.largest_values())?;
+            Some((format!("robot_type {t}"), units))
+        });
+        let installed = self.install_demonstrations(dataset, name)?;
+        let Some((from, units)) = recorded else {
+            return Ok(installed);
+        };
+        self.editor.set_units(&units)?;
+        let note =
+            primos_robot::units::units_note(&from, self.editor.units(), self.editor.dof_names());
+        Ok(match installed {
+            Feedback::Notice(before) => Feedback::Notice(format!("{note}\n{before}")),
+            _ => Feedback::Notice(note),
+        })
+    }
+
+    /// [`Self::install_dataset`] without units: the editor on `dataset`, and a built-in robot
+    /// that follows the data.
+    fn install_demonstrations(&mut self, dataset: primos_math::Dataset, name: String) -> Outcome {
         // a built-in robot follows the data: a person for the CMU channels, else the Panda
         let cmu = primos_robot::cmu::is_cmu_data(dataset.dofs());
         let builtin = match (&self.robot_source, cmu) {
@@ -175,7 +201,10 @@ impl PrimosApp {
                 (_, true) => Feedback::Clear,
             });
         }
-        Ok(match self.editor.fit_root_to_ground() {
+        let note = self.editor.fit_root_to_ground();
+        // the view frames the new movement (on the robot it stands on)
+        self.state.arm.frame(&self.editor);
+        Ok(match note {
             Some(note) => Feedback::Notice(note),
             None => Feedback::Clear,
         })
@@ -236,13 +265,29 @@ impl PrimosApp {
     /// Replaces the session by a saved model (SPEC model file); keeps it when the file is bad.
     fn load_model(&mut self, name: &str, bytes: &[u8]) -> Outcome {
         let model = primos_io::parse_model(name, bytes)?;
+        let recorded = model.units().cloned();
         let editor = Editor::from_model(model, name.to_string(), self.editor.robot().clone())
             .map_err(|source| AppError::Model {
                 file: name.to_string(),
                 source,
             })?;
         self.install_editor(editor);
-        Ok(Feedback::Clear)
+        // the units its data were recorded in, as the data themselves would set them
+        let Some(recorded) = recorded else {
+            return Ok(Feedback::Clear);
+        };
+        let units: Vec<primos_robot::units::Unit> = recorded
+            .dofs
+            .iter()
+            .map(|u| primos_robot::units::Unit::parse(u).unwrap_or_default())
+            .collect();
+        self.editor.set_units(&units)?;
+        let note = primos_robot::units::units_note(
+            &format!("{} (the model's data)", recorded.from),
+            self.editor.units(),
+            self.editor.dof_names(),
+        );
+        Ok(Feedback::Notice(note))
     }
 
     /// Files or folders on disk: folders expand to their CSV/JSON files (SPEC §1); a LeRobot
@@ -262,7 +307,8 @@ impl PrimosApp {
                 [one] => one.display().to_string(),
                 many => format!("{} folders", many.len()),
             };
-            let mut installed = self.install_dataset(dataset, name)?;
+            let robot_type = primos_io::files::lerobot_robot_type(paths, &read);
+            let mut installed = self.install_dataset(dataset, name, robot_type)?;
             if let Some(file) = primos_io::files::contexts_beside(paths) {
                 let source = primos_io::files::read_source(&file, &read)?;
                 installed = self.attach_contexts(&source, installed)?;

@@ -49,7 +49,6 @@ impl PrimosApp {
         let meshes = warnings_message(&robot, warnings);
         let conditioned = self.editor.set_robot(Arc::new(robot));
         self.history.clear();
-        self.state.arm.frame(&self.editor);
         // what needs doing first; the mesh message (one line, then its details) last
         let mut said: Vec<String> = Vec::new();
         if let Err(e) = conditioned {
@@ -60,6 +59,8 @@ impl PrimosApp {
         }
         said.extend(meshes);
         said.extend(self.editor.fit_root_to_ground());
+        // framed once the figure stands where it will be drawn (the root scale moves a person)
+        self.state.arm.frame(&self.editor);
         if said.is_empty() {
             Feedback::Clear
         } else {

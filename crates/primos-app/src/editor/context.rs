@@ -38,6 +38,22 @@ pub(super) struct ContextState {
     /// The kept columns by how much they move the movement (see [`Editor::context_influence`]),
     /// computed when the context model or ρ changes, not every frame.
     pub influence: Vec<(usize, f64)>,
+    /// The robot base's position in the contexts' frame, when given (`--context-origin`, a
+    /// session); else the target's frame is estimated ([`Editor::context_origin`]).
+    pub origin: Option<[f64; 3]>,
+    /// The estimate of the origin from the demonstrations, computed when the target's columns,
+    /// the robot, its mapping or units change.
+    pub estimate: Option<ContextOrigin>,
+}
+
+/// Where the robot's base is in the contexts' frame (SPEC §13): the target the 3D view draws is
+/// the context's position less this.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContextOrigin {
+    pub at: [f64; 3],
+    /// `None` when given; else estimated from this many demonstrations' final end-effector
+    /// positions, with their mean distance left over (metres).
+    pub estimated: Option<(usize, f64)>,
 }
 
 impl Editor {
@@ -299,16 +315,92 @@ impl Editor {
             Some(_) => {}
             None => self.context.position = None,
         }
+        self.estimate_context_origin();
     }
 
-    /// Where the context puts the target in the world, while the movement is conditioned on it.
+    /// Where the context puts the target in the robot's world, while the movement is
+    /// conditioned on it: the position columns less the [`Self::context_origin`].
     pub fn context_target(&self) -> Option<nalgebra::Vector3<f64>> {
         let [x, y, z] = self.context.position.filter(|_| self.context_active())?;
         let v = &self.context.values;
-        Some(nalgebra::Vector3::new(*v.get(x)?, *v.get(y)?, *v.get(z)?))
+        let o = self.context_origin().map_or([0.0; 3], |o| o.at);
+        Some(nalgebra::Vector3::new(
+            *v.get(x)? - o[0],
+            *v.get(y)? - o[1],
+            *v.get(z)? - o[2],
+        ))
     }
 
-    /// Moves the context's target (the three position columns at once) and conditions again.
+    /// The robot base's position in the contexts' frame: as given, else estimated from the
+    /// demonstrations (where their end effector ends against their contexts' position, by
+    /// least squares: [`primos_math::context::frame_offset`]); `None` without position columns.
+    pub fn context_origin(&self) -> Option<ContextOrigin> {
+        self.context.position?;
+        match self.context.origin {
+            Some(at) => Some(ContextOrigin {
+                at,
+                estimated: None,
+            }),
+            None => self.context.estimate,
+        }
+    }
+
+    /// Gives the origin (finite values), or lets it be estimated again (`None`).
+    pub fn set_context_origin(&mut self, origin: Option<[f64; 3]>) {
+        match origin {
+            Some(o) if o.iter().all(|v| v.is_finite()) => self.context.origin = Some(o),
+            Some(_) => {}
+            None => self.context.origin = None,
+        }
+    }
+
+    /// The estimate of [`Self::context_origin`] again (the target's columns, the robot, its
+    /// mapping or its units changed).
+    pub(super) fn estimate_context_origin(&mut self) {
+        self.context.estimate = self.context_origin_estimate();
+    }
+
+    fn context_origin_estimate(&self) -> Option<ContextOrigin> {
+        let columns = self.context.position?;
+        let table = self.context.table.as_ref()?;
+        let kept = &self.model.context()?.kept;
+        let in_table = columns.map(|c| {
+            kept.get(c)
+                .and_then(|k| table.names.iter().position(|n| n == k))
+        });
+        let [Some(x), Some(y), Some(z)] = in_table else {
+            return None;
+        };
+        let dataset = self.dataset()?;
+        let hand = self.robot.end_effector();
+        let (mut framed, mut world) = (Vec::new(), Vec::new());
+        for (i, demo) in dataset
+            .demos()
+            .iter()
+            .enumerate()
+            .take(table.values.nrows())
+        {
+            let last = demo.q().nrows().checked_sub(1)?;
+            let frame: Vec<f64> = demo.q().row(last).iter().copied().collect();
+            let p = self.robot.forward(&self.pose(&frame))[hand]
+                .translation
+                .vector;
+            framed.push([
+                table.values[(i, x)],
+                table.values[(i, y)],
+                table.values[(i, z)],
+            ]);
+            world.push([p.x, p.y, p.z]);
+        }
+        let (at, residual) = primos_math::context::frame_offset(&framed, &world)?;
+        at.iter().all(|v| v.is_finite()).then_some(ContextOrigin {
+            at,
+            estimated: Some((framed.len(), residual)),
+        })
+    }
+
+    /// Moves the context's target (the three position columns at once, `target` in the robot's
+    /// world) and conditions again.
     pub fn set_context_target(&mut self, target: [f64; 3]) -> Result<(), MathError> {
         let Some(columns) = self.context.position else {
             return Ok(());
@@ -316,6 +408,8 @@ impl Editor {
         if target.iter().any(|v| !v.is_finite()) {
             return Ok(());
         }
+        let o = self.context_origin().map_or([0.0; 3], |o| o.at);
+        let target = [target[0] + o[0], target[1] + o[1], target[2] + o[2]];
         for (j, v) in columns.into_iter().zip(target) {
             if let Some(slot) = self.context.values.get_mut(j) {
                 *slot = v;

@@ -40,7 +40,7 @@ pub use state::{EditState, EndEffectorVia, JointVia};
 pub use task::{SAME_PHASE, TaskOutcome};
 
 pub use coactivation::Activation;
-pub use context::ContextTable;
+pub use context::{ContextOrigin, ContextTable};
 pub use export::MAX_EXPORT_VALUES;
 pub use prediction::PredictionView;
 

@@ -67,6 +67,20 @@ impl Editor {
         Ok(self.mapping_changed()?)
     }
 
+    /// Sets every DoF's unit at once (the units a dataset's recorder fixes, or `--units`): a
+    /// range on a joint without limits stays radians. Nothing changes for a list of another
+    /// length.
+    pub fn set_units(
+        &mut self,
+        units: &[primos_robot::units::Unit],
+    ) -> Result<(), crate::error::AppError> {
+        if units.len() != self.units.len() {
+            return Ok(());
+        }
+        self.units = primos_robot::units::where_usable(units, &self.robot, &self.mapping);
+        Ok(self.mapping_changed()?)
+    }
+
     /// The conversion again from the units, for a new mapping or robot: a DoF in range units
     /// whose joint now has no limits goes back to radians.
     pub(super) fn refresh_conversion(&mut self) {
@@ -159,6 +173,7 @@ impl Editor {
     pub(super) fn mapping_changed(&mut self) -> Result<(), MathError> {
         self.refresh_conversion();
         self.refresh_limits();
+        self.estimate_context_origin();
         if self.task.vias.is_empty() {
             self.refresh_paths();
             Ok(())

@@ -59,6 +59,10 @@ pub struct EditState {
     /// The three kept context columns that are a world position (the 3D view's target).
     #[serde(default)]
     pub context_position: Option<[usize; 3]>,
+    /// The robot base's position in the contexts' frame, when given (else estimated from the
+    /// demonstrations; a session without it: estimated).
+    #[serde(default)]
+    pub context_origin: Option<[f64; 3]>,
 }
 
 fn unit_scale() -> f64 {
@@ -108,6 +112,7 @@ impl Editor {
             context: self.context_active().then(|| self.context.values.clone()),
             context_ridge: self.context.ridge,
             context_position: self.context.position,
+            context_origin: self.context.origin,
         }
     }
 
@@ -135,7 +140,8 @@ impl Editor {
             || state.task_vias != now.task_vias
             || state.context != now.context
             || state.context_ridge != now.context_ridge
-            || state.context_position != now.context_position;
+            || state.context_position != now.context_position
+            || state.context_origin != now.context_origin;
         if condition {
             self.restore_context(state);
             self.mapping = state
@@ -218,6 +224,7 @@ impl Editor {
         }
         self.context.ridge = state.context_ridge.filter(|r| r.is_finite() && *r > 0.0);
         self.refresh_influence();
+        self.set_context_origin(state.context_origin);
         self.set_context_position(state.context_position);
     }
 }

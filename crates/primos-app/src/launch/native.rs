@@ -27,6 +27,12 @@ pub struct Launch {
     pub read_options: primos_io::ReadOptions,
     /// Three context columns that are a world position (x, y, z): the 3D view's target.
     pub context_position: Option<Vec<String>>,
+    /// The robot base's position in the contexts' frame (`--context-origin`; by default estimated
+    /// from the demonstrations).
+    pub context_origin: Option<[f64; 3]>,
+    /// The data's units on the robot's joints (`--units`: one for every DoF, or `DOF=UNIT,…`),
+    /// over what the data's recorder says.
+    pub units: Option<String>,
 }
 
 impl Default for Launch {
@@ -40,6 +46,8 @@ impl Default for Launch {
             size: [1400.0, 860.0],
             read_options: primos_io::ReadOptions::default(),
             context_position: None,
+            units: None,
+            context_origin: None,
         }
     }
 }
@@ -93,9 +101,37 @@ impl PrimosApp {
             });
         }
         self.apply_all(actions);
+        if let Some(spec) = &launch.units {
+            let outcome = self.launch_units(spec);
+            self.report(outcome);
+        }
         if let Some(names) = &launch.context_position {
             self.launch_context_position(names);
         }
+        if launch.context_origin.is_some() {
+            self.editor.set_context_origin(launch.context_origin);
+        }
+    }
+
+    /// `--units`: the data's units on the joints, said in the message bar.
+    fn launch_units(&mut self, spec: &str) -> crate::error::Outcome {
+        use primos_robot::units::{Conversion, Unit, parse_units, units_note};
+        let editor = self.editor();
+        let units = parse_units(spec, editor.dof_names())?;
+        // a range on a joint without limits is an error when asked for
+        Conversion::new(&units, editor.dof_names(), editor.robot(), editor.mapping())?;
+        self.editor.set_units(&units)?;
+        let editor = self.editor();
+        Ok(crate::error::Feedback::Notice(
+            match editor.units().iter().all(|u| *u == Unit::Rad) {
+                true => format!("--units {spec}: the values drive the joints as they are"),
+                false => units_note(
+                    &format!("--units {spec}"),
+                    editor.units(),
+                    editor.dof_names(),
+                ),
+            },
+        ))
     }
 
     /// `--context-position c0,c1,c2`: those kept context columns as the 3D view's target, or a

@@ -63,7 +63,7 @@ impl AlphaPanel {
                 let shown = editor.shown_principal() == Some(component);
                 if ui
                     .selectable_label(shown, "show")
-                    .on_hover_text("draw ω̄ ± Ω_i in the plots")
+                    .on_hover_text("draw the mean ± Ω_i in the plots")
                     .clicked()
                 {
                     actions.push(Action::ShowPrincipal((!shown).then_some(component)));

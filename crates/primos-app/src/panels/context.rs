@@ -36,7 +36,7 @@ impl ContextPanel {
         if ui
             .checkbox(&mut on, "condition on the context")
             .on_hover_text(
-                "the movement for this situation: α ~ N(α̂(c), Σ_α|c), learnt from the \
+                "the movement for this situation: α ~ N(μ_α|c, Σ_α|c), learnt from the \
                  demonstrations' contexts; via-points and samples start from it",
             )
             .changed()
@@ -117,6 +117,22 @@ fn position_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
             .response
             .labelled_by(l.id);
     });
+    if let Some(origin) = editor.context_origin() {
+        ui.weak(origin_words(&origin));
+    }
+}
+
+/// Where the target's frame puts the robot's base, in words.
+pub fn origin_words(origin: &crate::editor::ContextOrigin) -> String {
+    let [x, y, z] = origin.at;
+    let at = format!("target frame: base at ({x:.2}, {y:.2}, {z:.2}) m");
+    match origin.estimated {
+        Some((count, residual)) => format!(
+            "{at} from the {count} demonstrations' final end-effector positions, mean residual {:.1} cm",
+            100.0 * residual
+        ),
+        None => format!("{at}, as given"),
+    }
 }
 
 /// ρ: the leave-one-out choice, or a value of the grid.

@@ -10,12 +10,15 @@ use crate::editor::Editor;
 /// Label of the "no joint" choice.
 const UNMAPPED: &str = "unmapped (stays at 0)";
 
-/// The robot panel's own state: the package paths (persisted).
+/// The robot panel's own state: the package paths (persisted), and whether the joint mapping
+/// held a warning at the last frame (it opens itself when one appears).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct RobotPanel {
     /// Folders for `package://` URIs, one per line.
     pub package_paths: String,
+    #[serde(skip)]
+    warned: bool,
 }
 
 impl RobotPanel {
@@ -31,13 +34,27 @@ impl RobotPanel {
 
     pub fn ui(&mut self, ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
         let mapped = editor.mapping().iter().filter(|m| m.is_some()).count();
-        egui::CollapsingHeader::new(format!(
+        // values no revolute joint takes as radians: the unit is probably another
+        let doubts = primos_robot::units::not_radians(
+            editor.robot(),
+            editor.mapping(),
+            editor.dof_names(),
+            editor.current(),
+            editor.conversion(),
+        );
+        let header = egui::CollapsingHeader::new(format!(
             "Joint mapping ({mapped} of {} DoFs drive a joint)",
             editor.dofs()
         ))
         .id_salt("joint mapping")
-        .default_open(false)
-        .show(ui, |ui| mapping_ui(ui, editor, actions));
+        .default_open(false);
+        // a warning that appears opens the section (the user may close it again)
+        let header = match !doubts.is_empty() && !self.warned {
+            true => header.open(Some(true)),
+            false => header,
+        };
+        self.warned = !doubts.is_empty();
+        header.show(ui, |ui| mapping_ui(ui, editor, &doubts, actions));
         #[cfg(not(target_arch = "wasm32"))]
         egui::CollapsingHeader::new("Package paths")
             .id_salt("package paths")
@@ -90,7 +107,7 @@ fn unit_ui(ui: &mut egui::Ui, editor: &Editor, dof: usize, actions: &mut Vec<Act
 }
 
 /// The DoF → joint table, the joints nothing drives, *Automatic mapping*.
-fn mapping_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
+fn mapping_ui(ui: &mut egui::Ui, editor: &Editor, doubts: &[String], actions: &mut Vec<Action>) {
     let robot = editor.robot();
     let active = robot.active_joints();
     let frame = editor.frame_at(editor.phase());
@@ -133,7 +150,7 @@ fn mapping_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
                         let v = frame.get(dof).copied().unwrap_or(0.0);
                         let on_joint = editor.conversion().to_robot(dof, v);
                         if current.is_some() && on_joint != v {
-                            ui.label(format!("{v:.3} → {on_joint:.3}"));
+                            ui.label(format!("{v:.3} (joint {on_joint:.3})"));
                         } else if current.is_some() {
                             ui.label(format!("{v:.3}"));
                         } else {
@@ -154,14 +171,7 @@ fn mapping_ui(ui: &mut egui::Ui, editor: &Editor, actions: &mut Vec<Action>) {
             idle.join(", ")
         ));
     }
-    // values no revolute joint takes as radians: the unit is probably another
-    for doubt in primos_robot::units::not_radians(
-        robot,
-        editor.mapping(),
-        editor.dof_names(),
-        editor.current(),
-        editor.conversion(),
-    ) {
+    for doubt in doubts {
         ui.colored_label(crate::theme::LIMIT, doubt);
     }
     if !robot.root_translation_joints().is_empty() {

@@ -82,7 +82,7 @@ impl<'a> Layers<'a> {
                 .style(egui_plot::LineStyle::dashed_loose()),
         );
         if let Some((plus, minus)) = e.shown_principal().and_then(|c| e.principal(c)) {
-            for (label, m) in [("ω̄ + Ω_i", plus), ("ω̄ − Ω_i", minus)] {
+            for (label, m) in [("mean + Ω_i", plus), ("mean − Ω_i", minus)] {
                 pu.line(Line::new(label, series(self.xs, self.column(m))).color(theme::PRINCIPAL));
             }
         }

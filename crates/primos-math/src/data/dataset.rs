@@ -208,6 +208,17 @@ impl Dataset {
         self.demos.iter().map(|d| d.duration()).sum::<f64>() / self.demos.len() as f64
     }
 
+    /// The largest |value| of each DoF over every demonstration.
+    pub fn largest_values(&self) -> Vec<f64> {
+        let mut out = vec![0.0f64; self.dof_count()];
+        for demo in &self.demos {
+            for (d, m) in out.iter_mut().enumerate() {
+                *m = demo.q().column(d).iter().fold(*m, |m, v| m.max(v.abs()));
+            }
+        }
+        out
+    }
+
     /// Population standard deviation of every value entry of every demonstration (the NRMSE
     /// denominator of SPEC §7), computed in two passes for accuracy.
     pub fn value_std(&self) -> f64 {

@@ -78,6 +78,48 @@ pub fn pouring_dataset(count: usize) -> Result<Dataset> {
     Dataset::new((1..=7).map(|j| format!("panda_joint{j}")).collect(), demos)
 }
 
+/// Number of demonstrations of the built-in reach set.
+pub const REACH_DEMOS: usize = 24;
+
+/// The built-in reach set (`primos example reach`): `count` reaches of the 7 Panda joints
+/// (`panda_joint1` … `panda_joint7`) from the home pose of [`pouring_dataset`] to a goal pose of
+/// their own, each in 1.6 to 2.4 s at 50 Hz — a minimum-jerk profile, with a lift of the
+/// shoulder on the way that varies too. The goals spread the hand over the table in front of
+/// the robot; the targets (the hand's final positions) come from the robot's kinematics
+/// (`primos_robot::panda::reach_targets`). Deterministic (a fixed seed).
+pub fn reach_dataset(count: usize) -> Result<Dataset> {
+    let mut rng = crate::numeric::rng::Rng::new(0x4eac_2026);
+    let home = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785];
+    let demos = (0..count)
+        .map(|i| {
+            let mut goal = home;
+            goal[0] += 1.4 * (rng.uniform() - 0.5);
+            goal[1] += -0.1 + 0.6 * rng.uniform();
+            goal[2] += 0.3 * (rng.uniform() - 0.5);
+            goal[3] += -0.3 + 0.9 * rng.uniform();
+            goal[4] += 0.3 * (rng.uniform() - 0.5);
+            goal[5] += -0.2 + 0.5 * rng.uniform();
+            goal[6] += 0.6 * (rng.uniform() - 0.5);
+            let lift = 0.25 * rng.uniform();
+            let duration = 1.6 + 0.8 * rng.uniform();
+            let frames = (duration * 50.0).round() as usize + 1;
+            let t: Vec<f64> = (0..frames).map(|k| k as f64 * 0.02).collect();
+            let q = DMatrix::from_fn(frames, 7, |r, c| {
+                let z = r as f64 / (frames - 1) as f64;
+                let s = z * z * z * (10.0 + z * (6.0 * z - 15.0));
+                let up = if c == 1 {
+                    -lift * (std::f64::consts::PI * z).sin()
+                } else {
+                    0.0
+                };
+                home[c] + s * (goal[c] - home[c]) + up
+            });
+            Demonstration::new(format!("reach_{i:02}"), t, q)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Dataset::new((1..=7).map(|j| format!("panda_joint{j}")).collect(), demos)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,5 +143,32 @@ mod tests {
             .iter()
             .fold((f64::MAX, f64::MIN), |(l, h), &p| (l.min(p), h.max(p)));
         assert!(lo > 0.8 && hi < 2.2 && hi - lo > 0.3, "{peaks:?}");
+    }
+
+    #[test]
+    fn reach_set_is_deterministic_starts_at_home_and_ends_apart() {
+        let a = reach_dataset(REACH_DEMOS).unwrap();
+        assert_eq!(a, reach_dataset(REACH_DEMOS).unwrap());
+        assert_eq!(a.len(), 24);
+        let home = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785];
+        for d in a.demos() {
+            let last = d.q().nrows() - 1;
+            for (c, h) in home.iter().enumerate() {
+                assert!((d.q()[(0, c)] - h).abs() < 1e-12);
+            }
+            // at rest at both ends: the minimum-jerk profile's first difference vanishes there
+            assert!((d.q()[(1, 0)] - d.q()[(0, 0)]).abs() < 1e-3);
+            assert!((d.q()[(last, 0)] - d.q()[(last - 1, 0)]).abs() < 1e-3);
+            let duration = d.t()[last];
+            assert!((1.6..=2.4).contains(&duration), "{duration}");
+        }
+        let pans: Vec<f64> = a
+            .demos()
+            .iter()
+            .map(|d| d.q()[(d.q().nrows() - 1, 0)])
+            .collect();
+        let spread = pans.iter().cloned().fold(f64::MIN, f64::max)
+            - pans.iter().cloned().fold(f64::MAX, f64::min);
+        assert!(spread > 0.8, "{pans:?}");
     }
 }

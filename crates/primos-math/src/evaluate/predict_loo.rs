@@ -108,6 +108,7 @@ fn fold_model(
         duration,
         demos: alphas.len(),
         context: None,
+        units: None,
     })
 }
 

@@ -248,6 +248,35 @@ impl ContextModel {
     }
 }
 
+/// Where a frame's origin lies in another: the translation o that best carries points `world`
+/// (the robot's frame) onto the same points `framed` (measured in the contexts' frame),
+/// framed_i ≈ world_i + o, by least squares — o = mean_i (framed_i − world_i) — with the mean
+/// distance ‖framed_i − world_i − o‖ left over. `None` without a pair.
+pub fn frame_offset(framed: &[[f64; 3]], world: &[[f64; 3]]) -> Option<([f64; 3], f64)> {
+    let m = framed.len().min(world.len());
+    if m == 0 {
+        return None;
+    }
+    let mut o = [0.0; 3];
+    for (f, w) in framed.iter().zip(world) {
+        for k in 0..3 {
+            o[k] += (f[k] - w[k]) / m as f64;
+        }
+    }
+    let residual = framed
+        .iter()
+        .zip(world)
+        .map(|(f, w)| {
+            (0..3)
+                .map(|k| (f[k] - w[k] - o[k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum::<f64>()
+        / m as f64;
+    Some((o, residual))
+}
+
 /// Σ_i ‖α̂_i − α_i‖² for every ρ of `grid`, fold i standardised and its covariances from the
 /// others (the α_i kept: the PCA is not refitted).
 ///
@@ -390,6 +419,30 @@ fn fold_by_refit(a: &DMatrix<f64>, c: &DMatrix<f64>, i: usize, ridge: f64) -> Re
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_frame_offset_is_the_mean_difference_and_its_residual_the_mean_distance_left() {
+        // by hand: differences (1, 2, 3) + (0.1, 0, 0) and (1, 2, 3) − (0.1, 0, 0)
+        let world = [[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]];
+        let framed = [[1.1, 2.0, 3.0], [1.9, 3.0, 4.0]];
+        let (o, r) = frame_offset(&framed, &world).unwrap();
+        for (k, want) in [1.0, 2.0, 3.0].into_iter().enumerate() {
+            assert!((o[k] - want).abs() < 1e-12, "{o:?}");
+        }
+        assert!((r - 0.1).abs() < 1e-12, "{r}");
+        // least squares: no other offset leaves a smaller sum of squares
+        let sq = |o: [f64; 3]| -> f64 {
+            framed
+                .iter()
+                .zip(&world)
+                .map(|(f, w)| (0..3).map(|k| (f[k] - w[k] - o[k]).powi(2)).sum::<f64>())
+                .sum()
+        };
+        for d in [[1e-3, 0.0, 0.0], [0.0, -1e-3, 0.0], [0.0, 0.0, 1e-3]] {
+            assert!(sq([o[0] + d[0], o[1] + d[1], o[2] + d[2]]) > sq(o));
+        }
+        assert_eq!(frame_offset(&[], &[]), None);
+    }
 
     /// A small family: α depends on two context columns (and noise), a third column constant.
     fn family(m: usize) -> (Vec<String>, DMatrix<f64>, Vec<DVector<f64>>) {

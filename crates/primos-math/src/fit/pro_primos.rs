@@ -32,6 +32,19 @@ pub struct ProPrimos {
     demos: usize,
     /// How α depends on the task's context (SPEC §13), when the data had contexts.
     context: Option<ContextModel>,
+    /// The units the data's values were recorded in, when what recorded them said so (SPEC §11).
+    units: Option<DataUnits>,
+}
+
+/// The units a dataset's values were recorded in, as what recorded them said (a LeRobot
+/// dataset's `robot_type`, SPEC §11): a unit name per DoF (`rad`, `deg`, `range`) and where it
+/// came from. The model keeps them so that what meets a robot later converts without asking.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DataUnits {
+    /// Where the units came from, in words (`robot_type so101_follower`).
+    pub from: String,
+    /// A unit name per DoF.
+    pub dofs: Vec<String>,
 }
 
 /// The parts of a model as stored in a file (see `io::model`).
@@ -49,6 +62,7 @@ pub struct ModelParts {
     pub duration: f64,
     pub demos: usize,
     pub context: Option<ContextModel>,
+    pub units: Option<DataUnits>,
 }
 
 impl ProPrimos {
@@ -115,6 +129,7 @@ impl ProPrimos {
                 duration: dataset.mean_duration(),
                 demos: dataset.len(),
                 context: None,
+                units: None,
             },
             alphas,
         ))
@@ -169,6 +184,9 @@ impl ProPrimos {
         if let Some(c) = &p.context {
             c.check_shape(nc)?;
         }
+        if let Some(u) = &p.units {
+            check_units(u, p.dofs.len())?;
+        }
         let alpha = Gaussian::new(p.mu_alpha, p.sigma_alpha)?;
         let model = Self {
             basis: RbfBasis::new(&p.params),
@@ -183,6 +201,7 @@ impl ProPrimos {
             duration: p.duration,
             demos: p.demos,
             context: p.context,
+            units: p.units,
         };
         model.check_usable()?;
         Ok(model)
@@ -222,6 +241,7 @@ impl ProPrimos {
             duration: self.duration,
             demos: self.demos,
             context: self.context.clone(),
+            units: self.units.clone(),
         }
     }
 
@@ -232,6 +252,20 @@ impl ProPrimos {
         }
         self.context = context;
         Ok(self)
+    }
+
+    /// The model with the units its data were recorded in (or none: as they are).
+    pub fn with_units(mut self, units: Option<DataUnits>) -> Result<Self> {
+        if let Some(u) = &units {
+            check_units(u, self.dofs.len())?;
+        }
+        self.units = units;
+        Ok(self)
+    }
+
+    /// The units the data were recorded in, when what recorded them said so.
+    pub fn units(&self) -> Option<&DataUnits> {
+        self.units.as_ref()
     }
 
     /// The context model, when the model was fitted with contexts.
@@ -376,6 +410,17 @@ impl ProPrimos {
     /// `count` α samples from a distribution (seeded; see [`Rng`]).
     pub fn sample(&self, alpha: &Gaussian, rng: &mut Rng, count: usize) -> Vec<DVector<f64>> {
         alpha.sample(rng, count)
+    }
+}
+
+/// Units name one unit per DoF.
+fn check_units(units: &DataUnits, dofs: usize) -> Result<()> {
+    match units.dofs.len() == dofs {
+        true => Ok(()),
+        false => Err(MathError::UnitsShape {
+            dofs,
+            units: units.dofs.len(),
+        }),
     }
 }
 

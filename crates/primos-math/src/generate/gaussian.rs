@@ -78,7 +78,7 @@ impl Gaussian {
     }
 
     /// Conditions on y = A x + offset + ε, ε ~ N(0, noise) (SPEC §5):
-    /// K = ΣAᵀ(AΣAᵀ + Σ_y)⁻¹, μ' = μ + K(y − Aμ − offset), Σ' = Σ − KAΣ.
+    /// K = ΣAᵀ(AΣA^T + Σ_y)⁻¹, μ' = μ + K(y − Aμ − offset), Σ' = Σ − KAΣ.
     pub fn condition(
         &self,
         a: &DMatrix<f64>,
@@ -112,7 +112,7 @@ impl Gaussian {
         let sinv_as = match s.clone().cholesky() {
             Some(ch) => ch.solve(&sa.transpose()),
             None => s.lu().solve(&sa.transpose()).ok_or(MathError::Singular {
-                what: "via-point conditioning (AΣAᵀ + Σ_y); give the via-point a variance > 0",
+                what: "via-point conditioning (AΣA^T + Σ_y); give the via-point a variance > 0",
             })?,
         };
         let k = sinv_as.transpose();
