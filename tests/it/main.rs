@@ -14,6 +14,8 @@ mod common;
 #[cfg(feature = "cli")]
 mod contexts;
 mod degenerate;
+#[cfg(all(feature = "cli", feature = "render"))]
+mod docs;
 #[cfg(feature = "editor")]
 mod editor;
 #[cfg(feature = "editor")]
