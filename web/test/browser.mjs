@@ -382,7 +382,9 @@ try {
   const lerobot = await openLink("lab/so101_pick/meta/info.json");
   const lerobotT = JSON.parse(lerobot.state.trajectories);
   const lerobotNative = nativeEval("so101_pick");
-  check(lerobot.state.message === null && lerobot.state.name.includes("so101_pick") &&
+  // the set's robot_type fixes its units, and the page says so as natively (nothing else)
+  const unitsNote = (m) => typeof m === "string" && (m.startsWith("units from robot_type so101_follower: range") && !m.includes("\n"));
+  check(unitsNote(lerobot.state.message) && lerobot.state.name.includes("so101_pick") &&
     lerobotT.dofs.join(",") === "shoulder_pan.pos,elbow_flex.pos,gripper.pos" &&
     lerobotNative.demos === 4 && lerobotNative.per_demo[1].task === "place",
     `?open=lab/so101_pick/meta/info.json opens the LeRobot set (${lerobotT.dofs.length} DoFs; ` +
