@@ -64,13 +64,21 @@ pub fn run(a: &ConvertArgs) -> Result<(), CliError> {
     if json {
         write_text(&a.output, &crate::io::demos_to_json(&dataset)?, &inputs)?;
     } else {
-        create_output_dir(&a.output)?;
         let mut taken = HashSet::new();
-        for demo in dataset.demos() {
-            let name = file_name(demo.name(), &mut taken);
-            let path = a.output.join(format!("{name}.csv"));
+        let paths: Vec<PathBuf> = dataset
+            .demos()
+            .iter()
+            .map(|demo| {
+                a.output
+                    .join(format!("{}.csv", file_name(demo.name(), &mut taken)))
+            })
+            .collect();
+        // every target checked before the first is written: a refusal leaves the folder as it was
+        inputs.refuse_as_outputs(paths.iter().map(PathBuf::as_path))?;
+        create_output_dir(&a.output)?;
+        for (demo, path) in dataset.demos().iter().zip(&paths) {
             write_text(
-                &path,
+                path,
                 &crate::io::csv::demo_to_csv(dataset.dofs(), demo),
                 &inputs,
             )?;

@@ -80,7 +80,12 @@ pub struct PredictArgs {
 
 /// `LO:HI:N`.
 fn parse_durations(s: &str) -> Result<(f64, f64, usize), String> {
-    let bad = || format!("'{s}' is not LO:HI:N (seconds, seconds, a count ≥ 1; 0 < LO ≤ HI)");
+    let bad = || {
+        format!(
+            "'{s}' is not LO:HI:N (seconds, seconds, a count from 1 to {}; 0 < LO ≤ HI)",
+            crate::math::prediction::MAX_DURATIONS
+        )
+    };
     let parts: Vec<&str> = s.split(':').map(str::trim).collect();
     let [lo, hi, n] = parts[..] else {
         return Err(bad());

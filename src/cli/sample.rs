@@ -152,6 +152,22 @@ fn parse_activation(text: &str) -> Result<Activation, String> {
     }
 }
 
+/// Refuses a search for draws within the limits whose work (draws × steps × DoFs values, each
+/// a trajectory checked) passes [`crate::math::sizes::MAX_DRAW_VALUES`]: the bound scales with a
+/// draw's size, not with the draws alone.
+fn check_draw_work(attempts: usize, steps: usize, dofs: usize) -> Result<(), CliError> {
+    let work = attempts.saturating_mul(steps).saturating_mul(dofs);
+    let max = crate::math::sizes::MAX_DRAW_VALUES;
+    match work > max {
+        true => Err(CliError::Usage(format!(
+            "--within-limits with {attempts} draws of {steps} steps × {dofs} DoFs computes {work} \
+             values, more than the {max} primos searches through: give fewer --max-attempts or \
+             --steps"
+        ))),
+        false => Ok(()),
+    }
+}
+
 /// What `--coactivate` runs with, checked before a model is read.
 struct Coactivation {
     activation: Activation,
@@ -172,6 +188,11 @@ impl Coactivation {
                 "--steps {}: a trajectory needs at least 2 steps",
                 a.steps
             )));
+        }
+        crate::math::generate::trajectory::check_size(&[(a.steps, "step", "steps")])?;
+        if let Some(d) = a.duration {
+            // before a model is read: the grid's own check, on any two steps' worth
+            crate::math::generate::trajectory::TimeGrid::uniform(d, a.steps.min(3))?;
         }
         Ok(Self {
             activation: a.activation.unwrap_or(Activation::Blend),
@@ -202,8 +223,16 @@ fn coactivation(
         )));
     }
     let (activation, noise, steps) = (co.activation, co.noise, co.steps);
+    let d = first.dofs().len();
+    // a d × d covariance per step, and time stamps that increase (what `sample` checks too)
+    crate::math::generate::trajectory::check_size(&[
+        (steps, "step", "steps"),
+        (d, "DoF", "DoFs"),
+        (d, "DoF", "DoFs"),
+    ])?;
     let duration = a.duration.unwrap_or_else(|| first.duration());
-    let phases: Vec<f64> = (0..steps).map(|k| k as f64 / (steps - 1) as f64).collect();
+    let grid = crate::math::generate::trajectory::TimeGrid::uniform(duration, steps)?;
+    let phases = grid.phases().to_vec();
     let activations: Vec<(f64, f64)> = phases
         .iter()
         .map(|&z| match activation {
@@ -219,12 +248,11 @@ fn coactivation(
         &phases,
         &activations,
     )?;
-    let d = first.dofs().len();
     let q = nalgebra::DMatrix::from_fn(steps, d, |k, j| steps_out[k].mean[j]);
     let std = nalgebra::DMatrix::from_fn(steps, d, |k, j| steps_out[k].cov[(j, j)].max(0.0).sqrt());
     Ok(crate::io::Trajectories {
         dofs: first.dofs().to_vec(),
-        t: phases.iter().map(|z| duration * z).collect(),
+        t: grid.t().to_vec(),
         trajectories: vec![crate::io::NamedTrajectory {
             name: "coactivation".into(),
             alpha: None,
@@ -331,15 +359,24 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
                 &mapping,
                 &mean,
             )?;
+            let per_draw = a.steps.saturating_mul(model.dofs().len()).max(1);
+            let within_limits = a.within_limits.then(|| {
+                // by default as many draws as the bound on the work allows, if fewer
+                a.max_attempts.unwrap_or_else(|| {
+                    default_attempts(a.count.unwrap_or(1))
+                        .min(crate::math::sizes::MAX_DRAW_VALUES / per_draw)
+                        .max(1)
+                })
+            });
+            if let Some(attempts) = within_limits {
+                check_draw_work(attempts, a.steps, model.dofs().len())?;
+            }
             let on = OnRobot {
                 robot: &robot,
                 mapping: &mapping,
                 conversion: &conversion,
                 task_vias: &task_vias,
-                within_limits: a.within_limits.then(|| {
-                    a.max_attempts
-                        .unwrap_or_else(|| default_attempts(a.count.unwrap_or(1)))
-                }),
+                within_limits,
             };
             let sampled = sample_on_robot(&model, &request, &on)?;
             for w in &sampled.warnings {

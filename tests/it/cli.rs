@@ -986,6 +986,24 @@ fn lerobot_and_bags_evaluate_like_the_same_csv_and_convert_both_ways() {
             None,
         ),
     );
+    // a target among the inputs is refused before any file is written
+    let mixed = dir.path().join("mixed");
+    std::fs::create_dir_all(&mixed).unwrap();
+    std::fs::copy(out_csv.join("episode_000001.csv"), dir.path().join("a.csv")).unwrap();
+    std::fs::copy(out_csv.join("episode_000002.csv"), mixed.join("b.csv")).unwrap();
+    let out = primos(&[
+        "convert",
+        dir.path().join("a.csv").to_str().unwrap(),
+        mixed.join("b.csv").to_str().unwrap(),
+        "-o",
+        mixed.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("b.csv"), "{}", stderr(&out));
+    assert!(
+        !mixed.join("a.csv").exists(),
+        "nothing written before the refusal"
+    );
     let out_bags = dir.path().join("bags.json");
     let out = primos(&[
         "convert",

@@ -154,4 +154,35 @@ fn bad_activations_and_other_dofs_are_refused_in_words() {
         assert_eq!(o.status.code(), Some(2), "{act}");
         assert!(stderr(&o).contains(words), "{}", stderr(&o));
     }
+    // the grid is checked as sample's own: no null, equal or decreasing time stamps, no giant
+    // request (each step a 3 × 3 covariance)
+    for (option, value, words) in [
+        ("--duration", "nan", "duration"),
+        ("--duration", "inf", "duration"),
+        ("--duration", "0", "duration"),
+        ("--duration", "-1", "duration"),
+        ("--duration", "5e-324", "increas"),
+        ("--steps", "1000000000", "would be"),
+        ("--steps", "18446744073709551615", "would be"),
+    ] {
+        let given = format!("{option}={value}");
+        let o = primos(&[
+            "sample",
+            &p("a.json"),
+            "--coactivate",
+            &p("b.json"),
+            "--activation",
+            "blend",
+            &given,
+            "-o",
+            &p("x.json"),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{option} {value}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(words),
+            "{option} {value}: {}",
+            stderr(&o)
+        );
+        assert!(!std::path::Path::new(&p("x.json")).exists());
+    }
 }

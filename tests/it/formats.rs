@@ -461,6 +461,24 @@ fn bad_bags_are_errors_in_words() {
         e.contains("nan.mcap: message 7: the position of 'b' is NaN"),
         "{e}"
     );
+    // a joint named twice in a message (one position would be dropped), an empty name
+    let mut msgs = joint_messages(10, &["a", "b"], 0.0);
+    msgs[3].names[1] = "a".into();
+    let twice = dir.path().join("twice.mcap");
+    std::fs::write(&twice, write_mcap(&[("/joint_states", &msgs)], None)).unwrap();
+    let e = err(&twice);
+    assert!(
+        e.contains("twice.mcap: message 4: it names the joint 'a' twice"),
+        "{e}"
+    );
+    let msgs = joint_messages(10, &["a", ""], 0.0);
+    let empty = dir.path().join("empty.mcap");
+    std::fs::write(&empty, write_mcap(&[("/joint_states", &msgs)], None)).unwrap();
+    let e = err(&empty);
+    assert!(
+        e.contains("empty.mcap: message 1: joint 1 of 'name' is empty"),
+        "{e}"
+    );
     for (name, words) in [
         ("old.db3", "ROS 2 bag in SQLite storage"),
         ("old.bag", "a ROS 1 bag"),

@@ -270,6 +270,72 @@ fn allocations_are_bounded_in_words() {
         ],
         &["1000000", "--max-attempts"],
     );
+    // the cap scales with a draw's work: a million draws of 100 steps of the built-in person
+    // (62 DoFs, 35 s) is refused at once
+    let person = write_person_model(d);
+    refused(
+        d,
+        &[
+            "sample",
+            s(&person),
+            "--urdf",
+            "builtin:cmu",
+            "--count",
+            "2",
+            "--within-limits",
+            "--max-attempts",
+            "1000000",
+            "-o",
+            s(&d.join("x.json")),
+        ],
+        &["computes 6200000000 values", "--max-attempts"],
+    );
+}
+
+/// A model of the CMU channels (62 DoFs) fitted on smooth walks, in `dir/person.json`.
+fn write_person_model(dir: &std::path::Path) -> std::path::PathBuf {
+    let ds = crate::common::cmu_dataset(1.0);
+    let params = primos::math::FitParams::new(8, None, 1e-6).unwrap();
+    let model = primos::math::ProPrimos::fit(&ds, &params, 3).unwrap();
+    let path = dir.join("person.json");
+    std::fs::write(&path, primos::io::model_to_json(&model).unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn cpca_over_thousands_of_dofs_is_refused_by_its_size() {
+    // 8 000 DoFs: a covariance of 64 million values, past the 50 million bound
+    let dir = tempfile::tempdir().unwrap();
+    let names: Vec<String> = (0..8_000).map(|j| format!("c{j}")).collect();
+    for i in 0..3 {
+        let mut text = names.join(",");
+        for r in 0..4 {
+            text.push('\n');
+            let row: Vec<String> = (0..names.len())
+                .map(|j| format!("{}", (r * j + i) % 7))
+                .collect();
+            text.push_str(&row.join(","));
+        }
+        std::fs::write(dir.path().join(format!("w{i}.csv")), text).unwrap();
+    }
+    let started = std::time::Instant::now();
+    let out = primos(&[
+        "eval",
+        s(dir.path()),
+        "--components",
+        "1",
+        "--cpca-latent",
+        "1",
+        "--cpca-basis",
+        "5",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("8000 DoFs × 8000 DoFs (CPCA's covariance)"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(started.elapsed() < std::time::Duration::from_secs(60));
 }
 
 #[test]

@@ -179,6 +179,13 @@ fn bad_observations_are_said_in_words() {
     assert!(e.contains("'knee' is not a DoF of the model"), "{e}");
     let e = run(&["--durations", "2:1:5"]);
     assert!(e.contains("is not LO:HI:N"), "{e}");
+    // a count past the bound: refused at once, in words (10⁷ hung, 10⁹ aborted, u64::MAX panicked)
+    for n in ["10001", "1000000000", "18446744073709551615"] {
+        let started = std::time::Instant::now();
+        let e = run(&["--durations", &format!("1:2:{n}")]);
+        assert!(e.contains("a count from 1 to 10000"), "{e}");
+        assert!(started.elapsed() < std::time::Duration::from_secs(10));
+    }
     std::fs::write(&take, "t,shoulder\n0,1\n0.1,2\n").unwrap();
     let e = run(&[]);
     assert!(e.contains("it has no DoF 'elbow'"), "{e}");

@@ -246,6 +246,33 @@ fn bad_robot_files_are_clear_errors() {
         "{}",
         msg(&nan_mimic)
     );
+    // a limit that is no number, or upside down, or a negative velocity: refused, not ignored
+    let limited = mimic.replace("<mimic joint='nope'/>", "");
+    for (limit, words) in [
+        (
+            "lower='nan' upper='1' effort='1' velocity='1'",
+            "<limit lower upper> \"NaN 1\"",
+        ),
+        (
+            "lower='1' upper='0' effort='1' velocity='1'",
+            "<limit lower upper> \"1 0\"",
+        ),
+        (
+            "lower='0' upper='1' effort='1' velocity='-1'",
+            "<limit velocity> \"-1\"",
+        ),
+        (
+            "lower='0' upper='1' effort='1' velocity='inf'",
+            "<limit velocity> \"inf\"",
+        ),
+    ] {
+        let text = limited.replace("lower='0' upper='1' effort='1' velocity='1'", limit);
+        assert!(
+            msg(&text).contains(&format!("joint 'j' has {words}")),
+            "{}",
+            msg(&text)
+        );
+    }
     let err = primos::robot::load_urdf_file(
         std::path::Path::new("/nonexistent/robot.urdf"),
         &[],

@@ -79,6 +79,8 @@ pub fn parse_amc(file: &str, text: &str, skeleton: &SkeletonText, fps: f64) -> R
 struct Layout {
     columns: HashMap<String, (usize, usize)>,
     dofs: Vec<String>,
+    /// The bones the first frame lists: every frame lists them.
+    listed: Vec<String>,
 }
 
 /// The DoF columns in the order the bones appear in the first frame (the order of the CMU
@@ -89,6 +91,7 @@ fn layout(file: &str, text: &str, sk: &Skeleton) -> Result<Layout> {
         .collect();
     let mut columns = HashMap::from([("root".to_string(), (0, sk.root.order.len()))]);
     let mut frames = 0;
+    let mut listed: Vec<String> = Vec::new();
     for (line, words) in lines(text) {
         if words[0].starts_with(':') {
             continue;
@@ -101,6 +104,9 @@ fn layout(file: &str, text: &str, sk: &Skeleton) -> Result<Layout> {
             continue;
         }
         let name = words[0];
+        if frames == 1 && !listed.iter().any(|l| l == name) {
+            listed.push(name.to_string());
+        }
         if name == "root" || columns.contains_key(name) {
             continue;
         }
@@ -119,7 +125,26 @@ fn layout(file: &str, text: &str, sk: &Skeleton) -> Result<Layout> {
             dofs.extend((0..bone.dofs.len()).map(|k| format!("{}{k}", bone.name)));
         }
     }
-    Ok(Layout { columns, dofs })
+    Ok(Layout {
+        columns,
+        dofs,
+        listed,
+    })
+}
+
+/// Refuses frame `n` (on `line`) when it lacks a bone the first frame listed.
+fn check_complete(file: &str, line: usize, n: u64, given: &[&str], layout: &Layout) -> Result<()> {
+    match layout.listed.iter().find(|b| !given.contains(&b.as_str())) {
+        Some(missing) => Err(bad(
+            file,
+            line,
+            format!(
+                "frame {n} has no line for '{missing}', which the first frame gives: every frame \
+                 lists the same bones"
+            ),
+        )),
+        None => Ok(()),
+    }
 }
 
 fn skeleton_name(sk: &Skeleton) -> String {
@@ -144,6 +169,9 @@ fn read_frames(file: &str, text: &str, sk: &Skeleton, fps: f64) -> Result<Frames
     let mut t = Vec::new();
     let mut values: Vec<f64> = Vec::new();
     let mut frame: Option<u64> = None;
+    // the bones the frame has given so far, and the line the frame started on
+    let mut given: Vec<&str> = Vec::new();
+    let mut frame_line = 0;
     for (line, words) in lines(text) {
         if let Some(kw) = words[0].strip_prefix(':') {
             match kw.to_ascii_uppercase().as_str() {
@@ -169,6 +197,11 @@ fn read_frames(file: &str, text: &str, sk: &Skeleton, fps: f64) -> Result<Frames
             if t.len() >= MAX_FRAMES {
                 return Err(bad(file, line, format!("more than {MAX_FRAMES} frames")));
             }
+            if let Some(previous) = frame {
+                check_complete(file, frame_line, previous, &given, &layout)?;
+            }
+            given.clear();
+            frame_line = line;
             frame = Some(n);
             t.push((n as f64 - 1.0) / fps);
             values.resize(values.len() + width, 0.0);
@@ -185,6 +218,17 @@ fn read_frames(file: &str, text: &str, sk: &Skeleton, fps: f64) -> Result<Frames
         let Some(&(first, n)) = layout.columns.get(name) else {
             return Err(bad(file, line, unknown_bone(name, &skeleton_name(sk))));
         };
+        if given.contains(&name) {
+            return Err(bad(
+                file,
+                line,
+                format!(
+                    "'{name}' is given twice in frame {}: which values are meant?",
+                    frame.unwrap_or(0)
+                ),
+            ));
+        }
+        given.push(name);
         if words.len() - 1 != n {
             return Err(bad(
                 file,
@@ -217,6 +261,9 @@ fn read_frames(file: &str, text: &str, sk: &Skeleton, fps: f64) -> Result<Frames
                 "no frames (an AMC lists frame numbers, each followed by its bones)".into(),
             ),
         ));
+    }
+    if let Some(last) = frame {
+        check_complete(file, frame_line, last, &given, &layout)?;
     }
     Ok((layout.dofs, t, values))
 }
@@ -294,6 +341,22 @@ mod tests {
                 "2\nroot 0 0 0 0 0 0\n1\nroot 0 0 0 0 0 0\n",
                 "line 3",
                 "must increase",
+            ),
+            // a hole would read as 0, a repeat would let one value win silently
+            (
+                "1\nroot 0 0 0 0 0 0\na 1 2\n2\nroot 0 0 0 0 0 0\n3\nroot 0 0 0 0 0 0\na 1 2\n",
+                "line 4",
+                "frame 2 has no line for 'a'",
+            ),
+            (
+                "1\nroot 0 0 0 0 0 0\na 1 2\n2\nroot 0 0 0 0 0 0\n",
+                "line 4",
+                "frame 2 has no line for 'a'",
+            ),
+            (
+                "1\nroot 0 0 0 0 0 0\na 1 2\na 3 4\n",
+                "line 4",
+                "'a' is given twice in frame 1",
             ),
         ];
         for (text, line, words) in cases {

@@ -67,7 +67,23 @@ pub fn parse_contexts(file: &str, bytes: &[u8]) -> Result<Contexts> {
             "no context column beside 'demo'".into(),
         ));
     }
+    // a column is named once, by a name: a model's --context names them
+    let mut named = std::collections::HashSet::new();
+    for (i, n) in names.iter().enumerate() {
+        let why = match n.as_str() {
+            "" => "has no name",
+            _ if !named.insert(n.as_str()) => "has the name of a column before it",
+            _ => continue,
+        };
+        return Err(bad(
+            file,
+            Location::at(header_line, i + 1),
+            format!("column {} ('{n}') {why}: name every column once", i + 1),
+        ));
+    }
     let mut rows: Vec<(String, Vec<f64>, usize)> = Vec::new();
+    // the line each demonstration's row is on: a row given twice found at once
+    let mut lines_of: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for (line, l) in lines {
         let cells: Vec<&str> = l.split(delimiter).map(str::trim).collect();
         if cells.len() != names.len() {
@@ -81,14 +97,11 @@ pub fn parse_contexts(file: &str, bytes: &[u8]) -> Result<Contexts> {
             ));
         }
         let demo = cells[demo_col].to_string();
-        if let Some(first) = rows.iter().find(|r| r.0 == demo) {
+        if let Some(first) = lines_of.insert(demo.clone(), line) {
             return Err(bad(
                 file,
                 Location::line(line),
-                format!(
-                    "demonstration '{demo}' has a row already (line {})",
-                    first.2
-                ),
+                format!("demonstration '{demo}' has a row already (line {first})"),
             ));
         }
         let mut values = Vec::with_capacity(columns.len());
@@ -125,6 +138,16 @@ impl Contexts {
         demos: &[&str],
         keep: Option<&[String]>,
     ) -> Result<(Vec<String>, DMatrix<f64>)> {
+        if let Some(names) = keep {
+            let mut seen = std::collections::HashSet::new();
+            if let Some(twice) = names.iter().find(|n| !seen.insert(n.as_str())) {
+                return Err(bad(
+                    &self.file,
+                    Location::default(),
+                    format!("--context-columns names '{twice}' twice"),
+                ));
+            }
+        }
         let cols: Vec<usize> = match keep {
             None => (0..self.columns.len()).collect(),
             Some(names) => names
@@ -143,9 +166,11 @@ impl Contexts {
                 })
                 .collect::<Result<_>>()?,
         };
+        let by_name: std::collections::HashMap<&str, &Vec<f64>> =
+            self.rows.iter().map(|r| (r.0.as_str(), &r.1)).collect();
         let mut m = DMatrix::zeros(demos.len(), cols.len());
         for (i, d) in demos.iter().enumerate() {
-            let Some(row) = self.rows.iter().find(|r| r.0 == *d) else {
+            let Some(row) = by_name.get(d) else {
                 return Err(bad(
                     &self.file,
                     Location::default(),
@@ -153,7 +178,7 @@ impl Contexts {
                 ));
             };
             for (k, &j) in cols.iter().enumerate() {
-                m[(i, k)] = row.1[j];
+                m[(i, k)] = row[j];
             }
         }
         Ok((cols.iter().map(|&j| self.columns[j].clone()).collect(), m))
@@ -163,6 +188,43 @@ impl Contexts {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn columns_are_named_once_and_kept_once() {
+        for (header, words) in [
+            ("demo,x,,z", "column 3 ('') has no name"),
+            (
+                "demo,x,y,x",
+                "column 4 ('x') has the name of a column before it",
+            ),
+        ] {
+            let text = format!("{header}\na,1,2,3\n");
+            let e = parse_contexts("c.csv", text.as_bytes())
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(words) && e.contains("c.csv"), "{e}");
+        }
+        let c = parse_contexts("c.csv", b"demo,x,y\na,1,2\n").unwrap();
+        let e = c
+            .for_demos(&["a"], Some(&["x".into(), "x".into()]))
+            .unwrap_err();
+        assert!(e.to_string().contains("names 'x' twice"), "{e}");
+    }
+
+    #[test]
+    fn many_rows_are_checked_for_repeats_in_linear_time() {
+        let mut text = String::from("demo,x\n");
+        for i in 0..200_000 {
+            text.push_str(&format!("d{i},{i}\n"));
+        }
+        let c = parse_contexts("c.csv", text.as_bytes()).unwrap();
+        assert_eq!(c.rows.len(), 200_000);
+        text.push_str("d7,1\n");
+        let e = parse_contexts("c.csv", text.as_bytes())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("'d7' has a row already (line 9)"), "{e}");
+    }
 
     #[test]
     fn rows_are_read_by_name_and_columns_kept_in_the_order_asked() {

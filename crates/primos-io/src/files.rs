@@ -143,6 +143,11 @@ fn open_input(path: &Path, inputs: &Inputs) -> Result<(std::fs::File, u64)> {
         file: file.clone(),
         source,
     };
+    // not opened unless a regular file: opening a FIFO (or a device) for reading waits for a
+    // writer, and would hang here; checked again on what was opened (it may have changed)
+    if !std::fs::metadata(path).map_err(read_error)?.is_file() {
+        return Err(IoError::NotAFile { file });
+    }
     let f = std::fs::File::open(path).map_err(read_error)?;
     let meta = f.metadata().map_err(read_error)?;
     if !meta.is_file() {
@@ -622,6 +627,13 @@ pub fn write_bytes(path: &Path, bytes: &[u8], inputs: &Inputs) -> Result<()> {
             .write(true)
             .open(path)
             .and_then(|mut f| f.write_all(bytes)),
+        // a rename would replace what a plain write may not: a read-only file stays
+        Ok(m) if m.is_file() && m.permissions().readonly() => Err(std::io::Error::new(
+            std::io::ErrorKind::PermissionDenied,
+            "it is read-only, and primos replaces no file it may not write",
+        )),
+        // a loop of links, a folder that cannot be searched: said, nothing replaced
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
         _ => write_atomic(&link_target(path), bytes, |f, b| f.write_all(b)),
     };
     written.map_err(|source| IoError::Write {
@@ -902,6 +914,40 @@ mod tests {
         std::fs::write(&empty, "").unwrap();
         assert_eq!(read_into(&empty, &mut buffer, &Inputs::new()).unwrap(), b"");
         assert_eq!(read_file(&short, &Inputs::new()).unwrap(), b"t,y\n0,9\n");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_fifo_is_refused_without_waiting_for_a_writer() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("demo.csv");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if !made.is_ok_and(|s| s.success()) {
+            eprintln!("skipped: no mkfifo here");
+            return;
+        }
+        // opening it would block this thread until a writer came: the test would hang
+        let e = read_file(&fifo, &Inputs::new()).unwrap_err();
+        assert!(matches!(e, IoError::NotAFile { .. }), "{e}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_read_only_output_or_a_loop_of_links_is_refused_and_left_as_it_is() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let locked = dir.path().join("model.json");
+        std::fs::write(&locked, b"kept").unwrap();
+        std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let e = write_bytes(&locked, b"new", &Inputs::new()).unwrap_err();
+        assert!(e.to_string().contains("read-only"), "{e}");
+        assert_eq!(std::fs::read(&locked).unwrap(), b"kept");
+        let (a, b) = (dir.path().join("a.json"), dir.path().join("b.json"));
+        std::os::unix::fs::symlink(&b, &a).unwrap();
+        std::os::unix::fs::symlink(&a, &b).unwrap();
+        assert!(write_bytes(&a, b"new", &Inputs::new()).is_err());
+        assert!(a.symlink_metadata().unwrap().file_type().is_symlink());
+        assert!(b.symlink_metadata().unwrap().file_type().is_symlink());
     }
 
     #[cfg(unix)]

@@ -275,7 +275,10 @@ impl Parser<'_> {
             _ => Err(SyntaxError {
                 line,
                 column,
-                problem: format!("the number {text} is out of the range of 64-bit floats"),
+                problem: format!(
+                    "the number {} is out of the range of 64-bit floats",
+                    shortened(text)
+                ),
             }),
         }
     }
@@ -349,9 +352,31 @@ impl Parser<'_> {
     }
 }
 
+/// `text` for a message: whole when short, else its start and end around how long it is (a
+/// number of a million digits is not echoed whole).
+pub fn shortened(text: &str) -> String {
+    let chars = text.chars().count();
+    if chars <= 40 {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(20).collect();
+    let tail: String = text.chars().skip(chars - 8).collect();
+    format!("{head}…{tail} ({chars} characters)")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_giant_number_is_not_echoed_whole() {
+        let text = format!("[1{}]", "0".repeat(1_000_000));
+        let e = parse(&text).unwrap_err();
+        let said = e.problem.clone();
+        assert!(said.len() < 200, "{} bytes", said.len());
+        assert!(said.contains("(1000001 characters)"), "{said}");
+        assert_eq!(shortened("12.5"), "12.5");
+    }
 
     #[test]
     fn parses_values_with_positions() {

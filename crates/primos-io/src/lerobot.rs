@@ -48,6 +48,8 @@ struct Info {
 struct Episode {
     index: u64,
     task: Option<String>,
+    /// Its frames, as the episodes table says (compared with its data's rows).
+    length: Option<u64>,
     /// v3.0: (chunk, file) of its data file
     data: (u64, u64),
 }
@@ -207,6 +209,12 @@ fn dof_names(key: &str, names: Option<&Value>, width: usize) -> Result<Vec<Strin
             _ => false,
         }
     }
+    let max = primos_math::sizes::MAX_DOFS;
+    if width > max {
+        return Err(format!(
+            "feature '{key}' has shape [{width}]: more DoFs than primos reads ({max})"
+        ));
+    }
     let names = match names {
         None | Some(Value::Null) => return Ok((0..width).map(|i| format!("{key}_{i}")).collect()),
         Some(v) => {
@@ -225,6 +233,14 @@ fn dof_names(key: &str, names: Option<&Value>, width: usize) -> Result<Vec<Strin
             names.len()
         ));
     }
+    // what primos writes of them (models, CSV headers) must read back: no empty name, none twice
+    if let Some(i) = names.iter().position(|n| n.trim().is_empty()) {
+        return Err(format!("feature '{key}': DoF {i} has an empty name"));
+    }
+    let mut seen = std::collections::HashSet::new();
+    if let Some(twice) = names.iter().find(|n| !seen.insert(n.trim())) {
+        return Err(format!("feature '{key}' names the DoF '{twice}' twice"));
+    }
     Ok(names)
 }
 
@@ -242,11 +258,14 @@ fn fill(template: &str, values: &[(&str, u64)]) -> String {
         let (name, format) = field.split_once(':').unwrap_or((field, ""));
         match values.iter().find(|(n, _)| *n == name) {
             Some(&(_, v)) => {
+                // no file name is longer than 255 bytes: a wider field names no file (and the
+                // missing file is said), where the width asked for could not be formatted
                 let width: usize = format
                     .trim_start_matches('0')
                     .trim_end_matches('d')
-                    .parse()
-                    .unwrap_or(0);
+                    .parse::<usize>()
+                    .unwrap_or(0)
+                    .min(255);
                 out.push_str(&format!("{v:0width$}"));
             }
             None => out.push_str(&rest[open..open + close + 1]),
@@ -275,6 +294,11 @@ fn episodes_v2(folder: &dyn Folder) -> Result<Vec<Episode>> {
             .get("episode_index")
             .and_then(Value::as_u64)
             .ok_or_else(|| at(Problem::MissingField("episode_index")))?;
+        if episodes.iter().any(|e: &Episode| e.index == index) {
+            return Err(at(Problem::Table(format!(
+                "episode {index} is listed twice"
+            ))));
+        }
         let task = doc.get("tasks").and_then(Value::as_array).map(|tasks| {
             tasks
                 .iter()
@@ -285,6 +309,7 @@ fn episodes_v2(folder: &dyn Folder) -> Result<Vec<Episode>> {
         episodes.push(Episode {
             index,
             task: task.filter(|t| !t.is_empty()),
+            length: doc.get("length").and_then(Value::as_u64),
             data: (0, 0),
         });
     }
@@ -325,6 +350,7 @@ fn episodes_v3(
         let data_chunk = column("data/chunk_index")?;
         let data_file = column("data/file_index")?;
         let tasks = table.string_lists("tasks")?;
+        let lengths = table.ints("length")?;
         for r in 0..index.len() {
             let whole = |v: i64| u64::try_from(v).unwrap_or(u64::MAX);
             episodes.push(Episode {
@@ -333,6 +359,7 @@ fn episodes_v3(
                     .as_ref()
                     .map(|t| t.row(r).join("; "))
                     .filter(|t| !t.is_empty()),
+                length: lengths.as_ref().and_then(|l| l.get(r)).map(|&v| whole(v)),
                 data: (whole(data_chunk[r]), whole(data_file[r])),
             });
         }
@@ -475,6 +502,20 @@ fn demonstrations(
     order.sort_by_key(|(_, rows)| rows.start);
     let name_of = |e: &Episode| format!("episode_{:06}", e.index);
     let at = |e: &Episode, problem| content(format!("{} ({})", table.file(), name_of(e)), problem);
+    // the rows an episode's data hold are the frames the episodes table counts: a file cut
+    // short (or holding more than it declares) is not read as a shorter movement
+    for (e, rows) in &order {
+        if let Some(length) = e.length.filter(|&l| l != rows.len() as u64) {
+            return Err(at(
+                e,
+                Problem::Table(format!(
+                    "its data hold {} frames but the episodes table says its length is {length} \
+                     (a cut or damaged file?)",
+                    rows.len()
+                )),
+            ));
+        }
+    }
     let mut demos = Vec::with_capacity(order.len());
     let (mut k, mut buffer) = (0usize, Vec::new());
     let found = table.for_each_row(key, |row, values| {
@@ -589,6 +630,31 @@ mod tests {
         );
         assert_eq!(fill("a{x}b{y:02d}{z}", &[("x", 7), ("y", 3)]), "a7b03{z}");
         assert_eq!(fill("open{", &[]), "open{");
+        // a width no file name has: at most 255 digits, not a panic
+        let wide = fill("e{episode_index:01000000000d}", &[("episode_index", 7)]);
+        assert_eq!(wide.len(), 1 + 255);
+        assert!(wide.ends_with('7'));
+    }
+
+    #[test]
+    fn dof_names_refuse_a_giant_shape_empty_and_repeated_names() {
+        let e = dof_names("k", None, 1_000_000_000_000).unwrap_err();
+        assert!(
+            e.contains("shape [1000000000000]: more DoFs than primos reads"),
+            "{e}"
+        );
+        let v: Value = serde_json::json!(["a", " ", "c"]);
+        assert!(
+            dof_names("k", Some(&v), 3)
+                .unwrap_err()
+                .contains("DoF 1 has an empty name")
+        );
+        let v: Value = serde_json::json!(["a", "b", "a"]);
+        assert!(
+            dof_names("k", Some(&v), 3)
+                .unwrap_err()
+                .contains("names the DoF 'a' twice")
+        );
     }
 
     #[test]

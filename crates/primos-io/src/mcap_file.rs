@@ -21,6 +21,9 @@ pub struct Channel {
 pub struct Contents {
     pub channels: BTreeMap<u16, Channel>,
     pub messages: BTreeMap<u16, Vec<(u64, Vec<u8>)>>,
+    /// What the file's chunks may still unpack to, all together ([`unpacked_bound`] of the
+    /// file's length): many small bombs are one big one.
+    budget: u64,
 }
 
 /// Reads the channels of `bytes` and the messages of those `wanted` accepts; the error says in
@@ -29,7 +32,10 @@ pub fn read_mcap(bytes: &[u8], wanted: impl Fn(&Channel) -> bool) -> Result<Cont
     let body = bytes
         .strip_prefix(mcap::MAGIC)
         .ok_or_else(|| "it does not start with the MCAP magic bytes".to_string())?;
-    let mut contents = Contents::default();
+    let mut contents = Contents {
+        budget: unpacked_bound(bytes.len()),
+        ..Contents::default()
+    };
     let mut schemas: BTreeMap<u16, String> = BTreeMap::new();
     let mut footer = false;
     let rest = records(body, &mut |opcode, record| {
@@ -110,8 +116,23 @@ fn visit(
             }
         }
         Record::Chunk { header, data } => {
+            if header.uncompressed_size > contents.budget {
+                return Err(format!(
+                    "its chunks say they unpack to more than {MAX_RATIO} times the file's size \
+                     and 1 MiB: more than primos unpacks (a damaged file, or a decompression bomb?)"
+                ));
+            }
+            contents.budget -= header.uncompressed_size;
             let inner = decompress(&header.compression, &data, header.uncompressed_size)?;
             records(&inner, &mut |opcode, record| {
+                // a chunk holds schemas, channels and messages (the MCAP layout): a chunk in a
+                // chunk, nested 20 000 deep, would take memory and stack at every level
+                if opcode == op::CHUNK {
+                    return Err(
+                        "a chunk inside a chunk, which MCAP does not allow (a damaged file?)"
+                            .into(),
+                    );
+                }
                 visit(opcode, record, schemas, contents, wanted).map(|()| false)
             })?;
         }
@@ -123,6 +144,14 @@ fn visit(
 /// A chunk's records: `data` decompressed by `compression` ("" for none, "lz4", "zstd"), which
 /// must give `size` bytes.
 fn decompress(compression: &str, data: &[u8], size: u64) -> Result<Vec<u8>, String> {
+    let most = unpacked_bound(data.len());
+    if !compression.is_empty() && size > most {
+        return Err(format!(
+            "a chunk says it unpacks to {size} bytes from {}: more than the {most} primos unpacks \
+             from so little (a damaged file, or a decompression bomb?)",
+            data.len()
+        ));
+    }
     let out = match compression {
         "" => data.to_vec(),
         "lz4" => read_all(lz4_flex::frame::FrameDecoder::new(data), size, "lz4")?,
@@ -140,6 +169,23 @@ fn decompress(compression: &str, data: &[u8], size: u64) -> Result<Vec<u8>, Stri
         ));
     }
     Ok(out)
+}
+
+/// The most one file's compressed data unpack to: 2 GiB, as much as the largest input file
+/// (`files::MAX_FILE_BYTES`).
+pub const MAX_UNPACKED: u64 = 2 << 30;
+
+/// How many times its size compressed data may unpack to: far past what joint states compress
+/// by, short of a bomb's (a 193 KB chunk holding 7 GiB).
+pub(crate) const MAX_RATIO: u64 = 1024;
+
+/// The most bytes `compressed` bytes unpack to here: [`MAX_RATIO`] times as many and 1 MiB, at
+/// most the largest file primos reads.
+pub(crate) fn unpacked_bound(compressed: usize) -> u64 {
+    (compressed as u64)
+        .saturating_mul(MAX_RATIO)
+        .saturating_add(1 << 20)
+        .min(MAX_UNPACKED)
 }
 
 /// Every byte `reader` gives, at most `size` + 1 (a chunk that says less than it holds is
@@ -204,6 +250,71 @@ pub(crate) fn zstd_in_rust(mut data: &[u8], size: u64) -> Result<Vec<u8>, String
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A record: opcode, length, body.
+    fn record(opcode: u8, body: &[u8]) -> Vec<u8> {
+        let mut out = vec![opcode];
+        out.extend((body.len() as u64).to_le_bytes());
+        out.extend(body);
+        out
+    }
+
+    /// A chunk record of `inner` records, claiming `size` bytes unpacked, compressed as named.
+    fn chunk(compression: &str, size: u64, inner: &[u8]) -> Vec<u8> {
+        let mut body = Vec::new();
+        body.extend(0u64.to_le_bytes()); // message start time
+        body.extend(0u64.to_le_bytes()); // message end time
+        body.extend(size.to_le_bytes());
+        body.extend(0u32.to_le_bytes()); // uncompressed crc: none
+        body.extend((compression.len() as u32).to_le_bytes());
+        body.extend(compression.as_bytes());
+        body.extend((inner.len() as u64).to_le_bytes());
+        body.extend(inner);
+        record(op::CHUNK, &body)
+    }
+
+    /// A file: the magic, `records`, a footer, the magic.
+    fn file(records: &[u8]) -> Vec<u8> {
+        let mut out = mcap::MAGIC.to_vec();
+        out.extend(records);
+        out.extend(record(op::FOOTER, &[0; 20]));
+        out.extend(mcap::MAGIC);
+        out
+    }
+
+    #[test]
+    fn a_chunk_in_a_chunk_is_refused_at_the_first_level() {
+        let mut nested = chunk("", 0, &[]);
+        for _ in 0..3 {
+            nested = chunk("", nested.len() as u64, &nested);
+        }
+        let e = read_mcap(&file(&nested), |_| true).unwrap_err();
+        assert!(e.contains("a chunk inside a chunk"), "{e}");
+        // an empty chunk alone is fine
+        assert!(read_mcap(&file(&chunk("", 0, &[])), |_| true).is_ok());
+    }
+
+    #[test]
+    fn a_chunk_claiming_more_than_its_bytes_unpack_to_is_refused_before_unpacking() {
+        let bomb = chunk("zstd", 7 << 30, &[0x28, 0xb5, 0x2f, 0xfd, 0, 0, 0]);
+        let e = read_mcap(&file(&bomb), |_| true).unwrap_err();
+        assert!(e.contains("more than"), "{e}");
+        // many small claims add up: each within its own bound, together past the file's
+        // empty records of opcode 0, which a reader skips: 9 bytes each, about 1 MiB
+        let zeros = vec![0u8; 9 * 116_508];
+        let packed = ::zstd::stream::encode_all(&zeros[..], 19).unwrap();
+        assert!(packed.len() < 200, "{}", packed.len());
+        let one = chunk("zstd", zeros.len() as u64, &packed);
+        assert!(
+            read_mcap(&file(&one), |_| true).is_ok(),
+            "one such chunk is read"
+        );
+        let many: Vec<u8> = (0..8).flat_map(|_| one.clone()).collect();
+        let e = read_mcap(&file(&many), |_| true).unwrap_err();
+        assert!(e.contains("times the file's size"), "{e}");
+        assert_eq!(unpacked_bound(0), 1 << 20);
+        assert_eq!(unpacked_bound(usize::MAX), MAX_UNPACKED);
+    }
 
     #[test]
     fn the_native_and_the_browser_zstd_give_the_same_bytes() {

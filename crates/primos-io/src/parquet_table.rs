@@ -39,6 +39,9 @@ impl<T> Lists<T> {
 /// The typed reader of a column, from the untyped one (`None`: another type).
 type Typed<T> = fn(ColumnReader) -> Option<ColumnReaderImpl<T>>;
 
+/// The most rows asked of a column reader at once: it sets memory aside for as many as asked.
+const BATCH_ROWS: usize = 1 << 16;
+
 impl ParquetFile {
     /// Opens `bytes` as Parquet; an error names `file`.
     pub fn open(file: &str, bytes: Vec<u8>) -> Result<Self> {
@@ -68,14 +71,13 @@ impl ParquetFile {
 
     /// The number of rows.
     pub fn rows(&self) -> usize {
-        let rows: i64 = self
+        let rows = self
             .reader
             .metadata()
             .row_groups()
             .iter()
-            .map(|g| g.num_rows())
-            .sum();
-        usize::try_from(rows).unwrap_or(0)
+            .fold(0i64, |sum, g| sum.saturating_add(g.num_rows().max(0)));
+        usize::try_from(rows).unwrap_or(usize::MAX)
     }
 
     /// The top-level column names, in the file's order.
@@ -156,8 +158,11 @@ impl ParquetFile {
             rep.clear();
             let mut read = 0;
             while read < rows {
+                // in batches: a group that claims 10¹² rows is read until it runs out, its
+                // claim never allocated for
+                let batch = (rows - read).min(BATCH_ROWS);
                 let (records, _, _) = column
-                    .read_records(rows - read, Some(&mut def), Some(&mut rep), &mut raw)
+                    .read_records(batch, Some(&mut def), Some(&mut rep), &mut raw)
                     .map_err(parquet)?;
                 if records == 0 {
                     return Err(self.bad(format!(
@@ -165,6 +170,16 @@ impl ParquetFile {
                     )));
                 }
                 read += records;
+            }
+            // and no more than it says: the rest would be cut off without a word
+            let (mut extra_def, mut extra_rep, mut extra) = (Vec::new(), Vec::new(), Vec::new());
+            let (more, _, _) = column
+                .read_records(1, Some(&mut extra_def), Some(&mut extra_rep), &mut extra)
+                .map_err(parquet)?;
+            if more > 0 {
+                return Err(self.bad(format!(
+                    "row group {g} holds more rows than the {rows} it says (a damaged file?)"
+                )));
             }
             values.clear();
             values.reserve(raw.len());
@@ -299,7 +314,8 @@ impl ParquetFile {
         let Some(leaf) = self.leaf(name)? else {
             return Ok(None);
         };
-        let mut out = Vec::with_capacity(self.rows());
+        // room for the rows the footer claims, as far as a batch: a claim is not a fact
+        let mut out = Vec::with_capacity(self.rows().min(BATCH_ROWS));
         let mut one = |row: usize, v: &[i64]| match v {
             [v] => {
                 out.push(*v);

@@ -96,8 +96,23 @@ pub fn read_bag_folder(folder: &dyn Folder, topic: Option<&str>) -> Result<FileD
         let shown = folder.shown(&rel);
         // rosbag2's file compression: each file one zstd stream
         let bytes = match f.to_ascii_lowercase().ends_with(".zstd") {
-            true => super::mcap_file::zstd(&bytes, u64::MAX - 1)
-                .map_err(|why| content(&shown, Problem::Mcap(why)))?,
+            true => {
+                // at most what so many compressed bytes may unpack to, and said when more
+                let most = super::mcap_file::unpacked_bound(bytes.len());
+                let out = super::mcap_file::zstd(&bytes, most)
+                    .map_err(|why| content(&shown, Problem::Mcap(why)))?;
+                if out.len() as u64 > most {
+                    return Err(content(
+                        &shown,
+                        Problem::Mcap(format!(
+                            "it unpacks to more than {most} bytes from {}: more than primos \
+                             unpacks from so little (a decompression bomb?)",
+                            bytes.len()
+                        )),
+                    ));
+                }
+                out
+            }
             false => bytes,
         };
         read.push((shown, bytes));
@@ -279,6 +294,19 @@ fn frames(
             Problem::Table(format!("the messages of {topic} name no joint")),
         ));
     }
+    // a frame per message, a column per joint ever named: bounded before it is made
+    let max = primos_math::sizes::MAX_VALUES;
+    if messages.len().saturating_mul(d) > max {
+        return Err(content(
+            shown,
+            Problem::Table(format!(
+                "{} messages of {topic} name {d} joints between them: {} values, more than the \
+                 {max} primos reads at once",
+                messages.len(),
+                messages.len().saturating_mul(d)
+            )),
+        ));
+    }
     let stamp = |log_time: u64, s: &super::cdr::JointState<'_>| match use_log_time {
         true => i128::from(log_time),
         false => i128::from(s.stamp_ns),
@@ -310,6 +338,20 @@ fn frames(
         if s.name.as_slice() != seen {
             slots.clear();
             slots.extend(s.name.iter().map(|joint| index[joint]));
+            // a joint named twice in one message: one of its positions would be dropped
+            let mut sorted = slots.clone();
+            sorted.sort_unstable();
+            if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+                let twice = s.name[slots.iter().position(|&x| x == w[0]).unwrap_or(0)];
+                return Err(at(format!(
+                    "it names the joint '{twice}' twice: which position is meant?"
+                )));
+            }
+            if let Some(k) = s.name.iter().position(|j| j.trim().is_empty()) {
+                return Err(at(format!(
+                    "joint {k} of 'name' is empty: every joint needs a name"
+                )));
+            }
             seen = &s.name;
         }
         for ((joint, &p), &slot) in s.name.iter().zip(&s.position).zip(&slots) {

@@ -15,13 +15,13 @@ pub enum MathError {
         max = crate::numeric::sizes::MAX_BASIS
     )]
     TooManyBasis(usize),
-    #[error("the basis width must be a positive finite number (got {0})")]
+    #[error("the basis width must be a positive finite number (got {})", shown(.0))]
     BadWidth(f64),
-    #[error("the ridge factor must be a finite number ≥ 0 (got {0})")]
+    #[error("the ridge factor must be a finite number ≥ 0 (got {})", shown(.0))]
     BadRidge(f64),
-    #[error("the observation noise σ_τ² must be a finite number ≥ 0 (got {0})")]
+    #[error("the observation noise σ_τ² must be a finite number ≥ 0 (got {})", shown(.0))]
     BadNoise(f64),
-    #[error("the context ridge ρ must be a finite number > 0 (got {0})")]
+    #[error("the context ridge ρ must be a finite number > 0 (got {})", shown(.0))]
     BadContextRidge(f64),
     #[error(
         "choosing the context ridge by leave-one-out needs at least 3 demonstrations (got {0}); \
@@ -37,16 +37,23 @@ pub enum MathError {
         "co-activation needs the same DoFs in the same order: the movement has {first}, the second primitive {second}"
     )]
     CoactivationDofs { first: String, second: String },
-    #[error("the duration grid needs 0 < LO ≤ HI and at least one duration (got {lo}:{hi}:{n})")]
+    #[error(
+        "the duration grid needs 0 < LO ≤ HI and 1 to {max} durations (got {}:{}:{n})",
+        shown(.lo),
+        shown(.hi),
+        max = crate::numeric::sizes::MAX_DURATIONS
+    )]
     BadDurationGrid { lo: f64, hi: f64, n: usize },
-    #[error("an observed fraction must lie in (0, 1] (got {0})")]
+    #[error("an observed fraction must lie in (0, 1] (got {})", shown(.0))]
     BadFraction(f64),
     #[error("the observation is empty: it needs at least one frame of at least one DoF")]
     EmptyObservation,
     #[error("the observed frames' times must be finite and strictly increasing")]
     ObservationTimes,
     #[error(
-        "every duration tried (the longest {longest} s) is shorter than the {observed} s observed"
+        "every duration tried (the longest {} s) is shorter than the {} s observed",
+        shown(.longest),
+        shown(.observed)
     )]
     DurationsTooShort { observed: f64, longest: f64 },
     #[error(
@@ -62,6 +69,10 @@ pub enum MathError {
     },
     #[error("the model's units name {units} DoF(s) but the model has {dofs}")]
     UnitsShape { dofs: usize, units: usize },
+    #[error(
+        "the context column '{0}' holds values too large to compute with (their squares overflow): rescale it"
+    )]
+    ContextTooLarge(String),
     #[error("the context model does not fit the model: {0}")]
     ContextShape(String),
     #[error(
@@ -151,7 +162,7 @@ pub enum MathError {
         expected: usize,
         got: usize,
     },
-    #[error("every value of the dataset is the same ({0}): NRMSE is undefined")]
+    #[error("every value of the dataset is the same ({}): NRMSE is undefined", shown(.0))]
     ZeroSpread(f64),
     #[error(
         "an export of {values} numbers is too large (at most {max}): use fewer steps or samples"
@@ -163,11 +174,11 @@ pub enum MathError {
     BadLatent { k: usize, dofs: usize },
     #[error("a time grid needs at least 2 steps (got {0})")]
     TooFewSteps(usize),
-    #[error("the duration must be a positive finite number (got {0})")]
+    #[error("the duration must be a positive finite number (got {})", shown(.0))]
     BadDuration(f64),
-    #[error("via-point phase must lie in [0, 1] (got {0})")]
+    #[error("via-point phase must lie in [0, 1] (got {})", shown(.0))]
     BadPhase(f64),
-    #[error("via-point variance must be a finite number ≥ 0 (got {0})")]
+    #[error("via-point variance must be a finite number ≥ 0 (got {})", shown(.0))]
     BadVariance(f64),
     #[error("DoF index {index} is out of range (the model has {dofs} DoFs)")]
     BadDof { index: usize, dofs: usize },

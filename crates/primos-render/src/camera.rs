@@ -3,6 +3,10 @@
 
 use nalgebra::{Matrix4, Perspective3, Point3, Vector3};
 
+/// The farthest a camera stands from its target (metres): a scene larger than this is seen
+/// from here, not framed.
+pub const MAX_DISTANCE: f32 = 1e6;
+
 /// Yaw and pitch in radians, distance in metres, looking at `target`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OrbitCamera {
@@ -54,10 +58,16 @@ impl OrbitCamera {
             .sqrt()
             / 2.0;
         let radius = radius.max(0.05) as f32;
-        self.target = center.map(|c| c as f32);
+        let target = center.map(|c| c as f32);
         let half_y = self.fov_y / 2.0;
         let half_x = (aspect.max(1e-3) * half_y.tan()).atan();
-        self.distance = radius / half_y.min(half_x).sin() * 1.05;
+        let distance = radius / half_y.min(half_x).sin() * 1.05;
+        // a box past what f32 holds (a bone of 1e308): the view stays where it is
+        if distance.is_finite() && distance <= MAX_DISTANCE && target.iter().all(|c| c.is_finite())
+        {
+            self.target = target;
+            self.distance = distance;
+        }
     }
 
     /// Turns the camera by mouse deltas (radians); the pitch stays short of the poles.
@@ -89,19 +99,30 @@ impl OrbitCamera {
     /// The eye position.
     pub fn eye(&self) -> [f32; 3] {
         let (cp, sp) = (self.pitch.cos(), self.pitch.sin());
+        let distance = self.usable_distance();
         [
-            self.target[0] + self.distance * cp * self.yaw.cos(),
-            self.target[1] + self.distance * cp * self.yaw.sin(),
-            self.target[2] + self.distance * sp,
+            self.target[0] + distance * cp * self.yaw.cos(),
+            self.target[1] + distance * cp * self.yaw.sin(),
+            self.target[2] + distance * sp,
         ]
+    }
+
+    /// The distance within bounds (a stored one from a file may be anything): finite, at most
+    /// [`MAX_DISTANCE`], so that near and far stay apart as the projection needs.
+    fn usable_distance(&self) -> f32 {
+        match self.distance.is_finite() {
+            true => self.distance.clamp(1e-3, MAX_DISTANCE),
+            false => Self::default().distance,
+        }
     }
 
     /// Projection × view for a viewport aspect ratio (width / height), depth mapped to 0…1.
     pub fn view_proj(&self, aspect: f32) -> Matrix4<f32> {
         let eye = Point3::from(self.eye());
         let view = Matrix4::look_at_rh(&eye, &Point3::from(self.target), &Vector3::z());
-        let near = (self.distance * 0.01).max(1e-3);
-        let far = self.distance * 20.0 + 10.0;
+        let distance = self.usable_distance();
+        let near = (distance * 0.01).max(1e-3);
+        let far = distance * 20.0 + 10.0;
         let proj = Perspective3::new(aspect.max(1e-3), self.fov_y, near, far).to_homogeneous();
         // OpenGL clip z ∈ [−1, 1] → wgpu z ∈ [0, 1]
         let depth = Matrix4::new(
@@ -130,6 +151,27 @@ pub fn unproject(view_proj: &Matrix4<f32>, ndc: [f64; 3]) -> Option<[f64; 3]> {
 mod tests {
     use super::*;
     use nalgebra::Vector4;
+
+    #[test]
+    fn a_box_past_f32_leaves_the_view_and_its_projection_finite() {
+        for (lo, hi) in [
+            ([-1e308, 0.0, 0.0], [1e308, 1.0, 1.0]),
+            ([0.0, 0.0, 0.0], [1e39, 0.0, 0.0]),
+            ([1e300, 1e300, 1e300], [1e300, 1e300, 1e300]),
+        ] {
+            let cam = OrbitCamera::framing(lo, hi);
+            assert!(cam.distance.is_finite() && cam.distance <= MAX_DISTANCE);
+            assert!(
+                cam.view_proj(1.5).iter().all(|v| v.is_finite()),
+                "{lo:?} {hi:?}"
+            );
+        }
+        let far = OrbitCamera {
+            distance: f32::INFINITY,
+            ..OrbitCamera::default()
+        };
+        assert!(far.view_proj(1.0).iter().all(|v| v.is_finite()));
+    }
 
     #[test]
     fn unproject_inverts_project() {

@@ -94,6 +94,38 @@ pub fn read_asset(bytes: &[u8]) -> Option<(Asset, Vec<u8>)> {
     Some((asset, out.unwrap_or_else(|| bytes.to_vec())))
 }
 
+/// The first `count="N"` of a COLLADA document (a `<float_array>`'s numbers, a `<triangles>`'
+/// or an `<accessor>`'s elements) that its own bytes could not hold — each element takes at
+/// least one byte — with its line: a loader would allocate for it (a 858-byte file claiming
+/// 4·10⁹ floats) before finding out.
+pub fn count_past_the_file(bytes: &[u8]) -> Option<(usize, u64)> {
+    let mut from = 0;
+    while let Some(i) = memchr::memmem::find(&bytes[from..], b"count") {
+        let at = from + i;
+        from = at + 5;
+        let mut k = from;
+        while bytes
+            .get(k)
+            .is_some_and(|b| b.is_ascii_whitespace() || *b == b'=' || *b == b'"' || *b == b'\'')
+        {
+            k += 1;
+        }
+        let digits = bytes[k..].iter().take_while(|b| b.is_ascii_digit()).count();
+        if digits == 0 || !bytes[from..k].contains(&b'=') {
+            continue;
+        }
+        let count = std::str::from_utf8(&bytes[k..k + digits])
+            .ok()
+            .and_then(|d| d.parse::<u64>().ok())
+            .unwrap_or(u64::MAX);
+        if count > bytes.len() as u64 {
+            let line = 1 + memchr::memchr_iter(b'\n', &bytes[..at]).count();
+            return Some((line, count));
+        }
+    }
+    None
+}
+
 /// `name="value"` in a tag's bytes: the value's offset in the tag and the value.
 fn attribute<'a>(tag: &'a [u8], name: &[u8]) -> Option<(usize, &'a [u8])> {
     let mut from = 0;
@@ -124,6 +156,17 @@ fn attribute<'a>(tag: &'a [u8], name: &[u8]) -> Option<(usize, &'a [u8])> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_count_the_file_cannot_hold_is_found_with_its_line() {
+        let doc = b"<COLLADA>\n<float_array id='p' count=\"9\">0 0 0 1 0 0 0 1 0</float_array>\n\
+                    <triangles count=\"4000000000\"><vcount>3</vcount></triangles></COLLADA>";
+        assert_eq!(count_past_the_file(doc), Some((3, 4_000_000_000)));
+        let fine = b"<COLLADA><float_array count='9'>0 0 0 1 0 0 0 1 0</float_array><vcount>3</vcount></COLLADA>";
+        assert_eq!(count_past_the_file(fine), None);
+        let huge = b"<COLLADA><accessor count=\"99999999999999999999999\"/></COLLADA>";
+        assert_eq!(count_past_the_file(huge), Some((1, u64::MAX)));
+    }
 
     #[test]
     fn units_and_up_axes_are_read_and_the_unit_taken_out() {

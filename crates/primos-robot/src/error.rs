@@ -41,6 +41,16 @@ pub enum RobotError {
         what: &'static str,
         values: String,
     },
+    #[error(
+        "{file}: joint '{joint}' has {what} \"{value}\": a joint's limits are finite numbers, \
+         lower ≤ upper, its velocity limit ≥ 0"
+    )]
+    BadLimit {
+        file: String,
+        joint: String,
+        what: &'static str,
+        value: String,
+    },
     #[error("{file}: the robot has no links")]
     NoLinks { file: String },
     #[error("{file}: the link name '{link}' is used twice")]

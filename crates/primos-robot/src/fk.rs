@@ -141,5 +141,31 @@ pub fn parse_joint_list(text: &str) -> Result<Vec<(String, f64)>> {
                 })?;
             Ok((name.trim().to_string(), v))
         })
-        .collect()
+        .collect::<Result<Vec<_>>>()
+        .and_then(|pairs| {
+            // a joint named twice: which value was meant? (the last would win silently)
+            let mut seen = std::collections::HashSet::new();
+            match pairs.iter().find(|(n, _)| !seen.insert(n.as_str())) {
+                Some((twice, _)) => Err(RobotError::BadJointList(format!(
+                    "'{twice}' is given twice"
+                ))),
+                None => Ok(pairs),
+            }
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_joint_list_names_each_joint_once() {
+        assert_eq!(
+            parse_joint_list("a=1, b=-0.5").unwrap(),
+            [("a".to_string(), 1.0), ("b".to_string(), -0.5)]
+        );
+        let e = parse_joint_list("a=1,b=2,a=3").unwrap_err().to_string();
+        assert!(e.contains("'a' is given twice"), "{e}");
+        assert!(parse_joint_list("a=nan").is_err());
+    }
 }

@@ -203,6 +203,13 @@ pub fn parse_mesh(name: &str, bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, 
             super::xml_depth::MAX_XML_DEPTH
         )));
     }
+    if looks_collada && let Some((line, count)) = super::collada::count_past_the_file(bytes) {
+        return Err(Warning(format!(
+            "mesh '{name}' could not be read: line {line}: it counts {count} elements, more than \
+             its {} bytes hold (a damaged file?)",
+            bytes.len()
+        )));
+    }
     let loader = mesh_loader::Loader::default();
     let scene = std::panic::catch_unwind(|| loader.load_from_slice(bytes, name))
         .map_err(|_| {

@@ -52,6 +52,8 @@ pub enum UnitsError {
     UnknownUnit { word: String },
     #[error("--units: '{name}' is not a DoF of the model (DoFs: {available})")]
     UnknownDof { name: String, available: String },
+    #[error("--units: '{name}' is given twice")]
+    Twice { name: String },
     #[error("--units: an entry '{entry}' is not DOF=UNIT")]
     BadEntry { entry: String },
     #[error(
@@ -67,6 +69,7 @@ pub fn parse_units(spec: &str, dofs: &[String]) -> Result<Vec<Unit>, UnitsError>
         return Ok(vec![unit; dofs.len()]);
     }
     let mut units = vec![Unit::Rad; dofs.len()];
+    let mut given = vec![false; dofs.len()];
     for entry in spec.split(',').filter(|e| !e.trim().is_empty()) {
         let Some((dof, word)) = entry.split_once('=') else {
             if !entry.contains('=') && !entry.trim().is_empty() && spec.split(',').count() == 1 {
@@ -88,6 +91,11 @@ pub fn parse_units(spec: &str, dofs: &[String]) -> Result<Vec<Unit>, UnitsError>
                     name: dof.trim().to_string(),
                     available: primos_io::error::name_list(dofs.iter().map(String::as_str)),
                 })?;
+        if std::mem::replace(&mut given[d], true) {
+            return Err(UnitsError::Twice {
+                name: dof.trim().to_string(),
+            });
+        }
         units[d] = unit;
     }
     Ok(units)
@@ -334,6 +342,16 @@ pub fn not_radians(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_dof_given_twice_is_refused() {
+        let dofs = ["a".to_string(), "b".to_string()];
+        assert_eq!(
+            parse_units("a=deg,b=rad,a=range", &dofs),
+            Err(UnitsError::Twice { name: "a".into() })
+        );
+        assert!(parse_units("a=deg,b=range", &dofs).is_ok());
+    }
 
     #[test]
     fn a_known_arm_s_robot_type_gives_range_and_degrees_past_100() {

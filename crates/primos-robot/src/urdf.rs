@@ -163,6 +163,24 @@ fn joint(file: &str, j: &urdf_rs::Joint, link_index: &HashMap<&str, usize>) -> R
     } else {
         Unit::try_new(axis_v, 1e-12).unwrap_or(Vector3::x_axis())
     };
+    // a limit that is not a number would switch its check off without a word
+    let l = &j.limit;
+    let ranged = matches!(kind, JointKind::Revolute | JointKind::Prismatic);
+    let bad = if ranged && !(l.lower.is_finite() && l.upper.is_finite() && l.lower <= l.upper) {
+        Some(("<limit lower upper>", format!("{} {}", l.lower, l.upper)))
+    } else if kind.is_movable() && !(l.velocity.is_finite() && l.velocity >= 0.0) {
+        Some(("<limit velocity>", l.velocity.to_string()))
+    } else {
+        None
+    };
+    if let Some((what, value)) = bad {
+        return Err(RobotError::BadLimit {
+            file: file.to_string(),
+            joint: j.name.clone(),
+            what,
+            value,
+        });
+    }
     let limits = matches!(kind, JointKind::Revolute | JointKind::Prismatic)
         .then_some((j.limit.lower, j.limit.upper))
         .filter(|(lo, hi)| lo.is_finite() && hi.is_finite() && lo <= hi);

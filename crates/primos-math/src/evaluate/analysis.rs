@@ -329,14 +329,19 @@ impl<'a> Analysis<'a> {
                         _ => None,
                     })
                     .collect();
-                let cpca = self.cpca.get_or_insert_with(|| Cpca::fit(&self.dataset));
+                let cpca = match self.cpca.take() {
+                    Some(c) => c,
+                    None => Cpca::fit_checked(&self.dataset)?,
+                };
                 let points = cpca.grid(
                     &self.dataset,
                     &self.plan.cpca_latents,
                     &sizes,
                     self.plan.cpca_fit,
                     self.plan.normalisation,
-                )?;
+                );
+                self.cpca = Some(cpca);
+                let points = points?;
                 self.report.cpca.extend(points);
                 sizes.len()
             }

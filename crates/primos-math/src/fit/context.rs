@@ -110,7 +110,12 @@ impl ContextModel {
         {
             return Err(MathError::BadContextRidge(r));
         }
-        let (_, std) = moments(contexts);
+        let (mean, std) = moments(contexts);
+        // a spread past what f64 holds (a cell of 1e308) would make every other column look
+        // constant beside it: refused, in words
+        if let Some(j) = (0..names.len()).find(|&j| !(mean[j].is_finite() && std[j].is_finite())) {
+            return Err(MathError::ContextTooLarge(names[j].clone()));
+        }
         let largest = std.iter().copied().fold(0.0, f64::max);
         let keep: Vec<usize> = (0..names.len())
             .filter(|&j| std[j] > CONSTANT_COLUMN * largest)
@@ -522,6 +527,14 @@ mod tests {
         assert!(
             (model.mean[1] - ms[0][1]).abs() < 1e-14 && (model.std[0] - ms[1][0]).abs() < 1e-14
         );
+    }
+
+    #[test]
+    fn a_column_too_large_to_square_is_refused_not_taken_for_the_only_varying_one() {
+        let (names, mut c, alphas) = family(12);
+        c[(3, 1)] = 1e308;
+        let e = ContextModel::fit(&names, &c, &alphas, Some(0.5)).unwrap_err();
+        assert_eq!(e, MathError::ContextTooLarge("c1".into()));
     }
 
     /// The conditional of the joint Gaussian over (α, c̃), cov [[Σ_α, Σ_αc], [Σ_cα, Σ_cc + ρI]],

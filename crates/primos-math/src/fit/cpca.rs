@@ -63,6 +63,18 @@ impl CpcaPoint {
 }
 
 impl Cpca {
+    /// [`Self::fit`] when its d × d covariance (and eigenvectors) fit within the values primos
+    /// makes at once (`numeric::sizes::MAX_VALUES`): 20 000 DoFs would be 3.2 GB of each, and
+    /// an eigendecomposition of hours.
+    pub fn fit_checked(dataset: &Dataset) -> Result<Self> {
+        let d = dataset.dof_count();
+        crate::generate::trajectory::check_size(&[
+            (d, "DoF", "DoFs"),
+            (d, "DoF", "DoFs (CPCA's covariance)"),
+        ])?;
+        Ok(Self::fit(dataset))
+    }
+
     /// Pools every frame of every demonstration into X (N×d) and decomposes its covariance.
     pub fn fit(dataset: &Dataset) -> Self {
         let d = dataset.dof_count();

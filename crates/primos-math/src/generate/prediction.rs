@@ -21,6 +21,8 @@ pub const DEFAULT_NOISE: f64 = 1e-4;
 /// Durations of the default grid, 0.5× to 2× the model's (SPEC §13).
 pub const DEFAULT_DURATIONS: usize = 61;
 
+pub use crate::numeric::sizes::MAX_DURATIONS;
+
 /// Observed frames of some of a model's DoFs: `t` (K, increasing) and `y` (K × `dofs.len()`),
 /// column c the model's DoF `dofs[c]`.
 #[derive(Debug, Clone, Copy)]
@@ -32,7 +34,7 @@ pub struct Observation<'a> {
 
 /// The duration grid D_j = lo + j(hi − lo)/(n − 1), j = 0…n−1 (one value when n = 1).
 pub fn duration_grid(lo: f64, hi: f64, n: usize) -> Result<Vec<f64>> {
-    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi >= lo) || n == 0 {
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi >= lo) || n == 0 || n > MAX_DURATIONS {
         return Err(MathError::BadDurationGrid { lo, hi, n });
     }
     Ok(match n {
