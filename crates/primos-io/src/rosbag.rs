@@ -256,26 +256,20 @@ fn demonstration(
     frames(shown, name, &topic, decoded)
 }
 
-/// The frames of a topic's decoded messages (file, log time, state).
-fn frames(
+/// The columns of a topic's frames: every joint its messages name, in the order first named, and
+/// each name's column; refused when none is named, or when frames × joints would pass what
+/// primos reads at once.
+fn joint_columns<'a>(
     shown: &str,
-    name: &str,
     topic: &str,
-    messages: Vec<(&str, u64, super::cdr::JointState<'_>)>,
-) -> Result<FileDemos> {
-    if messages.is_empty() {
-        return Err(content(
-            shown,
-            Problem::Table(format!("the topic {topic} has no messages")),
-        ));
-    }
-    let use_log_time = messages.iter().all(|(_, _, s)| s.stamp_ns == 0);
+    messages: &'a [(&str, u64, super::cdr::JointState<'_>)],
+) -> Result<(Vec<String>, HashMap<&'a str, usize>)> {
     let mut dofs: Vec<String> = Vec::new();
     let mut index: HashMap<&str, usize> = HashMap::new();
     // a topic's messages mostly name the same joints in the same order: each new list is
     // looked up once, not every message
     let mut seen: &[&str] = &[];
-    for (_, _, s) in &messages {
+    for (_, _, s) in messages {
         if s.name.as_slice() == seen {
             continue;
         }
@@ -307,6 +301,42 @@ fn frames(
             )),
         ));
     }
+    Ok((dofs, index))
+}
+
+/// Why a message's list of joint names cannot be read as columns (`slots`: each name's column):
+/// a joint named twice (one position would be dropped), or an empty name.
+fn bad_names(names: &[&str], slots: &[usize]) -> Option<String> {
+    let mut sorted = slots.to_vec();
+    sorted.sort_unstable();
+    if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+        let twice = names[slots.iter().position(|&x| x == w[0]).unwrap_or(0)];
+        return Some(format!(
+            "it names the joint '{twice}' twice: which position is meant?"
+        ));
+    }
+    names
+        .iter()
+        .position(|j| j.trim().is_empty())
+        .map(|k| format!("joint {k} of 'name' is empty: every joint needs a name"))
+}
+
+/// The frames of a topic's decoded messages (file, log time, state).
+fn frames(
+    shown: &str,
+    name: &str,
+    topic: &str,
+    messages: Vec<(&str, u64, super::cdr::JointState<'_>)>,
+) -> Result<FileDemos> {
+    if messages.is_empty() {
+        return Err(content(
+            shown,
+            Problem::Table(format!("the topic {topic} has no messages")),
+        ));
+    }
+    let use_log_time = messages.iter().all(|(_, _, s)| s.stamp_ns == 0);
+    let (dofs, index) = joint_columns(shown, topic, &messages)?;
+    let d = dofs.len();
     let stamp = |log_time: u64, s: &super::cdr::JointState<'_>| match use_log_time {
         true => i128::from(log_time),
         false => i128::from(s.stamp_ns),
@@ -338,19 +368,8 @@ fn frames(
         if s.name.as_slice() != seen {
             slots.clear();
             slots.extend(s.name.iter().map(|joint| index[joint]));
-            // a joint named twice in one message: one of its positions would be dropped
-            let mut sorted = slots.clone();
-            sorted.sort_unstable();
-            if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
-                let twice = s.name[slots.iter().position(|&x| x == w[0]).unwrap_or(0)];
-                return Err(at(format!(
-                    "it names the joint '{twice}' twice: which position is meant?"
-                )));
-            }
-            if let Some(k) = s.name.iter().position(|j| j.trim().is_empty()) {
-                return Err(at(format!(
-                    "joint {k} of 'name' is empty: every joint needs a name"
-                )));
+            if let Some(why) = bad_names(&s.name, &slots) {
+                return Err(at(why));
             }
             seen = &s.name;
         }
