@@ -247,31 +247,26 @@ fn dragging_the_context_target_in_3d_moves_three_columns_and_the_movement_follow
 /// robot's base moved by `base`: contexts = the end effector's final position + `base`.
 fn write_reaches_moved(dir: &std::path::Path, base: [f64; 3]) -> usize {
     let set = primos::math::synthetic::reach_dataset(primos::math::synthetic::REACH_DEMOS).unwrap();
+    // the built-in Panda's end effector where each reach ends (panda_hand_tcp)
     let (robot, _) = primos::robot::panda::builtin_panda().unwrap();
-    let hand = robot.end_effector();
+    assert_eq!(
+        robot.links[robot.end_effector()].name,
+        primos::robot::panda::REACH_LINK
+    );
+    let targets = primos::robot::panda::reach_targets(&set).unwrap();
     let mut contexts = String::from("demo,x,y,z\n");
-    for demo in set.demos() {
+    for (demo, p) in set.demos().iter().zip(&targets) {
         std::fs::write(
             dir.join(format!("{}.csv", demo.name())),
             primos::io::csv::demo_to_csv(set.dofs(), demo),
         )
         .unwrap();
-        let last = demo.q().nrows() - 1;
-        let named: Vec<(String, f64)> = set
-            .dofs()
-            .iter()
-            .enumerate()
-            .map(|(c, d)| (d.clone(), demo.q()[(last, c)]))
-            .collect();
-        let p = robot.forward(&robot.joint_values(&named).unwrap())[hand]
-            .translation
-            .vector;
         contexts.push_str(&format!(
             "{},{},{},{}\n",
             demo.name(),
-            p.x + base[0],
-            p.y + base[1],
-            p.z + base[2]
+            p[0] + base[0],
+            p[1] + base[1],
+            p[2] + base[2]
         ));
     }
     std::fs::write(dir.join("contexts.csv"), contexts).unwrap();
