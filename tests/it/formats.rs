@@ -288,6 +288,38 @@ fn bad_lerobot_datasets_are_errors_naming_the_file() {
         },
     );
     assert!(e.contains("--episodes keeps none of the 3 episodes"), "{e}");
+    // v2.1: a data_path that names one file for every episode, an episode listed twice, a
+    // length the data do not have — each refused, none read as something else
+    let set = dir.path().join("v21");
+    write_lerobot_v21(&set, &names(), &eps, Compression::SNAPPY);
+    let info = std::fs::read_to_string(set.join("meta/info.json")).unwrap();
+    let one_file = info.replace("episode_{episode_index:06d}", "episode_000000");
+    std::fs::write(set.join("meta/info.json"), &one_file).unwrap();
+    let e = err(&set, &ReadOptions::default());
+    assert!(
+        e.contains("it holds rows of episode 0, but is read as episode 1's"),
+        "{e}"
+    );
+    std::fs::write(set.join("meta/info.json"), &info).unwrap();
+    let jsonl = std::fs::read_to_string(set.join("meta/episodes.jsonl")).unwrap();
+    let first = jsonl.lines().next().unwrap().to_string();
+    std::fs::write(set.join("meta/episodes.jsonl"), format!("{jsonl}{first}\n")).unwrap();
+    let e = err(&set, &ReadOptions::default());
+    assert!(
+        e.contains("line 4") && e.contains("episode 0 is listed twice"),
+        "{e}"
+    );
+    std::fs::write(
+        set.join("meta/episodes.jsonl"),
+        jsonl.replacen("\"length\": 20", "\"length\": 373", 1),
+    )
+    .unwrap();
+    let e = err(&set, &ReadOptions::default());
+    assert!(
+        e.contains("(episode_000000)")
+            && e.contains("its data hold 20 frames but the episodes table says its length is 373"),
+        "{e}"
+    );
 }
 
 fn bag_options(topic: Option<&str>) -> ReadOptions {

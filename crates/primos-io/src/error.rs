@@ -223,17 +223,32 @@ pub fn name_list<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
     shown.join(", ")
 }
 
+/// A file's name for a message: control characters (a line break, an escape sequence that
+/// would restyle the terminal) written as escapes, everything else as it is.
+pub fn printable(name: &str) -> String {
+    match name.chars().any(char::is_control) {
+        false => name.to_string(),
+        true => name
+            .chars()
+            .map(|c| match c.is_control() {
+                true => c.escape_default().to_string(),
+                false => c.to_string(),
+            })
+            .collect(),
+    }
+}
+
 /// Every error of the io layer.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum IoError {
-    #[error("{file}: cannot read it: {source}")]
+    #[error("{}: cannot read it: {source}", printable(.file))]
     Read {
         file: String,
         #[source]
         source: std::io::Error,
     },
-    #[error("{file}: cannot write it: {source}")]
+    #[error("{}: cannot write it: {source}", printable(.file))]
     Write {
         file: String,
         #[source]
@@ -241,19 +256,27 @@ pub enum IoError {
     },
     #[error("cannot write the {what} as JSON: {reason}")]
     Serialize { what: &'static str, reason: String },
-    #[error("{file}: not a regular file (a folder, a device or a pipe): primos reads files")]
+    #[error(
+        "{}: not a regular file (a folder, a device or a pipe): primos reads files",
+        printable(.file)
+    )]
     NotAFile { file: String },
-    #[error("{file}: larger than {max} bytes, more than primos reads from one file")]
+    #[error(
+        "{}: larger than {max} bytes, more than primos reads from one file",
+        printable(.file)
+    )]
     TooLarge { file: String, max: u64 },
     #[error(
-        "the output {output} is the input {input}: primos does not write over what it reads{hint}"
+        "the output {} is the input {}: primos does not write over what it reads{hint}",
+        printable(.output),
+        printable(.input)
     )]
     OverInput {
         output: String,
         input: String,
         hint: &'static str,
     },
-    #[error("{file}{location}: {problem}")]
+    #[error("{}{location}: {problem}", printable(.file))]
     Content {
         file: String,
         location: Location,
@@ -273,3 +296,21 @@ impl IoError {
 }
 
 pub type Result<T, E = IoError> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_name_with_control_characters_is_shown_escaped() {
+        assert_eq!(printable("a b/ü.csv"), "a b/ü.csv");
+        assert_eq!(printable("x\n\u{1b}[31mred.csv"), "x\\n\\u{1b}[31mred.csv");
+        let e = IoError::NotAFile {
+            file: "take\r.csv".into(),
+        };
+        assert!(
+            e.to_string().starts_with("take\\r.csv: not a regular file"),
+            "{e}"
+        );
+    }
+}

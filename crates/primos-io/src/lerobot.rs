@@ -76,6 +76,7 @@ pub fn read_lerobot(folder: &dyn Folder, options: &ReadOptions) -> Result<FileDe
             let read = primos_math::parallel::map(&episodes, |e| {
                 let rel = data_paths(&info, std::slice::from_ref(e)).remove(0);
                 let table = folder.parquet(&rel)?;
+                check_episode_rows(&table, e)?;
                 let t = times(&table)?;
                 let rows = 0..t.len();
                 demonstrations(&table, key, &t, &[(e, rows)], &info.dofs)
@@ -274,6 +275,29 @@ fn fill(template: &str, values: &[(&str, u64)]) -> String {
     }
     out.push_str(rest);
     out
+}
+
+/// A v2.1 episode's file holds that episode's rows: its own `episode_index` column (where it has
+/// one) says so — a `data_path` that does not name `{episode_index}` would give one file's rows
+/// under every episode's name.
+fn check_episode_rows(table: &ParquetFile, e: &Episode) -> Result<()> {
+    let Some(indices) = table.ints("episode_index")? else {
+        return Ok(());
+    };
+    match indices
+        .iter()
+        .find(|&&i| u64::try_from(i).ok() != Some(e.index))
+    {
+        Some(other) => Err(content(
+            table.file().to_string(),
+            Problem::Table(format!(
+                "it holds rows of episode {other}, but is read as episode {}'s (does the \
+                 data_path of meta/info.json name {{episode_index}}?)",
+                e.index
+            )),
+        )),
+        None => Ok(()),
+    }
 }
 
 /// v2.1's episodes: `meta/episodes.jsonl`, a JSON object per line.

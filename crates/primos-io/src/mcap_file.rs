@@ -124,6 +124,13 @@ fn visit(
             }
             contents.budget -= header.uncompressed_size;
             let inner = decompress(&header.compression, &data, header.uncompressed_size)?;
+            // 0 means none was written (the MCAP spec); another must be the records' own
+            if header.uncompressed_crc != 0 && crc32fast::hash(&inner) != header.uncompressed_crc {
+                return Err(
+                    "a chunk's records do not match its checksum (uncompressed_crc): the file is damaged"
+                        .into(),
+                );
+            }
             records(&inner, &mut |opcode, record| {
                 // a chunk holds schemas, channels and messages (the MCAP layout): a chunk in a
                 // chunk, nested 20 000 deep, would take memory and stack at every level
@@ -280,6 +287,27 @@ mod tests {
         out.extend(record(op::FOOTER, &[0; 20]));
         out.extend(mcap::MAGIC);
         out
+    }
+
+    #[test]
+    fn a_chunk_whose_records_do_not_match_its_checksum_is_refused() {
+        let records = record(0x20, &[1, 2, 3]);
+        let mut good = chunk("", records.len() as u64, &records);
+        assert!(
+            read_mcap(&file(&good), |_| true).is_ok(),
+            "no checksum written: read"
+        );
+        // the crc field: after the opcode, length and three u64s
+        let crc_at = 1 + 8 + 24;
+        good[crc_at..crc_at + 4].copy_from_slice(&crc32fast::hash(&records).to_le_bytes());
+        assert!(
+            read_mcap(&file(&good), |_| true).is_ok(),
+            "the right checksum: read"
+        );
+        let n = good.len();
+        good[n - 1] ^= 0xff; // a flipped byte in the records
+        let e = read_mcap(&file(&good), |_| true).unwrap_err();
+        assert!(e.contains("do not match its checksum"), "{e}");
     }
 
     #[test]

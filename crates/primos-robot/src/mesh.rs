@@ -182,6 +182,24 @@ pub fn load_mesh(source: &dyn MeshSource, uri: &str, scale: [f64; 3]) -> Result<
     parse_mesh(&name, &bytes, scale)
 }
 
+/// Why a binary STL (an `.stl` that does not start with `solid`) cannot be drawn whole: its header
+/// counts more triangles (50 bytes each, after 84) than its bytes hold — a cut file, which a
+/// loader would draw in part without a word.
+fn binary_stl_short(name: &str, bytes: &[u8]) -> Option<String> {
+    let stl = name.to_ascii_lowercase().ends_with(".stl");
+    if !stl || bytes.starts_with(b"solid") || bytes.len() < 84 {
+        return None;
+    }
+    let count = u64::from(u32::from_le_bytes(bytes[80..84].try_into().ok()?));
+    let held = (bytes.len() as u64 - 84) / 50;
+    (count > held).then(|| {
+        format!(
+            "its header counts {count} triangles but its {} bytes hold {held} (a cut file?)",
+            bytes.len()
+        )
+    })
+}
+
 /// Parses STL, COLLADA or OBJ bytes (the type from the name's extension or the contents).
 /// COLLADA files are brought to metres and Z up as their `<asset>` says ([`super::collada`]),
 /// before the URDF's `scale`.
@@ -202,6 +220,9 @@ pub fn parse_mesh(name: &str, bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, 
             "mesh '{name}' could not be read: line {line}: its XML nests deeper than {} elements",
             super::xml_depth::MAX_XML_DEPTH
         )));
+    }
+    if let Some(why) = binary_stl_short(name, bytes) {
+        return Err(Warning(format!("mesh '{name}' could not be read: {why}")));
     }
     if looks_collada && let Some((line, count)) = super::collada::count_past_the_file(bytes) {
         return Err(Warning(format!(
@@ -320,6 +341,20 @@ fn accumulate_normals(positions: &[[f32; 3]], faces: &[[u32; 3]], normals: &mut 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_binary_stl_cut_short_is_said_not_drawn_in_part() {
+        let mut stl = vec![0u8; 80];
+        stl.extend(3u32.to_le_bytes());
+        stl.extend(vec![0u8; 2 * 50]);
+        let e = parse_mesh("part.stl", &stl, [1.0; 3]).unwrap_err();
+        assert!(
+            e.0.contains("counts 3 triangles but its 184 bytes hold 2"),
+            "{}",
+            e.0
+        );
+        assert_eq!(binary_stl_short("part.stl", b"solid part\nendsolid"), None);
+    }
 
     const ASCII_STL: &str = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
 

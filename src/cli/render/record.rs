@@ -222,28 +222,37 @@ pub fn record(a: &RenderArgs, file: &Path) -> Result<(), CliError> {
 }
 
 /// Writes the frames as `frame_0000.png`, … into `dir`: every one encoded first, none over an
-/// input, and when writing one fails (a full disk) the frames this run wrote are removed again.
+/// input, all written into a folder of their own beside them first and moved into place only
+/// when every one is written — a run that fails midway (a full disk) leaves the frames of an
+/// earlier run as they were.
 fn write_frames(
     dir: &Path,
     images: &[crate::render::offscreen::Image],
     inputs: &Inputs,
 ) -> Result<(), CliError> {
-    let files: Vec<std::path::PathBuf> = (0..images.len())
-        .map(|k| dir.join(format!("frame_{k:04}.png")))
-        .collect();
+    let name = |k: usize| format!("frame_{k:04}.png");
+    let files: Vec<std::path::PathBuf> = (0..images.len()).map(|k| dir.join(name(k))).collect();
     inputs.refuse_as_outputs(files.iter().map(|f| f.as_path()))?;
     let pngs = images
         .iter()
         .map(|image| image.to_png())
         .collect::<Result<Vec<_>, _>>()?;
-    crate::io::files::create_output_dir(dir)?;
-    for (k, (file, png)) in files.iter().zip(&pngs).enumerate() {
-        if let Err(e) = write_bytes(file, png, inputs) {
-            for written in &files[..k] {
-                let _ = std::fs::remove_file(written);
-            }
-            return Err(e.into());
+    let staging = dir.join(format!(".primos-frames-{}", std::process::id()));
+    crate::io::files::create_output_dir(&staging)?;
+    let written = (|| -> Result<(), CliError> {
+        for (k, png) in pngs.iter().enumerate() {
+            write_bytes(&staging.join(name(k)), png, inputs)?;
         }
-    }
-    Ok(())
+        for (k, file) in files.iter().enumerate() {
+            std::fs::rename(staging.join(name(k)), file).map_err(|source| {
+                crate::io::IoError::Write {
+                    file: file.display().to_string(),
+                    source,
+                }
+            })?;
+        }
+        Ok(())
+    })();
+    let _ = std::fs::remove_dir_all(&staging);
+    written
 }
