@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use parquet::basic::Compression;
 use primos::io::files::load_dataset_with;
 use primos::io::parquet_table::ParquetFile;
+use primos::io::thrift::{self, Value};
 use primos::io::{EpisodeSet, ReadOptions};
 use primos::math::Dataset;
 
@@ -57,6 +58,7 @@ fn reads_flat_and_list_columns_over_row_groups_and_codecs() {
         Compression::SNAPPY,
         Compression::LZ4_RAW,
         Compression::GZIP(Default::default()),
+        Compression::BROTLI(Default::default()),
     ] {
         let bytes = parquet(
             &[
@@ -126,6 +128,142 @@ fn damaged_files_are_errors_in_words() {
             let _ = f.float_lists("q");
         }
     }
+}
+
+/// What reading every column of Parquet `bytes` gives: the error's words, or the values of `q`.
+fn read_q(bytes: Vec<u8>) -> Result<Vec<f64>, String> {
+    let f = ParquetFile::open("edited.parquet", bytes).map_err(|e| e.to_string())?;
+    let q = f.float_lists("q").map_err(|e| e.to_string())?.unwrap();
+    Ok(q.values)
+}
+
+fn q_file(compression: Compression) -> (Vec<u8>, Vec<f64>) {
+    let rows: Vec<Vec<f64>> = (0..50).map(|r| vec![r as f64 * 0.5, -1.25]).collect();
+    let values = rows.iter().flatten().copied().collect();
+    (
+        parquet(&[Col::DoubleList("q", rows)], 1, compression),
+        values,
+    )
+}
+
+#[test]
+fn the_footer_editor_writes_back_the_same_bytes() {
+    let (bytes, values) = q_file(Compression::SNAPPY);
+    assert_eq!(edit_footer(&bytes, |_| {}), bytes);
+    let (header, at, len) = first_page(&bytes);
+    assert_eq!(replace_page_header(&bytes, at, len, &header), bytes);
+    assert_eq!(read_q(bytes).unwrap(), values);
+}
+
+#[test]
+fn what_a_footer_claims_is_held_to_the_file() {
+    use Step::{F, I};
+    let (bytes, _) = q_file(Compression::SNAPPY);
+    let chunk_meta = [F(4), I(0), F(1), I(0), F(3)];
+    // a negative total_compressed_size (the crate panics: "column start and length should not
+    // be negative")
+    let e = read_q(edit_footer(&bytes, |f| {
+        set(f, &[&chunk_meta[..], &[F(7)]].concat(), -5)
+    }))
+    .unwrap_err();
+    assert!(
+        e.contains("edited.parquet: row group 0, column 'q': its data are said to lie at bytes"),
+        "{e}"
+    );
+    // a chunk past the file's end
+    let e = read_q(edit_footer(&bytes, |f| {
+        set(f, &[&chunk_meta[..], &[F(7)]].concat(), 1 << 40)
+    }))
+    .unwrap_err();
+    assert!(e.contains("its data are said to lie at bytes"), "{e}");
+    // a row group claiming 10^12 rows: read until it runs out, the claim never allocated for
+    let e = read_q(edit_footer(&bytes, |f| {
+        set(f, &[F(3)], 1_000_000_000_000);
+        set(f, &[F(4), I(0), F(3)], 1_000_000_000_000);
+    }))
+    .unwrap_err();
+    assert!(
+        e.contains("row group 0 says it has 1000000000000 rows but holds 50"),
+        "{e}"
+    );
+    // the schema says int64 where the chunk holds doubles: their bits would be read as integers
+    let e = read_q(edit_footer(&bytes, |f| {
+        let leaf = node(f, &[F(2)])
+            .list()
+            .unwrap()
+            .iter()
+            .position(|el| el.field(4) == Some(&Value::Binary(b"element".to_vec())))
+            .unwrap();
+        set(f, &[F(2), I(leaf), F(1)], 2);
+    }))
+    .unwrap_err();
+    assert!(
+        e.contains("the schema says its values are INT64, its column chunk says DOUBLE"),
+        "{e}"
+    );
+}
+
+#[test]
+fn what_a_page_claims_is_held_to_its_bytes() {
+    let (bytes, _) = q_file(Compression::SNAPPY);
+    let (header, at, len) = first_page(&bytes);
+    assert!(
+        header.field(7).is_some(),
+        "the first page is the dictionary"
+    );
+    // a dictionary page claiming 2^31 - 1 values (the crate sets 16 GB aside for them)
+    let mut h = header.clone();
+    *node(&mut h, &[Step::F(7), Step::F(1)]) = Value::I32(i32::MAX);
+    let e = read_q(replace_page_header(&bytes, at, len, &h)).unwrap_err();
+    assert!(
+        e.contains("its dictionary page says it holds 2147483647 values, more than its"),
+        "{e}"
+    );
+    // a page that says it unpacks to 2 GB
+    let mut h = header.clone();
+    *node(&mut h, &[Step::F(2)]) = Value::I32(i32::MAX);
+    let e = read_q(replace_page_header(&bytes, at, len, &h)).unwrap_err();
+    assert!(
+        e.contains("says it unpacks to 2147483647, more than 1024 times"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_page_whose_bytes_differ_from_its_crc_is_refused() {
+    let (bytes, values) = q_file(Compression::UNCOMPRESSED);
+    let (mut header, at, len) = first_page(&bytes);
+    let size = header.field(3).and_then(Value::int).unwrap() as usize;
+    let page = at + len..at + len + size;
+    let crc = crc32fast::hash(&bytes[page]);
+    let Value::Struct(fields) = &mut header else {
+        unreachable!()
+    };
+    fields.insert(3, (4, Value::I32(crc as i32)));
+    let with_crc = replace_page_header(&bytes, at, len, &header);
+    assert_eq!(read_q(with_crc.clone()).unwrap(), values, "the right CRC");
+    // one bit of the dictionary's first double flipped: another number, without a CRC
+    let new_len = thrift::write(&header).len();
+    let mut flipped = with_crc;
+    flipped[at + new_len] ^= 0x10;
+    let e = read_q(flipped).unwrap_err();
+    assert!(
+        e.contains("a page's checksum (CRC) does not match its bytes: the file is damaged"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_file_too_short_for_its_footer_is_said_in_words() {
+    let e = ParquetFile::open("short.parquet", b"PAR1PAR1".to_vec())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("short.parquet: not a readable Parquet file: it is cut short, or not Parquet"),
+        "{e}"
+    );
+    assert!(!e.contains("EOF"), "{e}");
 }
 
 #[test]

@@ -28,6 +28,7 @@ pub mod read_options;
 pub mod rosbag;
 mod schema;
 pub mod session;
+pub mod thrift;
 pub mod trajectories;
 
 pub use demos::{Source, dataset_from_sources, dataset_from_sources_with};

@@ -6,16 +6,43 @@ use bytes::Bytes;
 use parquet::basic::{Repetition, Type as Physical};
 use parquet::column::reader::{ColumnReader, ColumnReaderImpl};
 use parquet::data_type::{ByteArray, DataType};
-use parquet::file::reader::{FileReader, SerializedFileReader};
+use parquet::errors::ParquetError;
+use parquet::file::reader::{ChunkReader, FileReader, Length, SerializedFileReader};
 use parquet::schema::types::ColumnDescPtr;
 
 use super::error::{IoError, Location, Problem, Result};
+use super::mcap_file::{MAX_RATIO, unpacked_bound};
+use super::thrift::{self, Value};
 
 /// An open Parquet file: its bytes in memory, or a file on disk read a column chunk at a time
 /// (only the columns asked for are ever read).
 pub struct ParquetFile {
     file: String,
     reader: Box<dyn FileReader>,
+    /// The same bytes, for what primos reads itself (the footer, page headers).
+    source: Source,
+}
+
+/// Where a file's bytes are.
+enum Source {
+    Bytes(Bytes),
+    File(std::fs::File),
+}
+
+impl Source {
+    fn len(&self) -> u64 {
+        match self {
+            Source::Bytes(b) => b.len() as u64,
+            Source::File(f) => f.len(),
+        }
+    }
+
+    fn get(&self, start: u64, len: usize) -> parquet::errors::Result<Bytes> {
+        match self {
+            Source::Bytes(b) => b.get_bytes(start, len),
+            Source::File(f) => f.get_bytes(start, len),
+        }
+    }
 }
 
 /// Lists of values, one per row: row `r` is `values[offsets[r]..offsets[r + 1]]`.
@@ -45,23 +72,160 @@ const BATCH_ROWS: usize = 1 << 16;
 impl ParquetFile {
     /// Opens `bytes` as Parquet; an error names `file`.
     pub fn open(file: &str, bytes: Vec<u8>) -> Result<Self> {
-        let reader = SerializedFileReader::new(Bytes::from(bytes))
-            .map_err(|e| problem(file, Problem::Parquet(e.to_string())))?;
-        Ok(Self {
-            file: file.to_string(),
-            reader: Box::new(reader),
-        })
+        let bytes = Bytes::from(bytes);
+        let reader = SerializedFileReader::new(bytes.clone())
+            .map_err(|e| problem(file, Problem::Parquet(words(&e))))?;
+        Self::checked(file, Box::new(reader), Source::Bytes(bytes))
     }
 
     /// Opens a Parquet file on disk (already opened for reading), named `file` in errors: its
     /// footer now, each column chunk when it is read.
     pub fn open_file(file: &str, f: std::fs::File) -> Result<Self> {
-        let reader = SerializedFileReader::new(f)
+        let again = f
+            .try_clone()
             .map_err(|e| problem(file, Problem::Parquet(e.to_string())))?;
-        Ok(Self {
+        let reader =
+            SerializedFileReader::new(f).map_err(|e| problem(file, Problem::Parquet(words(&e))))?;
+        Self::checked(file, Box::new(reader), Source::File(again))
+    }
+
+    /// The file once its footer is held to what the file can be: every column chunk inside the
+    /// file's data, of the type its schema says (the `parquet` crate takes the schema's word,
+    /// and a chunk of floats would be read as integers).
+    fn checked(file: &str, reader: Box<dyn FileReader>, source: Source) -> Result<Self> {
+        let f = Self {
             file: file.to_string(),
-            reader: Box::new(reader),
-        })
+            reader,
+            source,
+        };
+        let (footer, data_end) = f.footer()?;
+        let data_end = i64::try_from(data_end).unwrap_or(i64::MAX);
+        let groups = footer.field(4).and_then(Value::list).unwrap_or_default();
+        for (g, group) in f.reader.metadata().row_groups().iter().enumerate() {
+            let chunks = groups
+                .get(g)
+                .and_then(|v| v.field(1))
+                .and_then(Value::list)
+                .unwrap_or_default();
+            for (c, chunk) in group.columns().iter().enumerate() {
+                let at = format!("row group {g}, column '{}'", top_name(chunk));
+                let (start, len) = (
+                    chunk
+                        .dictionary_page_offset()
+                        .unwrap_or(chunk.data_page_offset()),
+                    chunk.compressed_size(),
+                );
+                let inside = start >= 4
+                    && len >= 0
+                    && start.checked_add(len).is_some_and(|end| end <= data_end);
+                if !inside || chunk.num_values() < 0 || chunk.uncompressed_size() < 0 {
+                    return Err(f.bad(format!(
+                        "{at}: its data are said to lie at bytes {} of a file whose data end \
+                         at {data_end} (a damaged file?)",
+                        shown_range(start, len)
+                    )));
+                }
+                let written = chunks
+                    .get(c)
+                    .and_then(|v| v.field(3))
+                    .and_then(|m| m.field(1))
+                    .and_then(Value::int);
+                if written != Some(chunk.column_type() as i64) {
+                    return Err(f.bad(format!(
+                        "{at}: the schema says its values are {}, its column chunk says {} \
+                         (a damaged file?)",
+                        chunk.column_type(),
+                        written.map_or("nothing".into(), type_name)
+                    )));
+                }
+            }
+        }
+        Ok(f)
+    }
+
+    /// The file's footer (FileMetaData), read again as a tree (the crate drops what primos
+    /// checks), and where it starts: where the data end.
+    fn footer(&self) -> Result<(Value, u64)> {
+        let len = self.source.len();
+        let tail = self.bytes(len.saturating_sub(8), 8)?;
+        let size = u64::from(u32::from_le_bytes([tail[0], tail[1], tail[2], tail[3]]));
+        // the crate has read this footer: it fits in the file
+        let start = len.saturating_sub(8).saturating_sub(size);
+        let bytes = self.bytes(start, size as usize)?;
+        thrift::read_struct(&bytes)
+            .map(|(v, _)| (v, start))
+            .map_err(|e| self.bad(format!("its footer cannot be read: {e}")))
+    }
+
+    /// `len` bytes of the file from `start`.
+    fn bytes(&self, start: u64, len: usize) -> Result<Bytes> {
+        self.source
+            .get(start, len)
+            .map_err(|e| problem(&self.file, Problem::Parquet(words(&e))))
+    }
+
+    /// Holds the pages of column chunk `index` of row group `g` to what they claim, before the
+    /// crate reads them: a dictionary page's count of values against its own size (the crate
+    /// sets memory aside for the count), and each page's unpacked size against its packed one.
+    fn check_pages(&self, g: usize, index: usize) -> Result<()> {
+        let chunk = self.reader.metadata().row_group(g).column(index);
+        let at = format!("row group {g}, column '{}'", top_name(chunk));
+        let start = chunk
+            .dictionary_page_offset()
+            .unwrap_or(chunk.data_page_offset());
+        let (start, len) = (start as u64, chunk.compressed_size() as u64);
+        let bits = value_bits(chunk.column_type(), chunk.column_descr().type_length());
+        let mut pos = 0u64;
+        while pos < len {
+            let (header, used) = self.page_header(start + pos, len - pos).map_err(|e| {
+                self.bad(format!(
+                    "{at}: the page header at byte {} cannot be read: {e}",
+                    start + pos
+                ))
+            })?;
+            let size = |id| header.field(id).and_then(Value::int).unwrap_or(-1);
+            let (unpacked, packed) = (size(2), size(3));
+            if packed < 0 || unpacked < 0 {
+                return Err(self.bad(format!("{at}: a page has no size (a damaged file?)")));
+            }
+            let most = unpacked_bound(packed as usize);
+            if unpacked as u64 > most {
+                return Err(self.bad(format!(
+                    "{at}: a page of {packed} bytes says it unpacks to {unpacked}, more than \
+                     {MAX_RATIO} times its size (a damaged file, or a bomb)"
+                )));
+            }
+            if let Some(count) = header
+                .field(7)
+                .and_then(|d| d.field(1))
+                .and_then(Value::int)
+                && (count < 0 || count as u128 * bits > unpacked as u128 * 8)
+            {
+                return Err(self.bad(format!(
+                    "{at}: its dictionary page says it holds {count} values, more than its \
+                     {unpacked} bytes can (a damaged file?)"
+                )));
+            }
+            pos = pos
+                .saturating_add(used as u64)
+                .saturating_add(packed as u64);
+        }
+        Ok(())
+    }
+
+    /// The page header at byte `at`, of the `left` bytes of its column chunk: read in a window
+    /// that grows until the header fits (a header is small; the page after it is not read).
+    fn page_header(&self, at: u64, left: u64) -> std::result::Result<(Value, usize), String> {
+        let mut window = 4096u64;
+        loop {
+            let n = window.min(left);
+            let bytes = self.source.get(at, n as usize).map_err(|e| words(&e))?;
+            match thrift::read_struct(&bytes) {
+                Ok(header) => return Ok(header),
+                Err(_) if n < left => window *= 8,
+                Err(e) => return Err(e.to_string()),
+            }
+        }
     }
 
     /// The file as shown in messages.
@@ -143,14 +307,14 @@ impl ParquetFile {
         let (max_def, max_rep) = (desc.max_def_level(), desc.max_rep_level());
         let info = desc.self_type().get_basic_info();
         let optional_element = info.has_repetition() && info.repetition() == Repetition::OPTIONAL;
-        let parquet =
-            |e: parquet::errors::ParquetError| problem(&self.file, Problem::Parquet(e.to_string()));
+        let parquet = |e: ParquetError| problem(&self.file, Problem::Parquet(words(&e)));
         let (mut raw, mut def, mut rep) = (Vec::new(), Vec::new(), Vec::new());
         let mut values: Vec<U> = Vec::new();
         let mut row = 0usize;
         for g in 0..self.reader.metadata().num_row_groups() {
             let group = self.reader.get_row_group(g).map_err(parquet)?;
             let rows = usize::try_from(group.metadata().num_rows()).unwrap_or(0);
+            self.check_pages(g, *index)?;
             let mut column = typed(group.get_column_reader(*index).map_err(parquet)?)
                 .ok_or_else(|| self.bad("a column's type differs from its schema".into()))?;
             raw.clear();
@@ -391,6 +555,76 @@ impl ParquetFile {
         )?;
         Ok(Some(lists))
     }
+}
+
+/// A `parquet` crate error in a user's words.
+fn words(e: &ParquetError) -> String {
+    let text = e.to_string();
+    if text.contains("file too small") || text.contains("Corrupt footer") {
+        "it is cut short, or not Parquet: its last bytes are not a Parquet footer that fits in the \
+         file"
+            .into()
+    } else if let Some(codec) = text.split("Disabled feature at compile time: ").nth(1) {
+        let codec = if codec == "flate2" { "gzip" } else { codec };
+        let why = if cfg!(target_arch = "wasm32") {
+            " in a browser (the command line reads it)"
+        } else {
+            ""
+        };
+        format!("its data are compressed with {codec}, which primos does not read{why}")
+    } else if text.contains("CRC checksum mismatch") {
+        "a page's checksum (CRC) does not match its bytes: the file is damaged".into()
+    } else if let ParquetError::EOF(why) = e {
+        format!("it ends inside its data ({why}): a cut or damaged file")
+    } else if let ParquetError::General(why) = e {
+        why.clone()
+    } else {
+        text
+    }
+}
+
+/// The top-level column a chunk belongs to (a list's leaf is `name.list.element`).
+fn top_name(chunk: &parquet::file::metadata::ColumnChunkMetaData) -> &str {
+    chunk
+        .column_path()
+        .parts()
+        .first()
+        .map_or("", String::as_str)
+}
+
+/// The name of a physical type's number, or the number where none has it.
+fn type_name(code: i64) -> String {
+    const NAMES: [&str; 8] = [
+        "BOOLEAN",
+        "INT32",
+        "INT64",
+        "INT96",
+        "FLOAT",
+        "DOUBLE",
+        "BYTE_ARRAY",
+        "FIXED_LEN_BYTE_ARRAY",
+    ];
+    usize::try_from(code)
+        .ok()
+        .and_then(|i| NAMES.get(i))
+        .map_or_else(|| format!("of type {code}"), |n| n.to_string())
+}
+
+/// The fewest bits a value of the type takes in a plain dictionary page (a byte array at least
+/// its 4-byte length).
+fn value_bits(t: Physical, type_length: i32) -> u128 {
+    match t {
+        Physical::BOOLEAN => 1,
+        Physical::INT32 | Physical::FLOAT | Physical::BYTE_ARRAY => 32,
+        Physical::INT64 | Physical::DOUBLE => 64,
+        Physical::INT96 => 96,
+        Physical::FIXED_LEN_BYTE_ARRAY => 8 * u128::try_from(type_length.max(1)).unwrap_or(1),
+    }
+}
+
+/// `start..start + len` as shown in a message.
+fn shown_range(start: i64, len: i64) -> String {
+    format!("{start}..{}", i128::from(start) + i128::from(len))
 }
 
 fn problem(file: &str, problem: Problem) -> IoError {

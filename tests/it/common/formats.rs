@@ -8,6 +8,105 @@ use parquet::data_type::{ByteArrayType, DoubleType, FloatType, Int64Type};
 use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
 use parquet::schema::parser::parse_message_type;
+use primos::io::thrift::{self, Value};
+
+/// A step to a node of a Thrift tree: a struct's field, or a list's element.
+#[derive(Clone, Copy)]
+pub enum Step {
+    F(i16),
+    I(usize),
+}
+
+/// The node at `path` under `v`.
+pub fn node<'a>(v: &'a mut Value, path: &[Step]) -> &'a mut Value {
+    path.iter().fold(v, |v, step| match *step {
+        Step::F(id) => v.field_mut(id).expect("a field on the path"),
+        Step::I(i) => &mut v.list_mut().expect("a list on the path")[i],
+    })
+}
+
+/// Sets the whole number at `path` (keeping its width).
+pub fn set(v: &mut Value, path: &[Step], to: i64) {
+    let n = node(v, path);
+    *n = match n {
+        Value::I32(_) => Value::I32(to as i32),
+        Value::I64(_) => Value::I64(to),
+        other => panic!("not a number: {other:?}"),
+    };
+}
+
+/// The footer of the Parquet file `bytes` as a tree, and the byte it starts at.
+pub fn footer(bytes: &[u8]) -> (Value, usize) {
+    let n = bytes.len();
+    let size = u32::from_le_bytes(bytes[n - 8..n - 4].try_into().unwrap()) as usize;
+    let start = n - 8 - size;
+    (thrift::read_struct(&bytes[start..n - 8]).unwrap().0, start)
+}
+
+/// `bytes` with the footer `edit` makes of its footer.
+pub fn edit_footer(bytes: &[u8], edit: impl FnOnce(&mut Value)) -> Vec<u8> {
+    let (mut f, start) = footer(bytes);
+    edit(&mut f);
+    let new = thrift::write(&f);
+    let mut out = bytes[..start].to_vec();
+    out.extend_from_slice(&new);
+    out.extend_from_slice(&(new.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"PAR1");
+    out
+}
+
+/// The first page header of column chunk 0 of row group 0 (the dictionary page where there is
+/// one): the header, where it starts and its length.
+pub fn first_page(bytes: &[u8]) -> (Value, usize, usize) {
+    let (mut f, _) = footer(bytes);
+    let meta = node(
+        &mut f,
+        &[Step::F(4), Step::I(0), Step::F(1), Step::I(0), Step::F(3)],
+    );
+    let at = meta
+        .field(11)
+        .or(meta.field(9))
+        .and_then(Value::int)
+        .unwrap() as usize;
+    let (header, len) = thrift::read_struct(&bytes[at..]).unwrap();
+    (header, at, len)
+}
+
+/// `bytes` (one row group, one column) with the page header at `at`, `len` bytes long, replaced
+/// by `header`: the chunk's sizes and every offset past it in the footer moved along.
+pub fn replace_page_header(bytes: &[u8], at: usize, len: usize, header: &Value) -> Vec<u8> {
+    let new = thrift::write(header);
+    let delta = new.len() as i64 - len as i64;
+    let mut out = bytes[..at].to_vec();
+    out.extend_from_slice(&new);
+    out.extend_from_slice(&bytes[at + len..]);
+    edit_footer(&out, |f| {
+        let group = node(f, &[Step::F(4), Step::I(0)]);
+        let shift = |v: &mut Value, ids: &[i16]| {
+            for id in ids {
+                if let Some(x) = v.field(*id).and_then(Value::int)
+                    && x > at as i64
+                {
+                    set(v, &[Step::F(*id)], x + delta);
+                }
+            }
+        };
+        for id in [2, 6] {
+            if let Some(x) = group.field(id).and_then(Value::int) {
+                set(group, &[Step::F(id)], x + delta);
+            }
+        }
+        shift(group, &[5]);
+        let chunk = node(group, &[Step::F(1), Step::I(0)]);
+        shift(chunk, &[2, 4, 6]);
+        let meta = node(chunk, &[Step::F(3)]);
+        shift(meta, &[9, 10, 11, 14]);
+        for id in [6, 7] {
+            let x = meta.field(id).and_then(Value::int).unwrap();
+            set(meta, &[Step::F(id)], x + delta);
+        }
+    })
+}
 
 /// One column of a test file.
 pub enum Col {
