@@ -32,10 +32,15 @@ fn s(p: &Path) -> &str {
 
 /// A two-link URDF (with a mesh `part.stl` beside it when `mesh`), written into `dir`.
 fn write_urdf(dir: &Path, mesh: bool) -> PathBuf {
-    let visual = if mesh {
-        r#"<visual><geometry><mesh filename="part.stl"/></geometry></visual>"#
-    } else {
-        r#"<visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>"#
+    write_urdf_with(dir, mesh.then_some("part.stl"))
+}
+
+/// A two-link URDF whose base is drawn by the mesh file `mesh` (a box where `None`); a
+/// `part.stl` of one triangle is written beside it when that is the mesh.
+fn write_urdf_with(dir: &Path, mesh: Option<&str>) -> PathBuf {
+    let visual = match mesh {
+        Some(file) => format!(r#"<visual><geometry><mesh filename="{file}"/></geometry></visual>"#),
+        None => r#"<visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>"#.into(),
     };
     let urdf = format!(
         r#"<robot name="two"><link name="base">{visual}</link><link name="tip"/>
@@ -45,7 +50,7 @@ fn write_urdf(dir: &Path, mesh: bool) -> PathBuf {
     );
     let path = dir.join("r.urdf");
     std::fs::write(&path, urdf).unwrap();
-    if mesh {
+    if mesh == Some("part.stl") {
         // a binary STL of one triangle
         let mut stl = vec![0u8; 80];
         stl.extend(1u32.to_le_bytes());
@@ -211,6 +216,44 @@ fn deep_xml_is_refused_before_the_parser_recurses() {
         "{}",
         stderr(&out)
     );
+}
+
+#[test]
+fn what_a_mesh_reads_itself_is_an_input_and_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let urdf = write_urdf_with(d, Some("part.obj"));
+    let obj = |mtl: &str| format!("mtllib {mtl}\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    std::fs::write(d.join("part.obj"), obj("part.mtl")).unwrap();
+    std::fs::write(d.join("part.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();
+    // the material file mesh-loader reads itself is an input: no output replaces it
+    let mtl = d.join("part.mtl");
+    refused(
+        d,
+        &["render", s(&urdf), "-o", s(&mtl)],
+        &["is the input", "part.mtl"],
+    );
+    // and it is read as every input is: /dev/zero is not read until memory runs out
+    std::fs::write(d.join("part.obj"), obj("/dev/zero")).unwrap();
+    let e = refused(d, &["render", s(&urdf), "-o", s(&urdf)], &["is the input"]);
+    assert!(
+        e.contains("primos: warning: mesh") && e.contains("/dev/zero: not a regular file"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_mesh_the_loader_panics_on_is_a_warning_without_a_trace() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let urdf = write_urdf_with(d, Some("part.dae"));
+    std::fs::write(d.join("part.dae"), crate::common::PANICKING_DAE).unwrap();
+    let e = refused(d, &["render", s(&urdf), "-o", s(&urdf)], &["is the input"]);
+    assert!(
+        e.contains("primos: warning: mesh") && e.contains("part.dae' could not be read"),
+        "{e}"
+    );
+    assert!(!e.contains("panicked"), "{e}");
 }
 
 #[cfg(unix)]

@@ -674,6 +674,33 @@ fn dae_triangle(unit: Option<f64>, up: Option<&str>, per_metre: f64, scene: bool
 }
 
 #[test]
+fn a_mesh_the_loader_panics_on_is_a_warning() {
+    let e =
+        primos::robot::mesh::parse_mesh("p.dae", crate::common::PANICKING_DAE.as_bytes(), [1.0; 3])
+            .unwrap_err();
+    assert_eq!(e.0, "mesh 'p.dae' could not be read: the file is corrupt");
+}
+
+#[test]
+fn an_obj_reads_its_materials_through_the_mesh_source() {
+    use primos::robot::mesh::{MemoryMeshes, load_mesh};
+    let obj = "mtllib part.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    let mut mem = MemoryMeshes::default();
+    mem.files.insert("part.obj".into(), obj.as_bytes().to_vec());
+    let (plain, said) = load_mesh(&mem, "package://p/part.obj", [1.0; 3]).unwrap();
+    assert_eq!(
+        plain.colors, None,
+        "no material file: no colour, and no word"
+    );
+    assert!(said.is_empty());
+    mem.files
+        .insert("part.mtl".into(), b"newmtl red\nKd 1 0 0\n".to_vec());
+    let (red, said) = load_mesh(&mem, "package://p/part.obj", [1.0; 3]).unwrap();
+    assert_eq!(red.colors, Some(vec![[1.0, 0.0, 0.0, 1.0]; 3]));
+    assert!(said.is_empty());
+}
+
+#[test]
 fn collada_units_and_up_axes_are_applied_once() {
     use primos::robot::mesh::parse_mesh;
     let parse = |bytes: &[u8], scale: f64| parse_mesh("t.dae", bytes, [scale; 3]).unwrap();

@@ -1,6 +1,8 @@
 //! Robots from URDF (SPEC §10) and motion-capture skeletons (ASF, BVH: SPEC §12): the kinematic tree, meshes, forward kinematics, the DoF → joint
 //! mapping, and the built-in Franka Panda made of primitive shapes.
 
+#![forbid(unsafe_code)]
+
 pub mod asf;
 pub mod bvh;
 pub mod cmu;
@@ -22,6 +24,7 @@ pub mod skeleton;
 pub mod task;
 pub mod units;
 pub mod urdf;
+mod urdf_missing;
 pub mod xml_depth;
 
 use primos_io::files::Inputs;

@@ -44,6 +44,14 @@ pub trait MeshSource {
     /// The bytes of the file a URDF `filename` refers to, and the name to show (and to take the
     /// extension from); a [`Warning`] that says where it looked when it is not found.
     fn read(&self, uri: &str) -> Result<(String, Vec<u8>), Warning>;
+
+    /// A file a mesh names itself (an OBJ's `mtllib`), at `path` beside it; `NotFound` where
+    /// there is none. A loader's own reads come here, so that they are checked and counted as
+    /// inputs like every other read.
+    fn read_beside(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        let _ = path;
+        Err(std::io::ErrorKind::NotFound.into())
+    }
 }
 
 /// No mesh files at all (robots made of primitive shapes).
@@ -154,6 +162,14 @@ impl MeshSource for FileMeshes {
         };
         Err(Warning(format!("mesh '{uri}' was not found: {looked}")))
     }
+
+    fn read_beside(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        if !path.try_exists()? {
+            return Err(std::io::ErrorKind::NotFound.into());
+        }
+        primos_io::files::read_file(path, &self.inputs)
+            .map_err(|e| std::io::Error::other(e.to_string()))
+    }
 }
 
 /// Files held in memory, found by file name (what a user picked together with the URDF).
@@ -174,12 +190,57 @@ impl MeshSource for MemoryMeshes {
                 ))
             })
     }
+
+    fn read_beside(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        path.file_name()
+            .and_then(|n| self.files.get(&*n.to_string_lossy()))
+            .cloned()
+            .ok_or_else(|| std::io::ErrorKind::NotFound.into())
+    }
 }
 
-/// Reads and scales one mesh; any failure is a warning naming the file.
-pub fn load_mesh(source: &dyn MeshSource, uri: &str, scale: [f64; 3]) -> Result<TriMesh, Warning> {
+/// Reads and scales one mesh, with what it names beside it (an OBJ's materials): the mesh and
+/// the warnings about what it named that could not be read (a missing file is not one); a mesh
+/// that cannot be read is a warning naming the file.
+pub fn load_mesh(
+    source: &dyn MeshSource,
+    uri: &str,
+    scale: [f64; 3],
+) -> Result<(TriMesh, Vec<Warning>), Warning> {
     let (name, bytes) = source.read(uri)?;
-    parse_mesh(&name, &bytes, scale)
+    let mut said = Vec::new();
+    let mesh = parse_mesh_with(&name, &bytes, scale, &mut |path| {
+        source.read_beside(path).inspect_err(|e| {
+            if e.kind() != std::io::ErrorKind::NotFound {
+                said.push(Warning(format!(
+                    "mesh '{name}': the file it names, {}, was not read: {e}",
+                    primos_io::error::printable(&path.display().to_string())
+                )));
+            }
+        })
+    })?;
+    Ok((mesh, said))
+}
+
+/// Runs `f`; a panic inside it is caught and not printed (the caller says it in words, with no
+/// Rust trace before them). A panic elsewhere is printed by the hook there was before.
+fn caught<T>(f: impl FnOnce() -> T) -> Option<T> {
+    thread_local! {
+        static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let before = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(std::cell::Cell::get) {
+                before(info);
+            }
+        }));
+    });
+    let was = QUIET.with(|q| q.replace(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    QUIET.with(|q| q.set(was));
+    result.ok()
 }
 
 /// Why a binary STL (an `.stl` that does not start with `solid`) cannot be drawn whole: its header
@@ -204,6 +265,18 @@ fn binary_stl_short(name: &str, bytes: &[u8]) -> Option<String> {
 /// COLLADA files are brought to metres and Z up as their `<asset>` says ([`super::collada`]),
 /// before the URDF's `scale`.
 pub fn parse_mesh(name: &str, bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, Warning> {
+    parse_mesh_with(name, bytes, scale, &mut |_| {
+        Err(std::io::ErrorKind::NotFound.into())
+    })
+}
+
+/// [`parse_mesh`], with `beside` reading the files the mesh names itself.
+fn parse_mesh_with(
+    name: &str,
+    bytes: &[u8],
+    scale: [f64; 3],
+    beside: &mut dyn FnMut(&Path) -> std::io::Result<Vec<u8>>,
+) -> Result<TriMesh, Warning> {
     let looks_collada = name.to_ascii_lowercase().ends_with(".dae")
         || memchr::memmem::find(&bytes[..bytes.len().min(1024)], b"<COLLADA").is_some();
     let (asset, neutral) = match looks_collada.then(|| read_asset(bytes)).flatten() {
@@ -232,8 +305,8 @@ pub fn parse_mesh(name: &str, bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, 
         )));
     }
     let loader = mesh_loader::Loader::default();
-    let scene = std::panic::catch_unwind(|| loader.load_from_slice(bytes, name))
-        .map_err(|_| {
+    let scene = caught(|| loader.load_from_slice_with_reader(bytes, name, beside))
+        .ok_or_else(|| {
             Warning(format!(
                 "mesh '{name}' could not be read: the file is corrupt"
             ))

@@ -38,7 +38,7 @@ impl Robot {
         }
         let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse {
             file: file.to_string(),
-            reason: e.to_string(),
+            reason: super::urdf_missing::explain(text, &e.to_string()),
         })?;
         from_parsed(file, &urdf, meshes)
     }
@@ -283,7 +283,10 @@ fn visual(
             let mesh = cache
                 .entry(key)
                 .or_insert_with(|| match load_mesh(meshes, filename, scale) {
-                    Ok(m) => Some(Arc::new(m)),
+                    Ok((m, said)) => {
+                        warnings.extend(said);
+                        Some(Arc::new(m))
+                    }
                     Err(w) => {
                         warnings.push(w);
                         None

@@ -115,6 +115,21 @@ pub fn offscreen() -> Option<primos::render::offscreen::Offscreen> {
     }
 }
 
+/// A COLLADA file mesh-loader panics on (an accessor that counts more positions than its array
+/// holds: an assertion in the loader), small enough to pass primos's own count checks.
+pub const PANICKING_DAE: &str = r##"<?xml version="1.0"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<library_geometries><geometry id="g"><mesh>
+<source id="p"><float_array id="pa" count="9">0 0 0 1 0 0 0 1 0</float_array>
+<technique_common><accessor source="#pa" count="4" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+<vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+<triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+</mesh></geometry></library_geometries>
+<library_visual_scenes><visual_scene id="s"><node><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+<scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+"##;
+
 /// An SO-101-like arm: its joints named like LeRobot's motors, limits in radians.
 pub const SO101_LIKE: &str = r#"<robot name="so101_like">
   <link name="base"/><link name="shoulder"/><link name="upper_arm"/><link name="jaw"/><link name="tip"/>
