@@ -2,6 +2,9 @@
 //! never a panic.
 #![no_main]
 
+#[path = "bounded.rs"]
+mod bounded;
+
 use libfuzzer_sys::fuzz_target;
 use primos::io::amc::{SkeletonText, parse_amc};
 
@@ -12,9 +15,11 @@ fuzz_target!(|data: &[u8]| {
         file: "s.asf".into(),
         text: ASF.into(),
     };
-    if let Ok(text) = std::str::from_utf8(data)
-        && let Ok(f) = parse_amc("fuzz.amc", text, &skeleton, 120.0)
-    {
-        assert_eq!(f.dofs().len(), 8);
-    }
+    bounded::bounded(data.len(), || {
+        if let Ok(text) = std::str::from_utf8(data)
+            && let Ok(f) = parse_amc("fuzz.amc", text, &skeleton, 120.0)
+        {
+            assert_eq!(f.dofs().len(), 8);
+        }
+    });
 });

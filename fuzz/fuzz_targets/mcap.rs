@@ -2,8 +2,13 @@
 //! demonstration or an error, never a panic.
 #![no_main]
 
+#[path = "bounded.rs"]
+mod bounded;
+
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let _ = primos::io::rosbag::read_mcap_bag("fuzz.mcap", data, None);
+    bounded::bounded(data.len(), || {
+        let _ = primos::io::rosbag::read_mcap_bag("fuzz.mcap", data, None);
+    });
 });

@@ -427,3 +427,22 @@ fn the_architecture_names_every_command_panel_fuzz_target_and_test_module() {
         missing.join(", ")
     );
 }
+
+#[test]
+fn every_crate_forbids_unsafe_code() {
+    let mut missing = Vec::new();
+    for folder in source_folders() {
+        for root in ["lib.rs", "main.rs"] {
+            let file = folder.join(root);
+            if let Ok(text) = std::fs::read_to_string(&file)
+                && !text.contains("#![forbid(unsafe_code)]")
+            {
+                missing.push(file.display().to_string());
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "without #![forbid(unsafe_code)]: {missing:?}"
+    );
+}

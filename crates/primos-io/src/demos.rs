@@ -287,7 +287,10 @@ pub(crate) fn dataset_from_files(
         .map(|(i, n)| (n.as_str(), i))
         .collect();
     let mut demos = Vec::new();
+    // where each demonstration came from, for its name
+    let mut sources: Vec<String> = Vec::new();
     for f in files {
+        sources.resize(sources.len() + f.demos.len(), f.file.clone());
         if f.dofs == dofs {
             demos.extend(f.demos);
             continue;
@@ -335,6 +338,7 @@ pub(crate) fn dataset_from_files(
             demos.push(if identity { d } else { d.select(&order) });
         }
     }
+    let demos = unique_names(demos, &sources)?;
     let (dofs, demos) = match columns {
         None => (dofs, demos),
         Some(cols) => {
@@ -373,10 +377,143 @@ pub(crate) fn dataset_from_files(
         .map_err(|e| IoError::content(&first_file, Location::default(), Problem::Invalid(e)))
 }
 
+/// Names pick demonstrations out (`--exclude`, a `contexts.csv`'s `demo` column), so each names
+/// one: a name two demonstrations share is qualified by where each came from (`a/walk` and
+/// `b/walk` for two `walk.csv`; `set_a/episode_000000` for an episode of the LeRobot folder
+/// `set_a`), by as many folders as it takes (at most [`MAX_QUALIFIERS`]); a name still shared
+/// then is refused, naming both files.
+fn unique_names(
+    demos: Vec<primos_math::Demonstration>,
+    sources: &[String],
+) -> Result<Vec<primos_math::Demonstration>> {
+    let mut count: HashMap<&str, usize> = HashMap::with_capacity(demos.len());
+    for d in &demos {
+        *count.entry(d.name()).or_default() += 1;
+    }
+    let shared: std::collections::HashSet<String> = count
+        .into_iter()
+        .filter(|&(_, n)| n > 1)
+        .map(|(name, _)| name.to_string())
+        .collect();
+    if shared.is_empty() {
+        return Ok(demos);
+    }
+    let named = |level: usize| -> Vec<String> {
+        demos
+            .iter()
+            .zip(sources)
+            .map(|(d, source)| match shared.contains(d.name()) {
+                true => qualified(d.name(), source, level),
+                false => d.name().to_string(),
+            })
+            .collect()
+    };
+    let mut names = named(1);
+    for level in 2..=MAX_QUALIFIERS {
+        if first_repeat(&names).is_none() {
+            break;
+        }
+        names = named(level);
+    }
+    if let Some((first, second)) = first_repeat(&names) {
+        return Err(IoError::content(
+            &sources[second],
+            Location::default(),
+            Problem::NameTwice {
+                name: names[second].clone(),
+                first: sources[first].clone(),
+            },
+        ));
+    }
+    Ok(demos
+        .into_iter()
+        .zip(names)
+        .map(|(d, name)| d.with_name(name))
+        .collect())
+}
+
+/// The most folders a shared name is qualified by.
+const MAX_QUALIFIERS: usize = 4;
+
+/// The first name given twice: the indices of its first and second place.
+fn first_repeat(names: &[String]) -> Option<(usize, usize)> {
+    let mut seen: HashMap<&str, usize> = HashMap::with_capacity(names.len());
+    names
+        .iter()
+        .enumerate()
+        .find_map(|(i, n)| seen.insert(n.as_str(), i).map(|first| (first, i)))
+}
+
+/// `name` qualified by the last `level` parts of where it came from: the folders a file is in,
+/// and the file itself where it holds several demonstrations (`a/walk.csv` → `a/walk`;
+/// `set_a/episode_000000`; `takes/d0`, then `x/takes/d0`, for `x/takes.json`).
+fn qualified(name: &str, source: &str, level: usize) -> String {
+    let path = std::path::Path::new(source);
+    let mut parts: Vec<String> = path
+        .parent()
+        .into_iter()
+        .flat_map(|p| p.components())
+        .filter_map(|c| match c {
+            std::path::Component::Normal(s) => Some(s.to_string_lossy().into_owned()),
+            _ => None,
+        })
+        .collect();
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+    if let Some(stem) = stem
+        && stem != name
+    {
+        parts.push(stem);
+    }
+    let from = parts.len().saturating_sub(level);
+    let mut out = parts.split_off(from);
+    out.push(name.to_string());
+    out.join("/")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::demos_json::demos_to_json;
+
+    #[test]
+    fn a_name_two_files_share_is_qualified_by_their_folders() {
+        let csv = "t,x\n0,1\n1,2\n";
+        let ds = dataset_from_sources(
+            &[
+                src("a/walk.csv", csv),
+                src("b/walk.csv", csv),
+                src("b/run.csv", csv),
+            ],
+            None,
+        )
+        .unwrap();
+        let names: Vec<&str> = ds.demos().iter().map(|d| d.name()).collect();
+        assert_eq!(names, ["a/walk", "b/walk", "run"]);
+        // files of several demonstrations: by the file, then by its folder too
+        let two = r#"{"format":"primos.demonstrations","version":1,"dofs":["x"],
+            "demonstrations":[{"name":"d0","t":[0,1],"q":[[1],[2]]}]}"#;
+        let ds = dataset_from_sources(&[src("a/takes.json", two), src("b/takes.json", two)], None)
+            .unwrap();
+        let names: Vec<&str> = ds.demos().iter().map(|d| d.name()).collect();
+        assert_eq!(names, ["a/takes/d0", "b/takes/d0"]);
+        let e = dataset_from_sources(&[src("a/walk.csv", csv), src("a/walk.csv", csv)], None)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "a/walk.csv: two demonstrations are named 'a/walk' (the other from a/walk.csv), even \
+             named by their folders: names pick demonstrations out (--exclude, contexts.csv); \
+             rename one"
+        );
+        assert_eq!(
+            qualified("episode_000001", "data/set_a", 1),
+            "set_a/episode_000001"
+        );
+        assert_eq!(qualified("d0", "x/takes.json", 1), "takes/d0");
+        assert_eq!(qualified("d0", "x/takes.json", 2), "x/takes/d0");
+        assert_eq!(qualified("d0", "x/takes.json", 9), "x/takes/d0");
+        assert_eq!(qualified("walk", "walk.csv", 1), "walk");
+    }
 
     fn src(file: &str, text: &str) -> Source {
         Source {

@@ -58,6 +58,13 @@ pub enum Problem {
     },
     #[error("\"dofs\" is empty: at least one DoF is needed")]
     NoDofs,
+    #[error(
+        "two demonstrations are named '{name}' (the other from {first}), even named by their \
+         folders: names pick demonstrations out (--exclude, contexts.csv); rename one"
+    )]
+    NameTwice { name: String, first: String },
+    #[error("it is the same file as {first}: given twice, its demonstrations would count twice")]
+    SameFileTwice { first: String },
     #[error("\"demonstrations\" has no demonstrations: at least one is needed")]
     NoDemonstrations,
     #[error("the name of column {column} holds a line break (a quoted header cell across lines?)")]

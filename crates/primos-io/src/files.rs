@@ -9,6 +9,7 @@
 //! given and writes atomically — a temporary file in the same folder, flushed and synced, then
 //! renamed over the target, so a failure (a full disk) leaves the old file as it was.
 
+use std::collections::HashMap;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -136,8 +137,8 @@ impl Clone for Inputs {
 }
 
 /// Opens `path` for reading: a regular file (not a folder, a device or a pipe) of at most
-/// [`MAX_FILE_BYTES`], noted in `inputs`; with the length it has now.
-fn open_input(path: &Path, inputs: &Inputs) -> Result<(std::fs::File, u64)> {
+/// [`MAX_FILE_BYTES`], noted in `inputs`; with the length it has now and its identity.
+fn open_input(path: &Path, inputs: &Inputs) -> Result<(std::fs::File, u64, FileId)> {
     let file = path.display().to_string();
     let read_error = |source| IoError::Read {
         file: file.clone(),
@@ -159,8 +160,9 @@ fn open_input(path: &Path, inputs: &Inputs) -> Result<(std::fs::File, u64)> {
             max: MAX_FILE_BYTES,
         });
     }
-    inputs.note(FileId::of(&meta, path), file);
-    Ok((f, meta.len()))
+    let id = FileId::of(&meta, path);
+    inputs.note(id.clone(), file);
+    Ok((f, meta.len(), id))
 }
 
 /// Reads the whole of `f` into the start of `buffer`, refusing more than [`MAX_FILE_BYTES`]
@@ -220,9 +222,9 @@ fn read_capped(
 /// Reads an input file: a regular file of at most [`MAX_FILE_BYTES`], noted in `inputs` so that
 /// no output written with them replaces it.
 pub fn read_file(path: &Path, inputs: &Inputs) -> Result<Vec<u8>> {
-    let f = open_input(path, inputs)?;
+    let (f, len, _) = open_input(path, inputs)?;
     let mut bytes = Vec::new();
-    let len = read_capped(f, path, &mut bytes)?;
+    let len = read_capped((f, len), path, &mut bytes)?;
     bytes.truncate(len);
     Ok(bytes)
 }
@@ -268,14 +270,20 @@ thread_local! {
 
 /// Reads an input file into the start of `buffer` (kept for the next), like [`read_file`]:
 /// the file's bytes.
-fn read_into<'b>(path: &Path, buffer: &'b mut Vec<u8>, inputs: &Inputs) -> Result<&'b [u8]> {
-    let len = read_capped(open_input(path, inputs)?, path, buffer)?;
-    Ok(&buffer[..len])
+fn read_into<'b>(
+    path: &Path,
+    buffer: &'b mut Vec<u8>,
+    inputs: &Inputs,
+) -> Result<(&'b [u8], FileId)> {
+    let (f, len, id) = open_input(path, inputs)?;
+    let len = read_capped((f, len), path, buffer)?;
+    Ok((&buffer[..len], id))
 }
 
 /// `true` for a file of demonstrations a folder contributes (SPEC §1, §11: bags too).
 fn is_demonstration_file(name: &std::ffi::OsStr) -> bool {
-    let name = name.to_str().unwrap_or_default().to_ascii_lowercase();
+    // a name that is not UTF-8 is read all the same (shown with U+FFFD where it is not)
+    let name = name.to_string_lossy().to_ascii_lowercase();
     (name.ends_with(".csv")
         || name.ends_with(".json")
         || crate::rosbag::is_bag_file(&name)
@@ -289,6 +297,9 @@ pub struct DiskFolder<'a> {
     root: PathBuf,
     name: String,
     inputs: &'a Inputs,
+    /// The real paths of the entries whose names are not UTF-8, by the names they are listed
+    /// under (U+FFFD for what is not): read all the same, not skipped without a word.
+    unnamed: Mutex<HashMap<String, PathBuf>>,
 }
 
 impl<'a> DiskFolder<'a> {
@@ -297,16 +308,50 @@ impl<'a> DiskFolder<'a> {
             root: root.to_path_buf(),
             name: root.display().to_string(),
             inputs,
+            unnamed: Mutex::default(),
         }
     }
+
+    /// Where the entry `rel` is: each of its folders by its real name.
+    fn path(&self, rel: &str) -> PathBuf {
+        let Ok(unnamed) = self.unnamed.lock() else {
+            return self.root.join(rel);
+        };
+        if unnamed.is_empty() {
+            return self.root.join(rel);
+        }
+        let mut path = self.root.clone();
+        for (end, _) in rel.match_indices('/').chain([(rel.len(), "")]) {
+            let here = &rel[..end];
+            path = match unnamed.get(here) {
+                Some(real) => real.clone(),
+                None => path.join(here.rsplit('/').next().unwrap_or(here)),
+            };
+        }
+        path
+    }
+
     fn entries(&self, rel: &str, folders: bool) -> Vec<String> {
-        let Ok(entries) = std::fs::read_dir(self.root.join(rel)) else {
+        let Ok(entries) = std::fs::read_dir(self.path(rel)) else {
             return Vec::new();
         };
         let mut names: Vec<String> = entries
             .filter_map(|e| e.ok())
             .filter(|e| is_folder_entry(e) == folders)
-            .filter_map(|e| e.file_name().to_str().map(str::to_string))
+            .map(|e| match e.file_name().into_string() {
+                Ok(name) => name,
+                Err(raw) => {
+                    let shown = raw.to_string_lossy().into_owned();
+                    let key = match rel {
+                        "" => shown.clone(),
+                        _ => format!("{rel}/{shown}"),
+                    };
+                    if let Ok(mut unnamed) = self.unnamed.lock() {
+                        unnamed.insert(key, e.path());
+                    }
+                    shown
+                }
+            })
             .collect();
         names.sort();
         names
@@ -318,16 +363,16 @@ impl Folder for DiskFolder<'_> {
         &self.name
     }
     fn read(&self, rel: &str) -> Result<Vec<u8>> {
-        read_file(&self.root.join(rel), self.inputs)
+        read_file(&self.path(rel), self.inputs)
     }
     fn parquet(&self, rel: &str) -> Result<crate::parquet_table::ParquetFile> {
         // its footer now, each column chunk asked for when read: never the whole file at once
-        let path = self.root.join(rel);
-        let (f, _) = open_input(&path, self.inputs)?;
+        let path = self.path(rel);
+        let (f, _, _) = open_input(&path, self.inputs)?;
         crate::parquet_table::ParquetFile::open_file(&path.display().to_string(), f)
     }
     fn has(&self, rel: &str) -> bool {
-        self.root.join(rel).is_file()
+        self.path(rel).is_file()
     }
     fn files_in(&self, rel: &str) -> Vec<String> {
         self.entries(rel, false)
@@ -542,16 +587,35 @@ pub fn load_dataset_with(
             // meanwhile, which then reads into a buffer of its own
             let mut buffer = BUFFER.take();
             let file = p.display().to_string();
-            let parsed = read_into(p, &mut buffer, inputs)
-                .and_then(|bytes| parse_file(&file, bytes, &options_for(&file, options, &asfs)));
+            let parsed = read_into(p, &mut buffer, inputs).and_then(|(bytes, id)| {
+                parse_file(&file, bytes, &options_for(&file, options, &asfs)).map(|f| (Some(id), f))
+            });
             BUFFER.set(buffer);
             parsed
         }
-        Input::Folder(p) => parse_folder(&DiskFolder::new(p, inputs), options),
+        Input::Folder(p) => {
+            let id = std::fs::metadata(p).ok().map(|m| FileId::of(&m, p));
+            parse_folder(&DiskFolder::new(p, inputs), options).map(|f| (id, f))
+        }
     })
     .into_iter()
     .collect::<Result<Vec<_>>>()?;
-    dataset_from_files(files, columns)
+    // one file given twice (by two names, through a link) would count twice
+    let mut seen: HashMap<&FileId, &Path> = HashMap::with_capacity(files.len());
+    for ((id, _), input) in files.iter().zip(&data) {
+        if let Some(id) = id
+            && let Some(first) = seen.insert(id, input_path(input))
+        {
+            return Err(IoError::content(
+                &input_path(input).display().to_string(),
+                Location::default(),
+                Problem::SameFileTwice {
+                    first: first.display().to_string(),
+                },
+            ));
+        }
+    }
+    dataset_from_files(files.into_iter().map(|(_, f)| f).collect(), columns)
 }
 
 /// The skeletons AMC motions may be on (SPEC §12), unless `--skeleton` names one: the ASF files
@@ -898,22 +962,71 @@ mod tests {
         std::fs::write(&short, "t,y\n0,9\n").unwrap();
         let mut buffer = Vec::new();
         assert_eq!(
-            read_into(&long, &mut buffer, &Inputs::new()).unwrap(),
+            read_into(&long, &mut buffer, &Inputs::new()).unwrap().0,
             b"t,x\n0,1\n1,2\n2,3\n"
         );
         // the short file after the long one: its bytes only, not the long one's tail
         assert_eq!(
-            read_into(&short, &mut buffer, &Inputs::new()).unwrap(),
+            read_into(&short, &mut buffer, &Inputs::new()).unwrap().0,
             b"t,y\n0,9\n"
         );
         assert_eq!(
-            read_into(&long, &mut buffer, &Inputs::new()).unwrap(),
+            read_into(&long, &mut buffer, &Inputs::new()).unwrap().0,
             b"t,x\n0,1\n1,2\n2,3\n"
         );
         let empty = dir.path().join("empty.csv");
         std::fs::write(&empty, "").unwrap();
-        assert_eq!(read_into(&empty, &mut buffer, &Inputs::new()).unwrap(), b"");
+        assert_eq!(
+            read_into(&empty, &mut buffer, &Inputs::new()).unwrap().0,
+            b""
+        );
         assert_eq!(read_file(&short, &Inputs::new()).unwrap(), b"t,y\n0,9\n");
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn names_that_are_not_utf8_are_read_not_skipped() {
+        use std::os::unix::ffi::OsStrExt;
+        let dir = tempfile::tempdir().unwrap();
+        let name = std::ffi::OsStr::from_bytes(b"caf\xe9.csv");
+        std::fs::write(dir.path().join(name), "t,x\n0,1\n1,2\n").unwrap();
+        let files = expand_paths(&[dir.path().to_path_buf()]).unwrap();
+        assert_eq!(files, [dir.path().join(name)]);
+        let inputs = Inputs::new();
+        let folder = DiskFolder::new(dir.path(), &inputs);
+        let listed = folder.files_in("");
+        assert_eq!(listed, ["caf\u{fffd}.csv"]);
+        assert_eq!(folder.read(&listed[0]).unwrap(), b"t,x\n0,1\n1,2\n");
+        assert!(folder.has(&listed[0]));
+        // a file in a folder whose name is not UTF-8
+        let inner = dir.path().join(std::ffi::OsStr::from_bytes(b"d\xfc"));
+        std::fs::create_dir(&inner).unwrap();
+        std::fs::write(inner.join("x.csv"), "t,x\n0,1\n1,2\n").unwrap();
+        let folder = DiskFolder::new(dir.path(), &inputs);
+        assert_eq!(folder.folders_in(""), ["d\u{fffd}"]);
+        assert_eq!(folder.files_in("d\u{fffd}"), ["x.csv"]);
+        assert!(folder.has("d\u{fffd}/x.csv"));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn one_file_given_twice_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.csv");
+        std::fs::write(&a, "t,x\n0,1\n1,2\n").unwrap();
+        let link = dir.path().join("b.csv");
+        std::fs::hard_link(&a, &link).unwrap();
+        let e = load_dataset(&[a.clone(), link.clone()], None, &Inputs::new())
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            format!(
+                "{}: it is the same file as {}: given twice, its demonstrations would count twice",
+                link.display(),
+                a.display()
+            )
+        );
     }
 
     #[cfg(unix)]

@@ -81,6 +81,12 @@ impl Demonstration {
         self
     }
 
+    /// The same demonstration under another name.
+    pub fn with_name(mut self, name: String) -> Self {
+        self.name = name;
+        self
+    }
+
     /// The task in words, when the data gave one.
     pub fn task(&self) -> Option<&str> {
         self.task.as_deref()
