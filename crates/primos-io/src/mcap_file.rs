@@ -93,6 +93,7 @@ fn visit(
     if !matches!(opcode, op::SCHEMA | op::CHANNEL | op::MESSAGE | op::CHUNK) {
         return Ok(()); // indexes, statistics, attachments: not needed
     }
+    lengths_fit(opcode, record)?;
     let parsed =
         mcap::parse_record(opcode, record).map_err(|e| format!("a damaged record: {e}"))?;
     match parsed {
@@ -146,6 +147,55 @@ fn visit(
         _ => {}
     }
     Ok(())
+}
+
+/// Holds every length inside a record primos parses to the record's own bytes. MCAP's strings,
+/// a schema's data and a channel's metadata are a length and then the bytes; the mcap crate
+/// sets memory aside for a length before it reads the bytes, so a 2 KB record that says 4 GiB
+/// would take 4 GiB (found by the fuzz target `mcap`).
+fn lengths_fit(opcode: u8, record: &[u8]) -> Result<(), String> {
+    // (bytes before the first length, the lengths: 4 or 8 bytes each, a map's last)
+    let (fixed, lengths): (usize, &[usize]) = match opcode {
+        op::SCHEMA => (2, &[4, 4, 4]),
+        op::CHANNEL => (4, &[4, 4, 4]),
+        op::CHUNK => (28, &[4, 8]),
+        _ => return Ok(()),
+    };
+    let mut at = fixed;
+    for (i, &width) in lengths.iter().enumerate() {
+        let len = field_length(record, at, width, record.len())?;
+        // a channel's metadata: pairs of strings, read (as the crate does) while a pair starts
+        // inside the map's bytes; each string must fit in the record
+        if opcode == op::CHANNEL && i == 2 {
+            let end = at + width + len;
+            let mut inner = at + width;
+            while inner < end {
+                for _ in 0..2 {
+                    inner += 4 + field_length(record, inner, 4, record.len())?;
+                }
+            }
+        }
+        at += width + len;
+    }
+    Ok(())
+}
+
+/// The length of `width` bytes at `at`, checked to fit before `end`.
+fn field_length(record: &[u8], at: usize, width: usize, end: usize) -> Result<usize, String> {
+    let cut = || "a record ends inside itself (a damaged file?)".to_string();
+    let bytes = record.get(at..at + width).ok_or_else(cut)?;
+    let len = bytes
+        .iter()
+        .rev()
+        .fold(0u64, |v, &b| (v << 8) | u64::from(b));
+    let left = end.saturating_sub(at + width);
+    match usize::try_from(len) {
+        Ok(len) if len <= left => Ok(len),
+        _ => Err(format!(
+            "a record holds a field of {len} bytes, more than the {left} left of it (a damaged \
+             file?)"
+        )),
+    }
 }
 
 /// A chunk's records: `data` decompressed by `compression` ("" for none, "lz4", "zstd"), which
@@ -308,6 +358,61 @@ mod tests {
         good[n - 1] ^= 0xff; // a flipped byte in the records
         let e = read_mcap(&file(&good), |_| true).unwrap_err();
         assert!(e.contains("do not match its checksum"), "{e}");
+    }
+
+    #[test]
+    fn a_length_past_its_record_is_refused_before_the_crate_sets_memory_aside() {
+        // a chunk whose compression name says 4 GiB (the fuzz target's finding: 4 GiB set
+        // aside for a 1.8 KB file)
+        let mut bad = chunk("", 0, &[]);
+        let at = 1 + 8 + 28;
+        bad[at..at + 4].copy_from_slice(&u32::MAX.to_le_bytes());
+        let e = read_mcap(&file(&bad), |_| true).unwrap_err();
+        assert_eq!(
+            e,
+            "a record holds a field of 4294967295 bytes, more than the 8 left of it (a damaged \
+             file?)"
+        );
+        // a channel's metadata whose one string says 1 GiB, inside a map of 8 bytes
+        let mut body = vec![1, 0, 0, 0];
+        for s in ["/joint_states", "cdr"] {
+            body.extend((s.len() as u32).to_le_bytes());
+            body.extend(s.as_bytes());
+        }
+        body.extend(8u32.to_le_bytes());
+        body.extend((1u32 << 30).to_le_bytes());
+        body.extend(b"abcd");
+        let e = read_mcap(&file(&record(op::CHANNEL, &body)), |_| true).unwrap_err();
+        assert!(
+            e.contains("a field of 1073741824 bytes, more than the 4 left"),
+            "{e}"
+        );
+        // the fuzz target's finding: a map of 3 bytes whose key is empty and whose value (read
+        // past the map's end, as the crate does) says 152 MB
+        let mut body = vec![0u8; 4];
+        body.extend([0u8; 8]); // topic and encoding: empty
+        body.extend(3u32.to_le_bytes());
+        body.extend(0u32.to_le_bytes());
+        body.extend(0x091a_0000u32.to_le_bytes());
+        body.extend([0u8; 8]);
+        let e = lengths_fit(op::CHANNEL, &body).unwrap_err();
+        assert!(
+            e.contains("a field of 152698880 bytes, more than the 8 left"),
+            "{e}"
+        );
+        // and sound ones are read
+        let mut body = vec![1, 0, 0, 0];
+        for s in ["/joint_states", "cdr"] {
+            body.extend((s.len() as u32).to_le_bytes());
+            body.extend(s.as_bytes());
+        }
+        body.extend(10u32.to_le_bytes());
+        for s in ["k", "v"] {
+            body.extend(1u32.to_le_bytes());
+            body.extend(s.as_bytes());
+        }
+        assert!(lengths_fit(op::CHANNEL, &body).is_ok());
+        assert!(lengths_fit(op::CHUNK, &chunk("lz4", 0, &[1, 2])[9..]).is_ok());
     }
 
     #[test]

@@ -119,8 +119,67 @@ pub fn count_past_the_file(bytes: &[u8]) -> Option<(usize, u64)> {
             .and_then(|d| d.parse::<u64>().ok())
             .unwrap_or(u64::MAX);
         if count > bytes.len() as u64 {
-            let line = 1 + memchr::memchr_iter(b'\n', &bytes[..at]).count();
-            return Some((line, count));
+            return Some((line_at(bytes, at), count));
+        }
+    }
+    primitive_past_the_file(bytes)
+}
+
+/// The line of byte `at`.
+fn line_at(bytes: &[u8], at: usize) -> usize {
+    1 + memchr::memchr_iter(b'\n', &bytes[..at]).count()
+}
+
+/// The first primitive (`<triangles>`, `<lines>`, …) whose indices its file could not hold: its
+/// `count` primitives × their vertices × its inputs' stride (the largest `offset` + 1) indices,
+/// each at least a byte. A loader sets memory aside for them (a 787-byte file whose one input
+/// says `offset="1161710376"` asked for 14 GB: found by the fuzz target `mesh`).
+fn primitive_past_the_file(bytes: &[u8]) -> Option<(usize, u64)> {
+    const PRIMITIVES: [(&[u8], u64); 7] = [
+        (b"triangles", 3),
+        (b"lines", 2),
+        (b"polylist", 1),
+        (b"polygons", 1),
+        (b"trifans", 1),
+        (b"tristrips", 1),
+        (b"linestrips", 1),
+    ];
+    let number = |v: &[u8]| {
+        std::str::from_utf8(v)
+            .ok()
+            .and_then(|d| d.trim().parse::<u64>().ok())
+    };
+    for (name, vertices) in PRIMITIVES {
+        let open = [b"<".as_slice(), name].concat();
+        let close = [b"</".as_slice(), name].concat();
+        let mut from = 0;
+        while let Some(i) = memchr::memmem::find(&bytes[from..], &open) {
+            let at = from + i;
+            from = at + open.len();
+            let tag_end = memchr::memchr(b'>', &bytes[at..]).map_or(bytes.len(), |e| at + e);
+            let count = attribute(&bytes[at..tag_end], b"count").and_then(|(_, v)| number(v));
+            let end = memchr::memmem::find(&bytes[at..], &close)
+                .map_or(bytes.len(), |e| at + e)
+                .max(tag_end);
+            let mut largest = 0u64;
+            let mut k = tag_end;
+            while let Some(j) = memchr::memmem::find(&bytes[k..end], b"<input") {
+                let input = k + j;
+                let input_end = memchr::memchr(b'>', &bytes[input..end]).map_or(end, |e| input + e);
+                if let Some(offset) = attribute(&bytes[input..input_end], b"offset")
+                    .map(|(_, v)| number(v).unwrap_or(u64::MAX))
+                {
+                    largest = largest.max(offset);
+                }
+                k = input_end.max(input + 1);
+            }
+            let need = count
+                .unwrap_or(0)
+                .saturating_mul(vertices)
+                .saturating_mul(largest.saturating_add(1));
+            if need > bytes.len() as u64 {
+                return Some((line_at(bytes, at), need));
+            }
         }
     }
     None
@@ -166,6 +225,14 @@ mod tests {
         assert_eq!(count_past_the_file(fine), None);
         let huge = b"<COLLADA><accessor count=\"99999999999999999999999\"/></COLLADA>";
         assert_eq!(count_past_the_file(huge), Some((1, u64::MAX)));
+        // an input's offset multiplies the indices a primitive needs (the fuzz target's 14 GB)
+        let offset = b"<COLLADA>\n<triangles count=\"1\"><input semantic=\"VERTEX\" \
+                       offset=\"1161710376\"/><p>0 1 2</p></triangles></COLLADA>";
+        assert_eq!(count_past_the_file(offset), Some((2, 3 * 1_161_710_377)));
+        let two_inputs = b"<COLLADA><triangles count='2'><input semantic='VERTEX' offset='0'/>\
+                           <input semantic='NORMAL' offset='1'/><p>0 0 1 1 2 2 0 0 2 2 3 3</p>\
+                           </triangles></COLLADA>";
+        assert_eq!(count_past_the_file(two_inputs), None);
     }
 
     #[test]
