@@ -81,6 +81,8 @@ pub enum MathError {
     ConstantContexts(String),
     #[error("the dataset has no demonstrations")]
     NoDemonstrations,
+    #[error("statistics of other {what} cannot be merged (SPEC §15)")]
+    StatsMismatch { what: &'static str },
     #[error("no demonstration is named '{name}'; the demonstrations are: {available}")]
     UnknownDemonstration { name: String, available: String },
     #[error("the dataset has no degrees of freedom")]

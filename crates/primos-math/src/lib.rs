@@ -22,7 +22,7 @@ pub use self::evaluate::{
     analysis, bands, bound, context_loo, envelope, evaluation, inspect, loo, nrmse, per_dof,
     predict_loo,
 };
-pub use self::fit::{basis, context, cpca, primos, pro_primos, promp, ridge};
+pub use self::fit::{basis, context, cpca, primos, pro_primos, promp, ridge, stats};
 pub use self::generate::{coactivation, conditioning, gaussian, limits, prediction, trajectory};
 pub use self::numeric::parallel;
 pub use self::numeric::{downdate, linalg, rng, sizes};

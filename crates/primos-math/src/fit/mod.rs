@@ -9,3 +9,4 @@ pub mod primos;
 pub mod pro_primos;
 pub mod promp;
 pub mod ridge;
+pub mod stats;

@@ -153,7 +153,7 @@ fn retain_nonzero(pairs: &mut Vec<(f64, DVector<f64>)>, mean: &DVector<f64>) {
     pairs.retain(|p| p.0 > 0.0 && p.0 > floor);
 }
 
-fn sorted_pairs(sym: DMatrix<f64>) -> Vec<(f64, DVector<f64>)> {
+pub(crate) fn sorted_pairs(sym: DMatrix<f64>) -> Vec<(f64, DVector<f64>)> {
     let eig = sym.symmetric_eigen();
     let mut pairs: Vec<(f64, DVector<f64>)> = eig
         .eigenvalues
