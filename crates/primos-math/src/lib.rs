@@ -15,6 +15,7 @@ pub mod error;
 pub mod evaluate;
 pub mod fit;
 pub mod generate;
+pub mod improve;
 pub mod numeric;
 
 pub use self::data::{dataset, params, synthetic};
