@@ -2,8 +2,8 @@
 //! search distribution N(m, σ²C) sampled λ times a generation (`ask`), moved towards the μ best
 //! by log weights, C adapted by the rank-one (evolution path p_c) and rank-μ updates, σ by
 //! cumulative step-size adaptation (path p_σ), with the tutorial's default constants. Draws come
-//! from the seeded [`Rng`] and C's eigenvectors from the Jacobi method, so a seed gives the same
-//! search natively and in WebAssembly.
+//! from the seeded [`Rng`], C's eigenvectors from the Jacobi method and `exp`/`ln` from `libm`,
+//! so a seed gives the same search natively and in WebAssembly.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -55,11 +55,11 @@ impl CmaEs {
         }
         let nf = n as f64;
         let lambda = lambda
-            .unwrap_or(4 + (3.0 * nf.ln()).floor() as usize)
+            .unwrap_or(4 + (3.0 * libm::log(nf)).floor() as usize)
             .max(2);
         let mu = lambda / 2;
         let raw: Vec<f64> = (1..=mu)
-            .map(|i| ((lambda as f64 + 1.0) / 2.0).ln() - (i as f64).ln())
+            .map(|i| libm::log((lambda as f64 + 1.0) / 2.0) - libm::log(i as f64))
             .collect();
         let total: f64 = raw.iter().sum();
         let weights: Vec<f64> = raw.iter().map(|w| w / total).collect();
@@ -145,7 +145,7 @@ impl CmaEs {
         let inv_sqrt_y = &self.b * by;
         self.ps = &self.ps * (1.0 - self.cs)
             + inv_sqrt_y * (self.cs * (2.0 - self.cs) * self.mueff).sqrt();
-        let done = 1.0 - (1.0 - self.cs).powi(2 * self.generation as i32);
+        let done = 1.0 - libm::pow(1.0 - self.cs, 2.0 * self.generation as f64);
         let nf = self.n as f64;
         let hsig = self.ps.norm() / done.sqrt() / self.chi_n < 1.4 + 2.0 / (nf + 1.0);
         let h = if hsig { 1.0 } else { 0.0 };
@@ -159,9 +159,8 @@ impl CmaEs {
             self.cov.ger(self.cmu * w, y, y, 1.0);
         }
         symmetrize(&mut self.cov);
-        self.sigma *= ((self.cs / self.damps) * (self.ps.norm() / self.chi_n - 1.0))
-            .min(1.0)
-            .exp();
+        self.sigma *=
+            libm::exp(((self.cs / self.damps) * (self.ps.norm() / self.chi_n - 1.0)).min(1.0));
         let every = self.lambda as f64 / (self.c1 + self.cmu) / nf / 10.0;
         if (self.evaluations - self.decomposed_at) as f64 > every {
             self.decompose();
@@ -179,6 +178,18 @@ impl CmaEs {
         let (values, vectors) = jacobi_eigen(&self.cov);
         self.d = values.iter().map(|v| v.max(0.0).sqrt()).collect();
         self.b = vectors;
+    }
+
+    /// `true` once the search cannot move on: its steps σ·√C_ii all below 10⁻¹² of the
+    /// mean's size, or C's condition number past 10¹⁴ (the tutorial's `tolx` and
+    /// `conditioncov`). Asking on would divide by steps that underflow to zero.
+    pub fn converged(&self) -> bool {
+        let scale = 1.0 + self.mean.amax();
+        let widest = self.cov.diagonal().iter().fold(0.0f64, |w, v| w.max(*v));
+        let (lo, hi) = self.d.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
+            (lo.min(*d), hi.max(*d))
+        });
+        self.sigma * widest.sqrt() < 1e-12 * scale || hi * hi > 1e14 * lo * lo
     }
 
     /// The distribution's mean m.
@@ -234,10 +245,11 @@ mod tests {
             .sum()
     }
 
-    /// Evaluations until f < 1e-8 from (x0, …, x0) with σ = 1 (`None` past 100 000).
+    /// Evaluations until f < 1e-8 from (x0, …, x0) with σ = 1 (`None` past 100 000, or when the
+    /// search converged elsewhere: a local minimum).
     fn evaluations(f: fn(&DVector<f64>) -> f64, n: usize, x0: f64, seed: u64) -> Option<usize> {
         let mut es = CmaEs::new(DVector::from_element(n, x0), 1.0, None, seed).unwrap();
-        while es.evaluations() < 100_000 {
+        while es.evaluations() < 100_000 && !es.converged() {
             let xs = es.ask();
             let costs: Vec<f64> = xs.iter().map(f).collect();
             let best = costs.iter().copied().fold(f64::INFINITY, f64::min);
@@ -309,6 +321,15 @@ mod tests {
         nan[2] = f64::NAN;
         assert!(es.tell(&nan).is_err());
         assert!(CmaEs::new(DVector::zeros(3), 0.0, None, 1).is_err());
+        // a search on a constant cost shrinks until it says it has converged, never NaN
+        let mut flat = CmaEs::new(DVector::zeros(2), 1.0, None, 3).unwrap();
+        let mut told = 0;
+        while !flat.converged() && told < 100_000 {
+            let n = flat.ask().len();
+            flat.tell(&vec![0.0; n]).unwrap();
+            told += 1;
+        }
+        assert!(flat.sigma().is_finite());
         assert!(CmaEs::new(DVector::zeros(0), 1.0, None, 1).is_err());
     }
 }
