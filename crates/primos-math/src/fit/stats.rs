@@ -34,7 +34,7 @@ struct Moments {
 
 impl Moments {
     /// The moments of `xs`, each of length `dim`.
-    fn of(xs: impl Iterator<Item = DVector<f64>> + Clone, dim: usize) -> Self {
+    fn of<'a>(xs: impl Iterator<Item = &'a DVector<f64>> + Clone, dim: usize) -> Self {
         let mut count = 0usize;
         let mut mean = DVector::zeros(dim);
         for x in xs.clone() {
@@ -94,10 +94,7 @@ impl WeightStats {
     /// The statistics of the demonstrations of `dataset` (a chunk of the whole).
     pub fn of(dataset: &Dataset, params: &FitParams) -> Result<Self> {
         let promp = ProMp::fit(dataset, params)?;
-        let weights = Moments::of(
-            promp.fits().iter().map(|f| f.weights.clone()),
-            promp.weight_dim(),
-        );
+        let weights = Moments::of(promp.fits().iter().map(|f| &f.weights), promp.weight_dim());
         Ok(Self {
             params: *params,
             dofs: dataset.dofs().to_vec(),
@@ -241,7 +238,7 @@ impl AlphaStats {
             dofs: dataset.dofs().to_vec(),
             mean_weights: mean.clone(),
             omega: omega.clone(),
-            alphas: Moments::of(alphas.into_iter(), omega.ncols()),
+            alphas: Moments::of(alphas.iter(), omega.ncols()),
         })
     }
 
@@ -304,8 +301,8 @@ mod tests {
     fn the_pairwise_merge_is_the_moments_of_the_union() {
         // by hand: {1, 3} and {6}: mean 10/3, scatter (1 − 10/3)² + (3 − 10/3)² + (6 − 10/3)²
         let one = |v: f64| DVector::from_vec(vec![v]);
-        let a = Moments::of([one(1.0), one(3.0)].into_iter(), 1);
-        let b = Moments::of([one(6.0)].into_iter(), 1);
+        let a = Moments::of([one(1.0), one(3.0)].iter(), 1);
+        let b = Moments::of([one(6.0)].iter(), 1);
         let ab = a.merge(&b);
         assert_eq!(ab.count, 3);
         assert!((ab.mean[0] - 10.0 / 3.0).abs() < 1e-15);

@@ -97,14 +97,14 @@ impl CmaEs {
     }
 
     /// λ candidates of this generation: x_k = m + σ B D z_k, z_k ~ N(0, I).
-    pub fn ask(&mut self) -> Vec<DVector<f64>> {
+    pub fn ask(&mut self) -> &[DVector<f64>] {
         self.asked = (0..self.lambda)
             .map(|_| {
                 let z = DVector::from_fn(self.n, |i, _| self.d[i] * self.rng.normal());
                 &self.mean + &self.b * z * self.sigma
             })
             .collect();
-        self.asked.clone()
+        &self.asked
     }
 
     /// Moves the distribution by the costs of the candidates `ask` gave (in its order; lower is
